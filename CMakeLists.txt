@@ -1,0 +1,86 @@
+cmake_minimum_required(VERSION 3.18)
+# C only here: C++ is enabled below for the port layer, so a cross build of
+# the core needs no C++ cross compiler.
+project(travlearn VERSION 0.1.0 LANGUAGES C)
+
+# Options --------------------------------------------------------------------
+option(TL_WERROR "Treat warnings as errors" OFF)
+option(TL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TL_BUILD_PORT "Build the port layer and tools (needs OpenCV)" ON)
+option(TL_DETERMINISM_ONLY
+  "Build only the core, the test scenario and tl_determinism (the determinism matrix sub-builds)" OFF)
+set(TL_CAPACITY_DEFINITIONS "" CACHE STRING
+  "Capacity overrides for the core, e.g. TL_MAP_SIZE=400;TL_MAX_MODELS=512 (exported to consumers)")
+include(CTest)   # provides BUILD_TESTING
+
+if(TL_DETERMINISM_ONLY)
+  set(TL_BUILD_PORT OFF)
+endif()
+if(TL_BUILD_PORT)
+  enable_language(CXX)
+endif()
+
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_CXX_STANDARD 11)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+# Warnings for every C target of the project (core, port, tools, tests).
+set(TL_WARNINGS -Wall -Wextra -Wpedantic -Wconversion -Wshadow)
+# The one C++ file wraps OpenCV, whose headers come in as system headers.
+set(TL_CXX_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
+if(TL_WERROR)
+  list(APPEND TL_WARNINGS -Werror)
+  list(APPEND TL_CXX_WARNINGS -Werror)
+endif()
+if(TL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# Determinism: never fuse multiply-adds (only matters for the port layer's floats).
+add_compile_options(-ffp-contract=off)
+
+include(GNUInstallDirs)
+
+# The core -------------------------------------------------------------------
+# Freestanding C99: no malloc, no float, no stdio, no clock, no static mutable
+# data (test/freestanding/ checks the compiled objects for all of that).
+file(GLOB TL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c)
+if(NOT TL_CORE_SOURCES)
+  # Other work adds src/ files: configure cleanly until the first one lands.
+  message(WARNING "src/ has no .c files yet: nothing to build (re-run cmake once it has)")
+  return()
+endif()
+add_library(travlearn_core STATIC ${TL_CORE_SOURCES})
+add_library(travlearn::core ALIAS travlearn_core)
+set_target_properties(travlearn_core PROPERTIES OUTPUT_NAME travlearn EXPORT_NAME core)
+target_include_directories(travlearn_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_options(travlearn_core PRIVATE ${TL_WARNINGS} -ffreestanding)
+if(TL_CAPACITY_DEFINITIONS)
+  # PUBLIC: sizeof(tl_state_t) depends on them, so users must see the same values.
+  target_compile_definitions(travlearn_core PUBLIC ${TL_CAPACITY_DEFINITIONS})
+endif()
+
+# The port layer and tools ---------------------------------------------------
+if(TL_BUILD_PORT)
+  find_library(TL_LIBM m)   # for port/ and tools/ only; the core never needs it
+  add_subdirectory(port)
+  add_subdirectory(tools)
+endif()
+
+# Install: travlearn::core with a package config, version file and .pc file.
+if(NOT TL_DETERMINISM_ONLY)
+  include(cmake/tl_install.cmake)
+endif()
+
+if(BUILD_TESTING)
+  add_subdirectory(test)
+endif()

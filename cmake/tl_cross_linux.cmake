@@ -1,0 +1,19 @@
+# Shared part of cmake/toolchain-<arch>.cmake: a Debian cross compiler
+# (<triple>-gcc with libc6-dev-<arch>-cross in /usr/<triple>) and qemu-user
+# as the emulator, so ctest runs every target-built test under qemu.
+# binfmt_misc is not assumed: the emulator is named explicitly, with -L
+# pointing it at the target's dynamic loader and libraries.
+# The including toolchain sets TL_CROSS_PROCESSOR, TL_CROSS_TRIPLE, TL_CROSS_QEMU.
+set(CMAKE_SYSTEM_NAME Linux)
+set(CMAKE_SYSTEM_PROCESSOR ${TL_CROSS_PROCESSOR})
+
+set(CMAKE_C_COMPILER ${TL_CROSS_TRIPLE}-gcc)
+set(CMAKE_CXX_COMPILER ${TL_CROSS_TRIPLE}-g++)   # only if the port layer is built
+
+set(CMAKE_FIND_ROOT_PATH /usr/${TL_CROSS_TRIPLE})
+set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
+set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)
+set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE ONLY)
+set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE ONLY)
+
+set(CMAKE_CROSSCOMPILING_EMULATOR "${TL_CROSS_QEMU};-L;/usr/${TL_CROSS_TRIPLE}")

@@ -1,0 +1,463 @@
+/*
+ * travlearn core: a fixed-memory, deterministic terrain traversability learner.
+ *
+ * This header is the contract of the core. The algorithm follows Shneier,
+ * Shackleford, Hong and Chang, "Performance Evaluation of a Terrain
+ * Traversability Learning Algorithm in the DARPA LAGR Program" (NIST).
+ *
+ * Properties the core guarantees:
+ *  - Freestanding C99. No malloc/free, no recursion, no floating point, no
+ *    stdio, no clock, no global or static mutable data. The only library
+ *    functions used are memset/memcpy from <string.h>.
+ *  - All state lives in one caller-owned tl_state_t. It may be a static.
+ *    Two states never interact, so a live and a shadow learner can run side
+ *    by side.
+ *  - Deterministic: the same config and the same sequence of frames give the
+ *    same output bits and the same tl_state_digest() on every compiler,
+ *    optimisation level and architecture.
+ *
+ * Units and conventions:
+ *  - World frame: local ENU (x east, y north, z up), integer millimetres.
+ *  - Angles: binary angles, uint16_t, 65536 = one turn (so wrap-around is
+ *    free). Heading follows REP-103: 0 = facing east, counter-clockwise
+ *    positive (16384 = facing north).
+ *  - Vehicle frame: x forward, y left, z up, origin on the wheel plane under
+ *    the vehicle reference point given by the pose.
+ *  - Fixed point: TL_Q16_ONE (65536) is 1.0 for ratios; normalised histogram
+ *    elements and contrast are Q10 (1024 = 1.0); match distances are Q20
+ *    (TL_DIST_ONE = 1048576 = 1.0).
+ */
+#ifndef TRAVLEARN_CORE_H
+#define TRAVLEARN_CORE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ------------------------------------------------------------------------ */
+/* Version                                                                  */
+/* ------------------------------------------------------------------------ */
+#define TL_VERSION_MAJOR 0
+#define TL_VERSION_MINOR 1
+#define TL_VERSION_PATCH 0
+#define TL_VERSION_STRING "0.1.0"
+
+/* ------------------------------------------------------------------------ */
+/* Compile-time capacities. Override with -D at build time; every log        */
+/* records them and a replay in a build with other values is refused.        */
+/* ------------------------------------------------------------------------ */
+#ifndef TL_MAP_SIZE
+#define TL_MAP_SIZE 200            /* cells per side of the square map */
+#endif
+#ifndef TL_CELL_MM
+#define TL_CELL_MM 200             /* cell edge in millimetres */
+#endif
+#ifndef TL_MAX_MODELS
+#define TL_MAX_MODELS 256
+#endif
+#ifndef TL_MAX_IMAGE_W
+#define TL_MAX_IMAGE_W 1280
+#endif
+#ifndef TL_MAX_IMAGE_H
+#define TL_MAX_IMAGE_H 720
+#endif
+#ifndef TL_MIN_WINDOW
+#define TL_MIN_WINDOW 8            /* smallest classification window edge */
+#endif
+#ifndef TL_MAX_WINDOW
+#define TL_MAX_WINDOW 64           /* largest classification window edge */
+#endif
+/* Flat-ground samples per window edge: each window is projected to the map
+ * at TL_PROJ_SAMPLES x TL_PROJ_SAMPLES points so near windows cover every
+ * cell they span. */
+#ifndef TL_PROJ_SAMPLES
+#define TL_PROJ_SAMPLES 4
+#endif
+
+#define TL_MAP_CELLS ((uint32_t)TL_MAP_SIZE * (uint32_t)TL_MAP_SIZE)
+#define TL_MAX_WIN_COLS (TL_MAX_IMAGE_W / TL_MIN_WINDOW)
+#define TL_MAX_WIN_ROWS (TL_MAX_IMAGE_H / TL_MIN_WINDOW)
+#define TL_MAX_WINDOWS (TL_MAX_WIN_COLS * TL_MAX_WIN_ROWS)
+
+/* The documented memory budget for tl_state_t; a static assert in the core
+ * keeps sizeof(tl_state_t) within it. `travlearn bench` prints the size. */
+#ifndef TL_STATE_BUDGET_BYTES
+#define TL_STATE_BUDGET_BYTES (8u * 1024u * 1024u)
+#endif
+
+#if TL_MAP_SIZE < 8 || TL_MAP_SIZE > 4096 || (TL_MAP_SIZE % 2) != 0
+#error "TL_MAP_SIZE must be even and within 8..4096"
+#endif
+#if TL_CELL_MM < 10 || TL_CELL_MM > 10000
+#error "TL_CELL_MM must be within 10..10000"
+#endif
+#if TL_MAX_MODELS < 1 || TL_MAX_MODELS > 65534
+#error "TL_MAX_MODELS must be within 1..65534"
+#endif
+#if TL_MAX_IMAGE_W < 16 || TL_MAX_IMAGE_W > 8192 || TL_MAX_IMAGE_H < 16 || TL_MAX_IMAGE_H > 8192
+#error "TL_MAX_IMAGE_W and TL_MAX_IMAGE_H must be within 16..8192"
+#endif
+#if TL_MIN_WINDOW < 4 || TL_MIN_WINDOW > TL_MAX_WINDOW || TL_MAX_WINDOW > 256
+#error "need 4 <= TL_MIN_WINDOW <= TL_MAX_WINDOW <= 256"
+#endif
+#if TL_PROJ_SAMPLES < 1 || TL_PROJ_SAMPLES > 8
+#error "TL_PROJ_SAMPLES must be within 1..8"
+#endif
+
+/* ------------------------------------------------------------------------ */
+/* Fixed point                                                              */
+/* ------------------------------------------------------------------------ */
+#define TL_Q16_ONE 65536u          /* 1.0 for ratios */
+#define TL_Q10_ONE 1024u           /* 1.0 for normalised bins and contrast */
+#define TL_DIST_ONE 1048576u       /* 1.0 for match distances (Q20) */
+#define TL_TURN 65536u             /* one full turn in binary angle units */
+#define TL_DEG(d) ((uint16_t)(((d) * 65536L / 360L) & 0xFFFF))
+
+/* ------------------------------------------------------------------------ */
+/* Errors: negative codes; 0 is success.                                    */
+/* ------------------------------------------------------------------------ */
+typedef enum {
+    TL_OK = 0,
+    TL_ERR_NULL = -1,           /* a required pointer is NULL */
+    TL_ERR_CONFIG = -2,         /* the config is invalid (tl_config_check names the field) */
+    TL_ERR_IMAGE_SIZE = -3,     /* image size differs from the config */
+    TL_ERR_IMAGE_CAPACITY = -4, /* image larger than TL_MAX_IMAGE_W x TL_MAX_IMAGE_H */
+    TL_ERR_STRIDE = -5,         /* stride smaller than width * 3 */
+    TL_ERR_STATE = -6,          /* state not initialised by tl_init */
+    TL_ERR_INPUT = -7           /* a frame field is out of its range (e.g. bump kind) */
+} tl_err_t;
+
+/* A static, human-readable name for an error code (never NULL). */
+const char *tl_strerror(int err);
+
+/* ------------------------------------------------------------------------ */
+/* Frame input                                                              */
+/* ------------------------------------------------------------------------ */
+
+/* A view of an RGB8 image: rows of `width` pixels, 3 bytes each (R, G, B),
+ * `stride` bytes apart. The core never writes to or keeps the pointer. */
+typedef struct {
+    uint16_t width;
+    uint16_t height;
+    uint32_t stride;
+    const uint8_t *data;
+} tl_image_t;
+
+/* Range point labels as given by an obstacle detector. */
+typedef enum {
+    TL_LABEL_NONE = 0,      /* no label: ignored for learning */
+    TL_LABEL_GROUND = 1,
+    TL_LABEL_OBSTACLE = 2
+} tl_label_t;
+
+/* One range point: where it is in the image and in the world. Points whose
+ * pixel lies outside the image, whose (x, y) falls outside the map, or whose
+ * label is NONE are not learned from; tl_output_t counts them. */
+typedef struct {
+    int32_t x_mm, y_mm, z_mm;   /* local ENU */
+    uint16_t u, v;              /* pixel column and row */
+    uint8_t label;              /* tl_label_t */
+    uint8_t reserved[3];        /* zero */
+} tl_point_t;
+
+/* Vehicle pose. z is the height of the wheel plane. */
+typedef struct {
+    int32_t x_mm, y_mm, z_mm;
+    uint16_t heading;           /* binary angle, 0 = east, CCW */
+    uint16_t reserved;          /* zero */
+} tl_pose_t;
+
+typedef enum { TL_BUMP_PHYSICAL = 0, TL_BUMP_IR = 1 } tl_bump_kind_t;
+typedef enum { TL_SIDE_LEFT = 0, TL_SIDE_CENTER = 1, TL_SIDE_RIGHT = 2 } tl_side_t;
+
+/* One bumper event (an edge, not a level): a hit that happened in this frame. */
+typedef struct {
+    uint8_t kind;               /* tl_bump_kind_t */
+    uint8_t side;               /* tl_side_t */
+    uint8_t reserved[2];        /* zero */
+} tl_bump_t;
+
+/* Everything tl_step consumes for one frame. Arrays are read in place. */
+typedef struct {
+    uint64_t t_ns;
+    tl_image_t image;
+    const tl_point_t *points;
+    uint32_t n_points;
+    tl_pose_t pose;
+    const tl_bump_t *bumps;
+    uint32_t n_bumps;
+} tl_frame_t;
+
+/* ------------------------------------------------------------------------ */
+/* Configuration                                                            */
+/* ------------------------------------------------------------------------ */
+
+typedef struct {
+    /* Camera: pinhole intrinsics in thousandths of a pixel, the image size
+     * frames must have, and the mounting in the vehicle frame. Pitch is
+     * positive looking down; roll is positive with the right side down. */
+    uint16_t image_width, image_height;
+    int32_t fx_milli, fy_milli, cx_milli, cy_milli;
+    int32_t cam_forward_mm, cam_left_mm, cam_height_mm;
+    uint16_t cam_pitch, cam_roll;               /* binary angles */
+
+    /* Learning: a cell becomes (or merges into) a model once it holds at
+     * least min_points labelled points of which at least purity_permille
+     * per mille carry one label. The default min_points is 73: the sample
+     * size n = ceil(z^2 p (1 - p) / E^2) that estimates a label share of
+     * p = 0.95 to within E = +-0.05 with 95% confidence (z = 1.96). */
+    uint32_t min_points;
+    uint16_t purity_permille;
+    /* A qualified cell merges into the nearest model when their distance is
+     * at most merge_distance (Q20), else it becomes a new model. */
+    uint32_t merge_distance;
+
+    /* Classification: a window takes the nearest model when the distance is
+     * at most match_distance (Q20), else it is UNKNOWN. The model's obstacle
+     * ratio decides OBSTACLE (>= obstacle_ratio_q16) or GROUND. */
+    uint32_t match_distance;
+    uint32_t obstacle_ratio_q16;
+    uint16_t window;                /* window edge in pixels, TL_MIN_WINDOW..TL_MAX_WINDOW */
+    int16_t horizon_margin_px;      /* rows classified above the horizon */
+    uint8_t remove_singletons;      /* 0 or 1 */
+    uint8_t reserved0;
+
+    /* Feature weights, 0..256 where 256 = 1.0 and 0 switches the feature
+     * off (for ablation). Colour weighs both R/G and G/B. */
+    uint16_t w_color, w_intensity, w_texture, w_contrast;
+
+    /* Learning by experience, in points added to a model's counts. */
+    uint32_t traverse_weight;       /* added to N_ground when a cell is driven over */
+    uint32_t bump_weight;           /* added to N_obstacle on a bumper hit */
+    int32_t footprint_length_mm, footprint_width_mm; /* centred on the pose */
+    int32_t bumper_forward_mm;      /* bumper line ahead of the pose */
+    int32_t ir_forward_mm;          /* where an IR bumper detects, ahead of the pose */
+
+    /* Planner output: a cell whose obstacle ratio is at least
+     * lethal_ratio_q16 is lethal (254). */
+    uint32_t lethal_ratio_q16;
+    int32_t max_range_mm;           /* windows project no farther than this */
+
+    /* Geometric labeller (tl_label_points). */
+    int32_t label_obstacle_height_mm;   /* above the wheel plane: obstacle */
+    int32_t label_min_height_mm;        /* above this and in a tall cell: obstacle */
+    int32_t label_cell_spread_mm;       /* a cell this tall (max z - min z) is an obstacle cell */
+} tl_config_t;
+
+/* Fill a config with the documented defaults (a 320 x 240 camera, 90 degree
+ * horizontal field of view, 1.0 m high, pitched 10 degrees down). */
+void tl_config_default(tl_config_t *cfg);
+
+/* Check a config. Returns TL_OK or TL_ERR_CONFIG; on error *field (when
+ * field is not NULL) names the offending field, e.g. "window". */
+int tl_config_check(const tl_config_t *cfg, const char **field);
+
+/* ------------------------------------------------------------------------ */
+/* Frame output                                                             */
+/* ------------------------------------------------------------------------ */
+
+typedef enum {
+    TL_CLASS_UNKNOWN = 0,
+    TL_CLASS_GROUND = 1,
+    TL_CLASS_OBSTACLE = 2
+} tl_class_t;
+
+#define TL_NO_MODEL 0xFFFFu
+#define TL_WIN_SMOOTHED 0x01u   /* class changed by singleton removal */
+#define TL_WIN_PROJECTED 0x02u  /* the window reached the map through the ground plane */
+
+typedef struct {
+    uint8_t cls;                /* tl_class_t */
+    uint8_t flags;              /* TL_WIN_* */
+    uint16_t model;             /* nearest model, TL_NO_MODEL if none */
+    uint32_t obstacle_ratio;    /* Q16 of the model (cost direction: 0 good) */
+    uint32_t distance;          /* Q20 distance to the nearest model */
+} tl_window_t;
+
+/* nav2 costmap values. */
+#define TL_COST_FREE 0u
+#define TL_COST_MAX_NONLETHAL 252u
+#define TL_COST_LETHAL 254u
+#define TL_COST_UNKNOWN 255u
+
+typedef struct {
+    uint32_t frame;             /* 0-based index of this step */
+    uint64_t t_ns;
+
+    /* Classification: a grid of win_cols x win_rows windows of `window`
+     * pixels; row 0 is the top row, whose top pixel row is win_top. */
+    uint16_t window, win_cols, win_rows, win_top;
+    tl_window_t windows[TL_MAX_WINDOWS];
+
+    /* Planner cost grid: TL_MAP_SIZE x TL_MAP_SIZE nav2 values, row-major,
+     * row 0 the southernmost, column 0 the westernmost (as nav_msgs/
+     * OccupancyGrid). origin is the world position of the south-west corner
+     * of cell (0, 0). */
+    int32_t origin_x_mm, origin_y_mm;
+    uint8_t cost[TL_MAP_CELLS];
+
+    /* What happened in this step. */
+    uint32_t points_used;
+    uint32_t points_unlabelled;
+    uint32_t points_off_image;
+    uint32_t points_off_map;
+    uint16_t n_models;
+    uint16_t models_created;
+    uint16_t models_merged;
+    uint16_t models_evicted;
+    uint16_t cells_traversed;
+    uint16_t bumps_applied;
+    uint8_t map_cleared;        /* 1 when the pose jumped farther than the map */
+    uint8_t reserved[3];
+} tl_output_t;
+
+/* ------------------------------------------------------------------------ */
+/* State (internal: fields may change between versions; use the functions)  */
+/* ------------------------------------------------------------------------ */
+
+/* Per-cell accumulator and layers. */
+typedef struct {
+    uint16_t hist[4][8];        /* R/G, G/B, intensity, LBP counts */
+    uint32_t contrast_sum;      /* sum of per-pixel contrast (0..255 each) */
+    uint16_t n_ground, n_obstacle;
+    uint16_t model, model_gen;  /* model the cell's content last went to */
+    uint16_t seen_model, seen_gen; /* model the classifier last saw here */
+    uint32_t touched;           /* frame+1 of the last point (0 = never) */
+    uint32_t seen;              /* frame+1 of the last classification */
+    uint32_t seen_ratio;        /* Q16 obstacle ratio classified here */
+    uint8_t traversed;          /* driven over since it entered the map */
+    uint8_t bumped;             /* a bumper hit here: lethal */
+    uint8_t reserved[2];
+} tl_cell_t;
+
+/* A learned appearance model. */
+typedef struct {
+    uint32_t hist[4][8];
+    uint32_t contrast_sum;
+    uint32_t n_points;          /* points in hist (each point counts once per histogram) */
+    uint32_t n_ground, n_obstacle;
+    uint32_t obstacle_ratio;    /* Q16: N_obstacle / (N_ground + N_obstacle) */
+    uint32_t last_used;         /* frame+1 it was last created, merged, matched or updated */
+    uint16_t gen;               /* bumped each time the slot is reused */
+    uint8_t used;
+    uint8_t reserved;
+    uint16_t vec[33];           /* normalised features (Q10): 32 bins then contrast */
+    uint16_t reserved2;
+} tl_model_t;
+
+/* Stage hook for profiling: called with the stage that is about to start
+ * and with TL_STAGE_DONE at the end. The core never reads a clock; a tool
+ * that wants timings installs one of these. Not part of the digest. */
+typedef enum {
+    TL_STAGE_SCROLL = 0,
+    TL_STAGE_FEATURES,
+    TL_STAGE_LEARN,
+    TL_STAGE_EXPERIENCE,
+    TL_STAGE_CLASSIFY,
+    TL_STAGE_SMOOTH,
+    TL_STAGE_PROJECT,
+    TL_STAGE_OUTPUT,
+    TL_STAGE_DONE,
+    TL_STAGE_COUNT
+} tl_stage_t;
+typedef void (*tl_stage_hook_t)(void *ctx, tl_stage_t stage);
+
+typedef struct {
+    /* ---- internal ---- */
+    uint32_t magic;
+    tl_config_t cfg;            /* a copy: the digest and replay need its bits */
+    uint32_t frame;             /* frames stepped */
+    uint64_t last_t_ns;
+
+    /* The map is a torus: world cell (cx, cy) lives at index
+     * (cx mod N, cy mod N), so scrolling never moves memory. */
+    int32_t vcell_x, vcell_y;   /* world cell of the vehicle */
+    uint8_t map_valid;
+    uint8_t reserved[3];
+    tl_cell_t cells[TL_MAP_CELLS];
+
+    tl_model_t models[TL_MAX_MODELS];
+    uint16_t n_models;
+
+    /* Derived from the config at tl_init (not digested). */
+    uint16_t win_cols, win_rows, win_top;
+    uint8_t chroma_bin[256 * 256];  /* (a, b) -> bin of a/b */
+    uint8_t lbp_bin[256];
+    int16_t ground_fwd_cm[TL_MAX_WINDOWS * TL_PROJ_SAMPLES * TL_PROJ_SAMPLES];
+    int16_t ground_left_cm[TL_MAX_WINDOWS * TL_PROJ_SAMPLES * TL_PROJ_SAMPLES];
+
+    /* Per-frame scratch (not digested). */
+    uint8_t intensity[TL_MAX_IMAGE_W * TL_MAX_IMAGE_H];
+    uint32_t touched_list[TL_MAP_CELLS];
+    uint32_t n_touched;
+
+    tl_stage_hook_t hook;
+    void *hook_ctx;
+} tl_state_t;
+
+/* ------------------------------------------------------------------------ */
+/* API                                                                      */
+/* ------------------------------------------------------------------------ */
+
+/* Validate cfg, copy it into st and reset st to an empty map with no
+ * models. Returns TL_OK, TL_ERR_NULL or TL_ERR_CONFIG. */
+int tl_init(tl_state_t *st, const tl_config_t *cfg);
+
+/* Process one frame: scroll the map to the pose, learn from the labelled
+ * points, apply driving and bumper experience, classify the image, remove
+ * singletons (if configured), project to the map and write the planner
+ * output. The frame is validated before anything changes: on an error the
+ * state is untouched and out is unspecified. */
+int tl_step(tl_state_t *st, const tl_frame_t *frame, tl_output_t *out);
+
+/* Install (or clear, with NULL) a stage hook. */
+void tl_set_stage_hook(tl_state_t *st, tl_stage_hook_t hook, void *ctx);
+
+/* 64-bit digests (FNV-1a over a canonical little-endian serialisation of
+ * every field, so padding and byte order never matter). The state digest
+ * covers the config, the map and the models, not derived tables or
+ * scratch. The output digest covers every field of the output. */
+uint64_t tl_state_digest(const tl_state_t *st);
+uint64_t tl_output_digest(const tl_output_t *out);
+
+/* Integer trigonometry on binary angles, Q16 (65536 = 1.0), exact to
+ * within 1 unit and identical on every platform. Tools that need
+ * deterministic geometry (the simulator) use these instead of libm. */
+int32_t tl_sin_q16(uint16_t angle);
+int32_t tl_cos_q16(uint16_t angle);
+/* Binary angle of the vector (x, y), 0 along +x, CCW; 0 for (0, 0). */
+uint16_t tl_atan2(int32_t y, int32_t x);
+
+/* Read-only views for tools. */
+uint16_t tl_model_count(const tl_state_t *st);
+const tl_model_t *tl_model_get(const tl_state_t *st, uint16_t id); /* NULL if unused */
+/* The cell holding world point (x, y), or NULL if it lies outside the map. */
+const tl_cell_t *tl_cell_at(const tl_state_t *st, int32_t x_mm, int32_t y_mm);
+
+/* ------------------------------------------------------------------------ */
+/* Geometric obstacle labeller                                              */
+/* ------------------------------------------------------------------------ */
+
+/* For users without a stereo obstacle detector. A point is OBSTACLE when it
+ * is more than label_obstacle_height_mm above the wheel plane (the pose's z),
+ * or more than label_min_height_mm above it in a cell whose points span more
+ * than label_cell_spread_mm in height; every other point is GROUND. The
+ * labeller keeps its per-cell scratch in a caller-owned tl_labeler_t. */
+typedef struct {
+    int16_t zmin_cm[TL_MAP_CELLS];
+    int16_t zmax_cm[TL_MAP_CELLS];
+    uint32_t stamp[TL_MAP_CELLS];
+    uint32_t calls;
+} tl_labeler_t;
+
+void tl_labeler_init(tl_labeler_t *lab);
+int tl_label_points(tl_labeler_t *lab, const tl_config_t *cfg, const tl_pose_t *pose,
+                    tl_point_t *points, uint32_t n_points);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* TRAVLEARN_CORE_H */

@@ -1,0 +1,354 @@
+/*
+ * Message definitions of the log channels, in the ros2msg schema encoding
+ * (../shared/mcap/registry.md): the top-level .msg text, then each
+ * dependency after a line of 80 '=' and a line "MSG: pkg/msg/Type".
+ *
+ * The standard definitions are the texts of ros2/common_interfaces,
+ * ros2/rcl_interfaces and ros_canopen (Apache-2.0) as kept in
+ * ../shared/ros2msg, embedded here so a log never depends on files at run
+ * time. The travlearn_msgs definitions are ours.
+ */
+#include "log_internal.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+/* ---- travlearn_msgs -------------------------------------------------------- */
+
+/* Changing any of these changes the log format: bump TL_LOG_FORMAT_VERSION. */
+static const char def_travlearn_frame_input[] =
+    "# The exact input of one tl_step call (travlearn/core.h tl_frame_t).\n"
+    "# Integers only: replay feeds these values back bit for bit.\n"
+    "# The MCAP message sequence is the 0-based frame index.\n"
+    "\n"
+    "uint64 t_ns                 # frame time, nanoseconds\n"
+    "\n"
+    "# Colour image, RGB8, rows packed: image_rgb8 holds exactly\n"
+    "# image_width * image_height * 3 bytes, top row first.\n"
+    "uint16 image_width\n"
+    "uint16 image_height\n"
+    "uint8[] image_rgb8\n"
+    "\n"
+    "FramePoint[] points         # range points, in the order tl_step saw them\n"
+    "FramePose pose              # vehicle pose\n"
+    "FrameBump[] bumps           # bumper events of this frame\n";
+
+static const char def_travlearn_frame_point[] =
+    "# tl_point_t: a range point in local ENU millimetres and its pixel.\n"
+    "int32 x_mm\n"
+    "int32 y_mm\n"
+    "int32 z_mm\n"
+    "uint16 u                    # pixel column\n"
+    "uint16 v                    # pixel row\n"
+    "uint8 label                 # 0 none, 1 ground, 2 obstacle\n"
+    "uint8[3] reserved\n";
+
+static const char def_travlearn_frame_pose[] =
+    "# tl_pose_t: local ENU millimetres; heading is a binary angle\n"
+    "# (65536 = one turn, 0 = east, counter-clockwise).\n"
+    "int32 x_mm\n"
+    "int32 y_mm\n"
+    "int32 z_mm\n"
+    "uint16 heading\n"
+    "uint16 reserved\n";
+
+static const char def_travlearn_frame_bump[] =
+    "# tl_bump_t: one bumper hit in this frame.\n"
+    "uint8 kind                  # 0 physical, 1 infrared\n"
+    "uint8 side                  # 0 left, 1 centre, 2 right\n"
+    "uint8[2] reserved\n";
+
+static const char def_travlearn_step_digest[] =
+    "# Digests of one tl_step (FNV-1a 64, see travlearn/core.h).\n"
+    "uint32 frame                # 0-based frame index\n"
+    "uint64 t_ns\n"
+    "uint64 output_digest        # tl_output_digest\n"
+    "uint64 state_digest         # tl_state_digest after the step\n"
+    "uint16 n_models\n";
+
+static const char def_travlearn_step_stats[] =
+    "# What happened in one tl_step (tl_output_t counters).\n"
+    "uint32 frame                # 0-based frame index\n"
+    "uint64 t_ns\n"
+    "uint16 n_models             # models after the step\n"
+    "uint16 models_created\n"
+    "uint16 models_merged\n"
+    "uint16 models_evicted\n"
+    "uint32 points_used\n"
+    "uint32 points_unlabelled\n"
+    "uint32 points_off_image\n"
+    "uint32 points_off_map\n"
+    "uint16 cells_traversed\n"
+    "uint16 bumps_applied\n"
+    "bool map_cleared\n";
+
+/* ---- standard definitions (verbatim from ../shared/ros2msg) ------------------ */
+
+static const char def_builtin_interfaces_time[] =
+    "# This message communicates ROS Time defined here:\n"
+    "# https://design.ros2.org/articles/clock_and_time.html\n"
+    "\n"
+    "# The seconds component, valid over all int32 values.\n"
+    "int32 sec\n"
+    "\n"
+    "# The nanoseconds component, valid in the range [0, 1e9).\n"
+    "uint32 nanosec\n";
+
+static const char def_std_msgs_header[] =
+    "# Standard metadata for higher-level stamped data types.\n"
+    "# This is generally used to communicate timestamped data\n"
+    "# in a particular coordinate frame.\n"
+    "\n"
+    "# Two-integer timestamp that is expressed as seconds and nanoseconds.\n"
+    "builtin_interfaces/Time stamp\n"
+    "\n"
+    "# Transform frame with which this data is associated.\n"
+    "string frame_id\n";
+
+static const char def_geometry_msgs_point[] =
+    "# This contains the position of a point in free space\n"
+    "float64 x\n"
+    "float64 y\n"
+    "float64 z\n";
+
+static const char def_geometry_msgs_quaternion[] =
+    "# This represents an orientation in free space in quaternion form.\n"
+    "\n"
+    "float64 x 0\n"
+    "float64 y 0\n"
+    "float64 z 0\n"
+    "float64 w 1\n";
+
+static const char def_geometry_msgs_pose[] =
+    "# A representation of pose in free space, composed of position and orientation.\n"
+    "\n"
+    "Point position\n"
+    "Quaternion orientation\n";
+
+static const char def_geometry_msgs_posestamped[] =
+    "# A Pose with reference coordinate frame and timestamp\n"
+    "\n"
+    "std_msgs/Header header\n"
+    "Pose pose\n";
+
+static const char def_sensor_msgs_image[] =
+    "# This message contains an uncompressed image\n"
+    "# (0, 0) is at top-left corner of image\n"
+    "\n"
+    "std_msgs/Header header # Header timestamp should be acquisition time of image\n"
+    "                             # Header frame_id should be optical frame of camera\n"
+    "                             # origin of frame should be optical center of cameara\n"
+    "                             # +x should point to the right in the image\n"
+    "                             # +y should point down in the image\n"
+    "                             # +z should point into to plane of the image\n"
+    "                             # If the frame_id here and the frame_id of the CameraInfo\n"
+    "                             # message associated with the image conflict\n"
+    "                             # the behavior is undefined\n"
+    "\n"
+    "uint32 height                # image height, that is, number of rows\n"
+    "uint32 width                 # image width, that is, number of columns\n"
+    "\n"
+    "# The legal values for encoding are in file include/sensor_msgs/image_encodings.hpp\n"
+    "# If you want to standardize a new string format, join\n"
+    "# ros-users@lists.ros.org and send an email proposing a new encoding.\n"
+    "\n"
+    "string encoding       # Encoding of pixels -- channel meaning, ordering, size\n"
+    "                      # taken from the list of strings in include/sensor_msgs/image_encodings.hpp\n"
+    "\n"
+    "uint8 is_bigendian    # is this data bigendian?\n"
+    "uint32 step           # Full row length in bytes\n"
+    "uint8[] data          # actual matrix data, size is (step * rows)\n";
+
+static const char def_sensor_msgs_pointfield[] =
+    "# This message holds the description of one point entry in the\n"
+    "# PointCloud2 message format.\n"
+    "uint8 INT8    = 1\n"
+    "uint8 UINT8   = 2\n"
+    "uint8 INT16   = 3\n"
+    "uint8 UINT16  = 4\n"
+    "uint8 INT32   = 5\n"
+    "uint8 UINT32  = 6\n"
+    "uint8 FLOAT32 = 7\n"
+    "uint8 FLOAT64 = 8\n"
+    "\n"
+    "# Common PointField names are x, y, z, intensity, rgb, rgba\n"
+    "string name      # Name of field\n"
+    "uint32 offset    # Offset from start of point struct\n"
+    "uint8  datatype  # Datatype enumeration, see above\n"
+    "uint32 count     # How many elements in the field\n";
+
+static const char def_sensor_msgs_pointcloud2[] =
+    "# This message holds a collection of N-dimensional points, which may\n"
+    "# contain additional information such as normals, intensity, etc. The\n"
+    "# point data is stored as a binary blob, its layout described by the\n"
+    "# contents of the \"fields\" array.\n"
+    "#\n"
+    "# The point cloud data may be organized 2d (image-like) or 1d (unordered).\n"
+    "# Point clouds organized as 2d images may be produced by camera depth sensors\n"
+    "# such as stereo or time-of-flight.\n"
+    "\n"
+    "# Time of sensor data acquisition, and the coordinate frame ID (for 3d points).\n"
+    "std_msgs/Header header\n"
+    "\n"
+    "# 2D structure of the point cloud. If the cloud is unordered, height is\n"
+    "# 1 and width is the length of the point cloud.\n"
+    "uint32 height\n"
+    "uint32 width\n"
+    "\n"
+    "# Describes the channels and their layout in the binary data blob.\n"
+    "PointField[] fields\n"
+    "\n"
+    "bool    is_bigendian # Is this data bigendian?\n"
+    "uint32  point_step   # Length of a point in bytes\n"
+    "uint32  row_step     # Length of a row in bytes\n"
+    "uint8[] data         # Actual point data, size is (row_step*height)\n"
+    "\n"
+    "bool is_dense        # True if there are no invalid points\n";
+
+static const char def_can_msgs_frame[] =
+    "std_msgs/Header header\n"
+    "uint32 id\n"
+    "bool is_rtr\n"
+    "bool is_extended\n"
+    "bool is_error\n"
+    "uint8 dlc\n"
+    "uint8[8] data\n";
+
+static const char def_nav_msgs_mapmetadata[] =
+    "# This hold basic information about the characteristics of the OccupancyGrid\n"
+    "\n"
+    "# The time at which the map was loaded\n"
+    "builtin_interfaces/Time map_load_time\n"
+    "\n"
+    "# The map resolution [m/cell]\n"
+    "float32 resolution\n"
+    "\n"
+    "# Map width [cells]\n"
+    "uint32 width\n"
+    "\n"
+    "# Map height [cells]\n"
+    "uint32 height\n"
+    "\n"
+    "# The origin of the map [m, m, rad].  This is the real-world pose of the\n"
+    "# bottom left corner of cell (0,0) in the map.\n"
+    "geometry_msgs/Pose origin\n";
+
+static const char def_nav_msgs_occupancygrid[] =
+    "# This represents a 2-D grid map\n"
+    "std_msgs/Header header\n"
+    "\n"
+    "# MetaData for the map\n"
+    "MapMetaData info\n"
+    "\n"
+    "# The map data, in row-major order, starting with (0,0). \n"
+    "# Cell (1, 0) will be listed second, representing the next cell in the x direction. \n"
+    "# Cell (0, 1) will be at the index equal to info.width, followed by (1, 1).\n"
+    "# The values inside are application dependent, but frequently, \n"
+    "# 0 represents unoccupied, 1 represents definitely occupied, and\n"
+    "# -1 represents unknown. \n"
+    "int8[] data\n";
+
+/* ---- assembly ------------------------------------------------------------ */
+
+typedef struct {
+    const char *name;
+    const char *text;
+} msgdef_t;
+
+enum {
+    D_TIME, D_HEADER, D_POINT, D_QUATERNION, D_POSE, D_POSE_STAMPED, D_IMAGE,
+    D_POINT_FIELD, D_POINT_CLOUD2, D_CAN_FRAME, D_MAP_META, D_OCC_GRID,
+    D_FRAME_INPUT, D_FRAME_POINT, D_FRAME_POSE, D_FRAME_BUMP, D_STEP_DIGEST, D_STEP_STATS,
+    D_COUNT
+};
+
+static const msgdef_t defs[D_COUNT] = {
+    {"builtin_interfaces/msg/Time", def_builtin_interfaces_time},
+    {"std_msgs/msg/Header", def_std_msgs_header},
+    {"geometry_msgs/msg/Point", def_geometry_msgs_point},
+    {"geometry_msgs/msg/Quaternion", def_geometry_msgs_quaternion},
+    {"geometry_msgs/msg/Pose", def_geometry_msgs_pose},
+    {"geometry_msgs/msg/PoseStamped", def_geometry_msgs_posestamped},
+    {"sensor_msgs/msg/Image", def_sensor_msgs_image},
+    {"sensor_msgs/msg/PointField", def_sensor_msgs_pointfield},
+    {"sensor_msgs/msg/PointCloud2", def_sensor_msgs_pointcloud2},
+    {"can_msgs/msg/Frame", def_can_msgs_frame},
+    {"nav_msgs/msg/MapMetaData", def_nav_msgs_mapmetadata},
+    {"nav_msgs/msg/OccupancyGrid", def_nav_msgs_occupancygrid},
+    {"travlearn_msgs/msg/FrameInput", def_travlearn_frame_input},
+    {"travlearn_msgs/msg/FramePoint", def_travlearn_frame_point},
+    {"travlearn_msgs/msg/FramePose", def_travlearn_frame_pose},
+    {"travlearn_msgs/msg/FrameBump", def_travlearn_frame_bump},
+    {"travlearn_msgs/msg/StepDigest", def_travlearn_step_digest},
+    {"travlearn_msgs/msg/StepStats", def_travlearn_step_stats},
+};
+
+#define MAX_DEPS 6
+#define END (-1)
+
+/* Top-level type, then every type it uses (transitively), each once. */
+static const int schema_defs[TL_SCHEMA_COUNT][MAX_DEPS + 1] = {
+    /* TL_SCHEMA_FRAME_INPUT */ {D_FRAME_INPUT, D_FRAME_POINT, D_FRAME_POSE, D_FRAME_BUMP, END},
+    /* TL_SCHEMA_STEP_DIGEST */ {D_STEP_DIGEST, END},
+    /* TL_SCHEMA_STEP_STATS */ {D_STEP_STATS, END},
+    /* TL_SCHEMA_IMAGE */ {D_IMAGE, D_HEADER, D_TIME, END},
+    /* TL_SCHEMA_POINT_CLOUD2 */ {D_POINT_CLOUD2, D_HEADER, D_TIME, D_POINT_FIELD, END},
+    /* TL_SCHEMA_POSE_STAMPED */
+    {D_POSE_STAMPED, D_HEADER, D_TIME, D_POSE, D_POINT, D_QUATERNION, END},
+    /* TL_SCHEMA_CAN_FRAME */ {D_CAN_FRAME, D_HEADER, D_TIME, END},
+    /* TL_SCHEMA_OCCUPANCY_GRID */
+    {D_OCC_GRID, D_HEADER, D_TIME, D_MAP_META, D_POSE, D_POINT, D_QUATERNION},
+};
+
+static const char separator[] =
+    "================================================================================\n";
+
+const char *tl_schema_name(tl_schema_id_t id)
+{
+    if ((unsigned)id >= TL_SCHEMA_COUNT)
+        return "";
+    return defs[schema_defs[id][0]].name;
+}
+
+int tl_schema_text(tl_schema_id_t id, char **text, size_t *len)
+{
+    size_t n = 0, i, at;
+    const int *list;
+    char *buf;
+    *text = NULL;
+    *len = 0;
+    if ((unsigned)id >= TL_SCHEMA_COUNT)
+        return TL_ERR_INPUT;
+    list = schema_defs[id];
+    for (i = 0; i <= MAX_DEPS && list[i] != END; i++) {
+        const msgdef_t *d = &defs[list[i]];
+        if (i > 0)
+            n += sizeof separator - 1 + strlen("MSG: ") + strlen(d->name) + 1;
+        n += strlen(d->text);
+    }
+    buf = (char *)malloc(n + 1);
+    if (!buf)
+        return TL_ERR_NOMEM;
+    at = 0;
+    for (i = 0; i <= MAX_DEPS && list[i] != END; i++) {
+        const msgdef_t *d = &defs[list[i]];
+        size_t k;
+        if (i > 0) {
+            memcpy(buf + at, separator, sizeof separator - 1);
+            at += sizeof separator - 1;
+            memcpy(buf + at, "MSG: ", 5);
+            at += 5;
+            k = strlen(d->name);
+            memcpy(buf + at, d->name, k);
+            at += k;
+            buf[at++] = '\n';
+        }
+        k = strlen(d->text);
+        memcpy(buf + at, d->text, k);
+        at += k;
+    }
+    buf[at] = '\0';
+    *text = buf;
+    *len = at;
+    return TL_OK;
+}

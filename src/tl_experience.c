@@ -1,0 +1,97 @@
+/*
+ * Learning by experience.
+ *
+ * Driving over terrain proves it traversable: each cell under the vehicle's
+ * footprint (a length x width rectangle centred on the pose, sampled every
+ * half cell) counts once per stay in the map; the first time, the model the
+ * cell stands for (tl_cell_model) gains traverse_weight ground points.
+ *
+ * A bumper hit proves the terrain ahead is not: the hit is placed
+ * bumper_forward_mm ahead of the pose (ir_forward_mm for an IR bumper), on
+ * the left or right corner of the footprint for a side hit; that cell
+ * becomes lethal in the cost map and its model gains bump_weight obstacle
+ * points. Every event counts once.
+ */
+#include "tl_internal.h"
+
+void tl_vehicle_to_world(const tl_pose_t *pose, int32_t fwd_mm, int32_t left_mm,
+                         int32_t *x_mm, int32_t *y_mm)
+{
+    int64_t c = tl_cos_q16(pose->heading), s = tl_sin_q16(pose->heading);
+    /* Round to nearest, halves away from zero, without relying on how >>
+     * treats negative numbers. */
+    int64_t dx = c * fwd_mm - s * left_mm;
+    int64_t dy = s * fwd_mm + c * left_mm;
+    dx = dx >= 0 ? (dx + 32768) / 65536 : -((-dx + 32768) / 65536);
+    dy = dy >= 0 ? (dy + 32768) / 65536 : -((-dy + 32768) / 65536);
+    *x_mm = (int32_t)(pose->x_mm + dx);
+    *y_mm = (int32_t)(pose->y_mm + dy);
+}
+
+static void tl_model_experience(tl_state_t *st, uint16_t id, uint32_t n_ground, uint32_t n_obstacle)
+{
+    static const uint32_t none[4][8];
+    tl_model_t *m;
+    if (id == TL_NO_MODEL) {
+        return;
+    }
+    m = &st->models[id];
+    tl_model_add(m, none, 0, n_ground, n_obstacle);
+    m->last_used = st->frame + 1u;
+}
+
+static void tl_traverse(tl_state_t *st, const tl_pose_t *pose, tl_output_t *out)
+{
+    const int32_t step = TL_CELL_MM / 2;
+    const int32_t half_l = st->cfg.footprint_length_mm / 2;
+    const int32_t half_w = st->cfg.footprint_width_mm / 2;
+    int32_t f, l;
+    for (f = -half_l; f <= half_l; f += step) {
+        for (l = -half_w; l <= half_w; l += step) {
+            int32_t x, y, idx;
+            tl_cell_t *c;
+            tl_vehicle_to_world(pose, f, l, &x, &y);
+            idx = tl_map_index_mm(st, x, y);
+            if (idx < 0) {
+                continue;
+            }
+            c = &st->cells[idx];
+            if (c->traversed) {
+                continue;
+            }
+            c->traversed = 1;
+            out->cells_traversed++;
+            tl_model_experience(st, tl_cell_model(st, c), st->cfg.traverse_weight, 0);
+        }
+    }
+}
+
+static void tl_bump(tl_state_t *st, const tl_pose_t *pose, const tl_bump_t *b, tl_output_t *out)
+{
+    int32_t fwd = b->kind == TL_BUMP_IR ? st->cfg.ir_forward_mm : st->cfg.bumper_forward_mm;
+    int32_t left = 0, x, y, idx;
+    tl_cell_t *c;
+    if (b->side == TL_SIDE_LEFT) {
+        left = st->cfg.footprint_width_mm / 2;
+    } else if (b->side == TL_SIDE_RIGHT) {
+        left = -(st->cfg.footprint_width_mm / 2);
+    }
+    tl_vehicle_to_world(pose, fwd, left, &x, &y);
+    idx = tl_map_index_mm(st, x, y);
+    if (idx < 0) {
+        return;
+    }
+    c = &st->cells[idx];
+    c->bumped = 1;
+    out->bumps_applied++;
+    tl_model_experience(st, tl_cell_model(st, c), 0, st->cfg.bump_weight);
+}
+
+void tl_experience(tl_state_t *st, const tl_frame_t *f, tl_output_t *out)
+{
+    uint32_t i;
+    tl_traverse(st, &f->pose, out);
+    for (i = 0; i < f->n_bumps; i++) {
+        tl_bump(st, &f->pose, &f->bumps[i], out);
+    }
+}

@@ -1,0 +1,200 @@
+/*
+ * Appearance models: normalised feature vectors, the weighted distance
+ * between them, and the model table.
+ *
+ * Distance (Q20, 1.0 = 1048576): with p the Q10 normalised bins,
+ *   D = ( w_color     * (SSD(R/G) + SSD(G/B))
+ *       + w_intensity * SSD(intensity)
+ *       + w_texture   * SSD(LBP)
+ *       + w_contrast  * (contrast_a - contrast_b)^2 ) / 256
+ * where SSD is the sum over the 8 bins of the squared differences. Two
+ * distributions are at most 2.0 apart per histogram.
+ *
+ * Full table: a new model takes a free slot, else the slot of the least
+ * recently used model (created, merged into, matched or updated longest
+ * ago; ties go to the lowest id). The slot's generation counter changes so
+ * that cells still pointing at the old model see it is gone.
+ */
+#include "tl_internal.h"
+
+/* Model counts are halved before they would pass this, so sums of a model
+ * and a cell never overflow 32 bits. */
+#define TL_MODEL_COUNT_LIMIT (1u << 30)
+
+void tl_vec_from_counts(const uint32_t hist[4][8], uint32_t contrast_sum, uint16_t vec[TL_VEC_LEN])
+{
+    uint32_t f, b;
+    uint64_t n = 0;
+    for (f = 0; f < 4u; f++) {
+        uint64_t s = 0;
+        for (b = 0; b < 8u; b++) {
+            s += hist[f][b];
+        }
+        if (f == 0u) {
+            n = s;
+        }
+        for (b = 0; b < 8u; b++) {
+            vec[f * 8u + b] = s == 0u ? 0u
+                : (uint16_t)(((uint64_t)hist[f][b] * TL_Q10_ONE + s / 2u) / s);
+        }
+    }
+    vec[TL_VEC_CONTRAST] = n == 0u ? 0u
+        : (uint16_t)(((uint64_t)contrast_sum * TL_Q10_ONE + (255u * n) / 2u) / (255u * n));
+}
+
+static uint32_t tl_ssd8(const uint16_t *a, const uint16_t *b)
+{
+    uint32_t s = 0, i;
+    for (i = 0; i < 8u; i++) {
+        int32_t d = (int32_t)a[i] - (int32_t)b[i];
+        s += (uint32_t)(d * d);
+    }
+    return s;
+}
+
+/* The distance, giving up (returning a value > bound) as soon as the
+ * partial sum passes bound: nearest-model searches skip most of the work. */
+static uint32_t tl_vec_distance_bounded(const tl_config_t *cfg, const uint16_t *a,
+                                        const uint16_t *b, uint32_t bound)
+{
+    uint64_t lim = ((uint64_t)bound << 8) | 0xFFu;
+    uint64_t acc = 0;
+    int32_t dc;
+    if (cfg->w_color != 0u) {
+        acc += (uint64_t)cfg->w_color * (tl_ssd8(a + 0, b + 0) + tl_ssd8(a + 8, b + 8));
+        if (acc > lim) {
+            return bound == 0xFFFFFFFFu ? bound : bound + 1u;
+        }
+    }
+    if (cfg->w_texture != 0u) {
+        acc += (uint64_t)cfg->w_texture * tl_ssd8(a + 24, b + 24);
+        if (acc > lim) {
+            return bound == 0xFFFFFFFFu ? bound : bound + 1u;
+        }
+    }
+    if (cfg->w_intensity != 0u) {
+        acc += (uint64_t)cfg->w_intensity * tl_ssd8(a + 16, b + 16);
+    }
+    dc = (int32_t)a[TL_VEC_CONTRAST] - (int32_t)b[TL_VEC_CONTRAST];
+    acc += (uint64_t)cfg->w_contrast * (uint64_t)(uint32_t)(dc * dc);
+    acc >>= 8;
+    return acc > 0xFFFFFFFFu ? 0xFFFFFFFFu : (uint32_t)acc;
+}
+
+uint32_t tl_vec_distance(const tl_config_t *cfg, const uint16_t *a, const uint16_t *b)
+{
+    return tl_vec_distance_bounded(cfg, a, b, 0xFFFFFFFFu);
+}
+
+uint16_t tl_model_nearest(const tl_state_t *st, const uint16_t vec[TL_VEC_LEN], uint32_t *dist)
+{
+    uint16_t best = TL_NO_MODEL;
+    uint32_t best_d = 0xFFFFFFFFu, i;
+    for (i = 0; i < TL_MAX_MODELS; i++) {
+        const tl_model_t *m = &st->models[i];
+        uint32_t d;
+        if (!m->used) {
+            continue;
+        }
+        d = tl_vec_distance_bounded(&st->cfg, vec, m->vec, best_d);
+        if (d < best_d || best == TL_NO_MODEL) {
+            if (d <= best_d) {
+                best_d = d;
+                best = (uint16_t)i;
+            }
+        }
+    }
+    *dist = best_d;
+    return best;
+}
+
+uint32_t tl_ratio_q16(uint32_t n_ground, uint32_t n_obstacle)
+{
+    uint64_t total = (uint64_t)n_ground + n_obstacle;
+    if (total == 0u) {
+        return 0;
+    }
+    return (uint32_t)(((uint64_t)n_obstacle * TL_Q16_ONE + total / 2u) / total);
+}
+
+void tl_model_refresh(tl_model_t *m)
+{
+    tl_vec_from_counts((const uint32_t(*)[8])m->hist, m->contrast_sum, m->vec);
+    m->obstacle_ratio = tl_ratio_q16(m->n_ground, m->n_obstacle);
+}
+
+static void tl_model_halve(tl_model_t *m)
+{
+    uint32_t f, b, n = 0;
+    for (f = 0; f < 4u; f++) {
+        for (b = 0; b < 8u; b++) {
+            m->hist[f][b] >>= 1;
+        }
+    }
+    for (b = 0; b < 8u; b++) {
+        n += m->hist[0][b];
+    }
+    m->n_points = n;
+    m->contrast_sum >>= 1;
+    m->n_ground >>= 1;
+    m->n_obstacle >>= 1;
+}
+
+void tl_model_add(tl_model_t *m, const uint32_t hist[4][8], uint32_t contrast_sum,
+                  uint32_t n_ground, uint32_t n_obstacle)
+{
+    uint32_t f, b, n = 0;
+    for (b = 0; b < 8u; b++) {
+        n += hist[0][b];
+    }
+    while (m->n_points + n >= TL_MODEL_COUNT_LIMIT ||
+           m->n_ground + n_ground >= TL_MODEL_COUNT_LIMIT ||
+           m->n_obstacle + n_obstacle >= TL_MODEL_COUNT_LIMIT ||
+           m->contrast_sum >= 0xFFFFFFFFu - contrast_sum) {
+        if (m->n_points == 0u && m->n_ground == 0u && m->n_obstacle == 0u && m->contrast_sum == 0u) {
+            break;
+        }
+        tl_model_halve(m);
+    }
+    for (f = 0; f < 4u; f++) {
+        for (b = 0; b < 8u; b++) {
+            m->hist[f][b] += hist[f][b];
+        }
+    }
+    m->n_points += n;
+    m->contrast_sum += contrast_sum;
+    m->n_ground += n_ground;
+    m->n_obstacle += n_obstacle;
+    tl_model_refresh(m);
+}
+
+uint16_t tl_model_alloc(tl_state_t *st, int *evicted)
+{
+    uint32_t i, oldest = 0;
+    uint16_t gen;
+    *evicted = 0;
+    for (i = 0; i < TL_MAX_MODELS; i++) {
+        if (!st->models[i].used) {
+            break;
+        }
+        if (st->models[i].last_used < st->models[oldest].last_used) {
+            oldest = i;
+        }
+    }
+    if (i == TL_MAX_MODELS) {
+        i = oldest;
+        *evicted = 1;
+        st->n_models--;
+    }
+    gen = (uint16_t)(st->models[i].gen + 1u);
+    memset(&st->models[i], 0, sizeof(st->models[i]));
+    st->models[i].gen = gen;
+    st->models[i].used = 1;
+    st->n_models++;
+    return (uint16_t)i;
+}
+
+int tl_model_valid(const tl_state_t *st, uint16_t id, uint16_t gen)
+{
+    return id < TL_MAX_MODELS && st->models[id].used && st->models[id].gen == gen;
+}

@@ -1,0 +1,186 @@
+# Tests. Labels (for ctest -L / -LE):
+#   unit          Check suites (test/check_*.c), one per module
+#   script        test/*.sh scripts
+#   determinism   the golden-digest scenario in this build
+#   freestanding  object checks of the core archive (no float, no libc but mem*, no mutable data)
+#   matrix        determinism sub-builds with gcc/clang at -O0/-O3
+#   cross         determinism sub-builds for aarch64/armhf/riscv64, run under qemu-user
+#   install       install + outside consumer project
+# A test that cannot run prints why and exits 77 (a skip). The matrix drivers
+# are cmake -P scripts, which cannot pick an exit code: they print
+# "TL_MATRIX_SKIP: <why>" instead.
+
+get_filename_component(TL_SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared ABSOLUTE)
+set(TL_TEST_ENV
+  "TL_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  "TL_SHARED_DIR=${TL_SHARED_DIR}"
+  "TL_BUILD_DIR=${PROJECT_BINARY_DIR}"
+  # Check's per-test default is 4 s; ASan and qemu are several times slower.
+  "CK_DEFAULT_TIMEOUT=60")
+if(TL_SANITIZE)
+  list(APPEND TL_TEST_ENV
+    "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1"
+    "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+endif()
+# Only an exit code marks a skip: an output pattern could hide a failing
+# suite that also printed it.
+set(TL_SKIP_PROPERTIES SKIP_RETURN_CODE 77)
+
+# The scenario helper and the determinism program --------------------------
+# Globs of exact names so that adding these files later re-runs cmake.
+file(GLOB TL_SCENARIO_C CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tl_scenario.c)
+file(GLOB TL_SCENARIO_H CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tl_scenario.h)
+file(GLOB TL_DETERMINISM_MAIN CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/determinism_main.c)
+
+if(TL_SCENARIO_C)
+  add_library(tl_test_scenario STATIC ${TL_SCENARIO_C})
+  target_include_directories(tl_test_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(tl_test_scenario PRIVATE ${TL_WARNINGS})
+  target_link_libraries(tl_test_scenario PUBLIC travlearn_core)
+elseif(TL_SCENARIO_H)
+  add_library(tl_test_scenario INTERFACE)
+  target_include_directories(tl_test_scenario INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(tl_test_scenario INTERFACE travlearn_core)
+else()
+  message(STATUS "test/tl_scenario.c not there yet: no tl_test_scenario")
+endif()
+
+if(TL_DETERMINISM_MAIN)
+  add_executable(tl_determinism ${TL_DETERMINISM_MAIN})
+  target_compile_options(tl_determinism PRIVATE ${TL_WARNINGS})
+  if(TARGET tl_test_scenario)
+    target_link_libraries(tl_determinism PRIVATE tl_test_scenario)
+  endif()
+  target_link_libraries(tl_determinism PRIVATE travlearn_core)
+  # COMMAND names the target, so a cross build runs it under the emulator.
+  add_test(NAME determinism COMMAND tl_determinism)
+  set_tests_properties(determinism PROPERTIES
+    ENVIRONMENT "${TL_TEST_ENV}" LABELS determinism TIMEOUT 600 ${TL_SKIP_PROPERTIES})
+else()
+  message(STATUS "test/determinism_main.c not there yet: no tl_determinism")
+endif()
+
+# Freestanding checks on the compiled core -----------------------------------
+# Every compiler that can build the core with -mgeneral-regs-only (so any use
+# of floating point is a compile error). A cross build checks its own archive
+# below but leaves this to the native build.
+if(NOT CMAKE_CROSSCOMPILING)
+  set(TL_NOFP_COMPILERS "")
+  if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
+    list(APPEND TL_NOFP_COMPILERS ${CMAKE_C_COMPILER})
+  else()
+    find_program(TL_NATIVE_GCC NAMES gcc)
+    if(TL_NATIVE_GCC)
+      list(APPEND TL_NOFP_COMPILERS ${TL_NATIVE_GCC})
+    endif()
+  endif()
+  find_program(TL_AARCH64_GCC NAMES aarch64-linux-gnu-gcc)
+  find_program(TL_ARMHF_GCC NAMES arm-linux-gnueabihf-gcc)
+  foreach(cc IN ITEMS ${TL_AARCH64_GCC} ${TL_ARMHF_GCC})
+    list(APPEND TL_NOFP_COMPILERS ${cc})
+  endforeach()
+  set(TL_NOFP_DEFS "")
+  foreach(def IN LISTS TL_CAPACITY_DEFINITIONS)
+    list(APPEND TL_NOFP_DEFS "-D${def}")
+  endforeach()
+  add_test(NAME freestanding_nofp
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/freestanding/nofp.sh
+      ${PROJECT_SOURCE_DIR} ${TL_NOFP_COMPILERS} -- ${TL_NOFP_DEFS})
+  set_tests_properties(freestanding_nofp PROPERTIES
+    LABELS freestanding TIMEOUT 300 ${TL_SKIP_PROPERTIES})
+endif()
+
+set(TL_SANITIZER_ARG "")
+if(TL_SANITIZE)
+  set(TL_SANITIZER_ARG --sanitizer)
+endif()
+add_test(NAME freestanding_symbols
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/freestanding/symbols.sh
+    ${CMAKE_NM} $<TARGET_FILE:travlearn_core> ${TL_SANITIZER_ARG})
+add_test(NAME freestanding_data
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/freestanding/data.sh
+    ${CMAKE_OBJDUMP} $<TARGET_FILE:travlearn_core> ${TL_SANITIZER_ARG})
+set_tests_properties(freestanding_symbols freestanding_data PROPERTIES
+  LABELS freestanding TIMEOUT 120 ${TL_SKIP_PROPERTIES})
+
+if(TL_DETERMINISM_ONLY)
+  return()   # a matrix sub-build: nothing else (no Check, no port, no install)
+endif()
+
+# Check suites: every test/check_<module>.c --------------------------------
+file(GLOB TL_CHECK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/check_*.c)
+if(TL_CHECK_SOURCES)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(CHECK REQUIRED IMPORTED_TARGET check)
+endif()
+foreach(src IN LISTS TL_CHECK_SOURCES)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_compile_options(${name} PRIVATE ${TL_WARNINGS})
+  # Tests may reach internal headers of the core and the port layer.
+  target_include_directories(${name} PRIVATE
+    ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/port)
+  if(TARGET tl_test_scenario)
+    target_link_libraries(${name} PRIVATE tl_test_scenario)
+  endif()
+  if(TARGET travlearn_port)
+    target_link_libraries(${name} PRIVATE travlearn_port)
+  endif()
+  target_link_libraries(${name} PRIVATE travlearn_core PkgConfig::CHECK)
+  if(TL_LIBM)
+    target_link_libraries(${name} PRIVATE ${TL_LIBM})
+  endif()
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES
+    ENVIRONMENT "${TL_TEST_ENV}" LABELS unit TIMEOUT 600 ${TL_SKIP_PROPERTIES})
+endforeach()
+
+# Script tests: every test/*.sh, run by bash with the tool's path --------------
+set(TL_SCRIPT_ENV ${TL_TEST_ENV})
+if(TARGET travlearn)
+  list(APPEND TL_SCRIPT_ENV "TL_TOOL=$<TARGET_FILE:travlearn>")
+endif()
+file(GLOB TL_SCRIPT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.sh)
+foreach(script IN LISTS TL_SCRIPT_TESTS)
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME ${name} COMMAND bash ${script})
+  set_tests_properties(${name} PROPERTIES
+    ENVIRONMENT "${TL_SCRIPT_ENV}" LABELS script TIMEOUT 600 ${TL_SKIP_PROPERTIES})
+endforeach()
+
+# Install + outside consumer (CMake package and pkg-config) --------------------
+add_test(NAME install_consumer
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh
+    ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR} ${CMAKE_C_COMPILER} $<CONFIG>)
+set_tests_properties(install_consumer PROPERTIES
+  LABELS install TIMEOUT 300 ${TL_SKIP_PROPERTIES})
+
+# Determinism matrix: sub-builds of only the core + scenario -------------------
+# ';' would split a test argument: the list travels '|'-separated.
+string(REPLACE ";" "|" TL_CAPACITY_ARG "${TL_CAPACITY_DEFINITIONS}")
+set(TL_MATRIX_ARGS
+  -DTL_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+  -DTL_GENERATOR=${CMAKE_GENERATOR}
+  -DTL_WERROR=${TL_WERROR}
+  -DTL_CAPACITIES=${TL_CAPACITY_ARG})
+foreach(cc IN ITEMS gcc clang)
+  foreach(opt IN ITEMS O0 O3)
+    add_test(NAME determinism_${cc}_${opt}
+      COMMAND ${CMAKE_COMMAND} ${TL_MATRIX_ARGS}
+        -DTL_SUB_DIR=${PROJECT_BINARY_DIR}/determinism/${cc}-${opt}
+        -DTL_CC=${cc} -DTL_OPT=-${opt}
+        -P ${PROJECT_SOURCE_DIR}/cmake/tl_determinism_build.cmake)
+    set_tests_properties(determinism_${cc}_${opt} PROPERTIES
+      LABELS matrix TIMEOUT 900 SKIP_REGULAR_EXPRESSION "TL_MATRIX_SKIP:")
+  endforeach()
+endforeach()
+foreach(arch IN ITEMS aarch64 armhf riscv64)
+  add_test(NAME determinism_${arch}
+    COMMAND ${CMAKE_COMMAND} ${TL_MATRIX_ARGS}
+      -DTL_SUB_DIR=${PROJECT_BINARY_DIR}/determinism/${arch}
+      -DTL_TOOLCHAIN=${PROJECT_SOURCE_DIR}/cmake/toolchain-${arch}.cmake
+      -DTL_OPT=-O2
+      -P ${PROJECT_SOURCE_DIR}/cmake/tl_determinism_build.cmake)
+  set_tests_properties(determinism_${arch} PROPERTIES
+    LABELS cross TIMEOUT 900 SKIP_REGULAR_EXPRESSION "TL_MATRIX_SKIP:")
+endforeach()

@@ -1,0 +1,20 @@
+# The `travlearn` command: tools/main.c dispatches to tools/cmd_<name>.c.
+file(GLOB TL_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
+if(NOT TL_TOOL_SOURCES)
+  message(STATUS "tools/ has no sources yet: the travlearn command is not built")
+  return()
+endif()
+
+add_executable(travlearn ${TL_TOOL_SOURCES})
+target_include_directories(travlearn PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(travlearn PRIVATE ${TL_WARNINGS})
+if(TARGET travlearn_port)
+  target_link_libraries(travlearn PRIVATE travlearn_port)
+endif()
+target_link_libraries(travlearn PRIVATE travlearn_core)
+if(TL_LIBM)
+  target_link_libraries(travlearn PRIVATE ${TL_LIBM})
+endif()
+# ./build/travlearn, as the README runs it.
+set_target_properties(travlearn PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+install(TARGETS travlearn RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
