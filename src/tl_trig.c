@@ -37,9 +37,12 @@ static const int32_t tl_quarter_sin[257] = {
     65457, 65476, 65492, 65505, 65516, 65525, 65531, 65535,
     65536,
 };
-/* round(atan(2^-i) / (2 pi) * 65536), i = 0..15. */
-static const int32_t tl_cordic_atan[16] = {
-    8192, 4836, 2555, 1297, 651, 326, 163, 81, 41, 20, 10, 5, 3, 1, 1, 0
+/* round(atan(2^-i) / (2 pi) * 2^24), i = 0..23: binary angles with 8 extra
+ * bits, so the rounding of 24 steps stays below one output unit. */
+static const int32_t tl_cordic_atan[24] = {
+    2097152, 1238021, 654136, 332050, 166669, 83416, 41718, 20860,
+    10430, 5215, 2608, 1304, 652, 326, 163, 81,
+    41, 20, 10, 5, 3, 1, 1, 0
 };
 
 /* sin on [0, quarter turn) by linear interpolation between table entries
@@ -74,12 +77,13 @@ int32_t tl_cos_q16(uint16_t angle)
 }
 
 /* CORDIC in vectoring mode: rotate (x, y) onto the +x axis, summing the
- * rotations. Inputs are first brought into the right half plane and scaled
- * so no step overflows. */
+ * rotations. The vector is first brought into the right half plane and
+ * scaled to about 2^30 so that every step keeps its precision and none
+ * overflows. */
 uint16_t tl_atan2(int32_t y, int32_t x)
 {
     int64_t vx = x, vy = y;
-    int32_t angle = 0;
+    uint32_t angle = 0; /* units of 2^-24 turn, modulo one turn */
     int i;
     if (x == 0 && y == 0) {
         return 0;
@@ -87,27 +91,28 @@ uint16_t tl_atan2(int32_t y, int32_t x)
     if (vx < 0) { /* rotate by half a turn */
         vx = -vx;
         vy = -vy;
-        angle = 32768;
+        angle = 1u << 23;
     }
-    while (vx > (1LL << 29) || vy > (1LL << 29) || vy < -(1LL << 29)) {
-        vx /= 2;
-        vy /= 2;
+    while (vx < (1LL << 29) && vy < (1LL << 29) && vy > -(1LL << 29)) {
+        vx *= 2;
+        vy *= 2;
     }
-    vx <<= 1; /* keep a bit of precision for small inputs */
-    vy <<= 1;
-    for (i = 0; i < 16; i++) {
+    for (i = 0; i < 24; i++) {
         int64_t nx, ny;
+        if (vy == 0) {
+            break;
+        }
         if (vy > 0) {
-            nx = vx + (vy / (1LL << i));
-            ny = vy - (vx / (1LL << i));
-            angle += tl_cordic_atan[i];
+            nx = vx + vy / (1LL << i);
+            ny = vy - vx / (1LL << i);
+            angle += (uint32_t)tl_cordic_atan[i];
         } else {
-            nx = vx - (vy / (1LL << i));
-            ny = vy + (vx / (1LL << i));
-            angle -= tl_cordic_atan[i];
+            nx = vx - vy / (1LL << i);
+            ny = vy + vx / (1LL << i);
+            angle -= (uint32_t)tl_cordic_atan[i];
         }
         vx = nx;
         vy = ny;
     }
-    return (uint16_t)((uint32_t)angle & 0xFFFFu);
+    return (uint16_t)(((angle + 128u) >> 8) & 0xFFFFu);
 }

@@ -428,7 +428,8 @@ uint64_t tl_output_digest(const tl_output_t *out);
  * deterministic geometry (the simulator) use these instead of libm. */
 int32_t tl_sin_q16(uint16_t angle);
 int32_t tl_cos_q16(uint16_t angle);
-/* Binary angle of the vector (x, y), 0 along +x, CCW; 0 for (0, 0). */
+/* Binary angle of the vector (x, y), 0 along +x, CCW, within 2 units; 0 for
+ * (0, 0). */
 uint16_t tl_atan2(int32_t y, int32_t x);
 
 /* Read-only views for tools. */
