@@ -64,6 +64,10 @@ target_include_directories(travlearn_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_options(travlearn_core PRIVATE ${TL_WARNINGS} -ffreestanding)
+# The hot loops (row texture, histogram distances) are written to be
+# vectorised; -O3 does that on every optimised build. Results do not depend
+# on it: the core is integer-only (see the determinism matrix).
+target_compile_options(travlearn_core PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O3>)
 if(TL_CAPACITY_DEFINITIONS)
   # PUBLIC: sizeof(tl_state_t) depends on them, so users must see the same values.
   target_compile_definitions(travlearn_core PUBLIC ${TL_CAPACITY_DEFINITIONS})

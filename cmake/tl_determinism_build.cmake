@@ -46,10 +46,13 @@ if(TL_WERROR)
 else()
   list(APPEND args -DTL_WERROR=OFF)
 endif()
-if(DEFINED TL_CAPACITIES)
-  string(REPLACE "|" ";" caps "${TL_CAPACITIES}")
-  list(APPEND args "-DTL_CAPACITY_DEFINITIONS=${caps}")
-endif()
+# The capacity list goes through an initial-cache file: on a command line its
+# ';' would split it into separate arguments.
+string(REPLACE "|" ";" caps "${TL_CAPACITIES}")
+file(MAKE_DIRECTORY ${TL_SUB_DIR})
+file(WRITE ${TL_SUB_DIR}/tl-matrix-init.cmake
+  "set(TL_CAPACITY_DEFINITIONS \"${caps}\" CACHE STRING \"\" FORCE)\n")
+list(APPEND args -C ${TL_SUB_DIR}/tl-matrix-init.cmake)
 if(TL_GENERATOR)
   list(APPEND args -G "${TL_GENERATOR}")
 endif()

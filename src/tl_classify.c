@@ -8,36 +8,67 @@
  */
 #include "tl_internal.h"
 
+/* Match the finished histograms of one window row. */
+static void tl_classify_row(tl_state_t *st, uint32_t r, tl_output_t *out)
+{
+    const uint32_t stamp = st->frame + 1u;
+    uint32_t c, f, b;
+    for (c = 0; c < st->win_cols; c++) {
+        tl_window_t *win = &out->windows[r * st->win_cols + c];
+        uint32_t hist[4][8], dist;
+        uint16_t vec[TL_VEC_LEN], id;
+        for (f = 0; f < 4u; f++) {
+            for (b = 0; b < 8u; b++) {
+                hist[f][b] = st->win_hist[c][f * 8u + b];
+            }
+        }
+        tl_vec_from_counts((const uint32_t(*)[8])hist, st->win_contrast[c], vec);
+        id = tl_model_nearest(st, vec, &dist);
+        win->flags = 0;
+        win->model = id;
+        win->distance = dist;
+        if (id != TL_NO_MODEL && dist <= st->cfg.match_distance) {
+            tl_model_t *m = &st->models[id];
+            m->last_used = stamp;
+            win->obstacle_ratio = m->obstacle_ratio;
+            win->cls = m->obstacle_ratio >= st->cfg.obstacle_ratio_q16 ? TL_CLASS_OBSTACLE
+                                                                        : TL_CLASS_GROUND;
+        } else {
+            win->obstacle_ratio = 0;
+            win->cls = TL_CLASS_UNKNOWN;
+        }
+    }
+}
+
+/* The image is streamed once, row by row, keeping three rows of intensity
+ * in a ring (row y in slot y mod 3): every pixel's features are computed
+ * exactly once and straight into its window's histograms. */
 void tl_classify(tl_state_t *st, const tl_image_t *img, tl_output_t *out)
 {
-    const uint32_t w = st->cfg.window;
-    const uint32_t stamp = st->frame + 1u;
-    uint32_t r, c;
+    const uint32_t w = st->cfg.window, h = img->height;
+    uint32_t r, y, next;
     out->window = (uint16_t)w;
     out->win_cols = st->win_cols;
     out->win_rows = st->win_rows;
     out->win_top = st->win_top;
+    if (st->win_rows == 0u) {
+        return;
+    }
+    next = st->win_top > 0u ? st->win_top - 1u : 0u; /* the next row to load */
     for (r = 0; r < st->win_rows; r++) {
-        for (c = 0; c < st->win_cols; c++) {
-            tl_window_t *win = &out->windows[r * st->win_cols + c];
-            uint32_t hist[4][8], csum, dist;
-            uint16_t vec[TL_VEC_LEN], id;
-            tl_window_features(st, img, c * w, st->win_top + r * w, w, w, hist, &csum);
-            tl_vec_from_counts((const uint32_t(*)[8])hist, csum, vec);
-            id = tl_model_nearest(st, vec, &dist);
-            win->flags = 0;
-            win->model = id;
-            win->distance = dist;
-            if (id != TL_NO_MODEL && dist <= st->cfg.match_distance) {
-                tl_model_t *m = &st->models[id];
-                m->last_used = stamp;
-                win->obstacle_ratio = m->obstacle_ratio;
-                win->cls = m->obstacle_ratio >= st->cfg.obstacle_ratio_q16 ? TL_CLASS_OBSTACLE
-                                                                            : TL_CLASS_GROUND;
-            } else {
-                win->obstacle_ratio = 0;
-                win->cls = TL_CLASS_UNKNOWN;
+        memset(st->win_hist, 0, sizeof(st->win_hist[0]) * st->win_cols);
+        memset(st->win_contrast, 0, sizeof(st->win_contrast[0]) * st->win_cols);
+        for (y = st->win_top + r * w; y < st->win_top + (r + 1u) * w; y++) {
+            uint32_t below = y + 1u < h ? y + 1u : y;
+            uint32_t above = y > 0u ? y - 1u : y;
+            while (next <= below) {
+                tl_luma_row(img, next, st->luma[next % 3u]);
+                next++;
             }
+            tl_row_texture(st, st->luma[above % 3u], st->luma[y % 3u], st->luma[below % 3u],
+                           img->width);
+            tl_row_accumulate(st, img, y, st->luma[y % 3u], st->win_cols, w);
         }
+        tl_classify_row(st, r, out);
     }
 }

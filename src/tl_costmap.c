@@ -24,10 +24,14 @@ void tl_costmap_write(const tl_state_t *st, tl_output_t *out)
     int32_t wx0 = st->vcell_x - TL_HALF, wy0 = st->vcell_y - TL_HALF;
     out->origin_x_mm = wx0 * TL_CELL_MM;
     out->origin_y_mm = wy0 * TL_CELL_MM;
+    const uint32_t px0 = tl_map_wrap(wx0);
     for (iy = 0; iy < (int32_t)TL_MAP_SIZE; iy++) {
+        const tl_cell_t *row = &st->cells[tl_map_wrap(wy0 + iy) * TL_MAP_SIZE];
+        uint32_t px = px0;
         for (ix = 0; ix < (int32_t)TL_MAP_SIZE; ix++) {
-            const tl_cell_t *c = &st->cells[tl_map_index(st, wx0 + ix, wy0 + iy)];
+            const tl_cell_t *c = &row[px];
             uint8_t v = TL_COST_UNKNOWN;
+            px = px + 1u == TL_MAP_SIZE ? 0u : px + 1u;
             if (c->bumped) {
                 v = TL_COST_LETHAL;
             } else if (c->seen != 0u) {

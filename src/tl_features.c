@@ -68,85 +68,118 @@ void tl_features_init(tl_state_t *st)
     }
 }
 
-void tl_features_intensity(tl_state_t *st, const tl_image_t *img)
+static uint8_t tl_luma(const uint8_t *p)
 {
-    uint32_t x, y;
-    for (y = 0; y < img->height; y++) {
-        const uint8_t *p = img->data + (size_t)y * img->stride;
-        uint8_t *q = st->intensity + (size_t)y * img->width;
-        for (x = 0; x < img->width; x++) {
-            q[x] = (uint8_t)((77u * p[0] + 150u * p[1] + 29u * p[2]) >> 8);
-            p += 3;
+    return (uint8_t)((77u * p[0] + 150u * p[1] + 29u * p[2]) >> 8);
+}
+
+void tl_luma_row(const tl_image_t *img, uint32_t y, uint8_t *buf)
+{
+    const uint8_t *p = img->data + (size_t)y * img->stride;
+    uint32_t x;
+    for (x = 0; x < img->width; x++) {
+        buf[x + 1u] = tl_luma(p + 3u * x);
+    }
+    buf[0] = buf[1];
+    buf[img->width + 1u] = buf[img->width];
+}
+
+static uint8_t tl_max3(uint8_t a, uint8_t b, uint8_t c)
+{
+    uint8_t m = a > b ? a : b;
+    return m > c ? m : c;
+}
+
+static uint8_t tl_min3(uint8_t a, uint8_t b, uint8_t c)
+{
+    uint8_t m = a < b ? a : b;
+    return m < c ? m : c;
+}
+
+/* Branch-free over the row so that compilers vectorise it: the padded rows
+ * make the edge pixels no different from the others. Contrast is separable:
+ * the column maxima and minima first, then across three columns. */
+void tl_row_texture(tl_state_t *st, const uint8_t *up, const uint8_t *mid, const uint8_t *down,
+                    uint32_t width)
+{
+    uint8_t *vmax = st->row_vmax, *vmin = st->row_vmin;
+    uint32_t x;
+    for (x = 0; x < width + 2u; x++) {
+        vmax[x] = tl_max3(up[x], mid[x], down[x]);
+        vmin[x] = tl_min3(up[x], mid[x], down[x]);
+    }
+    for (x = 0; x < width; x++) {
+        const uint8_t c = mid[x + 1u];
+        uint32_t code = (uint32_t)(up[x] >= c) | (uint32_t)(up[x + 1u] >= c) << 1 |
+                        (uint32_t)(up[x + 2u] >= c) << 2 | (uint32_t)(mid[x + 2u] >= c) << 3 |
+                        (uint32_t)(down[x + 2u] >= c) << 4 | (uint32_t)(down[x + 1u] >= c) << 5 |
+                        (uint32_t)(down[x] >= c) << 6 | (uint32_t)(mid[x] >= c) << 7;
+        st->row_lbp[x] = (uint8_t)code;
+        st->row_contrast[x] = (uint8_t)(tl_max3(vmax[x], vmax[x + 1u], vmax[x + 2u]) -
+                                        tl_min3(vmin[x], vmin[x + 1u], vmin[x + 2u]));
+    }
+}
+
+void tl_row_accumulate(tl_state_t *st, const tl_image_t *img, uint32_t y, const uint8_t *mid,
+                       uint32_t cols, uint32_t w)
+{
+    const uint8_t *rgb = img->data + (size_t)y * img->stride;
+    const uint8_t *chroma = st->chroma_bin, *lbp = st->lbp_bin;
+    uint32_t c, x = 0;
+    for (c = 0; c < cols; c++) {
+        uint16_t *h = st->win_hist[c];
+        uint32_t cs = 0, end = x + w;
+        for (; x < end; x++) {
+            const uint8_t *p = rgb + 3u * x;
+            h[chroma[(uint32_t)p[0] << 8 | p[1]]]++;
+            h[8u + chroma[(uint32_t)p[1] << 8 | p[2]]]++;
+            h[16u + (uint32_t)(mid[x + 1u] >> 5)]++;
+            h[24u + lbp[st->row_lbp[x]]]++;
+            cs += st->row_contrast[x];
         }
+        st->win_contrast[c] += cs;
     }
 }
 
-/* LBP code and contrast of pixel x in row `mid`, with `up`/`down` the
- * neighbouring rows and xl/xr the neighbouring columns (edge-repeated). */
-static void tl_lbp_contrast(const uint8_t *up, const uint8_t *mid, const uint8_t *down,
-                            uint32_t xl, uint32_t x, uint32_t xr, uint32_t *code,
-                            uint32_t *contrast)
-{
-    uint32_t c = mid[x];
-    uint32_t n[8];
-    uint32_t i, lo = c, hi = c, k = 0;
-    n[0] = up[xl];
-    n[1] = up[x];
-    n[2] = up[xr];
-    n[3] = mid[xr];
-    n[4] = down[xr];
-    n[5] = down[x];
-    n[6] = down[xl];
-    n[7] = mid[xl];
-    for (i = 0; i < 8u; i++) {
-        k |= (uint32_t)(n[i] >= c) << i;
-        lo = n[i] < lo ? n[i] : lo;
-        hi = n[i] > hi ? n[i] : hi;
-    }
-    *code = k;
-    *contrast = hi - lo;
-}
-
+/* The LBP code and contrast of (u, v), computing the nine intensities from
+ * the RGB image; pixels off the edge repeat the edge. */
 void tl_pixel_features(const tl_state_t *st, const tl_image_t *img, uint32_t u, uint32_t v,
                        tl_pixel_features_t *pf)
 {
+    static const int8_t du[8] = {-1, 0, 1, 1, 1, 0, -1, -1};
+    static const int8_t dv[8] = {-1, -1, -1, 0, 1, 1, 1, 0};
     const uint8_t *rgb = img->data + (size_t)v * img->stride + (size_t)u * 3u;
-    const uint8_t *mid = st->intensity + (size_t)v * img->width;
-    const uint8_t *up = v > 0u ? mid - img->width : mid;
-    const uint8_t *down = v + 1u < img->height ? mid + img->width : mid;
-    uint32_t xl = u > 0u ? u - 1u : u;
-    uint32_t xr = u + 1u < img->width ? u + 1u : u;
-    uint32_t code, contrast;
-    tl_lbp_contrast(up, mid, down, xl, u, xr, &code, &contrast);
+    uint32_t c = tl_luma(rgb), lo = c, hi = c, code = 0, i;
+    for (i = 0; i < 8u; i++) {
+        int32_t x = (int32_t)u + du[i], y = (int32_t)v + dv[i];
+        uint32_t n;
+        x = x < 0 ? 0 : (x >= (int32_t)img->width ? (int32_t)img->width - 1 : x);
+        y = y < 0 ? 0 : (y >= (int32_t)img->height ? (int32_t)img->height - 1 : y);
+        n = tl_luma(img->data + (size_t)y * img->stride + (size_t)x * 3u);
+        code |= (uint32_t)(n >= c) << i;
+        lo = n < lo ? n : lo;
+        hi = n > hi ? n : hi;
+    }
     pf->bin[TL_HIST_RG] = st->chroma_bin[(uint32_t)rgb[0] * 256u + rgb[1]];
     pf->bin[TL_HIST_GB] = st->chroma_bin[(uint32_t)rgb[1] * 256u + rgb[2]];
-    pf->bin[TL_HIST_INT] = (uint8_t)(mid[u] >> 5);
+    pf->bin[TL_HIST_INT] = (uint8_t)(c >> 5);
     pf->bin[TL_HIST_LBP] = st->lbp_bin[code];
-    pf->contrast = (uint8_t)contrast;
+    pf->contrast = (uint8_t)(hi - lo);
 }
 
-void tl_window_features(const tl_state_t *st, const tl_image_t *img, uint32_t x0, uint32_t y0,
+void tl_window_features(tl_state_t *st, const tl_image_t *img, uint32_t x0, uint32_t y0,
                         uint32_t w, uint32_t h, uint32_t hist[4][8], uint32_t *contrast_sum)
 {
-    uint32_t x, y, csum = 0;
-    const uint32_t width = img->width;
+    uint32_t x, y, k, csum = 0;
     memset(hist, 0, sizeof(uint32_t) * 32u);
     for (y = y0; y < y0 + h; y++) {
-        const uint8_t *rgb = img->data + (size_t)y * img->stride + (size_t)x0 * 3u;
-        const uint8_t *mid = st->intensity + (size_t)y * width;
-        const uint8_t *up = y > 0u ? mid - width : mid;
-        const uint8_t *down = y + 1u < img->height ? mid + width : mid;
         for (x = x0; x < x0 + w; x++) {
-            uint32_t xl = x > 0u ? x - 1u : x;
-            uint32_t xr = x + 1u < width ? x + 1u : x;
-            uint32_t code, contrast;
-            tl_lbp_contrast(up, mid, down, xl, x, xr, &code, &contrast);
-            hist[TL_HIST_RG][st->chroma_bin[(uint32_t)rgb[0] * 256u + rgb[1]]]++;
-            hist[TL_HIST_GB][st->chroma_bin[(uint32_t)rgb[1] * 256u + rgb[2]]]++;
-            hist[TL_HIST_INT][mid[x] >> 5]++;
-            hist[TL_HIST_LBP][st->lbp_bin[code]]++;
-            csum += contrast;
-            rgb += 3;
+            tl_pixel_features_t pf;
+            tl_pixel_features(st, img, x, y, &pf);
+            for (k = 0; k < 4u; k++) {
+                hist[k][pf.bin[k]]++;
+            }
+            csum += pf.contrast;
         }
     }
     *contrast_sum = csum;

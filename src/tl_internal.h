@@ -27,6 +27,8 @@
 
 /* ---- map (tl_map.c) ---- */
 int32_t tl_floor_div(int32_t a, int32_t b);
+/* World cell coordinate to its physical row or column (w mod N). */
+uint32_t tl_map_wrap(int32_t w);
 /* Physical index of world cell (wx, wy), or -1 if outside the map. */
 int32_t tl_map_index(const tl_state_t *st, int32_t wx, int32_t wy);
 /* Physical index of the cell holding world point (x, y) in mm, or -1. */
@@ -37,19 +39,26 @@ int tl_map_scroll(tl_state_t *st, const tl_pose_t *pose);
 
 /* ---- features (tl_features.c) ---- */
 void tl_features_init(tl_state_t *st);
-/* Fill st->intensity for the whole image. */
-void tl_features_intensity(tl_state_t *st, const tl_image_t *img);
-/* Per-pixel features at (u, v): four bins and the 3x3 contrast (0..255).
- * Needs st->intensity for this image. */
+/* Per-pixel features at (u, v): four bins and the 3x3 contrast (0..255),
+ * straight from the RGB image (for range points). */
 typedef struct {
     uint8_t bin[4];
     uint8_t contrast;
 } tl_pixel_features_t;
 void tl_pixel_features(const tl_state_t *st, const tl_image_t *img, uint32_t u, uint32_t v,
                        tl_pixel_features_t *pf);
+/* Row streaming for the classifier: the intensity of image row y into a
+ * padded row buffer (buf[0] and buf[width + 1] repeat the edge pixels). */
+void tl_luma_row(const tl_image_t *img, uint32_t y, uint8_t *buf);
+/* LBP codes and contrast of one row from its padded intensity rows. */
+void tl_row_texture(tl_state_t *st, const uint8_t *up, const uint8_t *mid, const uint8_t *down,
+                    uint32_t width);
+/* Add row y's pixels to the histograms of windows 0..cols-1 of edge w. */
+void tl_row_accumulate(tl_state_t *st, const tl_image_t *img, uint32_t y, const uint8_t *mid,
+                       uint32_t cols, uint32_t w);
 /* Histograms of the w x h pixels at (x0, y0): hist[4][8] counts and the
- * contrast sum. */
-void tl_window_features(const tl_state_t *st, const tl_image_t *img, uint32_t x0, uint32_t y0,
+ * contrast sum (reference implementation; the classifier streams rows). */
+void tl_window_features(tl_state_t *st, const tl_image_t *img, uint32_t x0, uint32_t y0,
                         uint32_t w, uint32_t h, uint32_t hist[4][8], uint32_t *contrast_sum);
 
 /* ---- models (tl_model.c) ---- */

@@ -20,7 +20,7 @@ int32_t tl_floor_div(int32_t a, int32_t b)
     return q;
 }
 
-static uint32_t tl_wrap(int32_t w)
+uint32_t tl_map_wrap(int32_t w)
 {
     int32_t m = w % (int32_t)TL_MAP_SIZE;
     if (m < 0) {
@@ -36,7 +36,7 @@ int32_t tl_map_index(const tl_state_t *st, int32_t wx, int32_t wy)
     if (!st->map_valid || lx < 0 || ly < 0 || lx >= TL_MAP_SIZE || ly >= TL_MAP_SIZE) {
         return -1;
     }
-    return (int32_t)(tl_wrap(wy) * TL_MAP_SIZE + tl_wrap(wx));
+    return (int32_t)(tl_map_wrap(wy) * TL_MAP_SIZE + tl_map_wrap(wx));
 }
 
 int32_t tl_map_index_mm(const tl_state_t *st, int32_t x_mm, int32_t y_mm)
@@ -61,7 +61,7 @@ static void tl_map_clear_all(tl_state_t *st)
 
 static void tl_map_clear_column(tl_state_t *st, int32_t wx)
 {
-    uint32_t px = tl_wrap(wx), y;
+    uint32_t px = tl_map_wrap(wx), y;
     for (y = 0; y < TL_MAP_SIZE; y++) {
         tl_cell_clear(&st->cells[y * TL_MAP_SIZE + px]);
     }
@@ -69,7 +69,7 @@ static void tl_map_clear_column(tl_state_t *st, int32_t wx)
 
 static void tl_map_clear_row(tl_state_t *st, int32_t wy)
 {
-    uint32_t py = tl_wrap(wy), x;
+    uint32_t py = tl_map_wrap(wy), x;
     for (x = 0; x < TL_MAP_SIZE; x++) {
         tl_cell_clear(&st->cells[py * TL_MAP_SIZE + x]);
     }

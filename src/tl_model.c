@@ -34,12 +34,12 @@ void tl_vec_from_counts(const uint32_t hist[4][8], uint32_t contrast_sum, uint16
             n = s;
         }
         for (b = 0; b < 8u; b++) {
-            vec[f * 8u + b] = s == 0u ? 0u
-                : (uint16_t)(((uint64_t)hist[f][b] * TL_Q10_ONE + s / 2u) / s);
+            vec[f * 8u + b] = (uint16_t)(s == 0u ? 0u
+                : ((uint64_t)hist[f][b] * TL_Q10_ONE + s / 2u) / s);
         }
     }
-    vec[TL_VEC_CONTRAST] = n == 0u ? 0u
-        : (uint16_t)(((uint64_t)contrast_sum * TL_Q10_ONE + (255u * n) / 2u) / (255u * n));
+    vec[TL_VEC_CONTRAST] = (uint16_t)(n == 0u ? 0u
+        : ((uint64_t)contrast_sum * TL_Q10_ONE + (255u * n) / 2u) / (255u * n));
 }
 
 static uint32_t tl_ssd8(const uint16_t *a, const uint16_t *b)
@@ -97,11 +97,10 @@ uint16_t tl_model_nearest(const tl_state_t *st, const uint16_t vec[TL_VEC_LEN], 
             continue;
         }
         d = tl_vec_distance_bounded(&st->cfg, vec, m->vec, best_d);
-        if (d < best_d || best == TL_NO_MODEL) {
-            if (d <= best_d) {
-                best_d = d;
-                best = (uint16_t)i;
-            }
+        /* strictly nearer only: ties keep the lower id */
+        if (best == TL_NO_MODEL || d < best_d) {
+            best_d = d;
+            best = (uint16_t)i;
         }
     }
     *dist = best_d;

@@ -115,8 +115,6 @@ int tl_step(tl_state_t *st, const tl_frame_t *f, tl_output_t *out)
 
     tl_stage(st, TL_STAGE_SCROLL);
     out->map_cleared = (uint8_t)tl_map_scroll(st, &f->pose);
-    tl_stage(st, TL_STAGE_FEATURES);
-    tl_features_intensity(st, &f->image);
     tl_stage(st, TL_STAGE_LEARN);
     tl_learn_points(st, f, out);
     tl_learn_models(st, out);

@@ -15,8 +15,11 @@ set(TL_TEST_ENV
   "TL_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   "TL_SHARED_DIR=${TL_SHARED_DIR}"
   "TL_BUILD_DIR=${PROJECT_BINARY_DIR}"
-  # Check's per-test default is 4 s; ASan and qemu are several times slower.
+  # Check's per-test default is 4 s; ASan builds are several times slower.
   "CK_DEFAULT_TIMEOUT=60")
+if(TARGET travlearn)
+  list(APPEND TL_TEST_ENV "TL_TOOL=$<TARGET_FILE:travlearn>")
+endif()
 if(TL_SANITIZE)
   list(APPEND TL_TEST_ENV
     "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1"
@@ -62,9 +65,9 @@ endif()
 
 # Freestanding checks on the compiled core -----------------------------------
 # Every compiler that can build the core with -mgeneral-regs-only (so any use
-# of floating point is a compile error). A cross build checks its own archive
-# below but leaves this to the native build.
-if(NOT CMAKE_CROSSCOMPILING)
+# of floating point is a compile error). Matrix sub-builds check their own
+# archives below but leave this to the main build.
+if(NOT TL_DETERMINISM_ONLY)
   set(TL_NOFP_COMPILERS "")
   if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
     list(APPEND TL_NOFP_COMPILERS ${CMAKE_C_COMPILER})
@@ -135,23 +138,24 @@ foreach(src IN LISTS TL_CHECK_SOURCES)
     ENVIRONMENT "${TL_TEST_ENV}" LABELS unit TIMEOUT 600 ${TL_SKIP_PROPERTIES})
 endforeach()
 
-# Script tests: every test/*.sh, run by bash with the tool's path --------------
-set(TL_SCRIPT_ENV ${TL_TEST_ENV})
-if(TARGET travlearn)
-  list(APPEND TL_SCRIPT_ENV "TL_TOOL=$<TARGET_FILE:travlearn>")
-endif()
+# Script tests: every test/*.sh, run by bash (TL_TOOL names the tool) ---------
 file(GLOB TL_SCRIPT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.sh)
 foreach(script IN LISTS TL_SCRIPT_TESTS)
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME ${name} COMMAND bash ${script})
   set_tests_properties(${name} PROPERTIES
-    ENVIRONMENT "${TL_SCRIPT_ENV}" LABELS script TIMEOUT 600 ${TL_SKIP_PROPERTIES})
+    ENVIRONMENT "${TL_TEST_ENV}" LABELS script TIMEOUT 600 ${TL_SKIP_PROPERTIES})
 endforeach()
 
 # Install + outside consumer (CMake package and pkg-config) --------------------
+# An instrumented core needs the sanitizer runtimes in the consumer too.
+set(TL_CONSUMER_FLAGS "")
+if(TL_SANITIZE)
+  set(TL_CONSUMER_FLAGS "-fsanitize=address,undefined")
+endif()
 add_test(NAME install_consumer
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh
-    ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR} ${CMAKE_C_COMPILER} $<CONFIG>)
+    ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR} ${CMAKE_C_COMPILER} "$<CONFIG>" "${TL_CONSUMER_FLAGS}")
 set_tests_properties(install_consumer PROPERTIES
   LABELS install TIMEOUT 300 ${TL_SKIP_PROPERTIES})
 

@@ -64,9 +64,7 @@ START_TEST(test_pixel_features)
     tl_state_t *st = tl_check_state(NULL);
     tl_image_t img = tl_flat_image(200, 100, 50);
     tl_pixel_features_t pf;
-    tl_features_intensity(st, &img);
     /* I = (77*200 + 150*100 + 29*50) >> 8 = 124 -> bin 3 */
-    ck_assert_uint_eq(st->intensity[0], 124);
     tl_pixel_features(st, &img, 5, 5, &pf);
     ck_assert_uint_eq(pf.bin[TL_HIST_INT], 3);
     ck_assert_uint_eq(pf.bin[TL_HIST_RG], 7);   /* 201/101 = 1.99 */
@@ -77,7 +75,6 @@ START_TEST(test_pixel_features)
     img_buf[(5 * 16 + 5) * 3] = 255;
     img_buf[(5 * 16 + 5) * 3 + 1] = 255;
     img_buf[(5 * 16 + 5) * 3 + 2] = 255;
-    tl_features_intensity(st, &img);
     tl_pixel_features(st, &img, 5, 5, &pf);
     ck_assert_uint_eq(pf.contrast, 255 - 124);
     ck_assert_uint_eq(pf.bin[TL_HIST_LBP], 0);
@@ -96,7 +93,6 @@ START_TEST(test_window_features)
     tl_state_t *st = tl_check_state(NULL);
     tl_image_t img = tl_flat_image(10, 10, 10);
     uint32_t hist[4][8], csum, f, b;
-    tl_features_intensity(st, &img);
     tl_window_features(st, &img, 0, 0, 16, 16, hist, &csum);
     ck_assert_uint_eq(csum, 0);
     for (f = 0; f < 4u; f++) {
@@ -113,4 +109,44 @@ START_TEST(test_window_features)
 }
 END_TEST
 
-TL_SUITE("features", test_chroma_bins, test_lbp_bins, test_pixel_features, test_window_features)
+/* The classifier's row streaming gives the same histograms as the per-pixel
+ * reference, edges included. */
+START_TEST(test_streaming_equals_reference)
+{
+    tl_state_t *st = tl_check_state(NULL);
+    tl_image_t img = tl_flat_image(0, 0, 0);
+    uint32_t i, y, f, b, hist[4][8], csum;
+    uint32_t seed = 12345u;
+    for (i = 0; i < sizeof(img_buf); i++) {
+        seed = seed * 1103515245u + 12345u;
+        img_buf[i] = (uint8_t)(seed >> 24);
+    }
+    memset(st->win_hist, 0, sizeof(st->win_hist));
+    memset(st->win_contrast, 0, sizeof(st->win_contrast));
+    for (y = 0; y < 16u; y++) {
+        tl_luma_row(&img, y > 0u ? y - 1u : 0u, st->luma[0]);
+        tl_luma_row(&img, y, st->luma[1]);
+        tl_luma_row(&img, y + 1u < 16u ? y + 1u : y, st->luma[2]);
+        tl_row_texture(st, st->luma[0], st->luma[1], st->luma[2], 16);
+        tl_row_accumulate(st, &img, y, st->luma[1], 2, 8); /* two 8-wide windows */
+    }
+    tl_window_features(st, &img, 0, 0, 8, 16, hist, &csum);
+    for (f = 0; f < 4u; f++) {
+        for (b = 0; b < 8u; b++) {
+            ck_assert_uint_eq(st->win_hist[0][f * 8u + b], hist[f][b]);
+        }
+    }
+    ck_assert_uint_eq(st->win_contrast[0], csum);
+    tl_window_features(st, &img, 8, 0, 8, 16, hist, &csum);
+    for (f = 0; f < 4u; f++) {
+        for (b = 0; b < 8u; b++) {
+            ck_assert_uint_eq(st->win_hist[1][f * 8u + b], hist[f][b]);
+        }
+    }
+    ck_assert_uint_eq(st->win_contrast[1], csum);
+    free(st);
+}
+END_TEST
+
+TL_SUITE("features", test_chroma_bins, test_lbp_bins, test_pixel_features, test_window_features,
+         test_streaming_equals_reference)

@@ -1,7 +1,9 @@
 # The `travlearn` command: tools/main.c dispatches to tools/cmd_<name>.c.
 file(GLOB TL_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
-if(NOT TL_TOOL_SOURCES)
-  message(STATUS "tools/ has no sources yet: the travlearn command is not built")
+file(GLOB TL_TOOL_MAIN CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/main.c)
+# Until tools/main.c (the subcommand table) exists there is nothing to link.
+if(NOT TL_TOOL_MAIN)
+  message(STATUS "tools/main.c does not exist yet: the travlearn command is not built")
   return()
 endif()
 

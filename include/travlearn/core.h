@@ -353,7 +353,6 @@ typedef struct {
  * that wants timings installs one of these. Not part of the digest. */
 typedef enum {
     TL_STAGE_SCROLL = 0,
-    TL_STAGE_FEATURES,
     TL_STAGE_LEARN,
     TL_STAGE_EXPERIENCE,
     TL_STAGE_CLASSIFY,
@@ -389,8 +388,17 @@ typedef struct {
     int16_t ground_fwd_cm[TL_MAX_WINDOWS * TL_PROJ_SAMPLES * TL_PROJ_SAMPLES];
     int16_t ground_left_cm[TL_MAX_WINDOWS * TL_PROJ_SAMPLES * TL_PROJ_SAMPLES];
 
-    /* Per-frame scratch (not digested). */
-    uint8_t intensity[TL_MAX_IMAGE_W * TL_MAX_IMAGE_H];
+    /* Per-frame scratch (not digested). The classifier streams the image
+     * row by row: three rows of intensity (with one pixel of edge padding
+     * each side), one row of LBP codes and contrast, and the histograms of
+     * the window row being filled. */
+    uint8_t luma[3][TL_MAX_IMAGE_W + 2];
+    uint8_t row_lbp[TL_MAX_IMAGE_W];
+    uint8_t row_contrast[TL_MAX_IMAGE_W];
+    uint8_t row_vmax[TL_MAX_IMAGE_W + 2];
+    uint8_t row_vmin[TL_MAX_IMAGE_W + 2];
+    uint16_t win_hist[TL_MAX_WIN_COLS][32];
+    uint32_t win_contrast[TL_MAX_WIN_COLS];
     uint32_t touched_list[TL_MAP_CELLS];
     uint32_t n_touched;
 

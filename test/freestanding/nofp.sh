@@ -30,16 +30,18 @@ for cc in "${compilers[@]}"; do
         continue
     fi
     checked=$((checked + 1))
+    rejected=0
     for src in "${sources[@]}"; do
         if ! "$cc" -std=c99 -ffreestanding -mgeneral-regs-only -O2 \
                 -I"$repo/include" -I"$repo/src" "${extra[@]}" \
                 -c "$src" -o "$work/out.o" 2>"$work/err"; then
             echo "FAIL: $cc -mgeneral-regs-only rejects ${src#"$repo"/} (floating point in the core?):"
-            cat "$work/err"
-            failed=$((failed + 1))
+            head -n 20 "$work/err"
+            rejected=$((rejected + 1))
         fi
     done
-    echo "$cc: ${#sources[@]} core sources compiled with -mgeneral-regs-only"
+    failed=$((failed + rejected))
+    echo "$cc: $((${#sources[@]} - rejected)) of ${#sources[@]} core sources compile with -mgeneral-regs-only"
 done
 
 if [ $checked -eq 0 ]; then

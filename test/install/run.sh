@@ -3,12 +3,14 @@
 # test/install/main.c against it twice: as a CMake project with
 # find_package(travlearn 0.1) + travlearn::core, and with plain
 # cc $(pkg-config --cflags --libs travlearn).
-#   run.sh <cmake> <build dir> <cc> [<config>]
+#   run.sh <cmake> <build dir> <cc> [<config> [<extra C and link flags>]]
+# (the extra flags: -fsanitize=... when the core was built instrumented)
 set -euo pipefail
 cmake=$1
 build=$2
 cc=$3
 config=${4:-}
+extra=${5:-}
 here=$(cd "$(dirname "$0")" && pwd)
 
 work=$build/install-consumer
@@ -40,7 +42,8 @@ done
 
 echo "== CMake consumer: find_package(travlearn 0.1 REQUIRED)"
 "$cmake" -S "$here" -B "$work/cmake-consumer" -DCMAKE_PREFIX_PATH="$prefix" \
-    -DCMAKE_C_COMPILER="$cc" -DCMAKE_BUILD_TYPE=Release
+    -DCMAKE_C_COMPILER="$cc" -DCMAKE_BUILD_TYPE=Release \
+    -DCMAKE_C_FLAGS="$extra" -DCMAKE_EXE_LINKER_FLAGS="$extra"
 "$cmake" --build "$work/cmake-consumer"
 "$work/cmake-consumer/tl_consumer"
 
@@ -54,7 +57,7 @@ PKG_CONFIG_PATH=$(dirname "$pc")
 flags=$(pkg-config --cflags --libs travlearn)
 echo "pkg-config --cflags --libs travlearn: $flags"
 # shellcheck disable=SC2086 # the flags are words
-"$cc" -std=c99 -Wall -Wextra -Wpedantic -Werror "$here/main.c" $flags -o "$work/pc-consumer"
+"$cc" -std=c99 -Wall -Wextra -Wpedantic -Werror $extra "$here/main.c" $flags -o "$work/pc-consumer"
 "$work/pc-consumer"
 
 echo "install_consumer: OK"
