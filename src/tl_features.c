@@ -142,7 +142,8 @@ void tl_row_accumulate(tl_state_t *st, const tl_image_t *img, uint32_t y, const 
 }
 
 /* The LBP code and contrast of (u, v), computing the nine intensities from
- * the RGB image; pixels off the edge repeat the edge. */
+ * the RGB image; pixels off the edge repeat the edge. Interior pixels (all
+ * but the image border) take a path without clamping. */
 void tl_pixel_features(const tl_state_t *st, const tl_image_t *img, uint32_t u, uint32_t v,
                        tl_pixel_features_t *pf)
 {
@@ -150,15 +151,29 @@ void tl_pixel_features(const tl_state_t *st, const tl_image_t *img, uint32_t u, 
     static const int8_t dv[8] = {-1, -1, -1, 0, 1, 1, 1, 0};
     const uint8_t *rgb = img->data + (size_t)v * img->stride + (size_t)u * 3u;
     uint32_t c = tl_luma(rgb), lo = c, hi = c, code = 0, i;
+    uint32_t n[8];
+    if (u > 0u && v > 0u && u + 1u < img->width && v + 1u < img->height) {
+        const size_t s = img->stride;
+        n[0] = tl_luma(rgb - s - 3u);
+        n[1] = tl_luma(rgb - s);
+        n[2] = tl_luma(rgb - s + 3u);
+        n[3] = tl_luma(rgb + 3u);
+        n[4] = tl_luma(rgb + s + 3u);
+        n[5] = tl_luma(rgb + s);
+        n[6] = tl_luma(rgb + s - 3u);
+        n[7] = tl_luma(rgb - 3u);
+    } else {
+        for (i = 0; i < 8u; i++) {
+            int32_t x = (int32_t)u + du[i], y = (int32_t)v + dv[i];
+            x = x < 0 ? 0 : (x >= (int32_t)img->width ? (int32_t)img->width - 1 : x);
+            y = y < 0 ? 0 : (y >= (int32_t)img->height ? (int32_t)img->height - 1 : y);
+            n[i] = tl_luma(img->data + (size_t)y * img->stride + (size_t)x * 3u);
+        }
+    }
     for (i = 0; i < 8u; i++) {
-        int32_t x = (int32_t)u + du[i], y = (int32_t)v + dv[i];
-        uint32_t n;
-        x = x < 0 ? 0 : (x >= (int32_t)img->width ? (int32_t)img->width - 1 : x);
-        y = y < 0 ? 0 : (y >= (int32_t)img->height ? (int32_t)img->height - 1 : y);
-        n = tl_luma(img->data + (size_t)y * img->stride + (size_t)x * 3u);
-        code |= (uint32_t)(n >= c) << i;
-        lo = n < lo ? n : lo;
-        hi = n > hi ? n : hi;
+        code |= (uint32_t)(n[i] >= c) << i;
+        lo = n[i] < lo ? n[i] : lo;
+        hi = n[i] > hi ? n[i] : hi;
     }
     pf->bin[TL_HIST_RG] = st->chroma_bin[(uint32_t)rgb[0] * 256u + rgb[1]];
     pf->bin[TL_HIST_GB] = st->chroma_bin[(uint32_t)rgb[1] * 256u + rgb[2]];

@@ -42,14 +42,19 @@ void tl_vec_from_counts(const uint32_t hist[4][8], uint32_t contrast_sum, uint16
         : ((uint64_t)contrast_sum * TL_Q10_ONE + (255u * n) / 2u) / (255u * n));
 }
 
-static uint32_t tl_ssd8(const uint16_t *a, const uint16_t *b)
+/* Sum of squared differences of n elements. Elements are at most 1024 (one
+ * Q10 unit more than 1.0 after rounding), so differences fit int16 and a
+ * squared pair fits int32: written this way compilers use one
+ * multiply-add instruction for eight elements. */
+static uint32_t tl_ssd(const uint16_t *a, const uint16_t *b, uint32_t n)
 {
-    uint32_t s = 0, i;
-    for (i = 0; i < 8u; i++) {
-        int32_t d = (int32_t)a[i] - (int32_t)b[i];
-        s += (uint32_t)(d * d);
+    int32_t s = 0;
+    uint32_t i;
+    for (i = 0; i < n; i++) {
+        int16_t d = (int16_t)(a[i] - b[i]);
+        s += d * d;
     }
-    return s;
+    return (uint32_t)s;
 }
 
 /* The distance, giving up (returning a value > bound) as soon as the
@@ -61,19 +66,19 @@ static uint32_t tl_vec_distance_bounded(const tl_config_t *cfg, const uint16_t *
     uint64_t acc = 0;
     int32_t dc;
     if (cfg->w_color != 0u) {
-        acc += (uint64_t)cfg->w_color * (tl_ssd8(a + 0, b + 0) + tl_ssd8(a + 8, b + 8));
+        acc += (uint64_t)cfg->w_color * tl_ssd(a, b, 16);
         if (acc > lim) {
             return bound == 0xFFFFFFFFu ? bound : bound + 1u;
         }
     }
     if (cfg->w_texture != 0u) {
-        acc += (uint64_t)cfg->w_texture * tl_ssd8(a + 24, b + 24);
+        acc += (uint64_t)cfg->w_texture * tl_ssd(a + 24, b + 24, 8);
         if (acc > lim) {
             return bound == 0xFFFFFFFFu ? bound : bound + 1u;
         }
     }
     if (cfg->w_intensity != 0u) {
-        acc += (uint64_t)cfg->w_intensity * tl_ssd8(a + 16, b + 16);
+        acc += (uint64_t)cfg->w_intensity * tl_ssd(a + 16, b + 16, 8);
     }
     dc = (int32_t)a[TL_VEC_CONTRAST] - (int32_t)b[TL_VEC_CONTRAST];
     acc += (uint64_t)cfg->w_contrast * (uint64_t)(uint32_t)(dc * dc);

@@ -175,10 +175,10 @@ static int tl_bench_size(uint16_t w, uint16_t h, uint32_t frames, tl_state_t *st
 
 int tl_cmd_bench(int argc, char **argv)
 {
-    static const uint16_t sizes[3][2] = {{320, 240}, {640, 480}, {1280, 720}};
+    uint16_t sizes[3][2] = {{320, 240}, {640, 480}, {1280, 720}};
     double med[3], mx[3];
     uint32_t frames = 50;
-    int i;
+    int i, n_sizes = 3;
     tl_state_t *st;
     tl_output_t *out;
     for (i = 1; i < argc; i++) {
@@ -190,8 +190,20 @@ int tl_cmd_bench(int argc, char **argv)
                 return TL_EXIT_USAGE;
             }
             frames = (uint32_t)v;
+        } else if (strcmp(argv[i], "--size") == 0 && i + 1 < argc) {
+            unsigned w = 0, h = 0;
+            char extra;
+            if (sscanf(argv[++i], "%ux%u%c", &w, &h, &extra) != 2 || w < 16 || h < 16 ||
+                w > TL_MAX_IMAGE_W || h > TL_MAX_IMAGE_H) {
+                fprintf(stderr, "bench: --size needs WxH within 16x16..%ux%u, not '%s'\n",
+                        (unsigned)TL_MAX_IMAGE_W, (unsigned)TL_MAX_IMAGE_H, argv[i]);
+                return TL_EXIT_USAGE;
+            }
+            sizes[0][0] = (uint16_t)w;
+            sizes[0][1] = (uint16_t)h;
+            n_sizes = 1;
         } else {
-            fprintf(stderr, "usage: travlearn bench [--frames N]\n"
+            fprintf(stderr, "usage: travlearn bench [--frames N] [--size WxH]\n"
                             "Times tl_step on synthetic frames with a full model table.\n");
             return strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0 ? TL_EXIT_OK
                                                                                  : TL_EXIT_USAGE;
@@ -208,14 +220,14 @@ int tl_cmd_bench(int argc, char **argv)
     printf("travlearn %s bench: %u timed frames per size, one core\n", TL_VERSION_STRING, frames);
     printf("sizeof(tl_state_t) = %zu bytes (budget %u), sizeof(tl_output_t) = %zu bytes\n",
            sizeof(tl_state_t), (unsigned)TL_STATE_BUDGET_BYTES, sizeof(tl_output_t));
-    for (i = 0; i < 3; i++) {
+    for (i = 0; i < n_sizes; i++) {
         if (tl_bench_size(sizes[i][0], sizes[i][1], frames, st, out, &med[i], &mx[i]) != 0) {
             free(st);
             free(out);
             return TL_EXIT_FAIL;
         }
     }
-    for (i = 0; i < 3; i++) {
+    for (i = 0; i < n_sizes; i++) {
         printf("size=%ux%u median_ms=%.3f max_ms=%.3f\n", sizes[i][0], sizes[i][1], med[i], mx[i]);
     }
     free(st);
