@@ -138,6 +138,44 @@ foreach(src IN LISTS TL_CHECK_SOURCES)
     ENVIRONMENT "${TL_TEST_ENV}" LABELS unit TIMEOUT 600 ${TL_SKIP_PROPERTIES})
 endforeach()
 
+# Fuzz targets: every test/fuzz/fuzz_<name>.c -------------------------------
+# In ordinary CI each target runs as a regression test over its committed
+# corpus (test/fuzz/corpus_<name>/) plus deterministic random inputs, via
+# fuzz_main.c. With TL_FUZZ=ON and clang, real libFuzzer binaries are built
+# too (<target>_libfuzzer) for fuzzing by hand.
+option(TL_FUZZ "Also build libFuzzer binaries (clang)" OFF)
+file(GLOB TL_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_*.c)
+list(FILTER TL_FUZZ_SOURCES EXCLUDE REGEX "fuzz_main\\.c$")
+foreach(src IN LISTS TL_FUZZ_SOURCES)
+  get_filename_component(name ${src} NAME_WE)
+  string(REGEX REPLACE "^fuzz_" "" corpus ${name})
+  add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_main.c)
+  target_compile_options(${name} PRIVATE ${TL_WARNINGS})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/port)
+  if(TARGET travlearn_port)
+    target_link_libraries(${name} PRIVATE travlearn_port)
+  endif()
+  target_link_libraries(${name} PRIVATE travlearn_core)
+  set(corpus_dir ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus_${corpus})
+  if(EXISTS ${corpus_dir})
+    add_test(NAME ${name} COMMAND ${name} ${corpus_dir})
+  else()
+    add_test(NAME ${name} COMMAND ${name})
+  endif()
+  set_tests_properties(${name} PROPERTIES
+    ENVIRONMENT "${TL_TEST_ENV}" LABELS fuzz TIMEOUT 600 ${TL_SKIP_PROPERTIES})
+  if(TL_FUZZ AND CMAKE_C_COMPILER_ID STREQUAL "Clang")
+    add_executable(${name}_libfuzzer ${src})
+    target_compile_options(${name}_libfuzzer PRIVATE -fsanitize=fuzzer)
+    target_link_options(${name}_libfuzzer PRIVATE -fsanitize=fuzzer)
+    target_include_directories(${name}_libfuzzer PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/port)
+    if(TARGET travlearn_port)
+      target_link_libraries(${name}_libfuzzer PRIVATE travlearn_port)
+    endif()
+    target_link_libraries(${name}_libfuzzer PRIVATE travlearn_core)
+  endif()
+endforeach()
+
 # Script tests: every test/*.sh, run by bash (TL_TOOL names the tool) ---------
 file(GLOB TL_SCRIPT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.sh)
 foreach(script IN LISTS TL_SCRIPT_TESTS)
