@@ -1,7 +1,14 @@
 /*
  * Message definitions of the log channels, in the ros2msg schema encoding
  * (../shared/mcap/registry.md): the top-level .msg text, then each
- * dependency after a line of 80 '=' and a line "MSG: pkg/msg/Type".
+ * dependency after a line of 80 '=' and a line "MSG: pkg/Type".
+ *
+ * The MSG line names the type as .msg fields spell it ("std_msgs/Header",
+ * not "std_msgs/msg/Header"): that is what rosbag2 writes (its
+ * LocalMessageDefinitionSource uses the field's type name) and what
+ * Foxglove's parser (@foxglove/rosmsg) matches field types against; with
+ * "/msg/" there it cannot resolve "std_msgs/Header header". Schema record
+ * names keep the full "pkg/msg/Type" form, as rosbag2's do.
  *
  * The standard definitions are the texts of ros2/common_interfaces,
  * ros2/rcl_interfaces and ros_canopen (Apache-2.0) as kept in
@@ -303,6 +310,24 @@ static const int schema_defs[TL_SCHEMA_COUNT][MAX_DEPS + 1] = {
 static const char separator[] =
     "================================================================================\n";
 
+/* "pkg/msg/Type" -> "pkg/Type" into out (which has room for name);
+ * returns the length written. */
+static size_t field_type_name(const char *name, char *out)
+{
+    const char *mid = strstr(name, "/msg/");
+    size_t n;
+    if (!mid) {
+        n = strlen(name);
+        memcpy(out, name, n);
+        return n;
+    }
+    n = (size_t)(mid - name);
+    memcpy(out, name, n);
+    out[n] = '/';
+    memcpy(out + n + 1, mid + 5, strlen(mid + 5));
+    return n + 1 + strlen(mid + 5);
+}
+
 const char *tl_schema_name(tl_schema_id_t id)
 {
     if ((unsigned)id >= TL_SCHEMA_COUNT)
@@ -338,9 +363,7 @@ int tl_schema_text(tl_schema_id_t id, char **text, size_t *len)
             at += sizeof separator - 1;
             memcpy(buf + at, "MSG: ", 5);
             at += 5;
-            k = strlen(d->name);
-            memcpy(buf + at, d->name, k);
-            at += k;
+            at += field_type_name(d->name, buf + at);
             buf[at++] = '\n';
         }
         k = strlen(d->text);

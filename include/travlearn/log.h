@@ -15,8 +15,17 @@
  *  - /travlearn/digest       travlearn_msgs/msg/StepDigest: output and state
  *                            digests of the step, when the writer knows them
  * At the start of the file a Metadata record "travlearn" holds the library
- * version, the log format version, the compiled-in capacities and every
- * config field, as decimal strings.
+ * version ("library_version"), the log format version
+ * ("log_format_version"), "log_kind" ("input", or "replay_output" for
+ * replay --out files), "source", the compiled-in capacities (keys named
+ * as the macros: "TL_MAP_SIZE"...) and every config field ("config.window"
+ * ...), as decimal strings, and "metadata_crc": a CRC-32 over the other
+ * pairs (MCAP gives metadata no CRC of its own).
+ *
+ * Schemas are ros2msg texts (the travlearn_msgs definitions are in
+ * port/log_schema.c); messages are CDR little endian. Every record a frame
+ * needs is inside its chunk except the Schema/Channel records, which are
+ * written once before the first chunk and repeated in the summary.
  *
  * This layer is port code: it does file I/O and may allocate.
  */
@@ -40,8 +49,13 @@ enum {
     TL_ERR_TRUNCATED = -23,     /* the file ends early (no summary/footer) */
     TL_ERR_CAPACITY = -24,      /* log capacities differ from this build */
     TL_ERR_NOMEM = -25,
-    TL_ERR_UNSUPPORTED = -26
+    TL_ERR_UNSUPPORTED = -26,
+    TL_ERR_LIMIT = -27,         /* a record beyond the reader's size limit (= TL_MCAP_ERR_LIMIT) */
+    TL_ERR_MISMATCH = -28       /* replay verify: a digest differs from the log's */
 };
+
+/* A static name for any core or port error code (never NULL). */
+const char *tl_log_strerror(int err);
 
 /* A raw CAN frame (classic CAN), as received from SocketCAN. */
 typedef struct {
@@ -68,17 +82,37 @@ typedef struct tl_log_writer tl_log_writer_t;
 
 typedef struct {
     int fsync_each_frame;       /* fdatasync after each frame's chunk */
+    /* Leave out /camera/image, /stereo/points and /vehicle/pose (the
+     * FrameInput alone is what replay needs), e.g. for small test logs. */
+    int no_standard_messages;
 } tl_log_writer_opts_t;
 
-/* Create (truncate) path and write the header and metadata. */
+/* Create (truncate) path and write the header and metadata. On failure
+ * *w may still be set, in an error state, so that tl_log_writer_error(*w)
+ * can say why: close it with tl_log_writer_close (which returns the same
+ * error). */
 int tl_log_writer_open(tl_log_writer_t **w, const char *path, const tl_config_t *cfg,
                        const tl_log_meta_t *meta, const tl_log_writer_opts_t *opts);
 /* Append one frame as one chunk, flushed to the OS before returning.
- * can and digest may be NULL / 0. */
+ * can and digest may be NULL / 0. The frame is recorded as given (even
+ * one tl_step would refuse, so that replay fails the same way), but an
+ * image beyond TL_MAX_IMAGE_W x TL_MAX_IMAGE_H (TL_ERR_IMAGE_CAPACITY),
+ * a stride below width * 3 (TL_ERR_STRIDE), missing arrays (TL_ERR_NULL)
+ * or a CAN dlc above 15 (TL_ERR_INPUT) is refused. After a write error
+ * every later call fails with the same code; what was flushed before stays
+ * readable as a truncated log. */
 int tl_log_write_frame(tl_log_writer_t *w, const tl_frame_t *frame, const tl_can_frame_t *can,
                        uint32_t n_can, const tl_step_digest_t *digest);
-/* Write summary and footer, close and free. Safe on NULL. */
+/* Write summary and footer, close and free. Safe on NULL. Returns the
+ * writer's first error, if any. */
 int tl_log_writer_close(tl_log_writer_t *w);
+/* Write summary and footer but keep the writer, so that on failure
+ * tl_log_writer_error can say why; tl_log_writer_close then frees it. */
+int tl_log_writer_finish(tl_log_writer_t *w);
+/* Close without summary and footer (what a crash leaves) and free. */
+void tl_log_writer_abandon(tl_log_writer_t *w);
+/* Frames written so far. */
+uint32_t tl_log_writer_frames(const tl_log_writer_t *w);
 /* The last error's description (never NULL). */
 const char *tl_log_writer_error(const tl_log_writer_t *w);
 
@@ -87,8 +121,22 @@ typedef struct tl_log_reader tl_log_reader_t;
 
 typedef enum { TL_LOG_ON_CORRUPT_STOP = 0, TL_LOG_ON_CORRUPT_SKIP = 1 } tl_log_on_corrupt_t;
 
+/* Damage the reader found (a chunk whose CRC or structure is bad, a record
+ * it had to skip, a bad data section or summary CRC). */
+typedef struct {
+    int code;                   /* TL_ERR_CORRUPT, _UNSUPPORTED, _LIMIT, _CAPACITY */
+    uint64_t offset;            /* file offset of the damaged record or chunk */
+    int is_frame;               /* 1: a frame's chunk is lost (or its FrameInput unreadable) */
+    uint32_t frame;             /* is_frame: its index (the one after the last good frame) */
+    int skipped;                /* 1: reading goes on (on_corrupt = SKIP) */
+    const char *message;        /* says what and where; valid during the callback */
+} tl_log_damage_t;
+typedef void (*tl_log_damage_cb_t)(void *ctx, const tl_log_damage_t *damage);
+
 typedef struct {
     tl_log_on_corrupt_t on_corrupt;
+    tl_log_damage_cb_t on_damage;   /* optional: called for each damage report */
+    void *on_damage_ctx;
 } tl_log_reader_opts_t;
 
 /* One frame read back. Pointers stay valid until the next read or close. */
@@ -103,10 +151,19 @@ typedef struct {
 } tl_log_frame_t;
 
 /* Open and read the header and metadata. Capacities are NOT checked here
- * (info must show any log); call tl_log_check_capacities before replay. */
+ * (info must show any log); call tl_log_check_capacities before replay.
+ * On failure *r is still set when it could be allocated, so that
+ * tl_log_reader_error(*r) says why: close it with tl_log_reader_close. */
 int tl_log_reader_open(tl_log_reader_t **r, const char *path, const tl_log_reader_opts_t *opts);
+/* The same over a memory buffer that outlives the reader (tests, fuzzing). */
+int tl_log_reader_open_mem(tl_log_reader_t **r, const void *data, size_t len,
+                           const tl_log_reader_opts_t *opts);
 /* 1 = a frame was read, 0 = end of log, < 0 = error (see tl_log_reader_error).
- * A truncated file ends with 0 and tl_log_reader_status() says so. */
+ * A truncated file ends with 0 and tl_log_reader_status() says so. Damage
+ * is reported through opts.on_damage and counted in the status; with
+ * on_corrupt = SKIP reading goes on after it, with STOP the call returns
+ * the damage's code (TL_ERR_CORRUPT...). Frames are yielded only from
+ * chunks whose CRC verified, so a frame read is the frame written. */
 int tl_log_read_frame(tl_log_reader_t *r, tl_log_frame_t *out);
 void tl_log_reader_close(tl_log_reader_t *r);
 const char *tl_log_reader_error(const tl_log_reader_t *r);
@@ -118,16 +175,109 @@ const tl_config_t *tl_log_config(const tl_log_reader_t *r);
 int tl_log_check_capacities(const tl_log_reader_t *r, char *msg, size_t msg_len);
 
 typedef struct {
-    int complete;               /* summary and footer were present and valid */
+    int complete;               /* read to the footer: summary and footer present and
+                                   valid, and no damage anywhere */
     int truncated;              /* file ended early */
     uint64_t stop_offset;       /* byte where reading stopped (truncation/corruption) */
     uint32_t frames_read;
     uint32_t frames_corrupt;    /* chunks reported corrupt (skipped or stopped at) */
+    /* Added fields: */
+    uint32_t damage_reports;    /* every damage report, frames or not */
+    int at_end;                 /* the reader reached the end (or stopped) */
+    uint64_t first_t_ns, last_t_ns; /* of the frames read (0 if none) */
+    uint64_t file_size;
 } tl_log_status_t;
 void tl_log_reader_status(const tl_log_reader_t *r, tl_log_status_t *st);
 
+/* Where reading is: bytes consumed and the file size (for progress bars). */
+void tl_log_reader_progress(const tl_log_reader_t *r, uint64_t *pos, uint64_t *size);
+
+/* The log's config checked with tl_config_check: TL_OK, or TL_ERR_CONFIG
+ * with msg naming the field ("log config is invalid in field 'window'"). */
+int tl_log_config_check(const tl_log_reader_t *r, char *msg, size_t msg_len);
+
+/* Channels seen so far (from the summary when it is intact, and from the
+ * data section), with the messages read on each. */
+typedef struct {
+    uint16_t id;
+    const char *topic;
+    const char *schema;         /* schema name, "" if none */
+    uint64_t messages;          /* read so far by tl_log_read_frame */
+} tl_log_channel_info_t;
+uint32_t tl_log_channel_count(const tl_log_reader_t *r);
+/* i < tl_log_channel_count; TL_OK or TL_ERR_INPUT. Pointers stay valid
+ * until close. */
+int tl_log_channel_get(const tl_log_reader_t *r, uint32_t i, tl_log_channel_info_t *out);
+
 /* Metadata recorded in the log, as key/value strings (NULL if absent). */
 const char *tl_log_meta_get(const tl_log_reader_t *r, const char *key);
+/* The same, by position: i < tl_log_meta_count; TL_OK or TL_ERR_INPUT. */
+uint32_t tl_log_meta_count(const tl_log_reader_t *r);
+int tl_log_meta_at(const tl_log_reader_t *r, uint32_t i, const char **key, const char **value);
+
+/* ---- replay (the one loop that steps a log through a core) ---- */
+
+/* What one replayed frame gave. */
+typedef struct {
+    const tl_log_frame_t *in;   /* the frame as read from the log */
+    const tl_output_t *out;     /* what tl_step produced for it */
+    const tl_state_t *state;    /* the state after the step */
+    tl_step_digest_t digest;    /* tl_output_digest, tl_state_digest, n_models */
+    int verified;               /* 1 matched the log's digest, -1 differed,
+                                   0 not compared (verify off or none in the log) */
+} tl_log_replay_step_t;
+/* Return 0 to go on; any other value stops the replay and is returned. */
+typedef int (*tl_log_replay_cb_t)(void *ctx, const tl_log_replay_step_t *step);
+
+typedef struct {
+    const tl_config_t *config;  /* NULL: the config recorded in the log */
+    int verify;                 /* compare each step's digests with the log's */
+    tl_log_replay_cb_t on_step; /* optional, called after every step */
+    void *ctx;
+} tl_log_replay_opts_t;
+
+typedef struct {
+    uint32_t frames;            /* frames stepped */
+    uint32_t frames_verified;   /* whose digests equalled the log's */
+    uint32_t frames_without_digest;
+    int mismatch;               /* 1: stopped at a frame whose digests differ */
+    uint32_t mismatch_frame;    /* its log index */
+    tl_step_digest_t expected, actual; /* at the mismatch */
+    tl_step_digest_t last;      /* digests of the last step */
+} tl_log_replay_result_t;
+
+/* Check the log's capacities against this build, initialise st with the
+ * config (opts->config or the log's), then read every frame from r, step
+ * it into out and report it through opts->on_step. st and out are the
+ * caller's (they are large: allocate them, or make them static).
+ * Returns TL_OK when the log was read to its end (a truncated log too: see
+ * tl_log_reader_status), TL_ERR_CAPACITY / TL_ERR_CONFIG (msg names the
+ * capacities or the field), the code of a failing tl_step (msg names the
+ * frame), TL_ERR_MISMATCH (verify: msg names the frame and both digests),
+ * a reader error, or the callback's non-zero value. res and opts may be
+ * NULL. */
+int tl_log_replay(tl_log_reader_t *r, tl_state_t *st, tl_output_t *out,
+                  const tl_log_replay_opts_t *opts, tl_log_replay_result_t *res, char *msg,
+                  size_t msg_len);
+
+/* ---- replay output logs ---- */
+/* An MCAP file (profile ros2) for Foxglove with, per frame: the cost grid
+ * as nav_msgs/msg/OccupancyGrid on /travlearn/costmap (nav2's
+ * cost-to-occupancy translation), the camera image with the classified
+ * windows tinted (ground yellow, obstacle magenta, unknown untouched) as
+ * sensor_msgs/msg/Image rgb8 on /travlearn/classified, the step's counters
+ * (model count...) as travlearn_msgs/msg/StepStats on /travlearn/stats
+ * and its digests on /travlearn/digest. Deterministic: the same replay
+ * gives the same bytes. */
+typedef struct tl_log_outputs tl_log_outputs_t;
+int tl_log_outputs_open(tl_log_outputs_t **o, const char *path, const tl_config_t *cfg,
+                        const tl_log_meta_t *meta, char *msg, size_t msg_len);
+/* One frame: image is the camera image the step classified. */
+int tl_log_outputs_write(tl_log_outputs_t *o, const tl_image_t *image, const tl_output_t *out,
+                         const tl_step_digest_t *digest);
+/* Summary, footer, close, free (NULL ok); msg gets the first error. */
+int tl_log_outputs_close(tl_log_outputs_t *o, char *msg, size_t msg_len);
+const char *tl_log_outputs_error(const tl_log_outputs_t *o);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,497 @@
+/*
+ * CDR encoders of the log's messages and decoders of the ones replay reads
+ * back. Field order follows the definitions in log_schema.c exactly.
+ *
+ * Floating point appears only in the standard messages for people and
+ * other tools (metres, quaternions); it is computed with +, -, *, / and
+ * sqrt on integers from the core, so the bytes are the same everywhere.
+ */
+#include "log_internal.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+void tl_log_msgf(char *msg, size_t msg_len, const char *fmt, ...)
+{
+    va_list ap;
+    if (!msg || msg_len == 0)
+        return;
+    va_start(ap, fmt);
+    vsnprintf(msg, msg_len, fmt, ap);
+    va_end(ap);
+}
+
+/* ---- common parts -------------------------------------------------------- */
+
+/* builtin_interfaces/Time from nanoseconds. Seconds beyond int32 (year
+ * 2038 on a Unix clock) saturate: the exact time stays in FrameInput. */
+static void put_stamp(tl_cdr_writer_t *w, uint64_t t_ns)
+{
+    uint64_t sec = t_ns / 1000000000u;
+    tl_cdr_put_i32(w, sec > (uint64_t)INT32_MAX ? INT32_MAX : (int32_t)sec);
+    tl_cdr_put_u32(w, (uint32_t)(t_ns % 1000000000u));
+}
+
+static void put_header(tl_cdr_writer_t *w, uint64_t t_ns, const char *frame_id)
+{
+    put_stamp(w, t_ns);
+    tl_cdr_put_string(w, frame_id);
+}
+
+static double mm_to_m(int32_t mm) { return (double)mm / 1000.0; }
+
+void tl_heading_quaternion(uint16_t heading, double q[4])
+{
+    /* Rotation by h about +z: (0, 0, sin(h/2), cos(h/2)). Half angles of a
+     * binary angle lose the lowest bit, well below what a viewer shows. */
+    uint16_t half = (uint16_t)(heading >> 1);
+    double s = (double)tl_sin_q16(half) / 65536.0;
+    double c = (double)tl_cos_q16(half) / 65536.0;
+    double n = sqrt(s * s + c * c);
+    q[0] = 0.0;
+    q[1] = 0.0;
+    q[2] = n > 0.0 ? s / n : 0.0;
+    q[3] = n > 0.0 ? c / n : 1.0;
+}
+
+static int image_args_ok(const tl_image_t *img)
+{
+    if (img->width == 0 || img->height == 0)
+        return 1;
+    return img->data != NULL && img->stride >= (uint32_t)img->width * 3u;
+}
+
+/* Rows repacked to width * 3 bytes. */
+static void put_image_rows(tl_cdr_writer_t *w, const tl_image_t *img)
+{
+    size_t row = (size_t)img->width * 3u, y;
+    size_t n = row * img->height;
+    uint8_t *dst;
+    tl_cdr_put_seq_len(w, n);
+    if (n == 0)
+        return;
+    dst = tl_cdr_put_space(w, n);
+    if (!dst)
+        return;
+    for (y = 0; y < img->height; y++)
+        memcpy(dst + y * row, img->data + y * (size_t)img->stride, row);
+}
+
+/* ---- travlearn_msgs --------------------------------------------------------- */
+
+int tl_msg_encode_frame_input(tl_cdr_writer_t *w, const tl_frame_t *f)
+{
+    uint32_t i;
+    if (!image_args_ok(&f->image) || (f->n_points && !f->points) || (f->n_bumps && !f->bumps))
+        return TL_ERR_NULL;
+    tl_cdr_writer_begin(w);
+    tl_cdr_put_u64(w, f->t_ns);
+    tl_cdr_put_u16(w, f->image.width);
+    tl_cdr_put_u16(w, f->image.height);
+    put_image_rows(w, &f->image);
+    tl_cdr_put_seq_len(w, f->n_points);
+    for (i = 0; i < f->n_points; i++) {
+        const tl_point_t *p = &f->points[i];
+        tl_cdr_put_i32(w, p->x_mm);
+        tl_cdr_put_i32(w, p->y_mm);
+        tl_cdr_put_i32(w, p->z_mm);
+        tl_cdr_put_u16(w, p->u);
+        tl_cdr_put_u16(w, p->v);
+        tl_cdr_put_u8(w, p->label);
+        tl_cdr_put_raw(w, p->reserved, sizeof p->reserved);
+    }
+    tl_cdr_put_i32(w, f->pose.x_mm);
+    tl_cdr_put_i32(w, f->pose.y_mm);
+    tl_cdr_put_i32(w, f->pose.z_mm);
+    tl_cdr_put_u16(w, f->pose.heading);
+    tl_cdr_put_u16(w, f->pose.reserved);
+    tl_cdr_put_seq_len(w, f->n_bumps);
+    for (i = 0; i < f->n_bumps; i++) {
+        tl_cdr_put_u8(w, f->bumps[i].kind);
+        tl_cdr_put_u8(w, f->bumps[i].side);
+        tl_cdr_put_raw(w, f->bumps[i].reserved, sizeof f->bumps[i].reserved);
+    }
+    return tl_cdr_writer_status(w);
+}
+
+int tl_msg_encode_step_digest(tl_cdr_writer_t *w, uint32_t frame, uint64_t t_ns,
+                              const tl_step_digest_t *d)
+{
+    tl_cdr_writer_begin(w);
+    tl_cdr_put_u32(w, frame);
+    tl_cdr_put_u64(w, t_ns);
+    tl_cdr_put_u64(w, d->output_digest);
+    tl_cdr_put_u64(w, d->state_digest);
+    tl_cdr_put_u16(w, d->n_models);
+    return tl_cdr_writer_status(w);
+}
+
+int tl_msg_encode_step_stats(tl_cdr_writer_t *w, const tl_output_t *out)
+{
+    tl_cdr_writer_begin(w);
+    tl_cdr_put_u32(w, out->frame);
+    tl_cdr_put_u64(w, out->t_ns);
+    tl_cdr_put_u16(w, out->n_models);
+    tl_cdr_put_u16(w, out->models_created);
+    tl_cdr_put_u16(w, out->models_merged);
+    tl_cdr_put_u16(w, out->models_evicted);
+    tl_cdr_put_u32(w, out->points_used);
+    tl_cdr_put_u32(w, out->points_unlabelled);
+    tl_cdr_put_u32(w, out->points_off_image);
+    tl_cdr_put_u32(w, out->points_off_map);
+    tl_cdr_put_u16(w, out->cells_traversed);
+    tl_cdr_put_u16(w, out->bumps_applied);
+    tl_cdr_put_bool(w, out->map_cleared != 0);
+    return tl_cdr_writer_status(w);
+}
+
+/* ---- standard messages ------------------------------------------------------ */
+
+int tl_msg_encode_image(tl_cdr_writer_t *w, uint64_t t_ns, const char *frame_id,
+                        const tl_image_t *img)
+{
+    if (!image_args_ok(img))
+        return TL_ERR_NULL;
+    tl_cdr_writer_begin(w);
+    put_header(w, t_ns, frame_id);
+    tl_cdr_put_u32(w, img->height);
+    tl_cdr_put_u32(w, img->width);
+    tl_cdr_put_string(w, "rgb8");
+    tl_cdr_put_u8(w, 0);                        /* is_bigendian */
+    tl_cdr_put_u32(w, (uint32_t)img->width * 3u); /* step */
+    put_image_rows(w, img);
+    return tl_cdr_writer_status(w);
+}
+
+enum { PF_UINT8 = 2, PF_UINT16 = 4, PF_FLOAT32 = 7 };
+#define POINT_STEP 20u
+
+static void put_point_field(tl_cdr_writer_t *w, const char *name, uint32_t offset,
+                            uint8_t datatype)
+{
+    tl_cdr_put_string(w, name);
+    tl_cdr_put_u32(w, offset);
+    tl_cdr_put_u8(w, datatype);
+    tl_cdr_put_u32(w, 1);
+}
+
+static void store_le(uint8_t *p, uint32_t v, unsigned n)
+{
+    unsigned i;
+    for (i = 0; i < n; i++)
+        p[i] = (uint8_t)(v >> (8u * i));
+}
+
+static void store_f32(uint8_t *p, double v)
+{
+    float f = (float)v;
+    uint32_t bits;
+    memcpy(&bits, &f, sizeof bits);
+    store_le(p, bits, 4);
+}
+
+int tl_msg_encode_points(tl_cdr_writer_t *w, uint64_t t_ns, const tl_point_t *pts, uint32_t n)
+{
+    uint8_t *dst;
+    uint32_t i;
+    if (n && !pts)
+        return TL_ERR_NULL;
+    if (n > UINT32_MAX / POINT_STEP)
+        return TL_ERR_INPUT;
+    tl_cdr_writer_begin(w);
+    put_header(w, t_ns, TL_FRAME_ID_WORLD);
+    tl_cdr_put_u32(w, 1);           /* height: unordered cloud */
+    tl_cdr_put_u32(w, n);           /* width */
+    tl_cdr_put_seq_len(w, 6);
+    put_point_field(w, "x", 0, PF_FLOAT32);
+    put_point_field(w, "y", 4, PF_FLOAT32);
+    put_point_field(w, "z", 8, PF_FLOAT32);
+    put_point_field(w, "u", 12, PF_UINT16);
+    put_point_field(w, "v", 14, PF_UINT16);
+    put_point_field(w, "label", 16, PF_UINT8);
+    tl_cdr_put_bool(w, 0);          /* is_bigendian */
+    tl_cdr_put_u32(w, POINT_STEP);
+    tl_cdr_put_u32(w, POINT_STEP * n);
+    tl_cdr_put_seq_len(w, (size_t)POINT_STEP * n);
+    dst = n ? tl_cdr_put_space(w, (size_t)POINT_STEP * n) : NULL;
+    if (dst) {
+        for (i = 0; i < n; i++) {
+            uint8_t *p = dst + (size_t)i * POINT_STEP;
+            store_f32(p + 0, mm_to_m(pts[i].x_mm));
+            store_f32(p + 4, mm_to_m(pts[i].y_mm));
+            store_f32(p + 8, mm_to_m(pts[i].z_mm));
+            store_le(p + 12, pts[i].u, 2);
+            store_le(p + 14, pts[i].v, 2);
+            p[16] = pts[i].label;
+            p[17] = p[18] = p[19] = 0;
+        }
+    }
+    tl_cdr_put_bool(w, 1);          /* is_dense: every point is valid */
+    return tl_cdr_writer_status(w);
+}
+
+static void put_pose(tl_cdr_writer_t *w, double x, double y, double z, const double q[4])
+{
+    tl_cdr_put_f64(w, x);
+    tl_cdr_put_f64(w, y);
+    tl_cdr_put_f64(w, z);
+    tl_cdr_put_f64(w, q[0]);
+    tl_cdr_put_f64(w, q[1]);
+    tl_cdr_put_f64(w, q[2]);
+    tl_cdr_put_f64(w, q[3]);
+}
+
+int tl_msg_encode_pose(tl_cdr_writer_t *w, uint64_t t_ns, const tl_pose_t *pose)
+{
+    double q[4];
+    tl_heading_quaternion(pose->heading, q);
+    tl_cdr_writer_begin(w);
+    put_header(w, t_ns, TL_FRAME_ID_WORLD);
+    put_pose(w, mm_to_m(pose->x_mm), mm_to_m(pose->y_mm), mm_to_m(pose->z_mm), q);
+    return tl_cdr_writer_status(w);
+}
+
+int tl_msg_encode_can(tl_cdr_writer_t *w, const tl_can_frame_t *can)
+{
+    tl_cdr_writer_begin(w);
+    put_header(w, can->t_ns, TL_FRAME_ID_BUMPER);
+    tl_cdr_put_u32(w, can->id);
+    tl_cdr_put_bool(w, can->is_rtr);
+    tl_cdr_put_bool(w, can->is_extended);
+    tl_cdr_put_bool(w, can->is_error);
+    tl_cdr_put_u8(w, can->dlc);
+    tl_cdr_put_raw(w, can->data, sizeof can->data);
+    return tl_cdr_writer_status(w);
+}
+
+int8_t tl_cost_to_occupancy(uint8_t cost)
+{
+    if (cost == 0)
+        return 0;
+    if (cost <= TL_COST_MAX_NONLETHAL)
+        return (int8_t)(1 + (97 * (cost - 1)) / 251);
+    if (cost == 253)
+        return 99;
+    if (cost == TL_COST_LETHAL)
+        return 100;
+    return -1;
+}
+
+int tl_msg_encode_costmap(tl_cdr_writer_t *w, const tl_output_t *out)
+{
+    static const double identity[4] = {0.0, 0.0, 0.0, 1.0};
+    uint8_t *dst;
+    uint32_t i;
+    tl_cdr_writer_begin(w);
+    put_header(w, out->t_ns, TL_FRAME_ID_WORLD);
+    /* MapMetaData */
+    put_stamp(w, out->t_ns);                            /* map_load_time */
+    tl_cdr_put_f32(w, (float)((double)TL_CELL_MM / 1000.0)); /* resolution, m/cell */
+    tl_cdr_put_u32(w, TL_MAP_SIZE);                     /* width */
+    tl_cdr_put_u32(w, TL_MAP_SIZE);                     /* height */
+    put_pose(w, mm_to_m(out->origin_x_mm), mm_to_m(out->origin_y_mm), 0.0, identity);
+    /* Same layout as tl_output_t.cost: row-major, row 0 southernmost. */
+    tl_cdr_put_seq_len(w, TL_MAP_CELLS);
+    dst = tl_cdr_put_space(w, TL_MAP_CELLS);
+    if (dst)
+        for (i = 0; i < TL_MAP_CELLS; i++)
+            dst[i] = (uint8_t)tl_cost_to_occupancy(out->cost[i]);
+    return tl_cdr_writer_status(w);
+}
+
+/* ---- decoders ---------------------------------------------------------------- */
+
+void tl_frame_store_free(tl_frame_store_t *s)
+{
+    free(s->image);
+    free(s->points);
+    free(s->bumps);
+    memset(s, 0, sizeof *s);
+}
+
+static int reserve(void **buf, size_t *cap, size_t n, size_t elem)
+{
+    void *nb;
+    if (n <= *cap)
+        return TL_OK;
+    if (n > SIZE_MAX / elem)
+        return TL_ERR_NOMEM;
+    nb = realloc(*buf, n * elem);
+    if (!nb)
+        return TL_ERR_NOMEM;
+    *buf = nb;
+    *cap = n;
+    return TL_OK;
+}
+
+static int cdr_fail(const tl_cdr_reader_t *r, const char *what, const char *field, char *msg,
+                    size_t msg_len)
+{
+    if (r->err == TL_ERR_UNSUPPORTED)
+        tl_log_msgf(msg, msg_len, "%s: not little-endian CDR (encapsulation %02x %02x)", what,
+                    r->len > 0 ? r->data[0] : 0u, r->len > 1 ? r->data[1] : 0u);
+    else
+        tl_log_msgf(msg, msg_len, "%s: %s is cut short or malformed at message byte %lu of %lu",
+                    what, field, (unsigned long)r->err_pos, (unsigned long)r->len);
+    return r->err;
+}
+
+#define POINT_CDR_SIZE 20u  /* 3 x int32, 2 x uint16, uint8, uint8[3]: no padding */
+#define BUMP_CDR_SIZE 4u
+
+int tl_msg_decode_frame_input(const uint8_t *data, size_t len, tl_frame_store_t *store,
+                              tl_frame_t *out, char *msg, size_t msg_len)
+{
+    static const char what[] = "FrameInput";
+    tl_cdr_reader_t r;
+    uint32_t n, i, expect;
+    const uint8_t *px;
+    int rc;
+
+    memset(out, 0, sizeof *out);
+    if (tl_cdr_reader_init(&r, data, len) != 0)
+        return cdr_fail(&r, what, "the encapsulation header", msg, msg_len);
+    out->t_ns = tl_cdr_get_u64(&r);
+    out->image.width = tl_cdr_get_u16(&r);
+    out->image.height = tl_cdr_get_u16(&r);
+    if (r.err)
+        return cdr_fail(&r, what, "the image size", msg, msg_len);
+    if (out->image.width > TL_MAX_IMAGE_W || out->image.height > TL_MAX_IMAGE_H) {
+        tl_log_msgf(msg, msg_len,
+                    "%s: image %ux%u exceeds this build's capacity TL_MAX_IMAGE_W x "
+                    "TL_MAX_IMAGE_H = %ux%u",
+                    what, (unsigned)out->image.width, (unsigned)out->image.height,
+                    (unsigned)TL_MAX_IMAGE_W, (unsigned)TL_MAX_IMAGE_H);
+        return TL_ERR_CAPACITY;
+    }
+    expect = (uint32_t)out->image.width * out->image.height * 3u;
+    n = tl_cdr_get_seq_len(&r, 1);
+    if (r.err)
+        return cdr_fail(&r, what, "image_rgb8", msg, msg_len);
+    if (n != expect) {
+        tl_log_msgf(msg, msg_len, "%s: image_rgb8 holds %lu bytes, %ux%u RGB8 needs %lu", what,
+                    (unsigned long)n, (unsigned)out->image.width, (unsigned)out->image.height,
+                    (unsigned long)expect);
+        return TL_ERR_CORRUPT;
+    }
+    px = tl_cdr_get_raw(&r, n);
+    if (!px)
+        return cdr_fail(&r, what, "image_rgb8", msg, msg_len);
+    if ((rc = reserve((void **)&store->image, &store->image_cap, n ? n : 1, 1)) != TL_OK) {
+        tl_log_msgf(msg, msg_len, "%s: out of memory for the image", what);
+        return rc;
+    }
+    if (n)
+        memcpy(store->image, px, n);
+    out->image.stride = (uint32_t)out->image.width * 3u;
+    out->image.data = store->image;
+
+    n = tl_cdr_get_seq_len(&r, POINT_CDR_SIZE);
+    if (r.err)
+        return cdr_fail(&r, what, "the point count", msg, msg_len);
+    if ((rc = reserve((void **)&store->points, &store->points_cap, n ? n : 1,
+                      sizeof(tl_point_t))) != TL_OK) {
+        tl_log_msgf(msg, msg_len, "%s: out of memory for %lu points", what, (unsigned long)n);
+        return rc;
+    }
+    for (i = 0; i < n && !r.err; i++) {
+        tl_point_t *p = &store->points[i];
+        const uint8_t *res;
+        p->x_mm = tl_cdr_get_i32(&r);
+        p->y_mm = tl_cdr_get_i32(&r);
+        p->z_mm = tl_cdr_get_i32(&r);
+        p->u = tl_cdr_get_u16(&r);
+        p->v = tl_cdr_get_u16(&r);
+        p->label = tl_cdr_get_u8(&r);
+        res = tl_cdr_get_raw(&r, sizeof p->reserved);
+        if (res)
+            memcpy(p->reserved, res, sizeof p->reserved);
+    }
+    if (r.err)
+        return cdr_fail(&r, what, "points", msg, msg_len);
+    out->points = store->points;
+    out->n_points = n;
+
+    out->pose.x_mm = tl_cdr_get_i32(&r);
+    out->pose.y_mm = tl_cdr_get_i32(&r);
+    out->pose.z_mm = tl_cdr_get_i32(&r);
+    out->pose.heading = tl_cdr_get_u16(&r);
+    out->pose.reserved = tl_cdr_get_u16(&r);
+    if (r.err)
+        return cdr_fail(&r, what, "pose", msg, msg_len);
+
+    n = tl_cdr_get_seq_len(&r, BUMP_CDR_SIZE);
+    if (r.err)
+        return cdr_fail(&r, what, "the bump count", msg, msg_len);
+    if ((rc = reserve((void **)&store->bumps, &store->bumps_cap, n ? n : 1,
+                      sizeof(tl_bump_t))) != TL_OK) {
+        tl_log_msgf(msg, msg_len, "%s: out of memory for %lu bumps", what, (unsigned long)n);
+        return rc;
+    }
+    for (i = 0; i < n && !r.err; i++) {
+        tl_bump_t *b = &store->bumps[i];
+        const uint8_t *res;
+        b->kind = tl_cdr_get_u8(&r);
+        b->side = tl_cdr_get_u8(&r);
+        res = tl_cdr_get_raw(&r, sizeof b->reserved);
+        if (res)
+            memcpy(b->reserved, res, sizeof b->reserved);
+    }
+    if (r.err)
+        return cdr_fail(&r, what, "bumps", msg, msg_len);
+    out->bumps = store->bumps;
+    out->n_bumps = n;
+    /* Trailing bytes (CDR padding, or fields a later format appends) are
+     * ignored like MCAP ignores extra record bytes. */
+    return TL_OK;
+}
+
+int tl_msg_decode_step_digest(const uint8_t *data, size_t len, uint32_t *frame, uint64_t *t_ns,
+                              tl_step_digest_t *d, char *msg, size_t msg_len)
+{
+    tl_cdr_reader_t r;
+    if (tl_cdr_reader_init(&r, data, len) != 0)
+        return cdr_fail(&r, "StepDigest", "the encapsulation header", msg, msg_len);
+    *frame = tl_cdr_get_u32(&r);
+    *t_ns = tl_cdr_get_u64(&r);
+    d->output_digest = tl_cdr_get_u64(&r);
+    d->state_digest = tl_cdr_get_u64(&r);
+    d->n_models = tl_cdr_get_u16(&r);
+    if (r.err)
+        return cdr_fail(&r, "StepDigest", "a field", msg, msg_len);
+    return TL_OK;
+}
+
+int tl_msg_decode_can(const uint8_t *data, size_t len, tl_can_frame_t *can, char *msg,
+                      size_t msg_len)
+{
+    tl_cdr_reader_t r;
+    int32_t sec;
+    uint32_t nsec;
+    const uint8_t *payload;
+    memset(can, 0, sizeof *can);
+    if (tl_cdr_reader_init(&r, data, len) != 0)
+        return cdr_fail(&r, "can_msgs/Frame", "the encapsulation header", msg, msg_len);
+    sec = tl_cdr_get_i32(&r);
+    nsec = tl_cdr_get_u32(&r);
+    (void)tl_cdr_get_string(&r, NULL); /* frame_id */
+    can->id = tl_cdr_get_u32(&r);
+    can->is_rtr = tl_cdr_get_bool(&r);
+    can->is_extended = tl_cdr_get_bool(&r);
+    can->is_error = tl_cdr_get_bool(&r);
+    can->dlc = tl_cdr_get_u8(&r);
+    payload = tl_cdr_get_raw(&r, sizeof can->data);
+    if (r.err || !payload)
+        return cdr_fail(&r, "can_msgs/Frame", "a field", msg, msg_len);
+    if (sec < 0 || nsec >= 1000000000u) {
+        tl_log_msgf(msg, msg_len, "can_msgs/Frame: bad stamp %ld s %lu ns", (long)sec,
+                    (unsigned long)nsec);
+        return TL_ERR_CORRUPT;
+    }
+    memcpy(can->data, payload, sizeof can->data);
+    can->t_ns = (uint64_t)sec * 1000000000u + nsec;
+    return TL_OK;
+}

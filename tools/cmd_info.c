@@ -1,0 +1,180 @@
+/* travlearn info: describe a log (reads it all, so damage is found too). */
+#include <inttypes.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "commands.h"
+#include "progress.h"
+#include "travlearn/config_file.h"
+#include "travlearn/core.h"
+#include "travlearn/log.h"
+
+static void usage(FILE *out)
+{
+    fprintf(out,
+            "usage: travlearn info LOG\n"
+            "\n"
+            "Read LOG from start to end and print: its state (complete, or recovered\n"
+            "after truncation or damage, with where reading stopped), versions, frames\n"
+            "and time span, channels with their message counts, the capacities it was\n"
+            "recorded with (against this build's) and its config.\n"
+            "\n"
+            "exit: 0 complete, 1 unreadable, 2 usage, 3 truncated or damaged\n");
+}
+
+typedef struct {
+    tl_progress_t progress;
+    uint32_t shown;
+} info_ctx_t;
+
+#define MAX_DAMAGE_LINES 20
+
+static void on_damage(void *vctx, const tl_log_damage_t *d)
+{
+    info_ctx_t *c = (info_ctx_t *)vctx;
+    tl_progress_clear(&c->progress);
+    if (c->shown < MAX_DAMAGE_LINES)
+        printf("damage:      %s\n", d->message);
+    else if (c->shown == MAX_DAMAGE_LINES)
+        printf("damage:      (further reports not shown)\n");
+    c->shown++;
+}
+
+static void print_time(uint64_t t_ns)
+{
+    printf("%" PRIu64 ".%09" PRIu64, t_ns / 1000000000u, t_ns % 1000000000u);
+}
+
+int tl_cmd_info(int argc, char **argv)
+{
+    const char *path = NULL;
+    tl_log_reader_opts_t ropts;
+    tl_log_reader_t *r = NULL;
+    tl_log_frame_t f;
+    tl_log_status_t st;
+    info_ctx_t ctx;
+    uint32_t i, n, first_index = 0, last_index = 0, with_digest = 0;
+    uint64_t size;
+    const char *v;
+    char msg[1024];
+    int rc, a, exit_code;
+
+    for (a = 1; a < argc; a++) {
+        if (strcmp(argv[a], "-h") == 0 || strcmp(argv[a], "--help") == 0) {
+            usage(stdout);
+            return TL_EXIT_OK;
+        }
+        if (argv[a][0] == '-' && argv[a][1] != '\0') {
+            fprintf(stderr, "travlearn info: unknown option '%s'\n", argv[a]);
+            return TL_EXIT_USAGE;
+        }
+        if (path) {
+            fprintf(stderr, "travlearn info: one LOG only ('%s' is extra)\n", argv[a]);
+            return TL_EXIT_USAGE;
+        }
+        path = argv[a];
+    }
+    if (!path) {
+        usage(stderr);
+        return TL_EXIT_USAGE;
+    }
+
+    memset(&ctx, 0, sizeof ctx);
+    memset(&ropts, 0, sizeof ropts);
+    ropts.on_corrupt = TL_LOG_ON_CORRUPT_SKIP; /* show everything that is readable */
+    ropts.on_damage = on_damage;
+    ropts.on_damage_ctx = &ctx;
+    rc = tl_log_reader_open(&r, path, &ropts);
+    if (rc != TL_OK) {
+        fprintf(stderr, "travlearn info: %s\n", tl_log_reader_error(r));
+        tl_log_reader_close(r);
+        return TL_EXIT_FAIL;
+    }
+    tl_log_reader_progress(r, NULL, &size);
+    printf("file:        %s (%" PRIu64 " bytes)\n", path, size);
+    tl_progress_begin(&ctx.progress, "reading", size, 1);
+    n = 0;
+    while ((rc = tl_log_read_frame(r, &f)) == 1) {
+        uint64_t pos;
+        if (n == 0)
+            first_index = f.index;
+        last_index = f.index;
+        with_digest += f.has_digest ? 1u : 0u;
+        n++;
+        tl_log_reader_progress(r, &pos, NULL);
+        tl_progress_update(&ctx.progress, pos);
+    }
+    tl_progress_end(&ctx.progress);
+    tl_log_reader_status(r, &st);
+    if (rc < 0)
+        printf("error:       %s\n", tl_log_reader_error(r));
+
+    if (st.complete)
+        printf("state:       complete (summary and footer present, every CRC verified)\n");
+    else if (st.truncated)
+        printf("state:       recovered: truncated, reading stopped at byte %" PRIu64
+               " (%" PRIu32 " complete frames before it)\n",
+               st.stop_offset, st.frames_read);
+    else if (st.damage_reports)
+        printf("state:       recovered: damaged (%" PRIu32 " reports, %" PRIu32
+               " frames lost)\n",
+               st.damage_reports, st.frames_corrupt);
+    else
+        printf("state:       recovered: no valid summary or footer\n");
+
+    v = tl_log_meta_get(r, "library_version");
+    printf("library:     travlearn %s (this build %s)\n", v ? v : "?", TL_VERSION_STRING);
+    v = tl_log_meta_get(r, "log_format_version");
+    printf("format:      %s\n", v ? v : "?");
+    v = tl_log_meta_get(r, "source");
+    printf("source:      %s\n", v && *v ? v : "(not given)");
+    if (n)
+        printf("frames:      %" PRIu32 " (indices %" PRIu32 "..%" PRIu32 "), %" PRIu32
+               " with digests\n",
+               n, first_index, last_index, with_digest);
+    else
+        printf("frames:      0\n");
+    if (n) {
+        uint64_t span = st.last_t_ns >= st.first_t_ns ? st.last_t_ns - st.first_t_ns : 0;
+        printf("time span:   ");
+        print_time(st.first_t_ns);
+        printf(" .. ");
+        print_time(st.last_t_ns);
+        printf(" s (");
+        print_time(span);
+        printf(" s)\n");
+    }
+
+    printf("channels:\n");
+    for (i = 0; i < tl_log_channel_count(r); i++) {
+        tl_log_channel_info_t c;
+        if (tl_log_channel_get(r, i, &c) == TL_OK)
+            printf("  %-24s %-32s %8" PRIu64 " messages\n", c.topic, c.schema, c.messages);
+    }
+
+    rc = tl_log_check_capacities(r, msg, sizeof msg);
+    printf("capacities:  %s\n", rc == TL_OK ? "equal to this build's"
+                                            : "DIFFER from this build's (replay refuses it)");
+    for (i = 0; i < tl_log_meta_count(r); i++) {
+        const char *k, *val;
+        if (tl_log_meta_at(r, i, &k, &val) == TL_OK && strncmp(k, "TL_", 3) == 0)
+            printf("  %-18s %s\n", k, val);
+    }
+    if (rc != TL_OK)
+        printf("  %s\n", msg);
+
+    rc = tl_log_config_check(r, msg, sizeof msg);
+    printf("config:%s\n", rc == TL_OK ? "" : "      INVALID");
+    if (rc != TL_OK)
+        printf("  %s\n", msg);
+    for (i = 0; i < tl_log_meta_count(r); i++) {
+        const char *k, *val;
+        if (tl_log_meta_at(r, i, &k, &val) == TL_OK && strncmp(k, "config.", 7) == 0)
+            printf("  %s = %s\n", k + 7, val);
+    }
+
+    exit_code = st.complete ? TL_EXIT_OK : TL_EXIT_DAMAGED;
+    tl_log_reader_close(r);
+    return exit_code;
+}

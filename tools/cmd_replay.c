@@ -1,0 +1,280 @@
+/* travlearn replay: feed a log through a fresh core (tl_log_replay). */
+#include <inttypes.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "commands.h"
+#include "progress.h"
+#include "travlearn/config_file.h"
+#include "travlearn/core.h"
+#include "travlearn/log.h"
+
+static void usage(FILE *out)
+{
+    fprintf(out,
+            "usage: travlearn replay LOG [--verify] [--out OUT.mcap] [--config FILE]\n"
+            "                        [--on-corrupt skip|stop]\n"
+            "\n"
+            "Feed every frame of LOG, in order, through a fresh core initialised with the\n"
+            "log's config, and print one line per frame:\n"
+            "  frame N output 0x<16 hex> state 0x<16 hex> models M\n"
+            "then a summary. A log whose capacities differ from this build is refused.\n"
+            "\n"
+            "  --verify         compare each frame's digests with the log's; stop at the\n"
+            "                   first difference, naming the frame (exit 1)\n"
+            "  --out OUT.mcap   write the outputs per frame for Foxglove: cost grid\n"
+            "                   (nav_msgs/OccupancyGrid, /travlearn/costmap), classified\n"
+            "                   image (sensor_msgs/Image, /travlearn/classified: ground\n"
+            "                   yellow, obstacle magenta), counters and digests\n"
+            "  --config FILE    replay with the log's config changed by FILE (key = value\n"
+            "                   lines, fields of tl_config_t); digests then differ\n"
+            "  --on-corrupt     a damaged chunk: skip it and go on, or stop (default stop)\n"
+            "\n"
+            "exit: 0 done, 1 failed or digests differ, 2 usage, 3 done but the log was\n"
+            "truncated or damaged (the recovered frames were replayed)\n");
+}
+
+typedef struct {
+    tl_log_outputs_t *outputs;
+    int print;
+    tl_progress_t progress;
+    tl_log_reader_t *reader;
+    uint32_t damage_reports;
+    char out_msg[512];
+} replay_ctx_t;
+
+static int on_step(void *vctx, const tl_log_replay_step_t *s)
+{
+    replay_ctx_t *c = (replay_ctx_t *)vctx;
+    uint64_t pos, size;
+    if (c->print) {
+        /* (the bar is off when stdout shares the terminal, so no clearing) */
+        printf("frame %" PRIu32 " output 0x%016" PRIx64 " state 0x%016" PRIx64 " models %u\n",
+               s->in->index, s->digest.output_digest, s->digest.state_digest,
+               (unsigned)s->digest.n_models);
+    }
+    if (c->outputs) {
+        int rc = tl_log_outputs_write(c->outputs, &s->in->frame.image, s->out, &s->digest);
+        if (rc != TL_OK) {
+            snprintf(c->out_msg, sizeof c->out_msg, "%s", tl_log_outputs_error(c->outputs));
+            return rc;
+        }
+    }
+    tl_log_reader_progress(c->reader, &pos, &size);
+    (void)size;
+    tl_progress_update(&c->progress, pos);
+    return 0;
+}
+
+static void on_damage(void *ctx, const tl_log_damage_t *d)
+{
+    replay_ctx_t *c = (replay_ctx_t *)ctx;
+    tl_progress_clear(&c->progress);
+    c->damage_reports++;
+    fprintf(stderr, "travlearn replay: damaged log: %s%s\n", d->message,
+            d->skipped ? " (skipped)" : "");
+}
+
+int tl_cmd_replay(int argc, char **argv)
+{
+    const char *log_path = NULL, *out_path = NULL, *config_path = NULL;
+    int verify = 0, i, rc, exit_code = TL_EXIT_OK;
+    tl_log_reader_opts_t ropts;
+    tl_log_reader_t *r = NULL;
+    tl_log_replay_opts_t opts;
+    tl_log_replay_result_t res;
+    tl_log_status_t st;
+    tl_config_t cfg;
+    tl_state_t *state = NULL;
+    tl_output_t *out = NULL;
+    replay_ctx_t ctx;
+    char msg[1024];
+    uint64_t size;
+
+    memset(&ropts, 0, sizeof ropts);
+    memset(&ctx, 0, sizeof ctx);
+    ropts.on_corrupt = TL_LOG_ON_CORRUPT_STOP;
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
+            usage(stdout);
+            return TL_EXIT_OK;
+        } else if (strcmp(a, "--verify") == 0) {
+            verify = 1;
+        } else if (strcmp(a, "--out") == 0 || strcmp(a, "--config") == 0 ||
+                   strcmp(a, "--on-corrupt") == 0) {
+            if (i + 1 >= argc) {
+                fprintf(stderr, "travlearn replay: %s needs a value\n", a);
+                return TL_EXIT_USAGE;
+            }
+            if (strcmp(a, "--out") == 0) {
+                out_path = argv[++i];
+            } else if (strcmp(a, "--config") == 0) {
+                config_path = argv[++i];
+            } else {
+                const char *v = argv[++i];
+                if (strcmp(v, "skip") == 0)
+                    ropts.on_corrupt = TL_LOG_ON_CORRUPT_SKIP;
+                else if (strcmp(v, "stop") == 0)
+                    ropts.on_corrupt = TL_LOG_ON_CORRUPT_STOP;
+                else {
+                    fprintf(stderr, "travlearn replay: --on-corrupt takes skip or stop, not '%s'\n",
+                            v);
+                    return TL_EXIT_USAGE;
+                }
+            }
+        } else if (a[0] == '-' && a[1] != '\0') {
+            fprintf(stderr, "travlearn replay: unknown option '%s'\n", a);
+            usage(stderr);
+            return TL_EXIT_USAGE;
+        } else if (!log_path) {
+            log_path = a;
+        } else {
+            fprintf(stderr, "travlearn replay: one LOG only ('%s' is extra)\n", a);
+            return TL_EXIT_USAGE;
+        }
+    }
+    if (!log_path) {
+        usage(stderr);
+        return TL_EXIT_USAGE;
+    }
+
+    ropts.on_damage = on_damage;
+    ropts.on_damage_ctx = &ctx;
+    /* Per-frame lines already show progress on a terminal. */
+    tl_progress_begin(&ctx.progress, "replay", 0, !tl_progress_isatty_stdout());
+    rc = tl_log_reader_open(&r, log_path, &ropts);
+    if (rc != TL_OK) {
+        fprintf(stderr, "travlearn replay: %s\n", tl_log_reader_error(r));
+        tl_log_reader_close(r);
+        return TL_EXIT_FAIL;
+    }
+    ctx.reader = r;
+    tl_log_reader_progress(r, NULL, &size);
+    ctx.progress.total = size;
+
+    memset(&opts, 0, sizeof opts);
+    if (config_path) {
+        /* Changes apply to the log's config (or the defaults if the log's
+         * cannot be used), so a study file can hold just what it varies. */
+        if (tl_log_config_check(r, NULL, 0) == TL_OK)
+            cfg = *tl_log_config(r);
+        else
+            tl_config_default(&cfg);
+        rc = tl_config_file_read(config_path, &cfg, msg, sizeof msg);
+        if (rc != TL_OK) {
+            fprintf(stderr, "travlearn replay: %s\n", msg);
+            tl_log_reader_close(r);
+            return TL_EXIT_FAIL;
+        }
+        opts.config = &cfg;
+        if (verify)
+            printf("note: --config %s replaces the log's config: the digests are expected to "
+                   "differ from the log's\n",
+                   config_path);
+    } else {
+        cfg = *tl_log_config(r);
+    }
+    opts.verify = verify;
+    opts.on_step = on_step;
+    opts.ctx = &ctx;
+    ctx.print = 1;
+
+    state = (tl_state_t *)malloc(sizeof *state);
+    out = (tl_output_t *)malloc(sizeof *out);
+    if (!state || !out) {
+        fprintf(stderr, "travlearn replay: out of memory for the core state\n");
+        free(state);
+        free(out);
+        tl_log_reader_close(r);
+        return TL_EXIT_FAIL;
+    }
+    if (out_path) {
+        tl_log_meta_t meta;
+        char src[512];
+        /* Only the file's name, so the same replay gives the same bytes
+         * wherever the log lives. */
+        const char *base = strrchr(log_path, '/');
+        snprintf(src, sizeof src, "travlearn replay %s", base ? base + 1 : log_path);
+        meta.source = src;
+        if (tl_log_check_capacities(r, msg, sizeof msg) != TL_OK) {
+            fprintf(stderr, "travlearn replay: %s\n", msg);
+            exit_code = TL_EXIT_FAIL;
+            goto done;
+        }
+        rc = tl_log_outputs_open(&ctx.outputs, out_path, &cfg, &meta, msg, sizeof msg);
+        if (rc != TL_OK) {
+            fprintf(stderr, "travlearn replay: %s\n", msg);
+            exit_code = TL_EXIT_FAIL;
+            goto done;
+        }
+    }
+
+    rc = tl_log_replay(r, state, out, &opts, &res, msg, sizeof msg);
+    tl_progress_end(&ctx.progress);
+    tl_log_reader_status(r, &st);
+    fflush(stdout);
+    if (rc != TL_OK) {
+        if (rc == TL_ERR_MISMATCH)
+            fprintf(stderr, "travlearn replay: verify failed: %s\n", msg);
+        else if (ctx.out_msg[0])
+            fprintf(stderr, "travlearn replay: writing %s: %s\n", out_path, ctx.out_msg);
+        else if (!((rc == TL_ERR_CORRUPT || rc == TL_ERR_UNSUPPORTED || rc == TL_ERR_LIMIT) &&
+                   ctx.damage_reports))
+            /* (damage was already reported as it was found) */
+            fprintf(stderr, "travlearn replay: %s\n", msg);
+        exit_code = TL_EXIT_FAIL;
+    }
+
+    printf("replayed %" PRIu32 " frames of %s\n", res.frames, log_path);
+    if (res.frames)
+        printf("final output 0x%016" PRIx64 " state 0x%016" PRIx64 " models %u\n",
+               res.last.output_digest, res.last.state_digest, (unsigned)res.last.n_models);
+    if (verify && rc == TL_OK) {
+        if (res.frames_verified == 0) {
+            fprintf(stderr, "travlearn replay: --verify: the log holds no digests to compare\n");
+            exit_code = TL_EXIT_FAIL;
+        } else {
+            printf("verified %" PRIu32 " frames: digests equal the log's", res.frames_verified);
+            if (res.frames_without_digest)
+                printf(" (%" PRIu32 " frames have no digest in the log)",
+                       res.frames_without_digest);
+            printf("\n");
+        }
+    }
+    if (st.truncated) {
+        printf("log truncated: recovered %" PRIu32 " frames; reading stopped at byte %" PRIu64
+               " of %" PRIu64 "\n",
+               st.frames_read, st.stop_offset, st.file_size);
+    } else if (st.damage_reports) {
+        printf("log damaged: %" PRIu32 " damage reports (%" PRIu32 " frames lost); recovered %" PRIu32
+               " frames",
+               st.damage_reports, st.frames_corrupt, st.frames_read);
+        if (ropts.on_corrupt == TL_LOG_ON_CORRUPT_STOP && st.at_end)
+            printf("; reading stopped at byte %" PRIu64 " of %" PRIu64, st.stop_offset,
+                   st.file_size);
+        printf("\n");
+    } else if (st.at_end && !st.complete && rc == TL_OK) {
+        printf("log recovered: no summary or footer; recovered %" PRIu32 " frames\n",
+               st.frames_read);
+    }
+    if (exit_code == TL_EXIT_OK && (st.truncated || st.damage_reports || !st.complete))
+        exit_code = TL_EXIT_DAMAGED;
+
+done:
+    tl_progress_end(&ctx.progress);
+    if (ctx.outputs) {
+        rc = tl_log_outputs_close(ctx.outputs, msg, sizeof msg);
+        if (rc != TL_OK) {
+            fprintf(stderr, "travlearn replay: writing %s: %s\n", out_path, msg);
+            exit_code = TL_EXIT_FAIL;
+        } else if (exit_code != TL_EXIT_FAIL) {
+            printf("wrote %s\n", out_path);
+        }
+    }
+    free(state);
+    free(out);
+    tl_log_reader_close(r);
+    return exit_code;
+}

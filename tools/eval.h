@@ -1,0 +1,329 @@
+/*
+ * travlearn evaluation: how often the learner agrees with a person, and why
+ * it does not (the subject of Shneier et al.'s paper).
+ *
+ * The evaluation follows the paper's protocol: each log is replayed from an
+ * empty model set; at every frame that has ground-truth points, those points
+ * are classified with what has been learned so far, i.e. by the output of
+ * that frame's tl_step. A point's system class is the class of the
+ * classification window that contains its pixel; a point outside the
+ * classified region (above the horizon margin, or in the columns/rows the
+ * window grid does not cover) is "not classified", as is a window the core
+ * left UNKNOWN.
+ *
+ * Class codes: person and system labels both use tl_class_t values
+ * (TL_CLASS_UNKNOWN = 0 "U", TL_CLASS_GROUND = 1 "G", TL_CLASS_OBSTACLE = 2
+ * "O"). A person's U is not usable for scoring (the paper drops them).
+ *
+ * This is tools code: it may allocate, do I/O and use floating point.
+ * Derived figures (percentages, intervals, kappa) are always recomputed
+ * from the integer counts, so merged results equal a single run's.
+ */
+#ifndef TRAVLEARN_TOOLS_EVAL_H
+#define TRAVLEARN_TOOLS_EVAL_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include "travlearn/core.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define TL_EVAL_JSON_FORMAT 1       /* "travlearn_eval" field of results files */
+#define TL_EVAL_NAME_LEN 64         /* labeller and variant names, with the NUL */
+#define TL_EVAL_MAX_LABELERS 8      /* distinct labeller names tracked per log */
+#define TL_EVAL_MAX_PAIRS (TL_EVAL_MAX_LABELERS * (TL_EVAL_MAX_LABELERS - 1) / 2)
+#define TL_EVAL_MAX_VARIANTS 8      /* ablation rows */
+/* A ground-truth point "has range" when a labelled range point lies within
+ * this many pixels (Euclidean) of it; the nearest one is used. */
+#define TL_EVAL_RANGE_RADIUS_PX 2
+/* Frames shown in the report, over all logs. */
+#define TL_EVAL_MAX_SNAPSHOTS 4
+
+/* ------------------------------------------------------------------------ */
+/* Outcomes and counts                                                      */
+/* ------------------------------------------------------------------------ */
+
+typedef enum {
+    TL_OUTCOME_UNUSABLE = 0,            /* the person said U */
+    TL_OUTCOME_CORRECT = 1,
+    TL_OUTCOME_NOT_CLASSIFIED = 2,      /* system UNKNOWN or outside the grid */
+    TL_OUTCOME_OBSTACLE_FOR_GROUND = 3, /* person G, system O */
+    TL_OUTCOME_GROUND_FOR_OBSTACLE = 4  /* person O, system G */
+} tl_outcome_t;
+
+/* The outcome of one point; person and system are tl_class_t values. */
+tl_outcome_t tl_eval_outcome(uint8_t person, uint8_t system);
+/* "correct", "not_classified", ... (as in the per-point file). */
+const char *tl_eval_outcome_name(tl_outcome_t o);
+/* 'U', 'G', 'O' for a tl_class_t value, '?' otherwise. */
+char tl_eval_class_letter(uint8_t cls);
+/* TL_CLASS_* for 'G'/'g', 'O'/'o', 'U'/'u'; -1 otherwise. */
+int tl_eval_class_from_letter(char c);
+
+/* Confusion counts: m[person][system], indices are tl_class_t values. The
+ * person's U row holds the unusable points (by what the system said). */
+typedef struct {
+    uint64_t m[3][3];
+    uint64_t outside;   /* usable points outside the classified grid (a part of not_classified) */
+} tl_eval_counts_t;
+
+void tl_eval_counts_add(tl_eval_counts_t *c, uint8_t person, uint8_t system, int in_grid);
+void tl_eval_counts_sum(tl_eval_counts_t *acc, const tl_eval_counts_t *c);
+
+/* Everything the paper's table shows, derived from the counts. */
+typedef struct {
+    uint64_t gt_points, unusable, usable, correct, incorrect;
+    uint64_t not_classified, obstacle_for_ground, ground_for_obstacle, outside;
+    double pct_correct;         /* 100 * correct / usable; 0 when usable == 0 */
+    double ci_lo, ci_hi;        /* Wilson 95% interval, in percent */
+} tl_eval_summary_t;
+void tl_eval_summarize(const tl_eval_counts_t *c, tl_eval_summary_t *s);
+
+/* ------------------------------------------------------------------------ */
+/* Statistics                                                               */
+/* ------------------------------------------------------------------------ */
+
+/* Wilson score interval for k successes in n trials at 95% (z = 1.96), as
+ * proportions in [0, 1]. Returns 0, or -1 when n == 0 or k > n (then
+ * *lo = 0 and *hi = 1: nothing is known). */
+int tl_wilson95(uint64_t k, uint64_t n, double *lo, double *hi);
+
+/* Cohen's kappa of two raters over the k categories of the k x k matrix m
+ * (row-major, m[a * k + b] = items rater A put in a and B in b). *po gets
+ * the observed agreement (may be NULL). Returns 0, or -1 when kappa is
+ * undefined: no items, or expected agreement 1 (both raters used one and
+ * the same category throughout); then *kappa is 0. */
+int tl_cohen_kappa(const uint64_t *m, unsigned k, double *kappa, double *po);
+
+/* ------------------------------------------------------------------------ */
+/* Reading a classified frame                                               */
+/* ------------------------------------------------------------------------ */
+
+/* The window containing pixel (x, y): its index in out->windows
+ * (row-major, win_cols per row, row 0 at pixel row win_top), or -1 when
+ * the pixel is outside the grid. */
+int32_t tl_eval_window_index(const tl_output_t *out, uint32_t x, uint32_t y);
+
+/* Distance from pixel (x, y) (its centre, x + 0.5, y + 0.5) to the nearest
+ * boundary between classes in the classified window grid. A boundary is an
+ * edge shared by a GROUND window and an OBSTACLE window: UNKNOWN windows are
+ * no class, the question being whether errors sit where the system sees
+ * ground meet obstacle (where windows mix both). */
+typedef enum {
+    TL_BD_OK = 0,       /* *px is the distance in pixels */
+    TL_BD_NONE = 1,     /* no boundary in this frame: the point is interior */
+    TL_BD_OUTSIDE = 2   /* the point is outside the grid */
+} tl_bd_status_t;
+tl_bd_status_t tl_eval_boundary_distance(const tl_output_t *out, uint32_t x, uint32_t y,
+                                         double *px);
+
+/* Boundary distance histogram bins (pixels): [0,4) [4,8) [8,16) [16,32)
+ * [32,64) [64,inf), then "no boundary" and "outside the grid". */
+#define TL_BD_BINS 8
+extern const char *const tl_bd_bin_names[TL_BD_BINS];
+unsigned tl_bd_bin(tl_bd_status_t st, double px);
+
+/* Where errors are. A point is at a boundary when it is closer to one than
+ * the window edge (so its own window, or one next to it, shows the other
+ * class); points outside the grid are neither. The same split is kept for
+ * all usable points as the base rate an error split is compared with. */
+typedef struct {
+    uint64_t err_boundary, err_interior, err_outside;
+    uint64_t all_boundary, all_interior, all_outside;
+    uint64_t err_hist[TL_BD_BINS];
+} tl_eval_boundary_t;
+void tl_eval_boundary_add(tl_eval_boundary_t *b, tl_outcome_t o, tl_bd_status_t st, double px,
+                          uint32_t window);
+void tl_eval_boundary_sum(tl_eval_boundary_t *acc, const tl_eval_boundary_t *b);
+
+/* The label of the labelled range point (label != NONE, pixel inside the
+ * image) nearest to pixel (x, y) within radius pixels; ties go to the
+ * lower index. Returns TL_LABEL_NONE when there is none; *d2 (may be NULL)
+ * gets the squared distance. */
+uint8_t tl_eval_range_label(const tl_frame_t *f, uint32_t x, uint32_t y, uint32_t radius,
+                            uint32_t *d2);
+
+/* ------------------------------------------------------------------------ */
+/* Points and per-log results                                               */
+/* ------------------------------------------------------------------------ */
+
+/* One evaluated ground-truth point. */
+typedef struct {
+    uint32_t log;               /* index of its log in the run */
+    uint32_t frame, x, y;
+    uint8_t person;             /* tl_class_t */
+    uint8_t system;             /* tl_class_t (UNKNOWN when not classified) */
+    uint8_t in_grid;
+    uint8_t outcome;            /* tl_outcome_t */
+    uint16_t model;             /* TL_NO_MODEL when none */
+    uint8_t range_label;        /* tl_label_t of the nearest range point, NONE if no range */
+    uint8_t bd_status;          /* tl_bd_status_t */
+    uint32_t distance;          /* Q20 match distance of the window */
+    double bd_px;               /* boundary distance when bd_status == TL_BD_OK */
+    char labeler[TL_EVAL_NAME_LEN];
+} tl_eval_point_t;
+
+/* Classify p (frame, x, y and person set) against one frame's output and
+ * range points: fills system, in_grid, outcome, model, distance, bd_*,
+ * range_label. f may be NULL (no range then). */
+void tl_eval_point_classify(tl_eval_point_t *p, const tl_output_t *out, const tl_frame_t *f);
+
+/* Agreement between two labellers at the points both labelled:
+ * m[label of a][label of b]. */
+typedef struct {
+    char a[TL_EVAL_NAME_LEN], b[TL_EVAL_NAME_LEN];
+    uint64_t m[3][3];
+} tl_eval_pair_t;
+
+/* One ablation row. */
+typedef struct {
+    char name[TL_EVAL_NAME_LEN];
+    tl_eval_counts_t counts;
+} tl_eval_variant_t;
+
+/* What one log contributed. */
+typedef struct {
+    char log_path[512];
+    char gt_path[512];
+    uint32_t frames;            /* frames replayed */
+    uint32_t gt_frames;         /* frames that had ground-truth points */
+    uint32_t window;            /* window edge of the config (boundary threshold) */
+    uint64_t gt_rows;           /* rows in the ground-truth file */
+    uint64_t extra_rows;        /* rows of further labellers at already-labelled points */
+    tl_eval_counts_t counts;
+    tl_eval_boundary_t boundary;
+    uint64_t stereo[3][3];      /* [person][range label]: row/col 0 = U / no range */
+    uint32_t n_pairs;
+    tl_eval_pair_t pairs[TL_EVAL_MAX_PAIRS];
+    uint32_t n_variants;        /* 0 without --ablation */
+    tl_eval_variant_t variants[TL_EVAL_MAX_VARIANTS];
+    /* Per replayed frame (arrays of `frames`, malloc'd): the model count
+     * after the step and the usable/correct points of that frame. */
+    uint16_t *series_models;
+    uint32_t *series_usable;
+    uint32_t *series_correct;
+} tl_eval_log_t;
+
+/* A frame kept for the report: the image and the window classes. */
+typedef struct {
+    uint32_t log, frame;
+    uint32_t width, height;     /* native image size */
+    uint8_t *rgb;               /* width * height * 3, packed */
+    uint16_t window, win_cols, win_rows, win_top;
+    uint8_t *cls;               /* win_cols * win_rows tl_class_t values */
+} tl_eval_snapshot_t;
+
+/* A whole run: several logs, their points, and frames for the report. */
+typedef struct {
+    uint32_t n_logs, cap_logs;
+    tl_eval_log_t *logs;
+    size_t n_points, cap_points;
+    tl_eval_point_t *points;
+    uint32_t n_snapshots;
+    tl_eval_snapshot_t snapshots[TL_EVAL_MAX_SNAPSHOTS];
+    int ablation;               /* variants were run */
+    int merged;                 /* built by --merge from results files (no points, no frames) */
+} tl_eval_run_t;
+
+void tl_eval_run_init(tl_eval_run_t *run);
+void tl_eval_run_free(tl_eval_run_t *run);
+/* Append an empty log (zeroed, series arrays of `frames` elements); returns
+ * it or NULL when out of memory. */
+tl_eval_log_t *tl_eval_run_add_log(tl_eval_run_t *run, uint32_t frames);
+/* Resize a log's series to `frames` (new entries zero). 0 or -1 (memory). */
+int tl_eval_log_resize_series(tl_eval_log_t *lg, uint32_t frames);
+/* Append a point (copied). 0 or -1 (memory). */
+int tl_eval_run_add_point(tl_eval_run_t *run, const tl_eval_point_t *p);
+/* Keep a snapshot (copies the image and the classes). 0, 1 when the run
+ * has no room left (nothing kept), -1 when out of memory. */
+int tl_eval_run_add_snapshot(tl_eval_run_t *run, uint32_t log, uint32_t frame,
+                             const tl_image_t *img, const tl_output_t *out);
+
+/* Add one evaluated point's outcome into lg's counts, boundary split,
+ * stereo matrix and series. */
+void tl_eval_log_add_point(tl_eval_log_t *lg, const tl_eval_point_t *p);
+/* Record a labeller pair observation (a, b names; la, lb labels). Pairs
+ * beyond TL_EVAL_MAX_PAIRS are dropped; returns -1 then, else 0. */
+int tl_eval_log_add_pair(tl_eval_log_t *lg, const char *a, uint8_t la, const char *b,
+                         uint8_t lb);
+
+/* Cumulative figures over all logs of a run. Variants are summed by name
+ * (in the order of first appearance); pairs by labeller names. */
+typedef struct {
+    uint32_t logs, frames, gt_frames;
+    uint64_t gt_rows, extra_rows;
+    tl_eval_counts_t counts;
+    tl_eval_boundary_t boundary;
+    uint64_t stereo[3][3];
+    uint32_t n_pairs;
+    tl_eval_pair_t pairs[TL_EVAL_MAX_PAIRS];
+    uint32_t n_variants;
+    tl_eval_variant_t variants[TL_EVAL_MAX_VARIANTS];
+} tl_eval_total_t;
+void tl_eval_total(const tl_eval_run_t *run, tl_eval_total_t *t);
+
+/* Stereo against the person: points where both said G or O. */
+/* stereo is the [3][3] matrix as 9 values, row-major. */
+void tl_eval_stereo_agreement(const uint64_t *stereo, uint64_t *n, uint64_t *agree);
+
+/* ------------------------------------------------------------------------ */
+/* Evaluating a log (eval_run.c)                                            */
+/* ------------------------------------------------------------------------ */
+
+typedef struct {
+    /* A config file (travlearn/config_file.h) applied on top of the log's
+     * config, or NULL for the log's config as recorded. */
+    const char *config_path;
+    int ablation;               /* also replay the ablation variants */
+    uint32_t snapshots;         /* frames of this log to keep for the report */
+} tl_eval_opts_t;
+
+/* Evaluate one log against its ground truth and append the result (a log,
+ * its points, snapshots) to run. The ground truth is checked against the
+ * log (frame in range, pixel inside the image) and errors name the file
+ * and line. Of several rows at one pixel the first in the file is the one
+ * scored; the others (other labellers) go to the labeller agreement only.
+ * Returns 0, or a negative code with msg filled; on error run is as it was.
+ */
+int tl_eval_add_log(tl_eval_run_t *run, const char *log_path, const char *gt_path,
+                    const tl_eval_opts_t *opts, char *msg, size_t msg_len);
+
+/* The ablation variants, applied to a base config. Returns the number of
+ * variants (at most TL_EVAL_MAX_VARIANTS); variant 0 is the base itself. */
+uint32_t tl_eval_ablation_variants(const tl_config_t *base, tl_config_t *cfgs,
+                                   char names[][TL_EVAL_NAME_LEN], uint32_t max);
+
+/* ------------------------------------------------------------------------ */
+/* Output                                                                   */
+/* ------------------------------------------------------------------------ */
+
+/* The paper's tables as text: per log and cumulative, the error
+ * distribution, boundary split, stereo and labeller agreement, ablation. */
+void tl_eval_print_tables(FILE *fp, const tl_eval_run_t *run);
+
+/* Per-point CSV: frame,x,y,label,labeler (the ground-truth fields), then
+ * system,model,distance,outcome,boundary_px,range_label,log. Returns 0 or
+ * -1 with msg filled. */
+int tl_eval_write_points_csv(const char *path, const tl_eval_run_t *run, char *msg,
+                             size_t msg_len);
+
+/* Machine-readable results (JSON, format TL_EVAL_JSON_FORMAT): every log's
+ * integer counts and series, and the derived figures for convenience. */
+int tl_eval_write_json(const char *path, const tl_eval_run_t *run, char *msg, size_t msg_len);
+int tl_eval_write_json_fp(FILE *fp, const tl_eval_run_t *run);
+/* Read a results file and append its logs to run (run->merged is set).
+ * Only the integer counts are read; derived figures are recomputed.
+ * Errors name the file, line and what is wrong. */
+int tl_eval_read_json(const char *path, tl_eval_run_t *run, char *msg, size_t msg_len);
+
+/* One self-contained HTML file (inline SVG, images as data: URIs, no
+ * network). Returns 0 or -1 with msg filled. */
+int tl_report_html_write(const char *path, const tl_eval_run_t *run, char *msg, size_t msg_len);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* TRAVLEARN_TOOLS_EVAL_H */
