@@ -1,0 +1,279 @@
+/* travlearn sim: render a scenario into a log (and ground truth). */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "commands.h"
+#include "progress.h"
+#include "sim_args.h"
+#include "sim_world.h"
+#include "travlearn/log.h"
+#include "travlearn/port.h"
+
+static void usage(FILE *out)
+{
+    size_t i;
+    fprintf(out,
+            "usage: travlearn sim --scenario NAME --seed N [--frames K] [--size WxH]\n"
+            "                     --out LOG.mcap [--gt GT.csv] [--gt-points N] [--gt-noise RATE]\n"
+            "                     [--png-dir DIR]\n"
+            "       travlearn sim --list\n"
+            "\n"
+            "Drive a simulated vehicle along a scenario's route and record every frame\n"
+            "(camera image, labelled stereo points, GPS/INS pose, bumper events and the\n"
+            "bumper CAN frame) into LOG.mcap. The same arguments give the same bytes.\n"
+            "\n"
+            "  --scenario NAME   a scenario (--list names them)\n"
+            "  --seed N          world seed (0..2^64-1): trees, bushes, light, noise\n"
+            "  --frames K        frames at 10 Hz (default: the whole route)\n"
+            "  --size WxH        image size (default %ux%u, at most %ux%u)\n"
+            "  --out LOG.mcap    the log to write\n"
+            "  --gt GT.csv       ground truth: random pixels per frame labelled G/O/U\n"
+            "                    from the scene (CSV frame,x,y,label,labeler)\n"
+            "  --gt-points N     pixels per frame (default %u)\n"
+            "  --gt-noise RATE   share of labels replaced by another (human disagreement)\n"
+            "  --png-dir DIR     also write DIR/frame_NNNNN.png and DIR/truth_NNNNN.png\n"
+            "                    (truth: green G, red O, dark U; stereo points as dots)\n"
+            "\n"
+            "scenarios:\n",
+            TL_SIM_DEFAULT_WIDTH, TL_SIM_DEFAULT_HEIGHT, TL_MAX_IMAGE_W, TL_MAX_IMAGE_H,
+            TL_SIM_DEFAULT_GT_POINTS);
+    for (i = 0; i < tl_sim_scenario_count(); i++) {
+        fprintf(out, "  %-10s %s\n", tl_sim_scenario_name(i), tl_sim_scenario_summary(i));
+    }
+    fprintf(out, "\nexit: 0 done, 1 failed, 2 usage\n");
+}
+
+/* The truth picture: the image dimmed and tinted by truth label, with the
+ * labelled stereo points as dots (cyan ground, magenta obstacle). */
+static void truth_picture(const tl_sim_frame_t *f, uint8_t *rgb)
+{
+    size_t i, n = (size_t)f->width * f->height;
+    for (i = 0; i < n; i++) {
+        uint32_t g = ((uint32_t)f->rgb[3 * i] + f->rgb[3 * i + 1] + f->rgb[3 * i + 2]) / 6u;
+        uint8_t t = f->truth[i];
+        rgb[3 * i] = (uint8_t)(t == TL_SIM_TRUTH_OBSTACLE ? 128u + g : g / 2u);
+        rgb[3 * i + 1] = (uint8_t)(t == TL_SIM_TRUTH_GROUND ? 96u + g : g / 2u);
+        rgb[3 * i + 2] = (uint8_t)(g / 2u);
+    }
+    for (i = 0; i < f->n_points; i++) {
+        size_t p = (size_t)f->points[i].v * f->width + f->points[i].u;
+        int obst = f->points[i].label == TL_LABEL_OBSTACLE;
+        rgb[3 * p] = obst ? 255u : 0u;
+        rgb[3 * p + 1] = obst ? 0u : 255u;
+        rgb[3 * p + 2] = 255u;
+    }
+}
+
+static int write_pngs(const char *dir, const tl_sim_frame_t *f, uint8_t *scratch)
+{
+    char path[4096], msg[512];
+    tl_img_t img;
+    int rc;
+    memset(&img, 0, sizeof(img));
+    img.width = f->width;
+    img.height = f->height;
+    img.channels = 3;
+    img.depth_bytes = 1;
+    img.stride = (uint32_t)f->width * 3u;
+    img.data = f->rgb;
+    (void)snprintf(path, sizeof(path), "%s/frame_%05lu.png", dir, (unsigned long)f->index);
+    rc = tl_img_write_png(path, &img, msg, sizeof(msg));
+    if (rc == TL_OK) {
+        truth_picture(f, scratch);
+        img.data = scratch;
+        (void)snprintf(path, sizeof(path), "%s/truth_%05lu.png", dir, (unsigned long)f->index);
+        rc = tl_img_write_png(path, &img, msg, sizeof(msg));
+    }
+    if (rc != TL_OK) {
+        fprintf(stderr, "travlearn sim: %s\n", msg);
+    }
+    return rc;
+}
+
+int tl_cmd_sim(int argc, char **argv)
+{
+    tl_sim_args_t a;
+    tl_sim_world_t *w = NULL;
+    tl_sim_frame_t f;
+    tl_log_writer_t *lw = NULL;
+    tl_gt_point_t *gt = NULL;
+    FILE *gt_file = NULL;
+    char *gt_tmp = NULL;
+    uint8_t *pic = NULL;
+    tl_progress_t prog;
+    char msg[1024], source[256];
+    uint32_t frames, k;
+    uint64_t n_points = 0, n_bumps = 0;
+    size_t n_gt = 0;
+    int rc, status = TL_EXIT_FAIL;
+
+    memset(&f, 0, sizeof(f));
+    if (tl_sim_args_parse(argc, argv, &a, msg, sizeof(msg)) != TL_OK) {
+        fprintf(stderr, "travlearn sim: %s\n", msg);
+        fprintf(stderr, "(travlearn sim --help for usage)\n");
+        return TL_EXIT_USAGE;
+    }
+    if (a.help) {
+        usage(stdout);
+        return TL_EXIT_OK;
+    }
+    if (a.list) {
+        size_t i;
+        for (i = 0; i < tl_sim_scenario_count(); i++) {
+            printf("%-10s %s\n", tl_sim_scenario_name(i), tl_sim_scenario_summary(i));
+        }
+        return TL_EXIT_OK;
+    }
+    rc = tl_sim_world_create(&w, a.scenario, a.seed, a.width, a.height, msg, sizeof(msg));
+    if (rc != TL_OK) {
+        fprintf(stderr, "travlearn sim: %s\n", msg);
+        return rc == TL_ERR_INPUT || rc == TL_ERR_IMAGE_CAPACITY || rc == TL_ERR_IMAGE_SIZE
+                   ? TL_EXIT_USAGE
+                   : TL_EXIT_FAIL;
+    }
+    frames = a.frames > 0u ? a.frames : tl_sim_world_route_frames(w);
+    if (tl_sim_frame_alloc(w, &f, msg, sizeof(msg)) != TL_OK) {
+        fprintf(stderr, "travlearn sim: %s\n", msg);
+        goto done;
+    }
+    if (a.gt != NULL) {
+        /* Streamed to GT.csv.tmp and renamed at the end: a bad path fails
+         * at once, and a failed run never leaves a GT.csv. */
+        size_t len = strlen(a.gt);
+        gt = (tl_gt_point_t *)malloc((a.gt_points > 0u ? a.gt_points : 1u) * sizeof(*gt));
+        gt_tmp = (char *)malloc(len + 5u);
+        if (gt == NULL || gt_tmp == NULL) {
+            fprintf(stderr, "travlearn sim: out of memory\n");
+            goto done;
+        }
+        memcpy(gt_tmp, a.gt, len);
+        memcpy(gt_tmp + len, ".tmp", 5u);
+        gt_file = fopen(gt_tmp, "wb");
+        if (gt_file == NULL) {
+            fprintf(stderr, "travlearn sim: %s: cannot create: %s\n", gt_tmp, strerror(errno));
+            goto done;
+        }
+        if (tl_gt_write_header(gt_file) != TL_OK) {
+            fprintf(stderr, "travlearn sim: %s: write failed: %s\n", gt_tmp, strerror(errno));
+            goto done;
+        }
+    }
+    if (a.png_dir != NULL) {
+        pic = (uint8_t *)malloc((size_t)a.width * a.height * 3u);
+        if (pic == NULL) {
+            fprintf(stderr, "travlearn sim: out of memory\n");
+            goto done;
+        }
+    }
+    if (a.out != NULL) {
+        tl_log_meta_t meta;
+        tl_log_writer_opts_t opts;
+        (void)snprintf(source, sizeof(source), "sim scenario=%s seed=%llu size=%lux%lu frames=%lu",
+                       a.scenario, (unsigned long long)a.seed, (unsigned long)a.width,
+                       (unsigned long)a.height, (unsigned long)frames);
+        meta.source = source;
+        memset(&opts, 0, sizeof(opts));
+        rc = tl_log_writer_open(&lw, a.out, tl_sim_world_config(w), &meta, &opts);
+        if (rc != TL_OK) {
+            fprintf(stderr, "travlearn sim: %s\n", tl_log_writer_error(lw));
+            goto done;
+        }
+    }
+
+    tl_progress_begin(&prog, "sim", frames, 1);
+    for (k = 0; k < frames; k++) {
+        tl_frame_t in;
+        tl_can_frame_t can;
+        rc = tl_sim_render(w, k, &f);
+        if (rc != TL_OK) {
+            tl_progress_end(&prog);
+            fprintf(stderr, "travlearn sim: frame %lu: %s\n", (unsigned long)k, tl_strerror(rc));
+            goto done;
+        }
+        n_points += f.n_points;
+        n_bumps += f.n_bumps;
+        if (lw != NULL) {
+            tl_sim_frame_input(&f, &in);
+            tl_sim_bumper_can(&f, &can);
+            rc = tl_log_write_frame(lw, &in, &can, 1, NULL);
+            if (rc != TL_OK) {
+                tl_progress_end(&prog);
+                fprintf(stderr, "travlearn sim: %s: frame %lu: %s\n", a.out, (unsigned long)k,
+                        tl_log_writer_error(lw));
+                goto done;
+            }
+        }
+        if (gt_file != NULL) {
+            uint32_t i;
+            rc = tl_sim_gt_points(w, &f, a.gt_points, a.gt_noise_ppm, gt);
+            for (i = 0; rc == TL_OK && i < a.gt_points; i++) {
+                rc = tl_gt_write_point(gt_file, &gt[i]);
+            }
+            if (rc != TL_OK) {
+                tl_progress_end(&prog);
+                fprintf(stderr, "travlearn sim: %s: frame %lu: %s\n", gt_tmp, (unsigned long)k,
+                        rc == TL_ERR_IO ? strerror(errno) : tl_strerror(rc));
+                goto done;
+            }
+            n_gt += a.gt_points;
+        }
+        if (pic != NULL && write_pngs(a.png_dir, &f, pic) != TL_OK) {
+            tl_progress_end(&prog);
+            goto done;
+        }
+        tl_progress_update(&prog, (uint64_t)k + 1u);
+    }
+    tl_progress_end(&prog);
+    if (lw != NULL) {
+        rc = tl_log_writer_finish(lw);
+        if (rc != TL_OK) {
+            fprintf(stderr, "travlearn sim: %s: %s\n", a.out, tl_log_writer_error(lw));
+            goto done;
+        }
+    }
+    if (gt_file != NULL) {
+        int bad = fflush(gt_file) != 0 || ferror(gt_file);
+        bad = fclose(gt_file) != 0 || bad;
+        gt_file = NULL;
+        if (bad || rename(gt_tmp, a.gt) != 0) {
+            fprintf(stderr, "travlearn sim: %s: %s\n", bad ? gt_tmp : a.gt, strerror(errno));
+            goto done;
+        }
+    }
+    printf("sim: %s seed %llu: %lu frames %lux%lu, %llu stereo points, %llu bump events\n",
+           a.scenario, (unsigned long long)a.seed, (unsigned long)frames, (unsigned long)a.width,
+           (unsigned long)a.height, (unsigned long long)n_points, (unsigned long long)n_bumps);
+    if (a.out != NULL) {
+        printf("log: %s\n", a.out);
+    }
+    if (a.gt != NULL) {
+        printf("ground truth: %s (%lu points)\n", a.gt, (unsigned long)n_gt);
+    }
+    if (a.png_dir != NULL) {
+        printf("pictures: %s\n", a.png_dir);
+    }
+    status = TL_EXIT_OK;
+done:
+    if (lw != NULL) {
+        if (status == TL_EXIT_OK) {
+            (void)tl_log_writer_close(lw);
+        } else {
+            /* Leave a truncated log rather than one that looks complete. */
+            tl_log_writer_abandon(lw);
+        }
+    }
+    if (gt_file != NULL) {
+        fclose(gt_file);
+    }
+    if (status != TL_EXIT_OK && gt_tmp != NULL) {
+        (void)remove(gt_tmp);
+    }
+    free(gt_tmp);
+    free(gt);
+    free(pic);
+    tl_sim_frame_free(&f);
+    tl_sim_world_free(w);
+    return status;
+}
