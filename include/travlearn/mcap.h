@@ -66,14 +66,29 @@
  *                      Fatal: further calls return the same code.
  * END and TRUNCATED are sticky too.
  *
- * After damage in SKIP mode the reader resynchronises: when the summary is
- * present and its CRC verifies, its ChunkIndex records give the next chunk;
- * otherwise it trusts the damaged record's length when the next record
- * there is plausible, else scans forward for the next chunk whose CRC
- * verifies. The data section CRC (DataEnd) and summary CRC (Footer) are
- * checked too, so any damaged byte of a complete file is reported.
+ * After damage in SKIP mode the reader resynchronises. When the summary is
+ * present and its CRC verifies, it lists where chunks, message indexes,
+ * attachments, metadata, DataEnd and the footer start: those are the
+ * resume points, and they also expose damage no CRC covers (a changed
+ * opcode or length) - so in a complete file every damaged chunk is
+ * reported at its own offset. Without a usable summary (a cut file) it
+ * prefers a chunk whose CRC verifies found within the damaged record's
+ * extent, then the record after it (visited if it is a chunk, so that its
+ * own damage is reported), then scans on for the next sound chunk. The
+ * skipped bytes are [error_offset, resume_offset). A record that runs past
+ * the end of a cut file is the truncation point unless a sound chunk
+ * follows (then it was damage). The data section CRC (DataEnd), the
+ * summary CRC (Footer), attachment CRCs and MessageIndex entries (against
+ * the chunk before them) are checked too, so any damaged byte of a
+ * complete file is reported. A record that only looks like another type
+ * but holds a sound chunk (damaged opcode) is reported as a damaged chunk.
  * Arbitrary input never makes the reader crash, loop or read out of
  * bounds; allocations are capped by max_record_bytes and the file size.
+ *
+ * Checks beyond the spec (all hold for files of conforming writers): a
+ * chunk's message_start/end_time equal its messages' min/max log_time; a
+ * chunk holds only Schema, Channel, Message and unknown (>= 0x10) records;
+ * a Schema with id 0 is ignored (spec) and not yielded.
  *
  * Pointers in a record (strings, bytes, maps) point into the reader's
  * buffer (or the caller's memory buffer) and stay valid until the next call
@@ -406,6 +421,11 @@ int tl_mcap_reader_next(tl_mcap_reader_t *r, tl_mcap_record_t *rec);
 int tl_mcap_reader_error_code(const tl_mcap_reader_t *r);
 uint64_t tl_mcap_reader_error_offset(const tl_mcap_reader_t *r);
 const char *tl_mcap_reader_errmsg(const tl_mcap_reader_t *r);
+/* After TL_MCAP_SKIPPED: where reading goes on. The bytes in
+ * [error_offset, resume_offset) were skipped as damaged: in a file
+ * without a usable summary a damaged chunk whose opcode was destroyed
+ * cannot be named, but it lies in such a range. */
+uint64_t tl_mcap_reader_resume_offset(const tl_mcap_reader_t *r);
 
 /* Counters of what next() has done so far. */
 typedef struct {
@@ -432,6 +452,7 @@ typedef struct {
     uint32_t n_chunk_indexes, n_attachment_indexes, n_metadata_indexes;
     uint64_t chunks_start_time;  /* min/max over ChunkIndex message times */
     uint64_t chunks_end_time;    /* (0 if no chunk index) */
+    const char *problem;         /* why has_footer or summary_ok is 0, or "" */
 } tl_mcap_summary_t;
 
 /* TL_MCAP_OK; TL_MCAP_ERR_TRUNCATED if there is no valid footer, or
