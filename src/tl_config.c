@@ -23,10 +23,15 @@ void tl_config_default(tl_config_t *cfg)
     cfg->min_points = 73;           /* ceil(1.96^2 * 0.95 * 0.05 / 0.05^2) */
     cfg->purity_permille = 950;
     cfg->merge_distance = 157286;   /* 0.15 */
-    cfg->match_distance = 209715;   /* 0.20 */
+    /* 1.0: a window takes the nearest model unless it is clearly unlike
+     * every model (two histograms that share no bin are 2.0 apart). On the
+     * simulator's four scenarios, thresholds from 0.2 to 4 traded unknown
+     * windows for ground/obstacle errors, and agreement rose up to about
+     * 1.0, then flattened (see README, "Tuning"). */
+    cfg->match_distance = 1048576;
     cfg->obstacle_ratio_q16 = 32768; /* 0.5 */
     cfg->window = 16;
-    cfg->horizon_margin_px = 16;
+    cfg->horizon_margin_px = 32;
     cfg->remove_singletons = 0;
 
     cfg->w_color = 256;
@@ -86,8 +91,8 @@ int tl_config_check(const tl_config_t *cfg, const char **field)
              "obstacle_ratio_q16");
     TL_CHECK(tl_in(cfg->window, TL_MIN_WINDOW, TL_MAX_WINDOW), "window");
     TL_CHECK(cfg->window <= cfg->image_width && cfg->window <= cfg->image_height, "window");
-    TL_CHECK(tl_in(cfg->horizon_margin_px, -(int32_t)cfg->image_height, cfg->image_height),
-             "horizon_margin_px");
+    /* A margin beyond the image just means all of it. */
+    TL_CHECK(tl_in(cfg->horizon_margin_px, -TL_MAX_IMAGE_H, TL_MAX_IMAGE_H), "horizon_margin_px");
     TL_CHECK(cfg->remove_singletons <= 1u, "remove_singletons");
     TL_CHECK(cfg->reserved0 == 0u, "reserved0");
     TL_CHECK(cfg->w_color <= 256u, "w_color");

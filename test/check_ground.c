@@ -9,11 +9,12 @@ START_TEST(test_window_grid_from_horizon)
     tl_state_t *st;
     tl_config_default(&cfg);
     /* 320 x 240, fy 160, pitch 10 deg: horizon at 120 - 160 tan(10) = 91.8,
-     * margin 16 -> rows from 76 down: (240 - 76) / 16 = 10 rows */
+     * so row 92 is the first to see the ground; margin 32 -> rows from 60
+     * down: (240 - 60) / 16 = 11 rows, the top one at 240 - 176 = 64 */
     st = tl_check_state(&cfg);
     ck_assert_uint_eq(st->win_cols, 20);
-    ck_assert_uint_eq(st->win_rows, 10);
-    ck_assert_uint_eq(st->win_top, 80);
+    ck_assert_uint_eq(st->win_rows, 11);
+    ck_assert_uint_eq(st->win_top, 64);
     free(st);
     cfg.horizon_margin_px = 200; /* the whole image */
     st = tl_check_state(&cfg);
