@@ -80,20 +80,7 @@ jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=Release -DTL_WERROR=ON -DBUILD_TESTING=ON
 cmake --build "$root/build" --parallel "$jobs"
 
-# The demo, once `travlearn demo` exists.
-tool=$root/build/travlearn
-commands=""
-if [ -x "$tool" ]; then
-    commands=$("$tool" help 2>&1 || true)
-fi
-if printf '%s\n' "$commands" | grep -qw demo; then
-    echo "setup: running ./build/travlearn demo"
-    if [ -z "${DISPLAY:-}" ] && command -v xvfb-run >/dev/null 2>&1; then
-        xvfb-run -a "$tool" demo    # no display: give any window a virtual one
-    else
-        "$tool" demo
-    fi
-else
-    echo "setup: the demo is not available yet (no 'travlearn demo' subcommand)"
-fi
+# The demo: simulate a run, replay it, print what was learned, evaluate it.
+echo "setup: running ./build/travlearn demo --dir build/demo"
+"$root/build/travlearn" demo --dir "$root/build/demo"
 echo "setup: done. Run the tests with ./scripts/test.sh"

@@ -98,6 +98,9 @@ int tl_cmd_sim(int argc, char **argv)
     tl_sim_world_t *w = NULL;
     tl_sim_frame_t f;
     tl_log_writer_t *lw = NULL;
+    tl_state_t *core = NULL;
+    tl_output_t *core_out = NULL;
+    tl_step_digest_t digest;
     tl_gt_point_t *gt = NULL;
     FILE *gt_file = NULL;
     char *gt_tmp = NULL;
@@ -180,6 +183,20 @@ int tl_cmd_sim(int argc, char **argv)
             fprintf(stderr, "travlearn sim: %s\n", tl_log_writer_error(lw));
             goto done;
         }
+        /* Step a core as the vehicle would, so the log carries the digests
+         * of every step and `replay --verify` can check them. */
+        core = (tl_state_t *)malloc(sizeof(*core));
+        core_out = (tl_output_t *)malloc(sizeof(*core_out));
+        if (core == NULL || core_out == NULL) {
+            fprintf(stderr, "travlearn sim: out of memory\n");
+            rc = TL_ERR_NOMEM;
+            goto done;
+        }
+        rc = tl_init(core, tl_sim_world_config(w));
+        if (rc != TL_OK) {
+            fprintf(stderr, "travlearn sim: core: %s\n", tl_strerror(rc));
+            goto done;
+        }
     }
 
     tl_progress_begin(&prog, "sim", frames, 1);
@@ -197,7 +214,17 @@ int tl_cmd_sim(int argc, char **argv)
         if (lw != NULL) {
             tl_sim_frame_input(&f, &in);
             tl_sim_bumper_can(&f, &can);
-            rc = tl_log_write_frame(lw, &in, &can, 1, NULL);
+            rc = tl_step(core, &in, core_out);
+            if (rc != TL_OK) {
+                tl_progress_end(&prog);
+                fprintf(stderr, "travlearn sim: frame %lu: core: %s\n", (unsigned long)k,
+                        tl_strerror(rc));
+                goto done;
+            }
+            digest.output_digest = tl_output_digest(core_out);
+            digest.state_digest = tl_state_digest(core);
+            digest.n_models = tl_model_count(core);
+            rc = tl_log_write_frame(lw, &in, &can, 1, &digest);
             if (rc != TL_OK) {
                 tl_progress_end(&prog);
                 fprintf(stderr, "travlearn sim: %s: frame %lu: %s\n", a.out, (unsigned long)k,
@@ -273,6 +300,8 @@ done:
     free(gt_tmp);
     free(gt);
     free(pic);
+    free(core);
+    free(core_out);
     tl_sim_frame_free(&f);
     tl_sim_world_free(w);
     return status;

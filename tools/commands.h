@@ -19,6 +19,7 @@ int tl_cmd_replay(int argc, char **argv);
 int tl_cmd_info(int argc, char **argv);
 int tl_cmd_sim(int argc, char **argv);
 int tl_cmd_bench(int argc, char **argv);
+int tl_cmd_demo(int argc, char **argv);
 int tl_cmd_label(int argc, char **argv);
 int tl_cmd_eval(int argc, char **argv);
 int tl_cmd_import(int argc, char **argv);

@@ -13,6 +13,7 @@ typedef struct {
 
 /* One line per subcommand, in the order `travlearn help` lists them. */
 static const tl_command_t commands[] = {
+    {"demo", "simulate a run, replay it, print what was learned and evaluate it", tl_cmd_demo},
     {"replay", "feed a log through a fresh core; print, verify or write its outputs", tl_cmd_replay},
     {"info", "describe a log: frames, time span, channels, capacities, config", tl_cmd_info},
     {"sim", "simulate a LAGR-like scenario into a log (and ground truth)", tl_cmd_sim},
