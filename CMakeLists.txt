@@ -6,7 +6,8 @@ project(travlearn VERSION 0.1.0 LANGUAGES C)
 # Options --------------------------------------------------------------------
 option(TL_WERROR "Treat warnings as errors" OFF)
 option(TL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(TL_BUILD_PORT "Build the port layer and tools (needs OpenCV)" ON)
+option(TL_BUILD_PORT "Build the port layer and tools" ON)
+option(TL_WITH_OPENCV "Image I/O and the labelling window through OpenCV (OFF: those fail with a message; logs, replay, sim and eval still work)" ON)
 option(TL_DETERMINISM_ONLY
   "Build only the core, the test scenario and tl_determinism (the determinism matrix sub-builds)" OFF)
 set(TL_CAPACITY_DEFINITIONS "" CACHE STRING
@@ -16,7 +17,7 @@ include(CTest)   # provides BUILD_TESTING
 if(TL_DETERMINISM_ONLY)
   set(TL_BUILD_PORT OFF)
 endif()
-if(TL_BUILD_PORT)
+if(TL_BUILD_PORT AND TL_WITH_OPENCV)
   enable_language(CXX)
 endif()
 

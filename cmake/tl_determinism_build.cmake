@@ -38,9 +38,18 @@ foreach(input test/determinism_main.c src)
   endif()
 endforeach()
 
-set(args
-  -DTL_DETERMINISM_ONLY=ON -DTL_BUILD_PORT=OFF -DBUILD_TESTING=ON
-  -DCMAKE_BUILD_TYPE=Release "-DCMAKE_C_FLAGS_RELEASE=${TL_OPT}")
+if(TL_REPLAY)
+  # The golden replay instead: the real `travlearn` tool, built for the
+  # target without OpenCV (it needs none to replay), runs
+  # test/golden_replay.sh under the emulator.
+  set(args
+    -DTL_DETERMINISM_ONLY=OFF -DTL_BUILD_PORT=ON -DTL_WITH_OPENCV=OFF -DBUILD_TESTING=OFF
+    -DCMAKE_BUILD_TYPE=Release "-DCMAKE_C_FLAGS_RELEASE=${TL_OPT}")
+else()
+  set(args
+    -DTL_DETERMINISM_ONLY=ON -DTL_BUILD_PORT=OFF -DBUILD_TESTING=ON
+    -DCMAKE_BUILD_TYPE=Release "-DCMAKE_C_FLAGS_RELEASE=${TL_OPT}")
+endif()
 if(TL_WERROR)
   list(APPEND args -DTL_WERROR=ON)
 else()
@@ -88,6 +97,23 @@ else()
   message(FATAL_ERROR "tl_determinism_build.cmake: set TL_CC or TL_TOOLCHAIN")
 endif()
 
+if(TL_REPLAY)
+  if(NOT TL_TOOLCHAIN)
+    message(FATAL_ERROR "TL_REPLAY needs TL_TOOLCHAIN")
+  endif()
+  tl_run("configure" ${CMAKE_COMMAND} -S ${TL_SOURCE_DIR} -B ${TL_SUB_DIR} ${args})
+  tl_run("build" ${CMAKE_COMMAND} --build ${TL_SUB_DIR} --parallel 2 --target travlearn)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env "TL_TOOL=${TL_SUB_DIR}/travlearn"
+      "TL_EMULATOR=${qemu_path} -L /usr/${triple}" "TL_SOURCE_DIR=${TL_SOURCE_DIR}"
+      bash ${TL_SOURCE_DIR}/test/golden_replay.sh
+    RESULT_VARIABLE rc)
+  if(rc EQUAL 77)
+    tl_skip("golden_replay.sh skipped (see above)")
+  elseif(NOT rc EQUAL 0)
+    message(FATAL_ERROR "golden replay under ${qemu} failed (${rc})")
+  endif()
+  return()
+endif()
 tl_run("configure" ${CMAKE_COMMAND} -S ${TL_SOURCE_DIR} -B ${TL_SUB_DIR} ${args})
 tl_run("build" ${CMAKE_COMMAND} --build ${TL_SUB_DIR} --parallel 2)
 if(NOT EXISTS ${TL_SUB_DIR}/CTestTestfile.cmake)

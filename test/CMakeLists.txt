@@ -229,3 +229,13 @@ foreach(arch IN ITEMS aarch64 armhf riscv64)
   set_tests_properties(determinism_${arch} PROPERTIES
     LABELS cross TIMEOUT 900 SKIP_REGULAR_EXPRESSION "TL_MATRIX_SKIP:")
 endforeach()
+# The golden log replayed and verified by `travlearn replay --verify` built
+# for aarch64, under qemu-user.
+add_test(NAME golden_replay_aarch64
+  COMMAND ${CMAKE_COMMAND} ${TL_MATRIX_ARGS} -DTL_REPLAY=ON
+    -DTL_SUB_DIR=${PROJECT_BINARY_DIR}/determinism/replay-aarch64
+    -DTL_TOOLCHAIN=${PROJECT_SOURCE_DIR}/cmake/toolchain-aarch64.cmake
+    -DTL_OPT=-O2
+    -P ${PROJECT_SOURCE_DIR}/cmake/tl_determinism_build.cmake)
+set_tests_properties(golden_replay_aarch64 PROPERTIES
+  LABELS cross TIMEOUT 900 SKIP_REGULAR_EXPRESSION "TL_MATRIX_SKIP:")

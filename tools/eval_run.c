@@ -365,7 +365,7 @@ int tl_eval_add_log(tl_eval_run_t *run, const char *log_path, const char *gt_pat
         for (v = 0; v < n_var; v++) {
             tl_eval_variant_t *var = &lg->variants[lg->n_variants];
             memset(var, 0, sizeof *var);
-            snprintf(var->name, sizeof var->name, "%s", names[v]);
+            snprintf(var->name, sizeof var->name, "%.*s", (int)(sizeof var->name - 1), names[v]);
             if (same_weights(&cfgs[v], &base)) {
                 /* the same config as the evaluation above: same counts */
                 var->counts = lg->counts;
