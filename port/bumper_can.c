@@ -98,7 +98,7 @@ int tl_bumper_layout_parse(const char *spec, tl_bumper_layout_t *l, char *msg, s
         }
         eq = memchr(p, '=', (size_t)(end - p));
         if (eq == NULL) {
-            tl_import_msg(msg, msg_len, "bumper layout: '%.*s' is not key=value", (int)(end - p),
+            tl_msgf(msg, msg_len, "bumper layout: '%.*s' is not key=value", (int)(end - p),
                           p);
             return TL_ERR_INPUT;
         }
@@ -107,7 +107,7 @@ int tl_bumper_layout_parse(const char *spec, tl_bumper_layout_t *l, char *msg, s
         vlen = (size_t)(end - val);
         if (klen == 2 && memcmp(p, "id", 2) == 0) {
             if (tl_parse_uint(val, vlen, 0x1FFFFFFFu, &v) != TL_OK) {
-                tl_import_msg(msg, msg_len, "bumper layout: id '%.*s' is not a CAN id", (int)vlen,
+                tl_msgf(msg, msg_len, "bumper layout: id '%.*s' is not a CAN id", (int)vlen,
                               val);
                 return TL_ERR_INPUT;
             }
@@ -116,7 +116,7 @@ int tl_bumper_layout_parse(const char *spec, tl_bumper_layout_t *l, char *msg, s
         } else if (klen == 3 && (memcmp(p, "ext", 3) == 0 || memcmp(p, "dlc", 3) == 0)) {
             int is_ext = memcmp(p, "ext", 3) == 0;
             if (tl_parse_uint(val, vlen, is_ext ? 1u : 8u, &v) != TL_OK) {
-                tl_import_msg(msg, msg_len, "bumper layout: %s must be %s", is_ext ? "ext" : "dlc",
+                tl_msgf(msg, msg_len, "bumper layout: %s must be %s", is_ext ? "ext" : "dlc",
                               is_ext ? "0 or 1" : "0..8");
                 return TL_ERR_INPUT;
             }
@@ -130,7 +130,7 @@ int tl_bumper_layout_parse(const char *spec, tl_bumper_layout_t *l, char *msg, s
                    (klen == 6 && memcmp(p, "strict", 6) == 0)) {
             int is_edge = klen == 4;
             if (tl_parse_uint(val, vlen, 1u, &v) != TL_OK) {
-                tl_import_msg(msg, msg_len, "bumper layout: %s must be 0 or 1",
+                tl_msgf(msg, msg_len, "bumper layout: %s must be 0 or 1",
                               is_edge ? "edge" : "strict");
                 return TL_ERR_INPUT;
             }
@@ -156,14 +156,14 @@ int tl_bumper_layout_parse(const char *spec, tl_bumper_layout_t *l, char *msg, s
                     l->bit[k][s].byte = (uint8_t)(val[0] - '0');
                     l->bit[k][s].bit = (uint8_t)(val[2] - '0');
                 } else {
-                    tl_import_msg(msg, msg_len, "bumper layout: %s '%.*s' must be BYTE.BIT (0..7 "
+                    tl_msgf(msg, msg_len, "bumper layout: %s '%.*s' must be BYTE.BIT (0..7 "
                                   "each) or none", nm, (int)vlen, val);
                     return TL_ERR_INPUT;
                 }
             }
         }
         if (!done) {
-            tl_import_msg(msg, msg_len, "bumper layout: unknown key '%.*s' (id, ext, dlc, edge, "
+            tl_msgf(msg, msg_len, "bumper layout: unknown key '%.*s' (id, ext, dlc, edge, "
                           "strict, phys_left, phys_center, phys_right, ir_left, ir_center, "
                           "ir_right)",
                           (int)klen, p);
@@ -172,7 +172,7 @@ int tl_bumper_layout_parse(const char *spec, tl_bumper_layout_t *l, char *msg, s
         p = end;
     }
     if (!l->is_extended && l->id > 0x7FFu) {
-        tl_import_msg(msg, msg_len,
+        tl_msgf(msg, msg_len,
                       "bumper layout: id 0x%X needs ext=1 (standard ids end at 0x7FF)",
                       (unsigned)l->id);
         return TL_ERR_INPUT;
@@ -184,14 +184,14 @@ int tl_bumper_layout_parse(const char *spec, tl_bumper_layout_t *l, char *msg, s
             continue;
         }
         if (a->byte >= l->dlc) {
-            tl_import_msg(msg, msg_len, "bumper layout: %s is in byte %u but dlc is %u",
+            tl_msgf(msg, msg_len, "bumper layout: %s is in byte %u but dlc is %u",
                           tl_input_names[k / 3][k % 3], (unsigned)a->byte, (unsigned)l->dlc);
             return TL_ERR_INPUT;
         }
         for (j = 0; j < k; j++) {
             const tl_can_bit_t *b = &l->bit[j / 3][j % 3];
             if (b->used && b->byte == a->byte && b->bit == a->bit) {
-                tl_import_msg(msg, msg_len, "bumper layout: %s and %s share bit %u.%u",
+                tl_msgf(msg, msg_len, "bumper layout: %s and %s share bit %u.%u",
                               tl_input_names[j / 3][j % 3], tl_input_names[k / 3][k % 3],
                               (unsigned)a->byte, (unsigned)a->bit);
                 return TL_ERR_INPUT;
@@ -212,22 +212,22 @@ int tl_bumper_can_map(const tl_bumper_layout_t *l, tl_bumper_state_t *st,
     }
     *n_bumps = 0;
     if (f->is_error) {
-        tl_import_msg(msg, msg_len, "CAN error frame (class 0x%X) ignored", (unsigned)f->id);
+        tl_msgf(msg, msg_len, "CAN error frame (class 0x%X) ignored", (unsigned)f->id);
         return 1;
     }
     if (f->id != l->id || (f->is_extended != 0) != (l->is_extended != 0)) {
-        tl_import_msg(msg, msg_len, "CAN frame with unknown id 0x%X%s ignored (the bumper frame is "
+        tl_msgf(msg, msg_len, "CAN frame with unknown id 0x%X%s ignored (the bumper frame is "
                       "0x%X%s)", (unsigned)f->id, f->is_extended ? " (extended)" : "",
                       (unsigned)l->id, l->is_extended ? " (extended)" : "");
         return 1;
     }
     if (f->is_rtr) {
-        tl_import_msg(msg, msg_len, "remote request for the bumper frame 0x%X ignored",
+        tl_msgf(msg, msg_len, "remote request for the bumper frame 0x%X ignored",
                       (unsigned)f->id);
         return 1;
     }
     if (f->dlc != l->dlc) {
-        tl_import_msg(msg, msg_len,
+        tl_msgf(msg, msg_len,
                       "bumper CAN frame 0x%X has %u data bytes, the layout expects %u",
                       (unsigned)f->id, (unsigned)f->dlc, (unsigned)l->dlc);
         return TL_ERR_INPUT;
@@ -244,7 +244,7 @@ int tl_bumper_can_map(const tl_bumper_layout_t *l, tl_bumper_state_t *st,
         int i;
         for (i = 0; i < l->dlc && i < 8; i++) {
             if ((f->data[i] & (uint8_t)~used_mask[i]) != 0) {
-                tl_import_msg(msg, msg_len, "bumper CAN frame 0x%X sets bits that are no input "
+                tl_msgf(msg, msg_len, "bumper CAN frame 0x%X sets bits that are no input "
                               "(byte %d = 0x%02X): not the layout configured (strict=0 "
                               "allows other bits)", (unsigned)f->id, i,
                               (unsigned)f->data[i]);

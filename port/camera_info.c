@@ -117,9 +117,9 @@ static size_t tl_content_len(const char *p, size_t len)
 static int tl_yaml_error(tl_yaml_t *y, int line, const char *key, const char *what)
 {
     if (key != NULL && key[0] != '\0') {
-        tl_import_msg(y->msg, y->msg_len, "%s:%d: %s: %s", y->origin, line, key, what);
+        tl_msgf(y->msg, y->msg_len, "%s:%d: %s: %s", y->origin, line, key, what);
     } else {
-        tl_import_msg(y->msg, y->msg_len, "%s:%d: %s", y->origin, line, what);
+        tl_msgf(y->msg, y->msg_len, "%s:%d: %s", y->origin, line, what);
     }
     return TL_ERR_INPUT;
 }
@@ -568,21 +568,21 @@ static int tl_camera_info_interpret(tl_yaml_t *y, tl_camera_info_t *ci)
     memset(ci, 0, sizeof *ci);
     notes[0] = '\0';
     if ((e = tl_yaml_any(y, k_width)) == NULL) {
-        tl_import_msg(y->msg, y->msg_len, "%s: no image_width (or width) key", y->origin);
+        tl_msgf(y->msg, y->msg_len, "%s: no image_width (or width) key", y->origin);
         return TL_ERR_INPUT;
     }
     if ((rc = tl_yaml_uint(y, e, &ci->width)) != TL_OK) {
         return rc;
     }
     if ((e = tl_yaml_any(y, k_height)) == NULL) {
-        tl_import_msg(y->msg, y->msg_len, "%s: no image_height (or height) key", y->origin);
+        tl_msgf(y->msg, y->msg_len, "%s: no image_height (or height) key", y->origin);
         return TL_ERR_INPUT;
     }
     if ((rc = tl_yaml_uint(y, e, &ci->height)) != TL_OK) {
         return rc;
     }
     if (ci->width == 0 || ci->height == 0) {
-        tl_import_msg(y->msg, y->msg_len, "%s:%d: image size %ux%u is empty", y->origin, e->line,
+        tl_msgf(y->msg, y->msg_len, "%s:%d: image size %ux%u is empty", y->origin, e->line,
                       (unsigned)ci->width, (unsigned)ci->height);
         return TL_ERR_INPUT;
     }
@@ -605,7 +605,7 @@ static int tl_camera_info_interpret(tl_yaml_t *y, tl_camera_info_t *ci)
         }
     }
     if ((e = tl_yaml_any(y, k_k)) == NULL) {
-        tl_import_msg(y->msg, y->msg_len, "%s: no camera_matrix.data (or K / k) key", y->origin);
+        tl_msgf(y->msg, y->msg_len, "%s: no camera_matrix.data (or K / k) key", y->origin);
         return TL_ERR_INPUT;
     }
     if ((rc = tl_yaml_numbers(y, e, 9, k, 9, NULL)) != TL_OK) {
@@ -661,7 +661,7 @@ static int tl_camera_info_interpret(tl_yaml_t *y, tl_camera_info_t *ci)
                                    "using the camera matrix (K)", nl ? "; " : "", y->origin);
         }
     }
-    tl_import_msg(y->msg, y->msg_len, "%s", notes);
+    tl_msgf(y->msg, y->msg_len, "%s", notes);
     return TL_OK;
 }
 
@@ -674,7 +674,7 @@ int tl_camera_info_parse(const char *text, size_t len, const char *origin, tl_ca
         msg[0] = '\0';
     }
     if (text == NULL || ci == NULL) {
-        tl_import_msg(msg, msg_len, "camera_info: NULL argument");
+        tl_msgf(msg, msg_len, "camera_info: NULL argument");
         return TL_ERR_NULL;
     }
     memset(&y, 0, sizeof y);
@@ -683,7 +683,7 @@ int tl_camera_info_parse(const char *text, size_t len, const char *origin, tl_ca
     y.msg_len = msg_len;
     y.e = (tl_yaml_entry_t *)calloc(TL_YAML_MAX_ENTRIES, sizeof *y.e);
     if (y.e == NULL) {
-        tl_import_msg(msg, msg_len, "%s: out of memory", y.origin);
+        tl_msgf(msg, msg_len, "%s: out of memory", y.origin);
         return TL_ERR_NOMEM;
     }
     rc = tl_yaml_parse(&y, text, len);
@@ -712,7 +712,7 @@ int tl_camera_info_to_config(const tl_camera_info_t *ci, tl_config_t *cfg, char 
 {
     const double lim = 100000.0; /* pixels: what the config's milli-pixel fields allow */
     if (ci->width > TL_MAX_IMAGE_W || ci->height > TL_MAX_IMAGE_H) {
-        tl_import_msg(msg, msg_len,
+        tl_msgf(msg, msg_len,
                       "camera image size %ux%u is larger than this build's capacity %ux%u "
                       "(TL_MAX_IMAGE_W x TL_MAX_IMAGE_H)",
                       (unsigned)ci->width, (unsigned)ci->height, (unsigned)TL_MAX_IMAGE_W,
@@ -720,13 +720,13 @@ int tl_camera_info_to_config(const tl_camera_info_t *ci, tl_config_t *cfg, char 
         return TL_ERR_IMAGE_CAPACITY;
     }
     if (ci->width < 16 || ci->height < 16) {
-        tl_import_msg(msg, msg_len, "camera image size %ux%u is smaller than 16x16",
+        tl_msgf(msg, msg_len, "camera image size %ux%u is smaller than 16x16",
                       (unsigned)ci->width, (unsigned)ci->height);
         return TL_ERR_INPUT;
     }
     if (!(ci->fx >= 1.0 && ci->fx <= lim && ci->fy >= 1.0 && ci->fy <= lim &&
           ci->cx >= -lim && ci->cx <= lim && ci->cy >= -lim && ci->cy <= lim)) {
-        tl_import_msg(msg, msg_len,
+        tl_msgf(msg, msg_len,
                       "intrinsics fx=%g fy=%g cx=%g cy=%g are outside what the config holds "
                       "(focal lengths 1..100000 px)", ci->fx, ci->fy, ci->cx, ci->cy);
         return TL_ERR_INPUT;

@@ -57,7 +57,7 @@ int tl_candump_parse_line(const char *line, size_t len, tl_can_frame_t *f, char 
     }
     /* "(seconds)" */
     if (i >= len || line[i] != '(') {
-        tl_import_msg(err, err_len, "expected '(timestamp) interface id#data', got '%.*s'",
+        tl_msgf(err, err_len, "expected '(timestamp) interface id#data', got '%.*s'",
                       TL_SHOW(len - i), line + i);
         return TL_ERR_INPUT;
     }
@@ -66,11 +66,11 @@ int tl_candump_parse_line(const char *line, size_t len, tl_can_frame_t *f, char 
         i++;
     }
     if (i >= len) {
-        tl_import_msg(err, err_len, "timestamp has no closing ')'");
+        tl_msgf(err, err_len, "timestamp has no closing ')'");
         return TL_ERR_INPUT;
     }
     if (tl_parse_seconds_ns(line + s, i - s, &f->t_ns) != TL_OK) {
-        tl_import_msg(err, err_len,
+        tl_msgf(err, err_len,
                       "bad timestamp '%.*s' (expected seconds like 1436509052.249713)",
                       TL_SHOW(i - s), line + s);
         return TL_ERR_INPUT;
@@ -85,11 +85,11 @@ int tl_candump_parse_line(const char *line, size_t len, tl_can_frame_t *f, char 
         i++;
     }
     if (i == s || i >= len) {
-        tl_import_msg(err, err_len, "expected an interface name and a frame after the timestamp");
+        tl_msgf(err, err_len, "expected an interface name and a frame after the timestamp");
         return TL_ERR_INPUT;
     }
     if (iface != NULL && iface_len > 0) {
-        tl_import_msg(iface, iface_len, "%.*s", (int)(i - s), line + s);
+        tl_msgf(iface, iface_len, "%.*s", (int)(i - s), line + s);
     }
     while (i < len && tl_blank(line[i])) {
         i++;
@@ -101,7 +101,7 @@ int tl_candump_parse_line(const char *line, size_t len, tl_can_frame_t *f, char 
     }
     id_len = i - s;
     if (i >= len || line[i] != '#') {
-        tl_import_msg(err, err_len, "frame '%.*s' has no '#' between id and data",
+        tl_msgf(err, err_len, "frame '%.*s' has no '#' between id and data",
                       TL_SHOW(i - s), line + s);
         return TL_ERR_INPUT;
     }
@@ -117,19 +117,19 @@ int tl_candump_parse_line(const char *line, size_t len, tl_can_frame_t *f, char 
         }
     }
     if (id_len != 3 && id_len != 8) {
-        tl_import_msg(err, err_len, "bad CAN id '%.*s' (3 hex digits for a standard id, 8 for an "
+        tl_msgf(err, err_len, "bad CAN id '%.*s' (3 hex digits for a standard id, 8 for an "
                       "extended one)", TL_SHOW(i - s), line + s);
         return TL_ERR_INPUT;
     }
     if (id_len == 3) {
         if (id > TL_CAN_SFF_MASK) {
-            tl_import_msg(err, err_len, "standard CAN id %03X is above 7FF", (unsigned)id);
+            tl_msgf(err, err_len, "standard CAN id %03X is above 7FF", (unsigned)id);
             return TL_ERR_INPUT;
         }
         f->id = id;
     } else {
         if ((id & ~(TL_CAN_EFF_MASK | TL_CAN_ERR_FLAG)) != 0) {
-            tl_import_msg(err, err_len, "CAN id %08X has reserved flag bits set", (unsigned)id);
+            tl_msgf(err, err_len, "CAN id %08X has reserved flag bits set", (unsigned)id);
             return TL_ERR_INPUT;
         }
         if (id & TL_CAN_ERR_FLAG) {
@@ -142,7 +142,7 @@ int tl_candump_parse_line(const char *line, size_t len, tl_can_frame_t *f, char 
     }
     i++; /* '#' */
     if (i < len && line[i] == '#') {
-        tl_import_msg(err, err_len, "CAN FD frames ('##') are not supported");
+        tl_msgf(err, err_len, "CAN FD frames ('##') are not supported");
         return TL_ERR_UNSUPPORTED;
     }
     if (i < len && (line[i] == 'R' || line[i] == 'r')) {
@@ -170,12 +170,12 @@ int tl_candump_parse_line(const char *line, size_t len, tl_can_frame_t *f, char 
                 while (e < len && !tl_blank(line[e])) {
                     e++;
                 }
-                tl_import_msg(err, err_len, "bad data '%.*s' (hex byte pairs expected)",
+                tl_msgf(err, err_len, "bad data '%.*s' (hex byte pairs expected)",
                               TL_SHOW(e - i), line + i);
                 return TL_ERR_INPUT;
             }
             if (n == 8) {
-                tl_import_msg(err, err_len, "more than 8 data bytes");
+                tl_msgf(err, err_len, "more than 8 data bytes");
                 return TL_ERR_INPUT;
             }
             f->data[n++] = (uint8_t)((hi << 4) | lo);
@@ -184,7 +184,7 @@ int tl_candump_parse_line(const char *line, size_t len, tl_can_frame_t *f, char 
         f->dlc = n;
     }
     if (i < len && !tl_blank(line[i])) {
-        tl_import_msg(err, err_len, "unexpected '%c' after the frame", line[i]);
+        tl_msgf(err, err_len, "unexpected '%c' after the frame", line[i]);
         return TL_ERR_INPUT;
     }
     while (i < len && tl_blank(line[i])) {
@@ -195,7 +195,7 @@ int tl_candump_parse_line(const char *line, size_t len, tl_can_frame_t *f, char 
         i++;
     }
     if (i != len) {
-        tl_import_msg(err, err_len, "unexpected text '%.*s' after the frame", TL_SHOW(len - i),
+        tl_msgf(err, err_len, "unexpected text '%.*s' after the frame", TL_SHOW(len - i),
                       line + i);
         return TL_ERR_INPUT;
     }
@@ -243,11 +243,11 @@ int tl_candump_parse(const char *text, size_t len, const char *origin, tl_can_lo
         }
         rc = tl_candump_parse_line(text + s, eol - s, &f, NULL, 0, err, sizeof err);
         if (rc != TL_OK) {
-            tl_import_msg(msg, msg_len, "%s:%d: %s", org, line, err);
+            tl_msgf(msg, msg_len, "%s:%d: %s", org, line, err);
             return rc;
         }
         if (log->n > 0 && f.t_ns < log->f[log->n - 1].t_ns) {
-            tl_import_msg(msg, msg_len, "%s:%d: timestamp goes backwards", org, line);
+            tl_msgf(msg, msg_len, "%s:%d: timestamp goes backwards", org, line);
             return TL_ERR_INPUT;
         }
         if (log->n == log->cap) {
@@ -262,7 +262,7 @@ int tl_candump_parse(const char *text, size_t len, const char *origin, tl_can_lo
                 log->line = nl;
             }
             if (nf == NULL || nl == NULL) {
-                tl_import_msg(msg, msg_len, "%s:%d: out of memory", org, line);
+                tl_msgf(msg, msg_len, "%s:%d: out of memory", org, line);
                 return TL_ERR_NOMEM;
             }
             log->cap = ncap;

@@ -31,24 +31,24 @@ static int tl_mount_check(const tl_mount_t *m, const char *what, char *msg, size
 {
     int16_t p = (int16_t)m->pitch, r = (int16_t)m->roll;
     if (m->height_mm < 1 || m->height_mm > 10000) {
-        tl_import_msg(msg, msg_len, "%s: camera height %d mm is outside 1..10000 mm", what,
+        tl_msgf(msg, msg_len, "%s: camera height %d mm is outside 1..10000 mm", what,
                       (int)m->height_mm);
         return TL_ERR_INPUT;
     }
     if (m->forward_mm < -10000 || m->forward_mm > 10000 || m->left_mm < -10000 ||
         m->left_mm > 10000) {
-        tl_import_msg(msg, msg_len, "%s: camera position is more than 10 m from the vehicle origin",
+        tl_msgf(msg, msg_len, "%s: camera position is more than 10 m from the vehicle origin",
                       what);
         return TL_ERR_INPUT;
     }
     /* The same limits as tl_config_check (cam_pitch, cam_roll). */
     if (p < -14563 || p > 14563) {
-        tl_import_msg(msg, msg_len, "%s: pitch %.2f degrees is outside +-80", what,
+        tl_msgf(msg, msg_len, "%s: pitch %.2f degrees is outside +-80", what,
                       tl_angle_to_deg(m->pitch));
         return TL_ERR_INPUT;
     }
     if (r < -8192 || r > 8192) {
-        tl_import_msg(msg, msg_len, "%s: roll %.2f degrees is outside +-45", what,
+        tl_msgf(msg, msg_len, "%s: roll %.2f degrees is outside +-45", what,
                       tl_angle_to_deg(m->roll));
         return TL_ERR_INPUT;
     }
@@ -81,7 +81,7 @@ int tl_mount_parse(const char *spec, tl_mount_t *m, char *msg, size_t msg_len)
         }
         eq = memchr(p, '=', (size_t)(end - p));
         if (eq == NULL) {
-            tl_import_msg(msg, msg_len, "--mount: '%.*s' is not key=value (keys: height, pitch, "
+            tl_msgf(msg, msg_len, "--mount: '%.*s' is not key=value (keys: height, pitch, "
                           "roll, forward, left)", (int)(end - p), p);
             return TL_ERR_INPUT;
         }
@@ -92,16 +92,16 @@ int tl_mount_parse(const char *spec, tl_mount_t *m, char *msg, size_t msg_len)
             }
         }
         if (k == 5) {
-            tl_import_msg(msg, msg_len, "--mount: unknown key '%.*s' (keys: height, pitch, roll, "
+            tl_msgf(msg, msg_len, "--mount: unknown key '%.*s' (keys: height, pitch, roll, "
                           "forward, left)", (int)klen, p);
             return TL_ERR_INPUT;
         }
         if (seen[k]) {
-            tl_import_msg(msg, msg_len, "--mount: %s given twice", keys[k]);
+            tl_msgf(msg, msg_len, "--mount: %s given twice", keys[k]);
             return TL_ERR_INPUT;
         }
         if (tl_parse_double(eq + 1, (size_t)(end - eq - 1), &val[k]) != TL_OK) {
-            tl_import_msg(msg, msg_len, "--mount: %s: '%.*s' is not a number", keys[k],
+            tl_msgf(msg, msg_len, "--mount: %s: '%.*s' is not a number", keys[k],
                           (int)(end - eq - 1), eq + 1);
             return TL_ERR_INPUT;
         }
@@ -109,7 +109,7 @@ int tl_mount_parse(const char *spec, tl_mount_t *m, char *msg, size_t msg_len)
         p = end;
     }
     if (!seen[0]) {
-        tl_import_msg(msg, msg_len, "--mount: height=METRES is required");
+        tl_msgf(msg, msg_len, "--mount: height=METRES is required");
         return TL_ERR_INPUT;
     }
     m->height_mm = tl_round_i32(val[0] * 1000.0);
@@ -118,11 +118,11 @@ int tl_mount_parse(const char *spec, tl_mount_t *m, char *msg, size_t msg_len)
     m->forward_mm = tl_round_i32(val[3] * 1000.0);
     m->left_mm = tl_round_i32(val[4] * 1000.0);
     if (val[1] > 80.0 || val[1] < -80.0) {
-        tl_import_msg(msg, msg_len, "--mount: pitch %g degrees is outside +-80", val[1]);
+        tl_msgf(msg, msg_len, "--mount: pitch %g degrees is outside +-80", val[1]);
         return TL_ERR_INPUT;
     }
     if (val[2] > 45.0 || val[2] < -45.0) {
-        tl_import_msg(msg, msg_len, "--mount: roll %g degrees is outside +-45", val[2]);
+        tl_msgf(msg, msg_len, "--mount: roll %g degrees is outside +-45", val[2]);
         return TL_ERR_INPUT;
     }
     return tl_mount_check(m, "--mount", msg, msg_len);
@@ -154,11 +154,11 @@ int tl_transform_parse(const char *spec, tl_mount_t *m, char *msg, size_t msg_le
             end++;
         }
         if (n == 16) {
-            tl_import_msg(msg, msg_len, "--transform: more than 16 numbers");
+            tl_msgf(msg, msg_len, "--transform: more than 16 numbers");
             return TL_ERR_INPUT;
         }
         if (tl_parse_double(p, (size_t)(end - p), &v[n]) != TL_OK) {
-            tl_import_msg(msg, msg_len, "--transform: number %d '%.*s' is not a number", n + 1,
+            tl_msgf(msg, msg_len, "--transform: number %d '%.*s' is not a number", n + 1,
                           (int)(end - p), p);
             return TL_ERR_INPUT;
         }
@@ -172,7 +172,7 @@ int tl_transform_parse(const char *spec, tl_mount_t *m, char *msg, size_t msg_le
         tz = v[2];
         rc = tl_quat_to_rpy(v[3], v[4], v[5], v[6], &roll, &pitch, &yaw);
         if (rc != TL_OK) {
-            tl_import_msg(msg, msg_len, "--transform: the quaternion (%g, %g, %g, %g) is zero",
+            tl_msgf(msg, msg_len, "--transform: the quaternion (%g, %g, %g, %g) is zero",
                           v[3], v[4], v[5], v[6]);
             return rc;
         }
@@ -180,7 +180,7 @@ int tl_transform_parse(const char *spec, tl_mount_t *m, char *msg, size_t msg_le
         double r[9];
         int i;
         if (n == 16 && !(v[12] == 0.0 && v[13] == 0.0 && v[14] == 0.0 && v[15] == 1.0)) {
-            tl_import_msg(msg, msg_len,
+            tl_msgf(msg, msg_len,
                           "--transform: the last row of a 4x4 matrix must be 0 0 0 1");
             return TL_ERR_INPUT;
         }
@@ -194,11 +194,11 @@ int tl_transform_parse(const char *spec, tl_mount_t *m, char *msg, size_t msg_le
         tz = v[11];
         rc = tl_matrix_to_rpy(r, &roll, &pitch, &yaw, why, sizeof why);
         if (rc != TL_OK) {
-            tl_import_msg(msg, msg_len, "--transform: %s", why);
+            tl_msgf(msg, msg_len, "--transform: %s", why);
             return rc;
         }
     } else {
-        tl_import_msg(msg, msg_len, "--transform: expected 7 numbers (x y z qx qy qz qw), 12 (3x4) "
+        tl_msgf(msg, msg_len, "--transform: expected 7 numbers (x y z qx qy qz qw), 12 (3x4) "
                       "or 16 (4x4 row-major), got %d", n);
         return TL_ERR_INPUT;
     }
@@ -209,7 +209,7 @@ int tl_transform_parse(const char *spec, tl_mount_t *m, char *msg, size_t msg_le
     m->roll = roll;
     syaw = (int16_t)yaw;
     if (syaw > 910 || syaw < -910) { /* 5 degrees */
-        tl_import_msg(msg, msg_len, "--transform: camera yaw %.2f degrees: the core models a "
+        tl_msgf(msg, msg_len, "--transform: camera yaw %.2f degrees: the core models a "
                       "forward-looking camera (yaw 0); is this the optical frame (z forward)? "
                       "give the camera body frame (x forward, y left, z up)",
                       tl_angle_to_deg(yaw));
@@ -220,7 +220,7 @@ int tl_transform_parse(const char *spec, tl_mount_t *m, char *msg, size_t msg_le
         return rc;
     }
     if (syaw > 91 || syaw < -91) {
-        tl_import_msg(msg, msg_len, "--transform: camera yaw %.2f degrees ignored (the core "
+        tl_msgf(msg, msg_len, "--transform: camera yaw %.2f degrees ignored (the core "
                       "models a forward-looking camera)", tl_angle_to_deg(yaw));
     } else if (msg != NULL && msg_len > 0) {
         msg[0] = '\0';
@@ -305,25 +305,25 @@ int tl_depth_to_points(const tl_depth_view_t *d, const tl_config_t *cfg, const t
     uint32_t step, off, u, v, count = 0;
     if (d == NULL || cfg == NULL || pose == NULL || opts == NULL || pts == NULL || n == NULL ||
         d->data == NULL) {
-        tl_import_msg(msg, msg_len, "depth_to_points: NULL argument");
+        tl_msgf(msg, msg_len, "depth_to_points: NULL argument");
         return TL_ERR_NULL;
     }
     *n = 0;
     if (d->width != cfg->image_width || d->height != cfg->image_height) {
-        tl_import_msg(msg, msg_len, "depth image is %ux%u, the camera's images are %ux%u",
+        tl_msgf(msg, msg_len, "depth image is %ux%u, the camera's images are %ux%u",
                       (unsigned)d->width, (unsigned)d->height, (unsigned)cfg->image_width,
                       (unsigned)cfg->image_height);
         return TL_ERR_IMAGE_SIZE;
     }
     if (d->kind > TL_DEPTH_F32 || d->stride < d->width * (d->kind == TL_DEPTH_U16 ? 2u : 4u)) {
-        tl_import_msg(msg, msg_len, "depth image layout is invalid (kind %u, stride %u)",
+        tl_msgf(msg, msg_len, "depth image layout is invalid (kind %u, stride %u)",
                       (unsigned)d->kind, (unsigned)d->stride);
         return TL_ERR_STRIDE;
     }
     step = opts->step == 0 ? 1u : opts->step;
     off = step / 2u;
     if (tl_depth_max_points(d->width, d->height, step) > max_pts) {
-        tl_import_msg(msg, msg_len, "point buffer too small");
+        tl_msgf(msg, msg_len, "point buffer too small");
         return TL_ERR_INPUT;
     }
     fx = (double)cfg->fx_milli / 1000.0;
@@ -379,7 +379,7 @@ int tl_depth_to_points(const tl_depth_view_t *d, const tl_config_t *cfg, const t
     if (lab != NULL && count > 0) {
         int rc = tl_label_points(lab, cfg, pose, pts, count);
         if (rc != TL_OK) {
-            tl_import_msg(msg, msg_len, "tl_label_points failed: %s", tl_strerror(rc));
+            tl_msgf(msg, msg_len, "tl_label_points failed: %s", tl_strerror(rc));
             return rc;
         }
     }

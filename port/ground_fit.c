@@ -189,7 +189,7 @@ int tl_ground_fit(const tl_depth_view_t *views, uint32_t n_views, const tl_confi
     int round, have = 0, rc = TL_OK;
 
     if (views == NULL || cfg == NULL || out == NULL || n_views == 0) {
-        tl_import_msg(msg, msg_len, "ground fit: no depth images");
+        tl_msgf(msg, msg_len, "ground fit: no depth images");
         return TL_ERR_NULL;
     }
     if (opts != NULL) {
@@ -198,7 +198,7 @@ int tl_ground_fit(const tl_depth_view_t *views, uint32_t n_views, const tl_confi
         tl_ground_fit_opts_default(&o);
     }
     if (o.iterations == 0 || !(o.inlier_m > 0.0) || o.max_samples < 3) {
-        tl_import_msg(msg, msg_len, "ground fit: invalid options");
+        tl_msgf(msg, msg_len, "ground fit: invalid options");
         return TL_ERR_INPUT;
     }
     memset(out, 0, sizeof *out);
@@ -223,7 +223,7 @@ int tl_ground_fit(const tl_depth_view_t *views, uint32_t n_views, const tl_confi
             c += nu * nv;
         }
         if (c > 0xFFFFFFFFull - 16u) {
-            tl_import_msg(msg, msg_len, "ground fit: too many pixels");
+            tl_msgf(msg, msg_len, "ground fit: too many pixels");
             return TL_ERR_INPUT;
         }
         cap = (uint32_t)c + 1u;
@@ -231,7 +231,7 @@ int tl_ground_fit(const tl_depth_view_t *views, uint32_t n_views, const tl_confi
     pts = (tl_vec3_t *)malloc((size_t)cap * sizeof *pts);
     mark = (uint8_t *)malloc(cap);
     if (pts == NULL || mark == NULL) {
-        tl_import_msg(msg, msg_len, "ground fit: out of memory");
+        tl_msgf(msg, msg_len, "ground fit: out of memory");
         rc = TL_ERR_NOMEM;
         goto done;
     }
@@ -253,7 +253,7 @@ int tl_ground_fit(const tl_depth_view_t *views, uint32_t n_views, const tl_confi
     }
     out->n_samples = n;
     if (n < 50) {
-        tl_import_msg(msg, msg_len, "ground fit: only %u depth points in the lower image half "
+        tl_msgf(msg, msg_len, "ground fit: only %u depth points in the lower image half "
                       "(need 50); give the mounting with --mount", (unsigned)n);
         rc = TL_ERR_INPUT;
         goto done;
@@ -283,7 +283,7 @@ int tl_ground_fit(const tl_depth_view_t *views, uint32_t n_views, const tl_confi
         }
     }
     if (!have) {
-        tl_import_msg(msg, msg_len, "ground fit: no plane below the camera in %u points; give the "
+        tl_msgf(msg, msg_len, "ground fit: no plane below the camera in %u points; give the "
                       "mounting with --mount", (unsigned)n);
         rc = TL_ERR_INPUT;
         goto done;
@@ -326,7 +326,7 @@ int tl_ground_fit(const tl_depth_view_t *views, uint32_t n_views, const tl_confi
         out->mount.left_mm = 0;
     }
     if ((uint64_t)best_in * 10u < (uint64_t)n * 3u) {
-        tl_import_msg(msg, msg_len, "ground fit: the best plane holds only %u of %u points "
+        tl_msgf(msg, msg_len, "ground fit: the best plane holds only %u of %u points "
                       "(under 30%%): no clear ground; give the mounting with --mount",
                       (unsigned)best_in, (unsigned)n);
         rc = TL_ERR_INPUT;
@@ -336,7 +336,7 @@ int tl_ground_fit(const tl_depth_view_t *views, uint32_t n_views, const tl_confi
         int16_t p = (int16_t)out->mount.pitch, r = (int16_t)out->mount.roll;
         if (out->mount.height_mm < 50 || out->mount.height_mm > 10000 || p < -14563 ||
             p > 14563 || r < -8192 || r > 8192) {
-            tl_import_msg(msg, msg_len, "ground fit: implausible plane (height %.3f m, pitch %.1f, "
+            tl_msgf(msg, msg_len, "ground fit: implausible plane (height %.3f m, pitch %.1f, "
                           "roll %.1f degrees); give the mounting with --mount", best_d,
                           tl_angle_to_deg(out->mount.pitch), tl_angle_to_deg(out->mount.roll));
             rc = TL_ERR_INPUT;

@@ -27,12 +27,6 @@
 
 /* ---- numbers, angles, text (import_util.c) ----------------------------- */
 
-/* snprintf into msg when msg is not NULL and msg_len > 0. */
-void tl_import_msg(char *msg, size_t msg_len, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 3, 4)))
-#endif
-    ;
 
 /* Round half away from zero, saturating to the int32/int64 range. */
 int32_t tl_round_i32(double x);

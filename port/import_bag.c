@@ -202,7 +202,7 @@ static int tl_decode_image(const uint8_t *data, size_t len, tl_bag_image_t *im, 
     uint32_t elen;
     int rc = tl_cdr_reader_init(&r, data, len);
     if (rc != TL_OK) {
-        tl_import_msg(why, why_len, "not CDR little endian");
+        tl_msgf(why, why_len, "not CDR little endian");
         return rc;
     }
     memset(im, 0, sizeof *im);
@@ -214,7 +214,7 @@ static int tl_decode_image(const uint8_t *data, size_t len, tl_bag_image_t *im, 
     im->step = tl_cdr_get_u32(&r);
     im->data = tl_cdr_get_bytes(&r, &im->data_len);
     if (tl_cdr_reader_status(&r) != TL_OK || enc == NULL || im->data == NULL) {
-        tl_import_msg(why, why_len, "malformed sensor_msgs/msg/Image (CDR error at byte %lu)",
+        tl_msgf(why, why_len, "malformed sensor_msgs/msg/Image (CDR error at byte %lu)",
                       (unsigned long)r.err_pos);
         return TL_ERR_CORRUPT;
     }
@@ -227,17 +227,17 @@ static int tl_image_layout_ok(const tl_bag_image_t *im, uint32_t bpp, char *why,
 {
     uint64_t row = (uint64_t)im->width * bpp;
     if (im->width == 0 || im->height == 0) {
-        tl_import_msg(why, why_len, "empty image (%ux%u)", (unsigned)im->width,
+        tl_msgf(why, why_len, "empty image (%ux%u)", (unsigned)im->width,
                       (unsigned)im->height);
         return TL_ERR_INPUT;
     }
     if (im->step < row) {
-        tl_import_msg(why, why_len, "step %u is less than width %u x %u bytes", (unsigned)im->step,
+        tl_msgf(why, why_len, "step %u is less than width %u x %u bytes", (unsigned)im->step,
                       (unsigned)im->width, (unsigned)bpp);
         return TL_ERR_INPUT;
     }
     if ((uint64_t)im->data_len < (uint64_t)im->step * (im->height - 1u) + row) {
-        tl_import_msg(why, why_len, "%u data bytes, %ux%u with step %u needs %llu",
+        tl_msgf(why, why_len, "%u data bytes, %ux%u with step %u needs %llu",
                       (unsigned)im->data_len, (unsigned)im->width, (unsigned)im->height,
                       (unsigned)im->step,
                       (unsigned long long)((uint64_t)im->step * im->height));
@@ -256,7 +256,7 @@ static int tl_decode_info(const uint8_t *data, size_t len, tl_camera_info_t *ci,
     uint32_t mlen;
     int rc = tl_cdr_reader_init(&r, data, len);
     if (rc != TL_OK) {
-        tl_import_msg(why, why_len, "not CDR little endian");
+        tl_msgf(why, why_len, "not CDR little endian");
         return rc;
     }
     memset(ci, 0, sizeof *ci);
@@ -286,7 +286,7 @@ static int tl_decode_info(const uint8_t *data, size_t len, tl_camera_info_t *ci,
     rw = tl_cdr_get_u32(&r);
     (void)tl_cdr_get_bool(&r);
     if (tl_cdr_reader_status(&r) != TL_OK || model == NULL) {
-        tl_import_msg(why, why_len, "malformed sensor_msgs/msg/CameraInfo (CDR error at byte %lu)",
+        tl_msgf(why, why_len, "malformed sensor_msgs/msg/CameraInfo (CDR error at byte %lu)",
                       (unsigned long)r.err_pos);
         return TL_ERR_CORRUPT;
     }
@@ -294,12 +294,12 @@ static int tl_decode_info(const uint8_t *data, size_t len, tl_camera_info_t *ci,
              (int)(mlen < 31 ? mlen : 31), model);
     if (bx > 1 || by > 1 || rx != 0 || ry != 0 || (rw != 0 && rw != ci->width) ||
         (rh != 0 && rh != ci->height)) {
-        tl_import_msg(why, why_len, "binning (%u, %u) or a region of interest is not supported",
+        tl_msgf(why, why_len, "binning (%u, %u) or a region of interest is not supported",
                       (unsigned)bx, (unsigned)by);
         return TL_ERR_UNSUPPORTED;
     }
     if (!(k[0] > 0.0 && k[4] > 0.0) || k[3] != 0.0 || k[6] != 0.0 || k[7] != 0.0 || k[8] != 1.0) {
-        tl_import_msg(why, why_len, "k is not a camera matrix [fx, s, cx, 0, fy, cy, 0, 0, 1]");
+        tl_msgf(why, why_len, "k is not a camera matrix [fx, s, cx, 0, fy, cy, 0, 0, 1]");
         return TL_ERR_INPUT;
     }
     ci->fx = k[0];
@@ -319,7 +319,7 @@ static int tl_decode_pose(const uint8_t *data, size_t len, int kind, uint64_t lo
     uint16_t yaw = 0;
     int i, rc = tl_cdr_reader_init(&r, data, len);
     if (rc != TL_OK) {
-        tl_import_msg(why, why_len, "not CDR little endian");
+        tl_msgf(why, why_len, "not CDR little endian");
         return rc;
     }
     memset(s, 0, sizeof *s);
@@ -335,7 +335,7 @@ static int tl_decode_pose(const uint8_t *data, size_t len, int kind, uint64_t lo
         q[i] = tl_cdr_get_f64(&r);
     }
     if (tl_cdr_reader_status(&r) != TL_OK) {
-        tl_import_msg(why, why_len, "malformed pose message (CDR error at byte %lu)",
+        tl_msgf(why, why_len, "malformed pose message (CDR error at byte %lu)",
                       (unsigned long)r.err_pos);
         return TL_ERR_CORRUPT;
     }
@@ -344,12 +344,12 @@ static int tl_decode_pose(const uint8_t *data, size_t len, int kind, uint64_t lo
     }
     for (i = 0; i < 3; i++) {
         if (!(p[i] <= 2000000.0 && p[i] >= -2000000.0)) {
-            tl_import_msg(why, why_len, "position %g m is not within 2000 km of the origin", p[i]);
+            tl_msgf(why, why_len, "position %g m is not within 2000 km of the origin", p[i]);
             return TL_ERR_INPUT;
         }
     }
     if (tl_quat_to_rpy(q[0], q[1], q[2], q[3], NULL, NULL, &yaw) != TL_OK) {
-        tl_import_msg(why, why_len, "orientation quaternion is zero or not finite");
+        tl_msgf(why, why_len, "orientation quaternion is zero or not finite");
         return TL_ERR_INPUT;
     }
     s->x_mm = tl_round_i32(p[0] * 1000.0);
@@ -366,7 +366,7 @@ static int tl_decode_can(const uint8_t *data, size_t len, uint64_t log_time, tl_
     const uint8_t *d;
     int rc = tl_cdr_reader_init(&r, data, len);
     if (rc != TL_OK) {
-        tl_import_msg(why, why_len, "not CDR little endian");
+        tl_msgf(why, why_len, "not CDR little endian");
         return rc;
     }
     memset(f, 0, sizeof *f);
@@ -378,13 +378,13 @@ static int tl_decode_can(const uint8_t *data, size_t len, uint64_t log_time, tl_
     f->dlc = tl_cdr_get_u8(&r);
     d = tl_cdr_get_raw(&r, 8);
     if (tl_cdr_reader_status(&r) != TL_OK || d == NULL) {
-        tl_import_msg(why, why_len, "malformed can_msgs/msg/Frame (CDR error at byte %lu)",
+        tl_msgf(why, why_len, "malformed can_msgs/msg/Frame (CDR error at byte %lu)",
                       (unsigned long)r.err_pos);
         return TL_ERR_CORRUPT;
     }
     memcpy(f->data, d, 8);
     if (f->dlc > 8) {
-        tl_import_msg(why, why_len, "CAN dlc %u is above 8", (unsigned)f->dlc);
+        tl_msgf(why, why_len, "CAN dlc %u is above 8", (unsigned)f->dlc);
         return TL_ERR_INPUT;
     }
     if (f->t_ns == 0) {
@@ -414,9 +414,9 @@ static int tl_bag_read(tl_bag_t *b, tl_bag_msg_cb_t cb, void *ctx, int first_pas
     rc = tl_mcap_reader_open(&r, b->o->bag, &ro, err, sizeof err);
     if (rc != TL_MCAP_OK) {
         if (err[0] != '\0' && strstr(err, b->o->bag) != NULL) {
-            tl_import_msg(b->msg, b->msg_len, "%s", err);
+            tl_msgf(b->msg, b->msg_len, "%s", err);
         } else {
-            tl_import_msg(b->msg, b->msg_len, "%s: %s", b->o->bag,
+            tl_msgf(b->msg, b->msg_len, "%s: %s", b->o->bag,
                           err[0] ? err : tl_mcap_strerror(rc));
         }
         return rc;
@@ -438,17 +438,17 @@ static int tl_bag_read(tl_bag_t *b, tl_bag_msg_cb_t cb, void *ctx, int first_pas
         }
         if (rc < 0) {
             if (rc == TL_MCAP_ERR_FORMAT) {
-                tl_import_msg(b->msg, b->msg_len, "%s: not an MCAP file (ROS 2 bags must be "
+                tl_msgf(b->msg, b->msg_len, "%s: not an MCAP file (ROS 2 bags must be "
                               "recorded with -s mcap; a .db3 bag can be converted with "
                               "`ros2 bag convert`)", b->o->bag);
             } else if (rc == TL_MCAP_ERR_UNSUPPORTED) {
                 /* rosbag2's MCAP writer compresses chunks with zstd unless
                  * told otherwise. */
-                tl_import_msg(b->msg, b->msg_len, "%s: %s; record the bag uncompressed (ros2 bag "
+                tl_msgf(b->msg, b->msg_len, "%s: %s; record the bag uncompressed (ros2 bag "
                               "record -s mcap --storage-config-file with 'compression: None')",
                               b->o->bag, tl_mcap_reader_errmsg(r));
             } else {
-                tl_import_msg(b->msg, b->msg_len, "%s: %s", b->o->bag, tl_mcap_reader_errmsg(r));
+                tl_msgf(b->msg, b->msg_len, "%s: %s", b->o->bag, tl_mcap_reader_errmsg(r));
             }
             break;
         }
@@ -465,7 +465,7 @@ static int tl_bag_read(tl_bag_t *b, tl_bag_msg_cb_t cb, void *ctx, int first_pas
                     tl_bag_schema_t *ns = (tl_bag_schema_t *)realloc(b->schemas, nc * sizeof *ns);
                     if (ns == NULL) {
                         rc = TL_ERR_NOMEM;
-                        tl_import_msg(b->msg, b->msg_len, "out of memory");
+                        tl_msgf(b->msg, b->msg_len, "out of memory");
                         break;
                     }
                     b->schemas = ns;
@@ -484,7 +484,7 @@ static int tl_bag_read(tl_bag_t *b, tl_bag_msg_cb_t cb, void *ctx, int first_pas
                     tl_bag_chan_t *nch = (tl_bag_chan_t *)realloc(b->chans, nc * sizeof *nch);
                     if (nch == NULL) {
                         rc = TL_ERR_NOMEM;
-                        tl_import_msg(b->msg, b->msg_len, "out of memory");
+                        tl_msgf(b->msg, b->msg_len, "out of memory");
                         break;
                     }
                     b->chans = nch;
@@ -528,7 +528,7 @@ static int tl_pass1_cb(tl_bag_t *b, tl_bag_chan_t *ch, const tl_mcap_message_t *
         tl_bag_image_t im;
         rc = tl_decode_image(m->data.data, (size_t)m->data.len, &im, why, sizeof why);
         if (rc != TL_OK) {
-            tl_import_msg(b->msg, b->msg_len, "%s: %s message %llu: %s", b->o->bag, ch->topic,
+            tl_msgf(b->msg, b->msg_len, "%s: %s message %llu: %s", b->o->bag, ch->topic,
                           (unsigned long long)ch->n_msgs, why);
             return rc;
         }
@@ -538,14 +538,14 @@ static int tl_pass1_cb(tl_bag_t *b, tl_bag_chan_t *ch, const tl_mcap_message_t *
         }
         if (tl_push_u64(&ch->stamps, &ch->n_stamps, &ch->cap_stamps,
                         im.stamp != 0 ? im.stamp : m->log_time) != TL_OK) {
-            tl_import_msg(b->msg, b->msg_len, "out of memory");
+            tl_msgf(b->msg, b->msg_len, "out of memory");
             return TL_ERR_NOMEM;
         }
     } else if (ch->kind == K_INFO) {
         tl_camera_info_t ci;
         rc = tl_decode_info(m->data.data, (size_t)m->data.len, &ci, why, sizeof why);
         if (rc != TL_OK) {
-            tl_import_msg(b->msg, b->msg_len, "%s: %s message %llu: %s", b->o->bag, ch->topic,
+            tl_msgf(b->msg, b->msg_len, "%s: %s message %llu: %s", b->o->bag, ch->topic,
                           (unsigned long long)ch->n_msgs, why);
             return rc;
         }
@@ -561,12 +561,12 @@ static int tl_pass1_cb(tl_bag_t *b, tl_bag_chan_t *ch, const tl_mcap_message_t *
         rc = tl_decode_pose(m->data.data, (size_t)m->data.len, ch->kind, m->log_time, &s, why,
                             sizeof why);
         if (rc != TL_OK) {
-            tl_import_msg(b->msg, b->msg_len, "%s: %s message %llu: %s", b->o->bag, ch->topic,
+            tl_msgf(b->msg, b->msg_len, "%s: %s message %llu: %s", b->o->bag, ch->topic,
                           (unsigned long long)ch->n_msgs, why);
             return rc;
         }
         if (tl_pose_track_add(&ch->track, &s) != TL_OK) {
-            tl_import_msg(b->msg, b->msg_len, "out of memory");
+            tl_msgf(b->msg, b->msg_len, "out of memory");
             return TL_ERR_NOMEM;
         }
     } else if (ch->kind == K_CAN) {
@@ -574,7 +574,7 @@ static int tl_pass1_cb(tl_bag_t *b, tl_bag_chan_t *ch, const tl_mcap_message_t *
         tl_can_log_t *cl = &ch->can;
         rc = tl_decode_can(m->data.data, (size_t)m->data.len, m->log_time, &f, why, sizeof why);
         if (rc != TL_OK) {
-            tl_import_msg(b->msg, b->msg_len, "%s: %s message %llu: %s", b->o->bag, ch->topic,
+            tl_msgf(b->msg, b->msg_len, "%s: %s message %llu: %s", b->o->bag, ch->topic,
                           (unsigned long long)ch->n_msgs, why);
             return rc;
         }
@@ -590,7 +590,7 @@ static int tl_pass1_cb(tl_bag_t *b, tl_bag_chan_t *ch, const tl_mcap_message_t *
                 cl->line = nl;
             }
             if (nf == NULL || nl == NULL) {
-                tl_import_msg(b->msg, b->msg_len, "out of memory");
+                tl_msgf(b->msg, b->msg_len, "out of memory");
                 return TL_ERR_NOMEM;
             }
             cl->cap = nc;
@@ -637,24 +637,24 @@ static tl_bag_chan_t *tl_choose(tl_bag_t *b, const char *named, const int *kinds
         }
         if (found == NULL) {
             tl_list_topics(b, list, sizeof list);
-            tl_import_msg(b->msg, b->msg_len, "%s: no topic %s (topics: %s)", b->o->bag, named,
+            tl_msgf(b->msg, b->msg_len, "%s: no topic %s (topics: %s)", b->o->bag, named,
                           list);
             return NULL;
         }
         for (k = 0; k < n_kinds && found->kind != kinds[k]; k++) {
         }
         if (k == n_kinds || !found->cdr) {
-            tl_import_msg(b->msg, b->msg_len, "%s: topic %s is %s%s, not a %s topic", b->o->bag,
+            tl_msgf(b->msg, b->msg_len, "%s: topic %s is %s%s, not a %s topic", b->o->bag,
                           named, found->type[0] ? found->type : "without a schema",
                           found->cdr ? "" : " (not cdr)", role);
             return NULL;
         }
         if (found->n_msgs == 0) {
-            tl_import_msg(b->msg, b->msg_len, "%s: topic %s has no messages", b->o->bag, named);
+            tl_msgf(b->msg, b->msg_len, "%s: topic %s has no messages", b->o->bag, named);
             return NULL;
         }
         if (cls >= 0 && found->img_class != cls) {
-            tl_import_msg(b->msg, b->msg_len, "%s: topic %s has images of encoding %s, not %s",
+            tl_msgf(b->msg, b->msg_len, "%s: topic %s has images of encoding %s, not %s",
                           b->o->bag, named, found->encoding,
                           cls == IMG_COLOR ? "rgb8 or bgr8" : "16UC1, mono16 or 32FC1");
             return NULL;
@@ -683,14 +683,14 @@ static tl_bag_chan_t *tl_choose(tl_bag_t *b, const char *named, const int *kinds
             return found;
         }
         if (n_found > 1) {
-            tl_import_msg(b->msg, b->msg_len, "%s: several %s topics (%s): choose one with %s",
+            tl_msgf(b->msg, b->msg_len, "%s: several %s topics (%s): choose one with %s",
                           b->o->bag, role, list, option);
             return NULL;
         }
         *missing = 1;
         if (!optional) {
             tl_list_topics(b, list, sizeof list);
-            tl_import_msg(b->msg, b->msg_len, "%s: no %s topic (topics: %s)", b->o->bag, role,
+            tl_msgf(b->msg, b->msg_len, "%s: no %s topic (topics: %s)", b->o->bag, role,
                           list);
         }
         return NULL;
@@ -766,17 +766,17 @@ static int tl_copy_color(tl_bag_t *b, const tl_bag_chan_t *ch, const tl_bag_imag
     uint32_t y, x, row;
     int bgr;
     if (tl_img_class_of(im->encoding) != IMG_COLOR) {
-        tl_import_msg(b->msg, b->msg_len, "%s: %s message %lu: encoding %s is not rgb8 or bgr8",
+        tl_msgf(b->msg, b->msg_len, "%s: %s message %lu: encoding %s is not rgb8 or bgr8",
                       b->o->bag, ch->topic, (unsigned long)index + 1, im->encoding);
         return TL_ERR_UNSUPPORTED;
     }
     if (tl_image_layout_ok(im, 3, why, sizeof why) != TL_OK) {
-        tl_import_msg(b->msg, b->msg_len, "%s: %s message %lu: %s", b->o->bag, ch->topic,
+        tl_msgf(b->msg, b->msg_len, "%s: %s message %lu: %s", b->o->bag, ch->topic,
                       (unsigned long)index + 1, why);
         return TL_ERR_INPUT;
     }
     if (im->width > TL_MAX_IMAGE_W || im->height > TL_MAX_IMAGE_H) {
-        tl_import_msg(b->msg, b->msg_len, "%s: %s message %lu: image is %ux%u, larger than "
+        tl_msgf(b->msg, b->msg_len, "%s: %s message %lu: image is %ux%u, larger than "
                       "TL_MAX_IMAGE_W x TL_MAX_IMAGE_H = %ux%u of this build", b->o->bag,
                       ch->topic, (unsigned long)index + 1, (unsigned)im->width,
                       (unsigned)im->height, (unsigned)TL_MAX_IMAGE_W, (unsigned)TL_MAX_IMAGE_H);
@@ -786,7 +786,7 @@ static int tl_copy_color(tl_bag_t *b, const tl_bag_chan_t *ch, const tl_bag_imag
     memset(&h->img, 0, sizeof h->img);
     h->img.data = (uint8_t *)malloc((size_t)row * im->height);
     if (h->img.data == NULL) {
-        tl_import_msg(b->msg, b->msg_len, "out of memory");
+        tl_msgf(b->msg, b->msg_len, "out of memory");
         return TL_ERR_NOMEM;
     }
     h->img.width = im->width;
@@ -819,18 +819,18 @@ static int tl_copy_depth(tl_bag_t *b, const tl_bag_chan_t *ch, const tl_bag_imag
     uint32_t y, bpp, row;
     int is_f32 = strcmp(im->encoding, "32FC1") == 0;
     if (tl_img_class_of(im->encoding) != IMG_DEPTH) {
-        tl_import_msg(b->msg, b->msg_len, "%s: %s message %lu: encoding %s is not 16UC1, mono16 "
+        tl_msgf(b->msg, b->msg_len, "%s: %s message %lu: encoding %s is not 16UC1, mono16 "
                       "or 32FC1", b->o->bag, ch->topic, (unsigned long)index + 1, im->encoding);
         return TL_ERR_UNSUPPORTED;
     }
     bpp = is_f32 ? 4u : 2u;
     if (tl_image_layout_ok(im, bpp, why, sizeof why) != TL_OK) {
-        tl_import_msg(b->msg, b->msg_len, "%s: %s message %lu: %s", b->o->bag, ch->topic,
+        tl_msgf(b->msg, b->msg_len, "%s: %s message %lu: %s", b->o->bag, ch->topic,
                       (unsigned long)index + 1, why);
         return TL_ERR_INPUT;
     }
     if (im->width > TL_MAX_IMAGE_W || im->height > TL_MAX_IMAGE_H) {
-        tl_import_msg(b->msg, b->msg_len, "%s: %s message %lu: depth image is %ux%u, larger than "
+        tl_msgf(b->msg, b->msg_len, "%s: %s message %lu: depth image is %ux%u, larger than "
                       "TL_MAX_IMAGE_W x TL_MAX_IMAGE_H = %ux%u", b->o->bag, ch->topic,
                       (unsigned long)index + 1, (unsigned)im->width, (unsigned)im->height,
                       (unsigned)TL_MAX_IMAGE_W, (unsigned)TL_MAX_IMAGE_H);
@@ -840,7 +840,7 @@ static int tl_copy_depth(tl_bag_t *b, const tl_bag_chan_t *ch, const tl_bag_imag
     memset(&h->img, 0, sizeof h->img);
     h->img.data = (uint8_t *)malloc((size_t)row * im->height);
     if (h->img.data == NULL) {
-        tl_import_msg(b->msg, b->msg_len, "out of memory");
+        tl_msgf(b->msg, b->msg_len, "out of memory");
         return TL_ERR_NOMEM;
     }
     for (y = 0; y < im->height; y++) {
@@ -891,7 +891,7 @@ static int tl_fit_cb(tl_bag_t *b, tl_bag_chan_t *ch, const tl_mcap_message_t *m,
     }
     rc = tl_decode_image(m->data.data, (size_t)m->data.len, &im, why, sizeof why);
     if (rc != TL_OK) {
-        tl_import_msg(b->msg, b->msg_len, "%s: %s message %lu: %s", b->o->bag, ch->topic,
+        tl_msgf(b->msg, b->msg_len, "%s: %s message %lu: %s", b->o->bag, ch->topic,
                       (unsigned long)j + 1, why);
         return rc;
     }
@@ -900,7 +900,7 @@ static int tl_fit_cb(tl_bag_t *b, tl_bag_chan_t *ch, const tl_mcap_message_t *m,
         return rc;
     }
     if (im.width != run->cfg->image_width || im.height != run->cfg->image_height) {
-        tl_import_msg(b->msg, b->msg_len, "size mismatch: %s message %lu is %ux%u, the camera "
+        tl_msgf(b->msg, b->msg_len, "size mismatch: %s message %lu is %ux%u, the camera "
                       "info gives %ux%u", ch->topic, (unsigned long)j + 1, (unsigned)im.width,
                       (unsigned)im.height, (unsigned)run->cfg->image_width,
                       (unsigned)run->cfg->image_height);
@@ -931,7 +931,7 @@ static int tl_emit_ready(tl_bag_t *b, tl_bag_run_t *run)
             return TL_OK;
         }
         if (d->view.width != c->img.width || d->view.height != c->img.height) {
-            tl_import_msg(b->msg, b->msg_len, "size mismatch: %s message %lu is %ux%u but its "
+            tl_msgf(b->msg, b->msg_len, "size mismatch: %s message %lu is %ux%u but its "
                           "depth image (%s message %lld) is %ux%u", run->color->topic,
                           (unsigned long)run->next + 1, (unsigned)c->img.width,
                           (unsigned)c->img.height, run->depth->topic, (long long)f->depth + 1,
@@ -939,7 +939,7 @@ static int tl_emit_ready(tl_bag_t *b, tl_bag_run_t *run)
             return TL_ERR_IMAGE_SIZE;
         }
         if (c->img.width != run->cfg->image_width || c->img.height != run->cfg->image_height) {
-            tl_import_msg(b->msg, b->msg_len, "size mismatch: %s message %lu is %ux%u, the camera "
+            tl_msgf(b->msg, b->msg_len, "size mismatch: %s message %lu is %ux%u, the camera "
                           "info gives %ux%u", run->color->topic, (unsigned long)run->next + 1,
                           (unsigned)c->img.width, (unsigned)c->img.height,
                           (unsigned)run->cfg->image_width, (unsigned)run->cfg->image_height);
@@ -965,7 +965,7 @@ static int tl_emit_ready(tl_bag_t *b, tl_bag_run_t *run)
             int mr = tl_bumper_can_map(&run->layout, &run->bstate, &run->can->can.f[k],
                                        run->bumps + nb, &got, why, sizeof why);
             if (mr < 0) {
-                tl_import_msg(b->msg, b->msg_len, "%s message %u: %s", run->can->topic,
+                tl_msgf(b->msg, b->msg_len, "%s message %u: %s", run->can->topic,
                               (unsigned)run->can->can.line[k], why);
                 return mr;
             }
@@ -989,7 +989,7 @@ static int tl_emit_ready(tl_bag_t *b, tl_bag_run_t *run)
                                   run->can != NULL ? run->can->can.f + f->can_lo : NULL,
                                   (uint32_t)(f->can_hi - f->can_lo), why, sizeof why);
         if (rc != TL_OK) {
-            tl_import_msg(b->msg, b->msg_len, "%s message %lu: %s", run->color->topic,
+            tl_msgf(b->msg, b->msg_len, "%s message %lu: %s", run->color->topic,
                           (unsigned long)run->next + 1, why);
             return rc;
         }
@@ -1027,7 +1027,7 @@ static int tl_pass3_cb(tl_bag_t *b, tl_bag_chan_t *ch, const tl_mcap_message_t *
     }
     rc = tl_decode_image(m->data.data, (size_t)m->data.len, &im, why, sizeof why);
     if (rc != TL_OK) {
-        tl_import_msg(b->msg, b->msg_len, "%s: %s message %lu: %s", b->o->bag, ch->topic,
+        tl_msgf(b->msg, b->msg_len, "%s: %s message %lu: %s", b->o->bag, ch->topic,
                       (unsigned long)idx + 1, why);
         return rc;
     }
@@ -1050,7 +1050,7 @@ static int tl_pass3_cb(tl_bag_t *b, tl_bag_chan_t *ch, const tl_mcap_message_t *
         return rc;
     }
     if (run->held_bytes > TL_BAG_MAX_HELD_BYTES) {
-        tl_import_msg(b->msg, b->msg_len, "%s: more than %llu MiB of images wait for their "
+        tl_msgf(b->msg, b->msg_len, "%s: more than %llu MiB of images wait for their "
                       "colour/depth partner: the bag is too far out of time order", b->o->bag,
                       (unsigned long long)(TL_BAG_MAX_HELD_BYTES >> 20));
         return TL_ERR_NOMEM;
@@ -1075,7 +1075,7 @@ static int tl_pair(tl_bag_t *b, tl_bag_run_t *run, uint64_t max_dt_ns)
     order = (size_t *)malloc((n_d ? n_d : 1) * sizeof *order);
     if (run->fr == NULL || run->need == NULL || order == NULL) {
         free(order);
-        tl_import_msg(b->msg, b->msg_len, "out of memory");
+        tl_msgf(b->msg, b->msg_len, "out of memory");
         return TL_ERR_NOMEM;
     }
     /* Depth indices by stamp (insertion sort: stable, linear for bags in
@@ -1171,7 +1171,7 @@ int tl_import_bag(const tl_import_bag_opts_t *o, tl_import_result_t *res, char *
         msg[0] = '\0';
     }
     if (o == NULL || o->bag == NULL) {
-        tl_import_msg(msg, msg_len, "import: no bag given");
+        tl_msgf(msg, msg_len, "import: no bag given");
         return TL_ERR_NULL;
     }
     if (res == NULL) {
@@ -1199,7 +1199,7 @@ int tl_import_bag(const tl_import_bag_opts_t *o, tl_import_result_t *res, char *
         if (!any_image) {
             char list[1024];
             tl_list_topics(&b, list, sizeof list);
-            tl_import_msg(msg, msg_len, "%s: the bag has no images (no sensor_msgs/msg/Image "
+            tl_msgf(msg, msg_len, "%s: the bag has no images (no sensor_msgs/msg/Image "
                           "messages; topics: %s)", o->bag, list);
             rc = TL_ERR_INPUT;
             goto done;
@@ -1268,7 +1268,7 @@ int tl_import_bag(const tl_import_bag_opts_t *o, tl_import_result_t *res, char *
     tl_config_default(&cfg);
     rc = tl_camera_info_to_config(&info_ch->ci, &cfg, note, sizeof note);
     if (rc != TL_OK) {
-        tl_import_msg(msg, msg_len, "%s: %s", info_ch->topic, note);
+        tl_msgf(msg, msg_len, "%s: %s", info_ch->topic, note);
         goto done;
     }
     run.cfg = &cfg;
@@ -1281,7 +1281,7 @@ int tl_import_bag(const tl_import_bag_opts_t *o, tl_import_result_t *res, char *
         n_frames += run.fr[i].depth >= 0;
     }
     if (n_frames == 0) {
-        tl_import_msg(msg, msg_len, "%s: no colour image on %s has a depth image on %s within "
+        tl_msgf(msg, msg_len, "%s: no colour image on %s has a depth image on %s within "
                       "%.3f s", o->bag, run.color->topic, run.depth->topic,
                       (double)max_dt_ns / 1e9);
         rc = TL_ERR_INPUT;
@@ -1331,7 +1331,7 @@ int tl_import_bag(const tl_import_bag_opts_t *o, tl_import_result_t *res, char *
         run.bumps = (tl_bump_t *)malloc((most ? most : 1) * TL_BUMPS_PER_FRAME_MAX *
                                         sizeof *run.bumps);
         if (run.bumps == NULL) {
-            tl_import_msg(msg, msg_len, "out of memory");
+            tl_msgf(msg, msg_len, "out of memory");
             rc = TL_ERR_NOMEM;
             goto done;
         }
@@ -1361,7 +1361,7 @@ int tl_import_bag(const tl_import_bag_opts_t *o, tl_import_result_t *res, char *
             views[i] = run.fit[i].view;
         }
         if (rc == TL_OK && run.n_fit == 0) {
-            tl_import_msg(msg, msg_len, "%s: no depth image for the ground fit", o->bag);
+            tl_msgf(msg, msg_len, "%s: no depth image for the ground fit", o->bag);
             rc = TL_ERR_INPUT;
         }
         if (rc == TL_OK) {
@@ -1388,7 +1388,7 @@ int tl_import_bag(const tl_import_bag_opts_t *o, tl_import_result_t *res, char *
     run.dimg = (tl_held_t *)calloc(run.depth->n_stamps ? run.depth->n_stamps : 1,
                                    sizeof *run.dimg);
     if (run.cimg == NULL || run.dimg == NULL) {
-        tl_import_msg(msg, msg_len, "out of memory");
+        tl_msgf(msg, msg_len, "out of memory");
         rc = TL_ERR_NOMEM;
         goto done;
     }
@@ -1410,7 +1410,7 @@ int tl_import_bag(const tl_import_bag_opts_t *o, tl_import_result_t *res, char *
         rc = tl_emit_ready(&b, &run);
     }
     if (rc == TL_OK && run.next < run.n_color) {
-        tl_import_msg(msg, msg_len, "%s: %s message %lu: its depth image was not found on the "
+        tl_msgf(msg, msg_len, "%s: %s message %lu: its depth image was not found on the "
                       "second reading (the file changed?)", o->bag, run.color->topic,
                       (unsigned long)run.next + 1);
         rc = TL_ERR_CORRUPT;

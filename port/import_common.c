@@ -60,12 +60,12 @@ int tl_import_sink_open(tl_import_sink_t *s, const tl_import_common_t *c, const 
     int rc;
     memset(s, 0, sizeof *s);
     if (c->out_path == NULL) {
-        tl_import_msg(msg, msg_len, "no output log given (--out)");
+        tl_msgf(msg, msg_len, "no output log given (--out)");
         return TL_ERR_NULL;
     }
     rc = tl_config_check(cfg, &field);
     if (rc != TL_OK) {
-        tl_import_msg(msg, msg_len, "the config built from the input is invalid in field '%s'",
+        tl_msgf(msg, msg_len, "the config built from the input is invalid in field '%s'",
                       field != NULL ? field : "?");
         return rc;
     }
@@ -85,7 +85,7 @@ int tl_import_sink_open(tl_import_sink_t *s, const tl_import_common_t *c, const 
         free(s->lab);
         s->pts = NULL;
         s->lab = NULL;
-        tl_import_msg(msg, msg_len, "out of memory");
+        tl_msgf(msg, msg_len, "out of memory");
         return TL_ERR_NOMEM;
     }
     tl_labeler_init(s->lab);
@@ -96,9 +96,9 @@ int tl_import_sink_open(tl_import_sink_t *s, const tl_import_common_t *c, const 
     if (rc != TL_OK) {
         const char *why = s->w != NULL ? tl_log_writer_error(s->w) : tl_log_strerror(rc);
         if (strstr(why, c->out_path) != NULL) {
-            tl_import_msg(msg, msg_len, "%s", why);
+            tl_msgf(msg, msg_len, "%s", why);
         } else {
-            tl_import_msg(msg, msg_len, "%s: %s", c->out_path, why);
+            tl_msgf(msg, msg_len, "%s: %s", c->out_path, why);
         }
         tl_log_writer_close(s->w);
         s->w = NULL;
@@ -123,17 +123,17 @@ int tl_import_sink_frame(tl_import_sink_t *s, uint64_t t_ns, const tl_image_t *i
     uint32_t n = 0, i;
     int rc;
     if (s->w == NULL) {
-        tl_import_msg(msg, msg_len, "log not open");
+        tl_msgf(msg, msg_len, "log not open");
         return TL_ERR_STATE;
     }
     if (img->width != s->cfg.image_width || img->height != s->cfg.image_height) {
-        tl_import_msg(msg, msg_len, "image is %ux%u, the camera's size is %ux%u",
+        tl_msgf(msg, msg_len, "image is %ux%u, the camera's size is %ux%u",
                       (unsigned)img->width, (unsigned)img->height, (unsigned)s->cfg.image_width,
                       (unsigned)s->cfg.image_height);
         return TL_ERR_IMAGE_SIZE;
     }
     if (s->res != NULL && s->res->frames > 0 && t_ns <= s->last_t_ns) {
-        tl_import_msg(msg, msg_len, "frame time %llu ns does not increase (previous %llu ns)",
+        tl_msgf(msg, msg_len, "frame time %llu ns does not increase (previous %llu ns)",
                       (unsigned long long)t_ns, (unsigned long long)s->last_t_ns);
         return TL_ERR_INPUT;
     }
@@ -152,7 +152,7 @@ int tl_import_sink_frame(tl_import_sink_t *s, uint64_t t_ns, const tl_image_t *i
     f.n_bumps = n_bumps;
     rc = tl_log_write_frame(s->w, &f, can, n_can, NULL);
     if (rc != TL_OK) {
-        tl_import_msg(msg, msg_len, "%s: %s", s->out_path, tl_log_writer_error(s->w));
+        tl_msgf(msg, msg_len, "%s: %s", s->out_path, tl_log_writer_error(s->w));
         return rc;
     }
     s->last_t_ns = t_ns;
@@ -179,7 +179,7 @@ int tl_import_sink_close(tl_import_sink_t *s, int ok, char *msg, size_t msg_len)
         if (ok) {
             rc = tl_log_writer_finish(s->w);
             if (rc != TL_OK) {
-                tl_import_msg(msg, msg_len, "%s: %s", s->out_path, tl_log_writer_error(s->w));
+                tl_msgf(msg, msg_len, "%s: %s", s->out_path, tl_log_writer_error(s->w));
             }
             tl_log_writer_close(s->w);
         } else {

@@ -54,7 +54,7 @@ static int tl_list_dir(const char *dir, tl_names_t *l, char *msg, size_t msg_len
     struct dirent *e;
     memset(l, 0, sizeof *l);
     if (d == NULL) {
-        tl_import_msg(msg, msg_len, "%s: cannot open folder: %s", dir, strerror(errno));
+        tl_msgf(msg, msg_len, "%s: cannot open folder: %s", dir, strerror(errno));
         return TL_ERR_IO;
     }
     while ((e = readdir(d)) != NULL) {
@@ -75,7 +75,7 @@ static int tl_list_dir(const char *dir, tl_names_t *l, char *msg, size_t msg_len
             if (nn == NULL) {
                 closedir(d);
                 tl_names_free(l);
-                tl_import_msg(msg, msg_len, "out of memory listing %s", dir);
+                tl_msgf(msg, msg_len, "out of memory listing %s", dir);
                 return TL_ERR_NOMEM;
             }
             l->name = nn;
@@ -85,7 +85,7 @@ static int tl_list_dir(const char *dir, tl_names_t *l, char *msg, size_t msg_len
         if (l->name[l->n] == NULL) {
             closedir(d);
             tl_names_free(l);
-            tl_import_msg(msg, msg_len, "out of memory listing %s", dir);
+            tl_msgf(msg, msg_len, "out of memory listing %s", dir);
             return TL_ERR_NOMEM;
         }
         memcpy(l->name[l->n], e->d_name, strlen(e->d_name) + 1);
@@ -229,7 +229,7 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
         msg[0] = '\0';
     }
     if (o == NULL || o->dir == NULL) {
-        tl_import_msg(msg, msg_len, "import: no folder given");
+        tl_msgf(msg, msg_len, "import: no folder given");
         return TL_ERR_NULL;
     }
     if (res == NULL) {
@@ -244,11 +244,11 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
     memset(&bstate, 0, sizeof bstate);
 
     if (o->camera_info == NULL) {
-        tl_import_msg(msg, msg_len, "--camera-info FILE.yaml is required in folder mode");
+        tl_msgf(msg, msg_len, "--camera-info FILE.yaml is required in folder mode");
         return TL_ERR_INPUT;
     }
     if (!(o->depth_scale > 0.0)) {
-        tl_import_msg(msg, msg_len, "--depth-scale is required: depth units per metre (256 as in "
+        tl_msgf(msg, msg_len, "--depth-scale is required: depth units per metre (256 as in "
                       "KITTI, 1000 for millimetres)");
         return TL_ERR_INPUT;
     }
@@ -256,7 +256,7 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
     /* Camera. */
     rc = tl_camera_info_read(o->camera_info, &ci, note, sizeof note);
     if (rc != TL_OK) {
-        tl_import_msg(msg, msg_len, "%s", note);
+        tl_msgf(msg, msg_len, "%s", note);
         return rc;
     }
     if (note[0] != '\0') {
@@ -265,14 +265,14 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
     tl_config_default(&cfg);
     rc = tl_camera_info_to_config(&ci, &cfg, note, sizeof note);
     if (rc != TL_OK) {
-        tl_import_msg(msg, msg_len, "%s: %s", o->camera_info, note);
+        tl_msgf(msg, msg_len, "%s: %s", o->camera_info, note);
         return rc;
     }
 
     /* The two folders and their pairing. */
     if (snprintf(cdir, sizeof cdir, "%s/color", o->dir) >= (int)sizeof cdir ||
         snprintf(ddir, sizeof ddir, "%s/depth", o->dir) >= (int)sizeof ddir) {
-        tl_import_msg(msg, msg_len, "folder path too long");
+        tl_msgf(msg, msg_len, "folder path too long");
         return TL_ERR_INPUT;
     }
     rc = tl_list_dir(cdir, &colors, msg, msg_len);
@@ -285,7 +285,7 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
     }
     fr = (tl_folder_frame_t *)calloc(colors.n ? colors.n : 1, sizeof *fr);
     if (fr == NULL) {
-        tl_import_msg(msg, msg_len, "out of memory");
+        tl_msgf(msg, msg_len, "out of memory");
         rc = TL_ERR_NOMEM;
         goto done;
     }
@@ -298,7 +298,7 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
             continue;
         }
         if (sl >= sizeof fr[n].stem) {
-            tl_import_msg(msg, msg_len, "%s/%s: file name too long", cdir, colors.name[i]);
+            tl_msgf(msg, msg_len, "%s/%s: file name too long", cdir, colors.name[i]);
             rc = TL_ERR_INPUT;
             goto done;
         }
@@ -308,7 +308,7 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
         n++;
     }
     if (n == 0) {
-        tl_import_msg(msg, msg_len, "%s: no colour images (.png, .jpg or .jpeg)", cdir);
+        tl_msgf(msg, msg_len, "%s: no colour images (.png, .jpg or .jpeg)", cdir);
         rc = TL_ERR_INPUT;
         goto done;
     }
@@ -326,14 +326,14 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
     for (i = 0; i < n; i++) {
         char dname[300];
         if (i > 0 && strcmp(fr[i - 1].stem, fr[i].stem) == 0) {
-            tl_import_msg(msg, msg_len, "%s: both %s and %s: one colour image per name", cdir,
+            tl_msgf(msg, msg_len, "%s: both %s and %s: one colour image per name", cdir,
                           fr[i - 1].color, fr[i].color);
             rc = TL_ERR_INPUT;
             goto done;
         }
         snprintf(dname, sizeof dname, "%s.png", fr[i].stem);
         if (!tl_find_name(&depths, dname)) {
-            tl_import_msg(msg, msg_len, "missing depth for %s/%s: expected %s/%s", cdir,
+            tl_msgf(msg, msg_len, "missing depth for %s/%s: expected %s/%s", cdir,
                           fr[i].color, ddir, dname);
             rc = TL_ERR_INPUT;
             goto done;
@@ -387,7 +387,7 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
                 break;
             }
             if (i > 0 && fr[i].t_ns <= fr[i - 1].t_ns) {
-                tl_import_msg(msg, msg_len, "%s/%s: its time does not increase over %s/%s", cdir,
+                tl_msgf(msg, msg_len, "%s/%s: its time does not increase over %s/%s", cdir,
                               fr[i].color, cdir, fr[i - 1].color);
                 rc = TL_ERR_INPUT;
                 goto done;
@@ -399,12 +399,12 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
         int64_t period = tl_round_i64(1e9 / fps);
         int64_t t0 = tl_round_i64((o->t0 > 0.0 ? o->t0 : 0.0) * 1e9);
         if (period < 1 || fps > 1e6) {
-            tl_import_msg(msg, msg_len, "--fps %g is not a frame rate", fps);
+            tl_msgf(msg, msg_len, "--fps %g is not a frame rate", fps);
             rc = TL_ERR_INPUT;
             goto done;
         }
         if (o->t0 < 0.0 || o->t0 > 1e10) {
-            tl_import_msg(msg, msg_len, "--t0 %g is not a time in seconds (0 .. 1e10)", o->t0);
+            tl_msgf(msg, msg_len, "--t0 %g is not a time in seconds (0 .. 1e10)", o->t0);
             rc = TL_ERR_INPUT;
             goto done;
         }
@@ -467,7 +467,7 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
         }
         bumps = (tl_bump_t *)malloc((bumps_cap ? bumps_cap : 1) * sizeof *bumps);
         if (bumps == NULL) {
-            tl_import_msg(msg, msg_len, "out of memory");
+            tl_msgf(msg, msg_len, "out of memory");
             rc = TL_ERR_NOMEM;
             goto done;
         }
@@ -486,7 +486,7 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
             rc = tl_read_depth(dpath, o->depth_scale, &imgs[k], &views[k], msg, msg_len);
             if (rc == TL_OK && (views[k].width != cfg.image_width ||
                                 views[k].height != cfg.image_height)) {
-                tl_import_msg(msg, msg_len, "size mismatch: %s is %ux%u but %s gives %ux%u", dpath,
+                tl_msgf(msg, msg_len, "size mismatch: %s is %ux%u but %s gives %ux%u", dpath,
                               (unsigned)views[k].width, (unsigned)views[k].height, o->camera_info,
                               (unsigned)cfg.image_width, (unsigned)cfg.image_height);
                 rc = TL_ERR_IMAGE_SIZE;
@@ -543,7 +543,7 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
         snprintf(dpath, sizeof dpath, "%s/%s.png", ddir, fr[i].stem);
         rc = tl_img_read(path, 3, 1, TL_MAX_IMAGE_W, TL_MAX_IMAGE_H, &color, msg, msg_len);
         if (rc == TL_OK && (color.width != cfg.image_width || color.height != cfg.image_height)) {
-            tl_import_msg(msg, msg_len, "%s is %ux%u but %s gives %ux%u", path,
+            tl_msgf(msg, msg_len, "%s is %ux%u but %s gives %ux%u", path,
                           (unsigned)color.width, (unsigned)color.height, o->camera_info,
                           (unsigned)cfg.image_width, (unsigned)cfg.image_height);
             rc = TL_ERR_IMAGE_SIZE;
@@ -552,7 +552,7 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
             rc = tl_read_depth(dpath, o->depth_scale, &depth, &view, msg, msg_len);
         }
         if (rc == TL_OK && (view.width != color.width || view.height != color.height)) {
-            tl_import_msg(msg, msg_len, "size mismatch: %s is %ux%u but %s is %ux%u", path,
+            tl_msgf(msg, msg_len, "size mismatch: %s is %ux%u but %s is %ux%u", path,
                           (unsigned)color.width, (unsigned)color.height, dpath,
                           (unsigned)view.width, (unsigned)view.height);
             rc = TL_ERR_IMAGE_SIZE;
@@ -581,7 +581,7 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
                 int mr = tl_bumper_can_map(&layout, &bstate, &can.f[k], bumps + nb, &got, why,
                                            sizeof why);
                 if (mr < 0) {
-                    tl_import_msg(msg, msg_len, "%s:%u: %s", o->candump, (unsigned)can.line[k],
+                    tl_msgf(msg, msg_len, "%s:%u: %s", o->candump, (unsigned)can.line[k],
                                   why);
                     rc = mr;
                 } else if (mr > 0) {
@@ -606,7 +606,7 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
                                       o->candump != NULL ? can.f + fr[i].can_lo : NULL,
                                       (uint32_t)(fr[i].can_hi - fr[i].can_lo), note, sizeof note);
             if (rc != TL_OK) {
-                tl_import_msg(msg, msg_len, "%s: %s", path, note);
+                tl_msgf(msg, msg_len, "%s: %s", path, note);
             }
         }
         tl_img_free(&color);

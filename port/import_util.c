@@ -11,7 +11,6 @@
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -19,17 +18,6 @@
 #include "import.h"
 
 #define TL_PI 3.14159265358979323846
-
-void tl_import_msg(char *msg, size_t msg_len, const char *fmt, ...)
-{
-    va_list ap;
-    if (msg == NULL || msg_len == 0) {
-        return;
-    }
-    va_start(ap, fmt);
-    vsnprintf(msg, msg_len, fmt, ap);
-    va_end(ap);
-}
 
 static int tl_finite(double x)
 {
@@ -155,7 +143,7 @@ int tl_matrix_to_rpy(const double r[9], uint16_t *roll, uint16_t *pitch, uint16_
     double det;
     for (i = 0; i < 9; i++) {
         if (!tl_finite(r[i])) {
-            tl_import_msg(msg, msg_len, "rotation element %d is not a finite number", i);
+            tl_msgf(msg, msg_len, "rotation element %d is not a finite number", i);
             return TL_ERR_INPUT;
         }
     }
@@ -169,7 +157,7 @@ int tl_matrix_to_rpy(const double r[9], uint16_t *roll, uint16_t *pitch, uint16_
             }
             d -= (i == j) ? 1.0 : 0.0;
             if (d > 1e-3 || d < -1e-3) {
-                tl_import_msg(msg, msg_len, "the 3x3 part is not a rotation (rows %d and %d "
+                tl_msgf(msg, msg_len, "the 3x3 part is not a rotation (rows %d and %d "
                               "are not orthonormal)", i, j);
                 return TL_ERR_INPUT;
             }
@@ -178,7 +166,7 @@ int tl_matrix_to_rpy(const double r[9], uint16_t *roll, uint16_t *pitch, uint16_
     det = r[0] * (r[4] * r[8] - r[5] * r[7]) - r[1] * (r[3] * r[8] - r[5] * r[6]) +
           r[2] * (r[3] * r[7] - r[4] * r[6]);
     if (det < 0.0) {
-        tl_import_msg(msg, msg_len, "the 3x3 part is a reflection (determinant %.3f)", det);
+        tl_msgf(msg, msg_len, "the 3x3 part is a reflection (determinant %.3f)", det);
         return TL_ERR_INPUT;
     }
     if (pitch != NULL) {
@@ -271,7 +259,7 @@ int tl_read_text_file(const char *path, size_t max_bytes, char **text, size_t *l
     *len = 0;
     f = fopen(path, "rb");
     if (f == NULL) {
-        tl_import_msg(msg, msg_len, "%s: cannot open: %s", path, strerror(errno));
+        tl_msgf(msg, msg_len, "%s: cannot open: %s", path, strerror(errno));
         return TL_ERR_IO;
     }
     for (;;) {
@@ -284,7 +272,7 @@ int tl_read_text_file(const char *path, size_t max_bytes, char **text, size_t *l
             }
             nb = (char *)realloc(buf, ncap);
             if (nb == NULL) {
-                tl_import_msg(msg, msg_len, "%s: out of memory", path);
+                tl_msgf(msg, msg_len, "%s: out of memory", path);
                 rc = TL_ERR_NOMEM;
                 break;
             }
@@ -294,14 +282,14 @@ int tl_read_text_file(const char *path, size_t max_bytes, char **text, size_t *l
         got = fread(buf + n, 1, cap - n - 1, f);
         n += got;
         if (n > max_bytes) {
-            tl_import_msg(msg, msg_len, "%s: larger than %lu bytes, not the text file expected",
+            tl_msgf(msg, msg_len, "%s: larger than %lu bytes, not the text file expected",
                           path, (unsigned long)max_bytes);
             rc = TL_ERR_INPUT;
             break;
         }
         if (got == 0) {
             if (ferror(f)) {
-                tl_import_msg(msg, msg_len, "%s: read failed: %s", path, strerror(errno));
+                tl_msgf(msg, msg_len, "%s: read failed: %s", path, strerror(errno));
                 rc = TL_ERR_IO;
             }
             break;
@@ -309,7 +297,7 @@ int tl_read_text_file(const char *path, size_t max_bytes, char **text, size_t *l
     }
     fclose(f);
     if (rc == TL_OK && memchr(buf, '\0', n) != NULL) {
-        tl_import_msg(msg, msg_len, "%s: contains NUL bytes: not a text file", path);
+        tl_msgf(msg, msg_len, "%s: contains NUL bytes: not a text file", path);
         rc = TL_ERR_FORMAT;
     }
     if (rc != TL_OK) {

@@ -218,12 +218,12 @@ int tl_pose_csv_parse(const char *text, size_t len, const char *origin, tl_pose_
             /* A header: it must name the columns we read, in order. */
             first = 0;
             if (nf != 5) {
-                tl_import_msg(msg, msg_len, "%s:%d: header must be 't,x,y,z,yaw'", org, line);
+                tl_msgf(msg, msg_len, "%s:%d: header must be 't,x,y,z,yaw'", org, line);
                 return TL_ERR_INPUT;
             }
             for (i = 0; i < 5; i++) {
                 if (!tl_field_is(f[i], fl[i], names[i])) {
-                    tl_import_msg(msg, msg_len, "%s:%d: header column %d is '%.*s', expected '%s' "
+                    tl_msgf(msg, msg_len, "%s:%d: header column %d is '%.*s', expected '%s' "
                                   "(header must be 't,x,y,z,yaw')", org, line, i + 1,
                                   (int)(fl[i] > 32 ? 32 : fl[i]), f[i], names[i]);
                     return TL_ERR_INPUT;
@@ -234,41 +234,41 @@ int tl_pose_csv_parse(const char *text, size_t len, const char *origin, tl_pose_
         first = 0;
         if (nf != 5) {
             if (nf < 0) {
-                tl_import_msg(msg, msg_len, "%s:%d: expected 5 fields t,x,y,z,yaw, found more",
+                tl_msgf(msg, msg_len, "%s:%d: expected 5 fields t,x,y,z,yaw, found more",
                               org, line);
             } else {
-                tl_import_msg(msg, msg_len, "%s:%d: expected 5 fields t,x,y,z,yaw, found %d", org,
+                tl_msgf(msg, msg_len, "%s:%d: expected 5 fields t,x,y,z,yaw, found %d", org,
                               line, nf);
             }
             return TL_ERR_INPUT;
         }
         if (tl_parse_seconds_ns(f[0], fl[0], &t_ns) != TL_OK) {
-            tl_import_msg(msg, msg_len, "%s:%d: t '%.*s' is not a time in seconds (digits, "
+            tl_msgf(msg, msg_len, "%s:%d: t '%.*s' is not a time in seconds (digits, "
                           "optionally '.' and up to 9 decimals)", org, line,
                           (int)(fl[0] > 32 ? 32 : fl[0]), f[0]);
             return TL_ERR_INPUT;
         }
         for (i = 0; i < 4; i++) {
             if (tl_parse_double(f[i + 1], fl[i + 1], &v[i]) != TL_OK) {
-                tl_import_msg(msg, msg_len, "%s:%d: %s '%.*s' is not a number", org, line,
+                tl_msgf(msg, msg_len, "%s:%d: %s '%.*s' is not a number", org, line,
                               names[i + 1], (int)(fl[i + 1] > 32 ? 32 : fl[i + 1]), f[i + 1]);
                 return TL_ERR_INPUT;
             }
         }
         for (i = 0; i < 3; i++) {
             if (v[i] > 2000000.0 || v[i] < -2000000.0) {
-                tl_import_msg(msg, msg_len, "%s:%d: %s = %g m is more than 2000 km from the local "
+                tl_msgf(msg, msg_len, "%s:%d: %s = %g m is more than 2000 km from the local "
                               "origin (use a local ENU frame)", org, line, names[i + 1], v[i]);
                 return TL_ERR_INPUT;
             }
         }
         if (v[3] > 1000.0 || v[3] < -1000.0) {
-            tl_import_msg(msg, msg_len, "%s:%d: yaw %g is not an angle in radians", org, line,
+            tl_msgf(msg, msg_len, "%s:%d: yaw %g is not an angle in radians", org, line,
                           v[3]);
             return TL_ERR_INPUT;
         }
         if (trk->n > 0 && t_ns <= trk->s[trk->n - 1].t_ns) {
-            tl_import_msg(msg, msg_len, "%s:%d: time %.*s does not increase", org, line,
+            tl_msgf(msg, msg_len, "%s:%d: time %.*s does not increase", org, line,
                           (int)(fl[0] > 32 ? 32 : fl[0]), f[0]);
             return TL_ERR_INPUT;
         }
@@ -279,12 +279,12 @@ int tl_pose_csv_parse(const char *text, size_t len, const char *origin, tl_pose_
         s.heading = tl_rad_to_angle(v[3]);
         rc = tl_pose_track_add(trk, &s);
         if (rc != TL_OK) {
-            tl_import_msg(msg, msg_len, "%s:%d: out of memory", org, line);
+            tl_msgf(msg, msg_len, "%s:%d: out of memory", org, line);
             return rc;
         }
     }
     if (trk->n == 0) {
-        tl_import_msg(msg, msg_len, "%s: no poses", org);
+        tl_msgf(msg, msg_len, "%s: no poses", org);
         return TL_ERR_INPUT;
     }
     return TL_OK;

@@ -112,26 +112,26 @@ int tl_socketcan_open(tl_socketcan_t **out, const char *ifname, char *msg, size_
     }
     *out = NULL;
     if (strlen(ifname) == 0 || strlen(ifname) >= IFNAMSIZ) {
-        tl_import_msg(msg, msg_len, "CAN interface name '%s' is empty or too long", ifname);
+        tl_msgf(msg, msg_len, "CAN interface name '%s' is empty or too long", ifname);
         return TL_ERR_INPUT;
     }
     fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
     if (fd < 0) {
         int e = errno;
         if (e == EAFNOSUPPORT) {
-            tl_import_msg(msg, msg_len, "this kernel has no SocketCAN support (socket(AF_CAN) "
+            tl_msgf(msg, msg_len, "this kernel has no SocketCAN support (socket(AF_CAN) "
                           "failed: %s); on the vehicle computer load the can and can_raw modules "
                           "(modprobe can_raw)", strerror(e));
             return TL_ERR_UNSUPPORTED;
         }
-        tl_import_msg(msg, msg_len, "cannot create a CAN socket: %s", strerror(e));
+        tl_msgf(msg, msg_len, "cannot create a CAN socket: %s", strerror(e));
         return TL_ERR_IO;
     }
     idx = if_nametoindex(ifname);
     if (idx == 0) {
         int e = errno;
         close(fd);
-        tl_import_msg(msg, msg_len, "no CAN interface '%s' (%s); see `ip link show`", ifname,
+        tl_msgf(msg, msg_len, "no CAN interface '%s' (%s); see `ip link show`", ifname,
                       strerror(e));
         return TL_ERR_IO;
     }
@@ -143,13 +143,13 @@ int tl_socketcan_open(tl_socketcan_t **out, const char *ifname, char *msg, size_
     if (bind(fd, (struct sockaddr *)&addr, (socklen_t)sizeof addr) != 0) {
         int e = errno;
         close(fd);
-        tl_import_msg(msg, msg_len, "cannot bind to CAN interface '%s': %s", ifname, strerror(e));
+        tl_msgf(msg, msg_len, "cannot bind to CAN interface '%s': %s", ifname, strerror(e));
         return TL_ERR_IO;
     }
     s = (tl_socketcan_t *)calloc(1, sizeof *s);
     if (s == NULL) {
         close(fd);
-        tl_import_msg(msg, msg_len, "out of memory");
+        tl_msgf(msg, msg_len, "out of memory");
         return TL_ERR_NOMEM;
     }
     s->fd = fd;
@@ -183,7 +183,7 @@ int tl_socketcan_read(tl_socketcan_t *s, tl_can_frame_t *f, int timeout_ms, char
         pr = poll(&pfd, 1, timeout_ms < 0 ? -1 : timeout_ms);
     } while (pr < 0 && errno == EINTR);
     if (pr < 0) {
-        tl_import_msg(msg, msg_len, "%s: poll failed: %s", s->ifname, strerror(errno));
+        tl_msgf(msg, msg_len, "%s: poll failed: %s", s->ifname, strerror(errno));
         return TL_ERR_IO;
     }
     if (pr == 0) {
@@ -200,11 +200,11 @@ int tl_socketcan_read(tl_socketcan_t *s, tl_can_frame_t *f, int timeout_ms, char
         got = recvmsg(s->fd, &mh, 0);
     } while (got < 0 && errno == EINTR);
     if (got < 0) {
-        tl_import_msg(msg, msg_len, "%s: read failed: %s", s->ifname, strerror(errno));
+        tl_msgf(msg, msg_len, "%s: read failed: %s", s->ifname, strerror(errno));
         return TL_ERR_IO;
     }
     if ((size_t)got != sizeof raw) {
-        tl_import_msg(msg, msg_len, "%s: short CAN frame (%ld bytes; CAN FD is not supported)",
+        tl_msgf(msg, msg_len, "%s: short CAN frame (%ld bytes; CAN FD is not supported)",
                       s->ifname, (long)got);
         return TL_ERR_INPUT;
     }
@@ -223,7 +223,7 @@ int tl_socketcan_read(tl_socketcan_t *s, tl_can_frame_t *f, int timeout_ms, char
         }
     }
     if (tl_socketcan_decode(raw, sizeof raw, t_ns, f) != TL_OK) {
-        tl_import_msg(msg, msg_len, "%s: malformed CAN frame (dlc %u)", s->ifname,
+        tl_msgf(msg, msg_len, "%s: malformed CAN frame (dlc %u)", s->ifname,
                       (unsigned)raw[4]);
         return TL_ERR_INPUT;
     }
@@ -251,7 +251,7 @@ int tl_socketcan_open(tl_socketcan_t **out, const char *ifname, char *msg, size_
     if (out != NULL) {
         *out = NULL;
     }
-    tl_import_msg(msg, msg_len, "SocketCAN is Linux only: this build has no CAN support");
+    tl_msgf(msg, msg_len, "SocketCAN is Linux only: this build has no CAN support");
     return TL_ERR_UNSUPPORTED;
 }
 
@@ -261,7 +261,7 @@ int tl_socketcan_read(tl_socketcan_t *s, tl_can_frame_t *f, int timeout_ms, char
     (void)s;
     (void)f;
     (void)timeout_ms;
-    tl_import_msg(msg, msg_len, "SocketCAN is Linux only");
+    tl_msgf(msg, msg_len, "SocketCAN is Linux only");
     return TL_ERR_UNSUPPORTED;
 }
 

@@ -1,21 +1,10 @@
 /* Ground-truth CSV: writer and line-numbered, bounds-checking reader. */
 #include "gt_csv.h"
+#include "travlearn/port.h"
 
 #include <errno.h>
-#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
-
-static void tl_gt_msg(char *msg, size_t msg_len, const char *fmt, ...)
-{
-    va_list ap;
-    if (msg == NULL || msg_len == 0u) {
-        return;
-    }
-    va_start(ap, fmt);
-    (void)vsnprintf(msg, msg_len, fmt, ap);
-    va_end(ap);
-}
 
 int tl_gt_label_valid(char c)
 {
@@ -158,47 +147,47 @@ static int tl_gt_line(const char *b, const char *e, const char *src, unsigned lo
         }
     }
     if (nf != 5u) {
-        tl_gt_msg(msg, msg_len, "%s:%lu: expected 5 fields (%s), found %lu", src, line, TL_GT_HEADER,
+        tl_msgf(msg, msg_len, "%s:%lu: expected 5 fields (%s), found %lu", src, line, TL_GT_HEADER,
                   (unsigned long)nf);
         return TL_ERR_FORMAT;
     }
     for (k = 0; k < 3u; k++) {
         if (!tl_gt_uint(&f[k], &vals[k])) {
             tl_gt_show(&f[k], shown, sizeof(shown));
-            tl_gt_msg(msg, msg_len, "%s:%lu: %s '%s' is not a non-negative integer", src, line,
+            tl_msgf(msg, msg_len, "%s:%lu: %s '%s' is not a non-negative integer", src, line,
                       names[k], shown);
             return TL_ERR_FORMAT;
         }
     }
     if (f[3].e - f[3].b != 1 || !tl_gt_label_valid(f[3].b[0])) {
         tl_gt_show(&f[3], shown, sizeof(shown));
-        tl_gt_msg(msg, msg_len, "%s:%lu: unknown label '%s' (expected G, O or U)", src, line, shown);
+        tl_msgf(msg, msg_len, "%s:%lu: unknown label '%s' (expected G, O or U)", src, line, shown);
         return TL_ERR_FORMAT;
     }
     if (f[4].b == f[4].e || (size_t)(f[4].e - f[4].b) > TL_GT_LABELER_MAX) {
         tl_gt_show(&f[4], shown, sizeof(shown));
-        tl_gt_msg(msg, msg_len, "%s:%lu: labeler '%s' must have 1 to %u characters", src, line,
+        tl_msgf(msg, msg_len, "%s:%lu: labeler '%s' must have 1 to %u characters", src, line,
                   shown, TL_GT_LABELER_MAX);
         return TL_ERR_FORMAT;
     }
     for (p = f[4].b; p < f[4].e; p++) {
         if (!tl_gt_name_char(*p)) {
             tl_gt_show(&f[4], shown, sizeof(shown));
-            tl_gt_msg(msg, msg_len,
+            tl_msgf(msg, msg_len,
                       "%s:%lu: labeler '%s' may only hold letters, digits and . _ - + @", src,
                       line, shown);
             return TL_ERR_FORMAT;
         }
     }
     if (lim != NULL && lim->n_frames > 0u && vals[0] >= lim->n_frames) {
-        tl_gt_msg(msg, msg_len, "%s:%lu: frame %lu is out of range (the log has %lu frames, 0..%lu)",
+        tl_msgf(msg, msg_len, "%s:%lu: frame %lu is out of range (the log has %lu frames, 0..%lu)",
                   src, line, (unsigned long)vals[0], (unsigned long)lim->n_frames,
                   (unsigned long)(lim->n_frames - 1u));
         return TL_ERR_FORMAT;
     }
     if (lim != NULL && ((lim->width > 0u && vals[1] >= lim->width) ||
                         (lim->height > 0u && vals[2] >= lim->height))) {
-        tl_gt_msg(msg, msg_len, "%s:%lu: point (%lu, %lu) is outside the %lux%lu image", src, line,
+        tl_msgf(msg, msg_len, "%s:%lu: point (%lu, %lu) is outside the %lux%lu image", src, line,
                   (unsigned long)vals[1], (unsigned long)vals[2], (unsigned long)lim->width,
                   (unsigned long)lim->height);
         return TL_ERR_FORMAT;
@@ -218,14 +207,14 @@ int tl_gt_parse(const char *text, size_t len, const char *source, const tl_gt_li
     const char *p, *end, *nul;
     unsigned long line = 0;
     const char *src = source != NULL ? source : "ground truth";
-    tl_gt_msg(msg, msg_len, "ok");
+    tl_msgf(msg, msg_len, "ok");
     if (out == NULL || (text == NULL && len > 0u)) {
-        tl_gt_msg(msg, msg_len, "tl_gt_parse: NULL %s", out == NULL ? "output" : "text");
+        tl_msgf(msg, msg_len, "tl_gt_parse: NULL %s", out == NULL ? "output" : "text");
         return TL_ERR_NULL;
     }
     out->n = 0;
     if (len == 0u) {
-        tl_gt_msg(msg, msg_len, "%s: empty file (expected the header '%s')", src, TL_GT_HEADER);
+        tl_msgf(msg, msg_len, "%s: empty file (expected the header '%s')", src, TL_GT_HEADER);
         return TL_ERR_FORMAT;
     }
     nul = (const char *)memchr(text, 0, len);
@@ -241,7 +230,7 @@ int tl_gt_parse(const char *text, size_t len, const char *source, const tl_gt_li
         tl_gt_span_t all = tl_gt_trim(p, le);
         line++;
         if (nul != NULL && nul >= p && nul < le) {
-            tl_gt_msg(msg, msg_len, "%s:%lu: holds a NUL byte (not a text file?)", src, line);
+            tl_msgf(msg, msg_len, "%s:%lu: holds a NUL byte (not a text file?)", src, line);
             out->n = 0;
             return TL_ERR_FORMAT;
         }
@@ -250,7 +239,7 @@ int tl_gt_parse(const char *text, size_t len, const char *source, const tl_gt_li
                 memcmp(all.b, TL_GT_HEADER, strlen(TL_GT_HEADER)) != 0) {
                 char shown[48];
                 tl_gt_show(&all, shown, sizeof(shown));
-                tl_gt_msg(msg, msg_len, "%s:1: expected the header '%s', found '%s'", src,
+                tl_msgf(msg, msg_len, "%s:1: expected the header '%s', found '%s'", src,
                           TL_GT_HEADER, shown);
                 return TL_ERR_FORMAT;
             }
@@ -260,7 +249,7 @@ int tl_gt_parse(const char *text, size_t len, const char *source, const tl_gt_li
             if (rc == TL_OK) {
                 rc = tl_gt_push(out, &pt);
                 if (rc != TL_OK) {
-                    tl_gt_msg(msg, msg_len, "%s:%lu: out of memory", src, line);
+                    tl_msgf(msg, msg_len, "%s:%lu: out of memory", src, line);
                 }
             }
             if (rc != TL_OK) {
@@ -284,13 +273,13 @@ int tl_gt_read_file(const char *path, const tl_gt_limits_t *lim, tl_gt_set_t *ou
     size_t len = 0, cap = 0;
     int rc;
     if (path == NULL || out == NULL) {
-        tl_gt_msg(msg, msg_len, "tl_gt_read_file: NULL %s", path == NULL ? "path" : "output");
+        tl_msgf(msg, msg_len, "tl_gt_read_file: NULL %s", path == NULL ? "path" : "output");
         return TL_ERR_NULL;
     }
     out->n = 0;
     f = fopen(path, "rb");
     if (f == NULL) {
-        tl_gt_msg(msg, msg_len, "%s: cannot open: %s", path, strerror(errno));
+        tl_msgf(msg, msg_len, "%s: cannot open: %s", path, strerror(errno));
         return TL_ERR_IO;
     }
     for (;;) {
@@ -298,7 +287,7 @@ int tl_gt_read_file(const char *path, const tl_gt_limits_t *lim, tl_gt_set_t *ou
         if (len == cap) {
             char *nb;
             if (cap >= TL_GT_MAX_FILE_BYTES) {
-                tl_gt_msg(msg, msg_len, "%s: larger than %u bytes: not a ground-truth file?", path,
+                tl_msgf(msg, msg_len, "%s: larger than %u bytes: not a ground-truth file?", path,
                           TL_GT_MAX_FILE_BYTES);
                 free(buf);
                 fclose(f);
@@ -307,7 +296,7 @@ int tl_gt_read_file(const char *path, const tl_gt_limits_t *lim, tl_gt_set_t *ou
             cap = cap == 0u ? 65536u : cap * 2u;
             nb = (char *)realloc(buf, cap);
             if (nb == NULL) {
-                tl_gt_msg(msg, msg_len, "%s: out of memory", path);
+                tl_msgf(msg, msg_len, "%s: out of memory", path);
                 free(buf);
                 fclose(f);
                 return TL_ERR_NOMEM;
@@ -321,7 +310,7 @@ int tl_gt_read_file(const char *path, const tl_gt_limits_t *lim, tl_gt_set_t *ou
         }
     }
     if (ferror(f)) {
-        tl_gt_msg(msg, msg_len, "%s: read error: %s", path, strerror(errno));
+        tl_msgf(msg, msg_len, "%s: read error: %s", path, strerror(errno));
         free(buf);
         fclose(f);
         return TL_ERR_IO;
@@ -365,14 +354,14 @@ int tl_gt_write_file(const char *path, const tl_gt_point_t *pts, size_t n, char 
     size_t i;
     int rc;
     if (path == NULL || (pts == NULL && n > 0u)) {
-        tl_gt_msg(msg, msg_len, "tl_gt_write_file: NULL %s", path == NULL ? "path" : "points");
+        tl_msgf(msg, msg_len, "tl_gt_write_file: NULL %s", path == NULL ? "path" : "points");
         return TL_ERR_NULL;
     }
     for (i = 0; i < n; i++) {
         if (!tl_gt_label_valid(pts[i].label) ||
             memchr(pts[i].labeler, 0, sizeof(pts[i].labeler)) == NULL ||
             !tl_gt_labeler_valid(pts[i].labeler)) {
-            tl_gt_msg(msg, msg_len, "%s: point %lu has an invalid label or labeler", path,
+            tl_msgf(msg, msg_len, "%s: point %lu has an invalid label or labeler", path,
                       (unsigned long)i);
             return TL_ERR_FORMAT;
         }
@@ -380,14 +369,14 @@ int tl_gt_write_file(const char *path, const tl_gt_point_t *pts, size_t n, char 
     plen = strlen(path);
     tmp = (char *)malloc(plen + 5u);
     if (tmp == NULL) {
-        tl_gt_msg(msg, msg_len, "%s: out of memory", path);
+        tl_msgf(msg, msg_len, "%s: out of memory", path);
         return TL_ERR_NOMEM;
     }
     memcpy(tmp, path, plen);
     memcpy(tmp + plen, ".tmp", 5u);
     f = fopen(tmp, "wb");
     if (f == NULL) {
-        tl_gt_msg(msg, msg_len, "%s: cannot create: %s", tmp, strerror(errno));
+        tl_msgf(msg, msg_len, "%s: cannot create: %s", tmp, strerror(errno));
         free(tmp);
         return TL_ERR_IO;
     }
@@ -399,14 +388,14 @@ int tl_gt_write_file(const char *path, const tl_gt_point_t *pts, size_t n, char 
         rc = TL_ERR_IO;
     }
     if (rc != TL_OK) {
-        tl_gt_msg(msg, msg_len, "%s: write failed: %s", tmp, strerror(errno));
+        tl_msgf(msg, msg_len, "%s: write failed: %s", tmp, strerror(errno));
     }
     if (fclose(f) != 0 && rc == TL_OK) {
-        tl_gt_msg(msg, msg_len, "%s: close failed: %s", tmp, strerror(errno));
+        tl_msgf(msg, msg_len, "%s: close failed: %s", tmp, strerror(errno));
         rc = TL_ERR_IO;
     }
     if (rc == TL_OK && rename(tmp, path) != 0) {
-        tl_gt_msg(msg, msg_len, "%s: cannot rename to %s: %s", tmp, path, strerror(errno));
+        tl_msgf(msg, msg_len, "%s: cannot rename to %s: %s", tmp, path, strerror(errno));
         rc = TL_ERR_IO;
     }
     if (rc != TL_OK) {

@@ -4,22 +4,11 @@
  * lives in sim_render.c, stereo in sim_stereo.c, scenes in sim_scenarios.c.
  */
 #include "sim_internal.h"
+#include "travlearn/port.h"
 
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-static void tl_sim_msg(char *msg, size_t msg_len, const char *fmt, ...)
-{
-    va_list ap;
-    if (msg == NULL || msg_len == 0u) {
-        return;
-    }
-    va_start(ap, fmt);
-    (void)vsnprintf(msg, msg_len, fmt, ap);
-    va_end(ap);
-}
 
 /* ---- materials ----------------------------------------------------------- */
 
@@ -479,9 +468,9 @@ int tl_sim_world_create(tl_sim_world_t **out, const char *scenario, uint64_t see
     tl_sim_world_t *w;
     const char *field = NULL;
     int sc, rc;
-    tl_sim_msg(msg, msg_len, "ok");
+    tl_msgf(msg, msg_len, "ok");
     if (out == NULL || scenario == NULL) {
-        tl_sim_msg(msg, msg_len, "tl_sim_world_create: NULL %s", out == NULL ? "out" : "scenario");
+        tl_msgf(msg, msg_len, "tl_sim_world_create: NULL %s", out == NULL ? "out" : "scenario");
         return TL_ERR_NULL;
     }
     *out = NULL;
@@ -494,29 +483,29 @@ int tl_sim_world_create(tl_sim_world_t **out, const char *scenario, uint64_t see
             (void)snprintf(names + l, sizeof(names) - l, "%s%s", i ? ", " : "",
                            tl_sim_scenario_name(i));
         }
-        tl_sim_msg(msg, msg_len, "unknown scenario '%s' (known: %s)", scenario, names);
+        tl_msgf(msg, msg_len, "unknown scenario '%s' (known: %s)", scenario, names);
         return TL_ERR_INPUT;
     }
     if (width > TL_MAX_IMAGE_W || height > TL_MAX_IMAGE_H) {
-        tl_sim_msg(msg, msg_len, "image size %lux%lu exceeds the core's capacity %ux%u",
+        tl_msgf(msg, msg_len, "image size %lux%lu exceeds the core's capacity %ux%u",
                    (unsigned long)width, (unsigned long)height, TL_MAX_IMAGE_W, TL_MAX_IMAGE_H);
         return TL_ERR_IMAGE_CAPACITY;
     }
     if (width < TL_SIM_MIN_WIDTH || height < TL_SIM_MIN_HEIGHT) {
-        tl_sim_msg(msg, msg_len, "image size %lux%lu is below the simulator's minimum %ux%u",
+        tl_msgf(msg, msg_len, "image size %lux%lu is below the simulator's minimum %ux%u",
                    (unsigned long)width, (unsigned long)height, TL_SIM_MIN_WIDTH,
                    TL_SIM_MIN_HEIGHT);
         return TL_ERR_IMAGE_SIZE;
     }
     w = (tl_sim_world_t *)calloc(1, sizeof(*w));
     if (w == NULL) {
-        tl_sim_msg(msg, msg_len, "out of memory for the world");
+        tl_msgf(msg, msg_len, "out of memory for the world");
         return TL_ERR_NOMEM;
     }
     w->obs = (tl_sim_obstacle_t *)calloc(TL_SIM_MAX_OBSTACLES, sizeof(*w->obs));
     if (w->obs == NULL) {
         free(w);
-        tl_sim_msg(msg, msg_len, "out of memory for the obstacles");
+        tl_msgf(msg, msg_len, "out of memory for the obstacles");
         return TL_ERR_NOMEM;
     }
     w->scenario = (uint32_t)sc;
@@ -524,7 +513,7 @@ int tl_sim_world_create(tl_sim_world_t **out, const char *scenario, uint64_t see
     w->wseed = tl_sim_mix64(seed ^ tl_sim_mix64((uint64_t)0x5CE7A810u + w->scenario));
     tl_sim_fill_config(w, width, height);
     if (tl_config_check(&w->cfg, &field) != TL_OK) {
-        tl_sim_msg(msg, msg_len, "image size %lux%lu gives an invalid camera config (%s)",
+        tl_msgf(msg, msg_len, "image size %lux%lu gives an invalid camera config (%s)",
                    (unsigned long)width, (unsigned long)height, field ? field : "?");
         tl_sim_world_free(w);
         return TL_ERR_CONFIG;
@@ -623,7 +612,7 @@ int tl_sim_frame_alloc(const tl_sim_world_t *w, tl_sim_frame_t *f, char *msg, si
     size_t n, cols, rows;
     tl_sim_scratch_t *s;
     if (w == NULL || f == NULL) {
-        tl_sim_msg(msg, msg_len, "tl_sim_frame_alloc: NULL %s", w == NULL ? "world" : "frame");
+        tl_msgf(msg, msg_len, "tl_sim_frame_alloc: NULL %s", w == NULL ? "world" : "frame");
         return TL_ERR_NULL;
     }
     memset(f, 0, sizeof(*f));
@@ -659,7 +648,7 @@ int tl_sim_frame_alloc(const tl_sim_world_t *w, tl_sim_frame_t *f, char *msg, si
         s->gray == NULL || s->edge == NULL || s->visible == NULL || s->bbox == NULL ||
         s->labeler == NULL) {
         tl_sim_frame_free(f);
-        tl_sim_msg(msg, msg_len, "out of memory for a %ux%u frame", w->cfg.image_width,
+        tl_msgf(msg, msg_len, "out of memory for a %ux%u frame", w->cfg.image_width,
                    w->cfg.image_height);
         return TL_ERR_NOMEM;
     }

@@ -21,6 +21,14 @@
 extern "C" {
 #endif
 
+/* printf into msg (msg_len bytes, always terminated); does nothing when msg
+ * is NULL or msg_len is 0. Every function here that takes (msg, msg_len)
+ * reports its errors through it. */
+#if defined(__GNUC__)
+__attribute__((format(printf, 3, 4)))
+#endif
+void tl_msgf(char *msg, size_t msg_len, const char *fmt, ...);
+
 /* ---- images (port/cv_image.cpp) ---------------------------------------- */
 
 /* An image owned by the port layer: 1 or 3 channels (RGB order), 8 or 16
