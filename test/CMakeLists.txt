@@ -22,7 +22,9 @@ if(TARGET travlearn)
 endif()
 if(TL_SANITIZE)
   list(APPEND TL_TEST_ENV
-    "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1"
+    # The suppressions cover third-party GUI libraries only (see the files).
+    "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1:suppressions=${CMAKE_CURRENT_SOURCE_DIR}/asan.supp"
+    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp"
     "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 endif()
 # Only an exit code marks a skip: an output pattern could hide a failing
