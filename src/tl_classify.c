@@ -40,13 +40,14 @@ static void tl_classify_row(tl_state_t *st, uint32_t r, tl_output_t *out)
     }
 }
 
-/* The image is streamed once, row by row, keeping three rows of intensity
- * in a ring (row y in slot y mod 3): every pixel's features are computed
- * exactly once and straight into its window's histograms. */
+/* The image is streamed once, row by row, through the frame's luma plane
+ * (rows the learner already needed are not computed again): every pixel's
+ * features are computed exactly once and straight into its window's
+ * histograms. */
 void tl_classify(tl_state_t *st, const tl_image_t *img, tl_output_t *out)
 {
     const uint32_t w = st->cfg.window, h = img->height;
-    uint32_t r, y, next;
+    uint32_t r, y;
     out->window = (uint16_t)w;
     out->win_cols = st->win_cols;
     out->win_rows = st->win_rows;
@@ -54,20 +55,15 @@ void tl_classify(tl_state_t *st, const tl_image_t *img, tl_output_t *out)
     if (st->win_rows == 0u) {
         return;
     }
-    next = st->win_top > 0u ? st->win_top - 1u : 0u; /* the next row to load */
     for (r = 0; r < st->win_rows; r++) {
         memset(st->win_hist, 0, sizeof(st->win_hist[0]) * st->win_cols);
         memset(st->win_contrast, 0, sizeof(st->win_contrast[0]) * st->win_cols);
         for (y = st->win_top + r * w; y < st->win_top + (r + 1u) * w; y++) {
-            uint32_t below = y + 1u < h ? y + 1u : y;
-            uint32_t above = y > 0u ? y - 1u : y;
-            while (next <= below) {
-                tl_luma_row(img, next, st->luma[next % 3u]);
-                next++;
-            }
-            tl_row_texture(st, st->luma[above % 3u], st->luma[y % 3u], st->luma[below % 3u],
-                           img->width);
-            tl_row_accumulate(st, img, y, st->luma[y % 3u], st->win_cols, w);
+            const uint8_t *up = tl_luma_plane_row(st, img, y > 0u ? y - 1u : y);
+            const uint8_t *mid = tl_luma_plane_row(st, img, y);
+            const uint8_t *down = tl_luma_plane_row(st, img, y + 1u < h ? y + 1u : y);
+            tl_row_texture(st, up, mid, down, img->width);
+            tl_row_accumulate(st, img, y, mid, st->win_cols, w);
         }
         tl_classify_row(st, r, out);
     }

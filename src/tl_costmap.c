@@ -18,26 +18,28 @@ uint8_t tl_nav2_cost(const tl_config_t *cfg, uint32_t ratio_q16)
     return (uint8_t)(v > TL_COST_MAX_NONLETHAL ? TL_COST_MAX_NONLETHAL : v);
 }
 
+uint8_t tl_cell_cost(const tl_config_t *cfg, const tl_cell_t *c)
+{
+    if (c->bumped) {
+        return TL_COST_LETHAL;
+    }
+    return c->seen != 0u ? tl_nav2_cost(cfg, c->seen_ratio) : (uint8_t)TL_COST_UNKNOWN;
+}
+
+/* The costs are kept per physical cell (st->cell_cost), so the output is
+ * the torus unrolled: each map row is two copies, split where the row
+ * wraps. */
 void tl_costmap_write(const tl_state_t *st, tl_output_t *out)
 {
-    int32_t ix, iy;
+    int32_t iy;
     int32_t wx0 = st->vcell_x - TL_HALF, wy0 = st->vcell_y - TL_HALF;
+    const uint32_t px0 = tl_map_wrap(wx0);
     out->origin_x_mm = wx0 * TL_CELL_MM;
     out->origin_y_mm = wy0 * TL_CELL_MM;
-    const uint32_t px0 = tl_map_wrap(wx0);
     for (iy = 0; iy < (int32_t)TL_MAP_SIZE; iy++) {
-        const tl_cell_t *row = &st->cells[tl_map_wrap(wy0 + iy) * TL_MAP_SIZE];
-        uint32_t px = px0;
-        for (ix = 0; ix < (int32_t)TL_MAP_SIZE; ix++) {
-            const tl_cell_t *c = &row[px];
-            uint8_t v = TL_COST_UNKNOWN;
-            px = px + 1u == TL_MAP_SIZE ? 0u : px + 1u;
-            if (c->bumped) {
-                v = TL_COST_LETHAL;
-            } else if (c->seen != 0u) {
-                v = tl_nav2_cost(&st->cfg, c->seen_ratio);
-            }
-            out->cost[iy * (int32_t)TL_MAP_SIZE + ix] = v;
-        }
+        const uint8_t *row = &st->cell_cost[tl_map_wrap(wy0 + iy) * TL_MAP_SIZE];
+        uint8_t *dst = &out->cost[(uint32_t)iy * TL_MAP_SIZE];
+        memcpy(dst, row + px0, TL_MAP_SIZE - px0);
+        memcpy(dst + (TL_MAP_SIZE - px0), row, px0);
     }
 }

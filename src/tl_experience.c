@@ -17,7 +17,13 @@
 void tl_vehicle_to_world(const tl_pose_t *pose, int32_t fwd_mm, int32_t left_mm,
                          int32_t *x_mm, int32_t *y_mm)
 {
-    int64_t c = tl_cos_q16(pose->heading), s = tl_sin_q16(pose->heading);
+    tl_vehicle_to_world_cs(pose, tl_cos_q16(pose->heading), tl_sin_q16(pose->heading), fwd_mm,
+                           left_mm, x_mm, y_mm);
+}
+
+void tl_vehicle_to_world_cs(const tl_pose_t *pose, int64_t c, int64_t s, int32_t fwd_mm,
+                            int32_t left_mm, int32_t *x_mm, int32_t *y_mm)
+{
     /* Round to nearest, halves away from zero, without relying on how >>
      * treats negative numbers. */
     int64_t dx = c * fwd_mm - s * left_mm;
@@ -83,6 +89,7 @@ static void tl_bump(tl_state_t *st, const tl_pose_t *pose, const tl_bump_t *b, t
     }
     c = &st->cells[idx];
     c->bumped = 1;
+    st->cell_cost[idx] = TL_COST_LETHAL;
     out->bumps_applied++;
     tl_model_experience(st, tl_cell_model(st, c), 0, st->cfg.bump_weight);
 }

@@ -75,13 +75,17 @@ static uint8_t tl_luma(const uint8_t *p)
 
 void tl_luma_row(const tl_image_t *img, uint32_t y, uint8_t *buf)
 {
+    /* Locals, so that the stores to buf cannot alias the loop bounds and
+     * the loop vectorises. */
     const uint8_t *p = img->data + (size_t)y * img->stride;
+    const uint32_t width = img->width;
+    uint8_t *out = buf + 1;
     uint32_t x;
-    for (x = 0; x < img->width; x++) {
-        buf[x + 1u] = tl_luma(p + 3u * x);
+    for (x = 0; x < width; x++) {
+        out[x] = (uint8_t)((77u * p[3u * x] + 150u * p[3u * x + 1u] + 29u * p[3u * x + 2u]) >> 8);
     }
     buf[0] = buf[1];
-    buf[img->width + 1u] = buf[img->width];
+    buf[width + 1u] = buf[width];
 }
 
 static uint8_t tl_max3(uint8_t a, uint8_t b, uint8_t c)
@@ -139,6 +143,47 @@ void tl_row_accumulate(tl_state_t *st, const tl_image_t *img, uint32_t y, const 
         }
         st->win_contrast[c] += cs;
     }
+}
+
+void tl_luma_plane_reset(tl_state_t *st, uint32_t height)
+{
+    memset(st->luma_ready, 0, height);
+}
+
+const uint8_t *tl_luma_plane_row(tl_state_t *st, const tl_image_t *img, uint32_t y)
+{
+    if (!st->luma_ready[y]) {
+        tl_luma_row(img, y, st->luma_plane[y]);
+        st->luma_ready[y] = 1;
+    }
+    return st->luma_plane[y];
+}
+
+/* As tl_pixel_features, but the nine intensities come from the luma plane
+ * (computing the three rows on first use): the padded rows repeat the edge
+ * columns and clamping the row index repeats the edge rows, exactly like
+ * the reference. */
+void tl_pixel_features_plane(tl_state_t *st, const tl_image_t *img, uint32_t u, uint32_t v,
+                             tl_pixel_features_t *pf)
+{
+    const uint8_t *rgb = img->data + (size_t)v * img->stride + (size_t)u * 3u;
+    const uint8_t *up = tl_luma_plane_row(st, img, v > 0u ? v - 1u : v);
+    const uint8_t *mid = tl_luma_plane_row(st, img, v);
+    const uint8_t *down = tl_luma_plane_row(st, img, v + 1u < img->height ? v + 1u : v);
+    const uint32_t c = mid[u + 1u];
+    const uint32_t n[8] = {up[u], up[u + 1u], up[u + 2u], mid[u + 2u],
+                           down[u + 2u], down[u + 1u], down[u], mid[u]};
+    uint32_t lo = c, hi = c, code = 0, i;
+    for (i = 0; i < 8u; i++) {
+        code |= (uint32_t)(n[i] >= c) << i;
+        lo = n[i] < lo ? n[i] : lo;
+        hi = n[i] > hi ? n[i] : hi;
+    }
+    pf->bin[TL_HIST_RG] = st->chroma_bin[(uint32_t)rgb[0] * 256u + rgb[1]];
+    pf->bin[TL_HIST_GB] = st->chroma_bin[(uint32_t)rgb[1] * 256u + rgb[2]];
+    pf->bin[TL_HIST_INT] = (uint8_t)(c >> 5);
+    pf->bin[TL_HIST_LBP] = st->lbp_bin[code];
+    pf->contrast = (uint8_t)(hi - lo);
 }
 
 /* The LBP code and contrast of (u, v), computing the nine intensities from

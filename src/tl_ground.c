@@ -124,6 +124,7 @@ void tl_ground_project(tl_state_t *st, const tl_pose_t *pose, tl_output_t *out)
 {
     const uint32_t n2 = TL_PROJ_SAMPLES * TL_PROJ_SAMPLES;
     const uint32_t stamp = st->frame + 1u;
+    const int64_t cos_h = tl_cos_q16(pose->heading), sin_h = tl_sin_q16(pose->heading);
     uint32_t i, k;
     for (i = 0; i < (uint32_t)st->win_rows * st->win_cols; i++) {
         tl_window_t *win = &out->windows[i];
@@ -136,8 +137,8 @@ void tl_ground_project(tl_state_t *st, const tl_pose_t *pose, tl_output_t *out)
             if (st->ground_fwd_cm[k] == TL_GROUND_NONE) {
                 continue;
             }
-            tl_vehicle_to_world(pose, (int32_t)st->ground_fwd_cm[k] * 10,
-                                (int32_t)st->ground_left_cm[k] * 10, &x, &y);
+            tl_vehicle_to_world_cs(pose, cos_h, sin_h, (int32_t)st->ground_fwd_cm[k] * 10,
+                                   (int32_t)st->ground_left_cm[k] * 10, &x, &y);
             idx = tl_map_index_mm(st, x, y);
             if (idx < 0) {
                 continue;
@@ -149,6 +150,7 @@ void tl_ground_project(tl_state_t *st, const tl_pose_t *pose, tl_output_t *out)
                 c->seen_ratio = win->obstacle_ratio;
                 c->seen_model = win->model;
                 c->seen_gen = win->model < TL_MAX_MODELS ? st->models[win->model].gen : 0;
+                st->cell_cost[idx] = tl_cell_cost(&st->cfg, c);
             }
         }
     }

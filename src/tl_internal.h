@@ -34,6 +34,8 @@ int32_t tl_map_index(const tl_state_t *st, int32_t wx, int32_t wy);
 /* Physical index of the cell holding world point (x, y) in mm, or -1. */
 int32_t tl_map_index_mm(const tl_state_t *st, int32_t x_mm, int32_t y_mm);
 void tl_cell_clear(tl_cell_t *c);
+/* Clear every cell (and its entry in st->cell_cost). */
+void tl_map_clear_all(tl_state_t *st);
 /* Move the map under the pose; returns 1 if the whole map was cleared. */
 int tl_map_scroll(tl_state_t *st, const tl_pose_t *pose);
 
@@ -56,6 +58,13 @@ void tl_row_texture(tl_state_t *st, const uint8_t *up, const uint8_t *mid, const
 /* Add row y's pixels to the histograms of windows 0..cols-1 of edge w. */
 void tl_row_accumulate(tl_state_t *st, const tl_image_t *img, uint32_t y, const uint8_t *mid,
                        uint32_t cols, uint32_t w);
+/* The per-frame luma plane: reset at the start of a step, then rows are
+ * computed on first use (padded as tl_luma_row). */
+void tl_luma_plane_reset(tl_state_t *st, uint32_t height);
+const uint8_t *tl_luma_plane_row(tl_state_t *st, const tl_image_t *img, uint32_t y);
+/* tl_pixel_features through the luma plane (same result). */
+void tl_pixel_features_plane(tl_state_t *st, const tl_image_t *img, uint32_t u, uint32_t v,
+                             tl_pixel_features_t *pf);
 /* Histograms of the w x h pixels at (x0, y0): hist[4][8] counts and the
  * contrast sum (reference implementation; the classifier streams rows). */
 void tl_window_features(tl_state_t *st, const tl_image_t *img, uint32_t x0, uint32_t y0,
@@ -94,6 +103,10 @@ void tl_experience(tl_state_t *st, const tl_frame_t *f, tl_output_t *out);
 /* Vehicle-frame offset (forward, left) in mm to world mm under a pose. */
 void tl_vehicle_to_world(const tl_pose_t *pose, int32_t fwd_mm, int32_t left_mm,
                          int32_t *x_mm, int32_t *y_mm);
+/* The same with the heading's Q16 cosine and sine given, for callers that
+ * transform many offsets under one pose. */
+void tl_vehicle_to_world_cs(const tl_pose_t *pose, int64_t c, int64_t s, int32_t fwd_mm,
+                            int32_t left_mm, int32_t *x_mm, int32_t *y_mm);
 
 /* ---- classification (tl_classify.c, tl_smooth.c) ---- */
 void tl_classify(tl_state_t *st, const tl_image_t *img, tl_output_t *out);
@@ -106,6 +119,9 @@ void tl_ground_project(tl_state_t *st, const tl_pose_t *pose, tl_output_t *out);
 
 /* ---- planner output (tl_costmap.c) ---- */
 uint8_t tl_nav2_cost(const tl_config_t *cfg, uint32_t ratio_q16);
+/* The planner cost of one cell; st->cell_cost holds it for every cell and
+ * must be updated wherever bumped, seen or seen_ratio change. */
+uint8_t tl_cell_cost(const tl_config_t *cfg, const tl_cell_t *c);
 void tl_costmap_write(const tl_state_t *st, tl_output_t *out);
 
 /* ---- digests (tl_digest.c) ---- */

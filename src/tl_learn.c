@@ -61,7 +61,7 @@ void tl_learn_points(tl_state_t *st, const tl_frame_t *f, tl_output_t *out)
             st->touched_list[st->n_touched++] = (uint32_t)idx;
         }
         tl_cell_make_room(c);
-        tl_pixel_features(st, img, p->u, p->v, &pf);
+        tl_pixel_features_plane(st, img, p->u, p->v, &pf);
         for (k = 0; k < 4u; k++) {
             c->hist[k][pf.bin[k]]++;
         }

@@ -51,12 +51,13 @@ void tl_cell_clear(tl_cell_t *c)
     c->seen_model = TL_NO_MODEL;
 }
 
-static void tl_map_clear_all(tl_state_t *st)
+void tl_map_clear_all(tl_state_t *st)
 {
     uint32_t i;
     for (i = 0; i < TL_MAP_CELLS; i++) {
         tl_cell_clear(&st->cells[i]);
     }
+    memset(st->cell_cost, TL_COST_UNKNOWN, sizeof(st->cell_cost));
 }
 
 static void tl_map_clear_column(tl_state_t *st, int32_t wx)
@@ -64,6 +65,7 @@ static void tl_map_clear_column(tl_state_t *st, int32_t wx)
     uint32_t px = tl_map_wrap(wx), y;
     for (y = 0; y < TL_MAP_SIZE; y++) {
         tl_cell_clear(&st->cells[y * TL_MAP_SIZE + px]);
+        st->cell_cost[y * TL_MAP_SIZE + px] = TL_COST_UNKNOWN;
     }
 }
 
@@ -72,6 +74,7 @@ static void tl_map_clear_row(tl_state_t *st, int32_t wy)
     uint32_t py = tl_map_wrap(wy), x;
     for (x = 0; x < TL_MAP_SIZE; x++) {
         tl_cell_clear(&st->cells[py * TL_MAP_SIZE + x]);
+        st->cell_cost[py * TL_MAP_SIZE + x] = TL_COST_UNKNOWN;
     }
 }
 

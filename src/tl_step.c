@@ -9,7 +9,6 @@ TL_STATIC_ASSERT(TL_MAP_SIZE * TL_CELL_MM / 2 < 30000000L, map_fits_int32);
 int tl_init(tl_state_t *st, const tl_config_t *cfg)
 {
     int err;
-    uint32_t i;
     if (st == NULL || cfg == NULL) {
         return TL_ERR_NULL;
     }
@@ -27,9 +26,7 @@ int tl_init(tl_state_t *st, const tl_config_t *cfg)
     st->vcell_y = 0;
     st->map_valid = 0;
     memset(st->reserved, 0, sizeof(st->reserved));
-    for (i = 0; i < TL_MAP_CELLS; i++) {
-        tl_cell_clear(&st->cells[i]);
-    }
+    tl_map_clear_all(st);
     memset(st->models, 0, sizeof(st->models));
     st->n_models = 0;
     st->n_touched = 0;
@@ -112,6 +109,8 @@ int tl_step(tl_state_t *st, const tl_frame_t *f, tl_output_t *out)
     out->cells_traversed = 0;
     out->bumps_applied = 0;
     memset(out->reserved, 0, sizeof(out->reserved));
+
+    tl_luma_plane_reset(st, f->image.height);
 
     tl_stage(st, TL_STAGE_SCROLL);
     out->map_cleared = (uint8_t)tl_map_scroll(st, &f->pose);

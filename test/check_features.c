@@ -121,14 +121,15 @@ START_TEST(test_streaming_equals_reference)
         seed = seed * 1103515245u + 12345u;
         img_buf[i] = (uint8_t)(seed >> 24);
     }
+    static uint8_t luma[3][16 + 2];
     memset(st->win_hist, 0, sizeof(st->win_hist));
     memset(st->win_contrast, 0, sizeof(st->win_contrast));
     for (y = 0; y < 16u; y++) {
-        tl_luma_row(&img, y > 0u ? y - 1u : 0u, st->luma[0]);
-        tl_luma_row(&img, y, st->luma[1]);
-        tl_luma_row(&img, y + 1u < 16u ? y + 1u : y, st->luma[2]);
-        tl_row_texture(st, st->luma[0], st->luma[1], st->luma[2], 16);
-        tl_row_accumulate(st, &img, y, st->luma[1], 2, 8); /* two 8-wide windows */
+        tl_luma_row(&img, y > 0u ? y - 1u : 0u, luma[0]);
+        tl_luma_row(&img, y, luma[1]);
+        tl_luma_row(&img, y + 1u < 16u ? y + 1u : y, luma[2]);
+        tl_row_texture(st, luma[0], luma[1], luma[2], 16);
+        tl_row_accumulate(st, &img, y, luma[1], 2, 8); /* two 8-wide windows */
     }
     tl_window_features(st, &img, 0, 0, 8, 16, hist, &csum);
     for (f = 0; f < 4u; f++) {

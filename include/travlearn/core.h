@@ -388,17 +388,22 @@ typedef struct {
     int16_t ground_fwd_cm[TL_MAX_WINDOWS * TL_PROJ_SAMPLES * TL_PROJ_SAMPLES];
     int16_t ground_left_cm[TL_MAX_WINDOWS * TL_PROJ_SAMPLES * TL_PROJ_SAMPLES];
 
-    /* Per-frame scratch (not digested). The classifier streams the image
-     * row by row: three rows of intensity (with one pixel of edge padding
-     * each side), one row of LBP codes and contrast, and the histograms of
-     * the window row being filled. */
-    uint8_t luma[3][TL_MAX_IMAGE_W + 2];
+    /* Per-frame scratch (not digested): one row of LBP codes and contrast,
+     * and the histograms of the window row being filled. */
     uint8_t row_lbp[TL_MAX_IMAGE_W];
     uint8_t row_contrast[TL_MAX_IMAGE_W];
     uint8_t row_vmax[TL_MAX_IMAGE_W + 2];
     uint8_t row_vmin[TL_MAX_IMAGE_W + 2];
     uint16_t win_hist[TL_MAX_WIN_COLS][32];
     uint32_t win_contrast[TL_MAX_WIN_COLS];
+    /* The intensity of every image row this frame needed, padded like the
+     * ring rows; luma_ready[y] says row y is computed. Learning and
+     * classification share it, so no pixel's intensity is computed twice. */
+    uint8_t luma_plane[TL_MAX_IMAGE_H][TL_MAX_IMAGE_W + 2];
+    uint8_t luma_ready[TL_MAX_IMAGE_H];
+    /* Planner cost of each physical cell, kept up to date wherever a cell's
+     * bumped, seen or seen_ratio changes, so the output is a copy. */
+    uint8_t cell_cost[TL_MAP_CELLS];
     uint32_t touched_list[TL_MAP_CELLS];
     uint32_t n_touched;
 
