@@ -624,7 +624,9 @@ static int take_record(tl_log_reader_t *r, const tl_mcap_record_t *rec)
         reset_chunk(r);
         r->in_chunk = 1;
         r->chunk_offset = rec->offset;
-        r->chunk_len = rec->u.chunk.records.len;
+        /* what the inner records span: uncompressed_size (records.len is
+         * the stored, possibly compressed, size) */
+        r->chunk_len = rec->u.chunk.uncompressed_size;
         if (r->chunk_len == 0)
             return end_chunk(r);
         return 0;

@@ -98,11 +98,19 @@ struct tl_mcap_reader {
     uint64_t low_water;          /* scans only find positions after this */
     uint64_t pending_from;       /* a chunk's length ran over a sound chunk: */
     uint64_t pending_to;         /* reported after its contents (0: none) */
+    uint64_t unknown_from;       /* the run of unknown (skipped) records */
+    uint64_t unknown_to;         /* just read: [from, to), 0 if none */
     rbuf_t rbuf, cbuf, scan;
+    /* Decompressed records: dbuf for the chunk being yielded, pdbuf for
+     * probes (resync scans, damaged-opcode checks), so that a probe while
+     * a chunk is current never overwrites its records. */
+    rbuf_t dbuf, pdbuf;
+    tl_mcap_codec_t *codec;
 
     /* current chunk */
-    const uint8_t *crec;         /* its records */
+    const uint8_t *crec;         /* its (uncompressed) records */
     uint64_t crec_len, crec_pos, chunk_off, crec_file_off;
+    int crec_compressed;         /* inner records have no file offset */
     /* the previous chunk, to check the MessageIndex records after it */
     int last_chunk_ok;
     uint64_t mi_expect;          /* offset where the next MessageIndex of it may be */
@@ -264,7 +272,8 @@ static int dcrc_feed(tl_mcap_reader_t *r, uint64_t off, const uint8_t *prefix,
 /* Chunk validation                                                         */
 /* ------------------------------------------------------------------------ */
 typedef struct {
-    int kind;                    /* TL_MCAP_ERR_CORRUPT or _UNSUPPORTED */
+    int kind;                    /* TL_MCAP_ERR_CORRUPT, _UNSUPPORTED, _LIMIT
+                                    or _NOMEM */
     int framing_ok;              /* the record's length can be trusted */
     char msg[200];
 } chunk_err_t;
@@ -280,40 +289,85 @@ static int chunk_fail(chunk_err_t *e, int kind, int framing_ok, const char *fmt,
     return -1;
 }
 
-/* Check a chunk entirely: fields, CRC, every inner record, message times.
- * require_crc: only accept a chunk whose non-zero CRC verifies (scanning
- * for a resume point). Returns 0 or -1 with *e filled. */
-static int check_chunk(const tl_mcap_reader_t *r, const uint8_t *content, uint64_t len,
-                       tl_mcap_record_t *rec, int require_crc, chunk_err_t *e)
+/* Decompress a chunk's records into dbuf. The stored uncompressed_size is
+ * checked against max_record_bytes and against what the stored bytes can
+ * expand to before anything is allocated. Returns 0 or -1 with *e. */
+static int inflate_chunk(tl_mcap_reader_t *r, const tl_mcap_chunk_t *k, int codec,
+                         rbuf_t *dbuf, chunk_err_t *e)
+{
+    char why[160];
+    uint64_t most = tl_mcap_codec_max_output(codec, k->records.len);
+    int rc;
+    if (k->uncompressed_size > r->opt.max_record_bytes)
+        return chunk_fail(e, TL_MCAP_ERR_LIMIT, 1,
+                          "uncompressed_size %llu exceeds the limit of %llu bytes",
+                          (unsigned long long)k->uncompressed_size,
+                          (unsigned long long)r->opt.max_record_bytes);
+    if (k->uncompressed_size > most)
+        return chunk_fail(e, TL_MCAP_ERR_CORRUPT, 1,
+                          "uncompressed_size %llu is impossible for %llu bytes of %.*s data "
+                          "(at most %llu)", (unsigned long long)k->uncompressed_size,
+                          (unsigned long long)k->records.len, (int)k->compression.len,
+                          k->compression.data, (unsigned long long)most);
+    if (!buf_reserve(dbuf, k->uncompressed_size + 1u))
+        return chunk_fail(e, TL_MCAP_ERR_NOMEM, 1, "out of memory for %llu decompressed bytes",
+                          (unsigned long long)k->uncompressed_size);
+    why[0] = '\0';
+    rc = tl_mcap_decompress(&r->codec, codec, k->records.data, k->records.len, dbuf->p,
+                            k->uncompressed_size, why, sizeof why);
+    if (rc != TL_MCAP_OK)
+        return chunk_fail(e, rc, 1, "%s", why);
+    return 0;
+}
+
+/* Check a chunk entirely: fields, decompression, CRC, every inner record,
+ * message times. require_crc: only accept a chunk whose non-zero CRC
+ * verifies (scanning for a resume point). A compressed chunk is
+ * decompressed into dbuf. Returns 0 and *recs (the uncompressed records,
+ * rec->u.chunk.uncompressed_size bytes), or -1 with *e filled. */
+static int check_chunk(tl_mcap_reader_t *r, const uint8_t *content, uint64_t len,
+                       tl_mcap_record_t *rec, int require_crc, rbuf_t *dbuf,
+                       const uint8_t **recs, chunk_err_t *e)
 {
     const char *bad = NULL;
     const tl_mcap_chunk_t *k = &rec->u.chunk;
     uint64_t i, tmin = 0, tmax = 0, nmsg = 0;
     const uint8_t *p;
     uint64_t n;
+    int codec;
 
     if (tl_mcap_parse_record(TL_MCAP_OP_CHUNK, content, len, rec, &bad, NULL) != 1)
         return chunk_fail(e, TL_MCAP_ERR_CORRUPT, 0, "field %s runs past the record end", bad);
-    if (k->compression.len != 0)
-        return chunk_fail(e, TL_MCAP_ERR_UNSUPPORTED, 1, "compression \"%.*s\" is not supported",
+    codec = tl_mcap_codec_of(k->compression.data, k->compression.len);
+    if (!tl_mcap_codec_available(codec))
+        return chunk_fail(e, TL_MCAP_ERR_UNSUPPORTED, 1,
+                          "compression \"%.*s\" is not supported (this build reads %s)",
                           (int)(k->compression.len > 16 ? 16 : k->compression.len),
-                          k->compression.data);
-    if (k->uncompressed_size != k->records.len)
+                          k->compression.data, tl_mcap_codec_list());
+    if (codec == TL_MCAP_CODEC_NONE && k->uncompressed_size != k->records.len)
         return chunk_fail(e, TL_MCAP_ERR_CORRUPT, 0,
                           "uncompressed_size %llu differs from the records length %llu",
                           (unsigned long long)k->uncompressed_size,
                           (unsigned long long)k->records.len);
     if (require_crc && k->uncompressed_crc == 0)
         return chunk_fail(e, TL_MCAP_ERR_CORRUPT, 0, "no CRC");
+    if (codec == TL_MCAP_CODEC_NONE) {
+        p = k->records.data;
+        n = k->records.len;
+    } else {
+        if (inflate_chunk(r, k, codec, dbuf, e) != 0)
+            return -1;
+        p = dbuf->p;
+        n = k->uncompressed_size;
+    }
     if ((r->opt.verify_crcs || require_crc) && k->uncompressed_crc != 0) {
-        uint32_t crc = tl_crc32(0, k->records.data, (size_t)k->records.len);
+        uint32_t crc = tl_crc32(0, p, (size_t)n);
         if (crc != k->uncompressed_crc)
             return chunk_fail(e, TL_MCAP_ERR_CORRUPT, 1,
                               "CRC mismatch (stored 0x%08lx, computed 0x%08lx)",
                               (unsigned long)k->uncompressed_crc, (unsigned long)crc);
     }
-    p = k->records.data;
-    n = k->records.len;
+    *recs = p;
     for (i = 0; i < n;) {
         tl_mcap_record_t in;
         uint8_t op;
@@ -547,13 +601,16 @@ static int load_summary_records(tl_mcap_reader_t *r)
     }
 
     /* DataEnd sits right before the summary (if it is there: a writer
-     * may pad it), the footer after it. */
+     * may pad it), the footer after it. A 4-byte record ending right at
+     * the summary is taken as the DataEnd even with another opcode: no
+     * other record of the spec is that small, and a damaged DataEnd opcode
+     * would otherwise read as an unknown record, skipped silently. */
     if (r->tail_start >= TL_MCAP_MAGIC_SIZE + 13u) {
         uint8_t de[TL_MCAP_RECORD_PREFIX];
         int rc = src_read(r, r->tail_start - 13u, de, sizeof de);
         if (rc != TL_MCAP_OK)
             return rc;
-        if (de[0] == TL_MCAP_OP_DATA_END && le64(de + 1) == 4u)
+        if (le64(de + 1) == 4u)
             (void)add_anchor(r->anchors, &n_a, cap_a, r->tail_start - 13u, 13u,
                              TL_MCAP_OP_DATA_END);
     }
@@ -779,6 +836,9 @@ void tl_mcap_reader_close(tl_mcap_reader_t *r)
     free(r->cbuf.p);
     free(r->scan.p);
     free(r->summary_buf.p);
+    free(r->dbuf.p);
+    free(r->pdbuf.p);
+    tl_mcap_codec_free(r->codec);
     free(r->anchors);
     free(r->cidx);
     free(r);
@@ -794,24 +854,56 @@ static uint64_t data_limit(const tl_mcap_reader_t *r)
     return r->has_footer ? r->footer_off : r->size;
 }
 
-/* Is there a sound chunk at p (whose CRC verifies)? Uses cbuf. */
+/* Longest compression name a probe considers ("zstd", "lz4" and room). */
+#define PROBE_NAME_MAX 16u
+
+/* Cheap header checks of a chunk candidate whose content starts with h
+ * (hlen bytes, at least 32 + 4 + PROBE_NAME_MAX + 8 or the whole content):
+ * no padding after the records, a compression this build reads, a
+ * plausible uncompressed_size. 1 plausible, 0 not. */
+static int chunk_header_plausible(const tl_mcap_reader_t *r, const uint8_t *h, uint64_t hlen,
+                                  uint64_t len, int require_crc)
+{
+    uint32_t nlen;
+    uint64_t rlen, usize;
+    int codec;
+    if (len < 40u || hlen < 32u || (require_crc && le32(h + 24) == 0))
+        return 0;
+    nlen = le32(h + 28);
+    usize = le64(h + 16);
+    if (nlen > PROBE_NAME_MAX || len - 40u < nlen || hlen < 40u + (uint64_t)nlen)
+        return 0;
+    rlen = le64(h + 32 + nlen);
+    if (rlen != len - 40u - nlen)
+        return 0;
+    codec = tl_mcap_codec_of((const char *)h + 32, nlen);
+    if (!tl_mcap_codec_available(codec))
+        return 0;
+    if (codec == TL_MCAP_CODEC_NONE)
+        return usize == rlen;
+    return usize <= r->opt.max_record_bytes && usize <= tl_mcap_codec_max_output(codec, rlen);
+}
+
+/* Is there a sound chunk at p (whose CRC verifies)? Uses cbuf and pdbuf. */
 static int probe_chunk(tl_mcap_reader_t *r, uint64_t p, uint64_t len, int require_crc)
 {
-    uint8_t h[8 + 8 + 8 + 4 + 4];
-    const uint8_t *content;
+    uint8_t h[8 + 8 + 8 + 4 + 4 + PROBE_NAME_MAX + 8];
+    size_t hn = sizeof h;
+    const uint8_t *content, *recs;
     tl_mcap_record_t rec;
     chunk_err_t e;
-    if (len < sizeof h + 8u || len > r->opt.max_record_bytes)
+    if (len < 40u || len > r->opt.max_record_bytes)
         return 0;
+    if (hn > len)
+        hn = (size_t)len;
     /* Cheap header checks before reading the whole candidate. */
-    if (src_read(r, p + TL_MCAP_RECORD_PREFIX, h, sizeof h) != TL_MCAP_OK)
+    if (src_read(r, p + TL_MCAP_RECORD_PREFIX, h, hn) != TL_MCAP_OK)
         return -1;
-    if (le32(h + 28) != 0 || (require_crc && le32(h + 24) == 0) ||
-        le64(h + 16) != len - sizeof h - 8u)
+    if (!chunk_header_plausible(r, h, hn, len, require_crc))
         return 0;
     if (src_view(r, p + TL_MCAP_RECORD_PREFIX, len, &r->cbuf, &content) != TL_MCAP_OK)
         return -1;
-    return check_chunk(r, content, len, &rec, require_crc, &e) == 0;
+    return check_chunk(r, content, len, &rec, require_crc, &r->pdbuf, &recs, &e) == 0;
 }
 
 /* A weak check of a resume point: the record at p parses, and the one
@@ -1075,6 +1167,15 @@ static int damage(tl_mcap_reader_t *r, int kind, uint64_t x, uint64_t end, int f
     r->st.damaged++;
     if (is_chunk)
         r->st.damaged_chunks++;
+    if (r->n_anchors == 0 && r->unknown_to == x && r->unknown_from < x) {
+        /* Without a summary, unknown records right before damage may be a
+         * chunk whose opcode and length were damaged: the damage starts
+         * there (a verified summary would have named it at its offset). */
+        size_t l = strlen(r->emsg);
+        r->eoff = r->unknown_from;
+        snprintf(r->emsg + l, sizeof r->emsg - l, " (after unknown record(s) from byte %llu, "
+                 "taken as part of the damage)", (unsigned long long)r->unknown_from);
+    }
     r->last_chunk_ok = 0;
     r->phase = PH_RECORDS;
     if (r->opt.on_damage != TL_MCAP_ON_DAMAGE_SKIP) {
@@ -1144,7 +1245,9 @@ static int next_in_chunk(tl_mcap_reader_t *r, tl_mcap_record_t *rec)
             continue;
         if (tl_mcap_parse_record(op, p + TL_MCAP_RECORD_PREFIX, len, rec, &bad, NULL) != 1)
             continue;            /* ignored (schema id 0); errors were ruled out */
-        rec->offset = r->crec_file_off + at;
+        /* Records of a compressed chunk exist only decompressed: they are
+         * placed at the chunk's offset. */
+        rec->offset = r->crec_compressed ? r->chunk_off : r->crec_file_off + at;
         rec->in_chunk = 1;
         rec->chunk_offset = r->chunk_off;
         rec->chunk_data_offset = at;
@@ -1232,6 +1335,17 @@ static int next_top(tl_mcap_reader_t *r, tl_mcap_record_t *rec)
                           "file, but a sound chunk follows at byte %llu", r->name,
                           tl_mcap_opcode_name(op), (unsigned long long)x,
                           (unsigned long long)len, (unsigned long long)found);
+        /* Unknown records right before it may be a chunk whose opcode and
+         * length were damaged (nothing tells): the truncation point is
+         * before them, so such a chunk is not lost silently. They would
+         * have been skipped anyway. */
+        if (r->unknown_to == x && r->unknown_from < x)
+            return truncated(r, r->unknown_from, "%s: %s record at byte %llu (length %llu) runs "
+                             "past the end of the file at byte %llu (truncated; the unknown "
+                             "record(s) from byte %llu before it may be damage)", r->name,
+                             tl_mcap_opcode_name(op), (unsigned long long)x,
+                             (unsigned long long)len, (unsigned long long)r->size,
+                             (unsigned long long)r->unknown_from);
         return truncated(r, x, "%s: %s record at byte %llu (length %llu) runs past the end of "
                          "the file at byte %llu (truncated)", r->name, tl_mcap_opcode_name(op),
                          (unsigned long long)x, (unsigned long long)len,
@@ -1276,10 +1390,11 @@ static int next_top(tl_mcap_reader_t *r, tl_mcap_record_t *rec)
     if (op == TL_MCAP_OP_CHUNK) {
         chunk_err_t e;
         const cidx_t *ci;
+        const uint8_t *recs = NULL;
         rc = src_view(r, x + TL_MCAP_RECORD_PREFIX, len, &r->cbuf, &content);
         if (rc != TL_MCAP_OK)
             return rc;
-        if (check_chunk(r, content, len, rec, 0, &e) != 0)
+        if (check_chunk(r, content, len, rec, 0, &r->dbuf, &recs, &e) != 0)
             return damage(r, e.kind, x, end, e.framing_ok, 1, "%s: chunk at byte %llu: %s",
                           r->name, (unsigned long long)x, e.msg);
         ci = cidx_find(r, x);
@@ -1297,8 +1412,9 @@ static int next_top(tl_mcap_reader_t *r, tl_mcap_record_t *rec)
         rec->in_chunk = 0;
         rec->chunk_offset = 0;
         rec->chunk_data_offset = 0;
-        r->crec = rec->u.chunk.records.data;
-        r->crec_len = rec->u.chunk.records.len;
+        r->crec = recs;
+        r->crec_len = rec->u.chunk.uncompressed_size;
+        r->crec_compressed = rec->u.chunk.compression.len != 0;
         r->crec_pos = 0;
         r->chunk_off = x;
         r->crec_file_off = x + TL_MCAP_RECORD_PREFIX + 8u + 8u + 8u + 4u + 4u +
@@ -1306,7 +1422,7 @@ static int next_top(tl_mcap_reader_t *r, tl_mcap_record_t *rec)
         r->last_chunk_ok = 1;
         r->mi_expect = end;
         r->prev_end = end;
-        r->prev_used_end = r->crec_file_off + r->crec_len;
+        r->prev_used_end = r->crec_file_off + rec->u.chunk.records.len;
         r->pos = end;
         {
             uint64_t found;
@@ -1321,7 +1437,9 @@ static int next_top(tl_mcap_reader_t *r, tl_mcap_record_t *rec)
                 if (tl_mcap_parse_record(TL_MCAP_OP_CHUNK, content, len, rec, &bad, NULL) != 1)
                     return fatal(r, TL_MCAP_ERR_IO, x, "%s: chunk at byte %llu changed while "
                                  "reading", r->name, (unsigned long long)x);
-                r->crec = rec->u.chunk.records.data;
+                /* (decompressed records are in dbuf, which probes leave) */
+                if (!r->crec_compressed)
+                    r->crec = rec->u.chunk.records.data;
                 r->pending_from = r->prev_used_end;
                 r->pending_to = found;
             }
@@ -1336,14 +1454,14 @@ static int next_top(tl_mcap_reader_t *r, tl_mcap_record_t *rec)
     if (rc != TL_MCAP_OK)
         return rc;
 
-    /* A record that holds a sound chunk (uncompressed, CRC verified) is a
+    /* A record that holds a sound chunk (CRC verified) is a
      * chunk whose opcode byte was damaged: without this, 0x06 -> 0x05
      * would read as a bogus Message and the frame would vanish silently. */
-    if (len >= 40u && le32(content + 28) == 0 && le32(content + 24) != 0 &&
-        le64(content + 32) == len - 40u) {
+    if (chunk_header_plausible(r, content, len, len, 1)) {
         tl_mcap_record_t tmp;
         chunk_err_t e;
-        if (check_chunk(r, content, len, &tmp, 1, &e) == 0)
+        const uint8_t *recs;
+        if (check_chunk(r, content, len, &tmp, 1, &r->pdbuf, &recs, &e) == 0)
             return damage(r, TL_MCAP_ERR_CORRUPT, x, end, 1, 1,
                           "%s: chunk at byte %llu: opcode 0x%02x (%s) instead of 0x06 (the "
                           "content is a sound chunk)", r->name, (unsigned long long)x,
@@ -1372,6 +1490,9 @@ static int next_top(tl_mcap_reader_t *r, tl_mcap_record_t *rec)
         r->last_chunk_ok = 0;
         r->prev_end = r->prev_used_end = end;
         r->pos = end;
+        if (r->unknown_to != x)
+            r->unknown_from = x;
+        r->unknown_to = end;
         return NEXT_AGAIN;
     }
 

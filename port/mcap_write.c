@@ -1,6 +1,7 @@
 /*
- * MCAP writer: one uncompressed chunk per flush, records outside chunks
- * written at once, summary and footer at finish.
+ * MCAP writer: one chunk per flush (uncompressed unless the options ask
+ * for "zstd" or "lz4"), records outside chunks written at once, summary
+ * and footer at finish.
  *
  * Why raw POSIX write() and not stdio: an error (ENOSPC, EIO) must surface
  * at the call that caused it, not at some later fclose, so every write is
@@ -18,6 +19,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+
+#include "mcap_internal.h"
 
 /* ------------------------------------------------------------------------ */
 /* Growable byte buffer with little-endian appenders                         */
@@ -178,6 +181,8 @@ struct tl_mcap_writer {
     uint64_t *channel_counts;    /* [n_channels + 1], by channel id */
     uint64_t n_messages, t_first, t_last;
     uint64_t last_chunk_offset;
+    int codec;                   /* TL_MCAP_CODEC_*: how chunks are compressed */
+    const char *codec_name;      /* its static name ("" for none) */
 };
 
 static int set_err(tl_mcap_writer_t *w, int code, const char *fmt, ...)
@@ -303,6 +308,7 @@ void tl_mcap_writer_options_default(tl_mcap_writer_options_t *opts)
     opts->profile = "";
     opts->library = "";
     opts->fsync_each_chunk = 0;
+    opts->compression = "";
 }
 
 static void put_err(char *err, size_t errcap, const char *fmt, ...)
@@ -321,7 +327,7 @@ int tl_mcap_writer_open(tl_mcap_writer_t **out, const char *path,
     tl_mcap_writer_options_t def;
     tl_mcap_writer_t *w;
     size_t at;
-    int rc;
+    int rc, codec;
 
     if (out != NULL)
         *out = NULL;
@@ -337,6 +343,19 @@ int tl_mcap_writer_open(tl_mcap_writer_t **out, const char *path,
         put_err(err, errcap, "tl_mcap_writer_open: profile or library too long");
         return TL_MCAP_ERR_ARG;
     }
+    codec = opts->compression == NULL
+                ? TL_MCAP_CODEC_NONE
+                : tl_mcap_codec_of(opts->compression, strlen(opts->compression));
+    if (codec == TL_MCAP_CODEC_UNKNOWN) {
+        put_err(err, errcap, "tl_mcap_writer_open: unknown compression \"%.16s\" (use \"\", "
+                "\"zstd\" or \"lz4\")", opts->compression);
+        return TL_MCAP_ERR_ARG;
+    }
+    if (!tl_mcap_codec_available(codec)) {
+        put_err(err, errcap, "tl_mcap_writer_open: compression \"%s\" is not supported by this "
+                "build (it reads %s)", opts->compression, tl_mcap_codec_list());
+        return TL_MCAP_ERR_UNSUPPORTED;
+    }
     w = (tl_mcap_writer_t *)calloc(1, sizeof *w);
     if (w == NULL) {
         put_err(err, errcap, "%s: out of memory", path);
@@ -350,6 +369,8 @@ int tl_mcap_writer_open(tl_mcap_writer_t **out, const char *path,
     }
     snprintf(w->path, sizeof w->path, "%s", path);
     w->fsync_each_chunk = opts->fsync_each_chunk != 0;
+    w->codec = codec;
+    w->codec_name = codec == TL_MCAP_CODEC_ZSTD ? "zstd" : codec == TL_MCAP_CODEC_LZ4 ? "lz4" : "";
     w->fd = open(path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (w->fd < 0) {
         put_err(err, errcap, "%s: cannot create: %s", path, strerror(errno));
@@ -600,11 +621,13 @@ static int mi_cmp(const void *a, const void *b)
 
 int tl_mcap_writer_flush_chunk(tl_mcap_writer_t *w)
 {
-    uint8_t hdr[TL_MCAP_RECORD_PREFIX + 8 + 8 + 8 + 4 + 4 + 8];
+    uint8_t hdr[TL_MCAP_RECORD_PREFIX + 8 + 8 + 8 + 4 + 4 + 4 + 8];
     tl_wbuf_t hb = {0, 0, 0, 0};
-    uint64_t chunk_offset, records_len, chunk_len, mi_start;
+    uint64_t chunk_offset, records_len, stored_len, chunk_len, mi_start;
     uint32_t records_crc;
-    size_t i, at;
+    const uint8_t *stored;
+    uint8_t *packed = NULL;
+    size_t i, at, packed_len = 0, name_len;
     int rc = check_usable(w);
     if (rc != TL_MCAP_OK)
         return rc;
@@ -616,19 +639,30 @@ int tl_mcap_writer_flush_chunk(tl_mcap_writer_t *w)
     records_len = (uint64_t)w->chunk.len;
     records_crc = tl_crc32(0, w->chunk.p, w->chunk.len);
     chunk_offset = w->offset;
+    stored = w->chunk.p;
+    stored_len = records_len;
+    if (w->codec != TL_MCAP_CODEC_NONE) {
+        rc = tl_mcap_compress(w->codec, w->chunk.p, w->chunk.len, &packed, &packed_len);
+        if (rc != TL_MCAP_OK)
+            return set_err(w, rc, "%s: %s compression of a chunk of %llu bytes failed",
+                           w->path, w->codec_name, (unsigned long long)records_len);
+        stored = packed;
+        stored_len = (uint64_t)packed_len;
+    }
+    name_len = strlen(w->codec_name);
 
-    /* Chunk header (fixed size: compression is ""), built in a stack buffer. */
+    /* Chunk header (compression is at most "zstd"), built in a stack buffer. */
     hb.p = hdr;
     hb.cap = sizeof hdr;
     wb_u8(&hb, TL_MCAP_OP_CHUNK);
-    wb_u64(&hb, 8u + 8u + 8u + 4u + 4u + 8u + records_len);
+    wb_u64(&hb, 8u + 8u + 8u + 4u + 4u + (uint64_t)name_len + 8u + stored_len);
     wb_u64(&hb, w->chunk_t0);
     wb_u64(&hb, w->chunk_t1);
     wb_u64(&hb, records_len);
     wb_u32(&hb, records_crc);
-    wb_u32(&hb, 0);              /* compression "" */
-    wb_u64(&hb, records_len);
-    chunk_len = (uint64_t)hb.len + records_len;
+    wb_str(&hb, w->codec_name);
+    wb_u64(&hb, stored_len);
+    chunk_len = (uint64_t)hb.len + stored_len;
 
     /* Message indexes, one per channel, and the ChunkIndex map. */
     qsort(w->mi, w->n_mi, sizeof *w->mi, mi_cmp);
@@ -654,12 +688,15 @@ int tl_mcap_writer_flush_chunk(tl_mcap_writer_t *w)
         w->channel_counts[ch] += (uint64_t)(j - i);
         i = j;
     }
-    if (w->mi_out.oom || w->mi_map.oom)
+    if (w->mi_out.oom || w->mi_map.oom) {
+        free(packed);
         return set_err(w, TL_MCAP_ERR_NOMEM, "%s: out of memory for message indexes", w->path);
+    }
 
     rc = write_all(w, hdr, hb.len);
     if (rc == TL_MCAP_OK)
-        rc = write_all(w, w->chunk.p, w->chunk.len);
+        rc = write_all(w, stored, (size_t)stored_len);
+    free(packed);
     if (rc == TL_MCAP_OK)
         rc = write_all(w, w->mi_out.p, w->mi_out.len);
     if (rc == TL_MCAP_OK && w->fsync_each_chunk)
@@ -676,9 +713,9 @@ int tl_mcap_writer_flush_chunk(tl_mcap_writer_t *w)
     wb_u32(&w->chunk_indexes, (uint32_t)w->mi_map.len);
     wb_bytes(&w->chunk_indexes, w->mi_map.p, w->mi_map.len);
     wb_u64(&w->chunk_indexes, (uint64_t)w->mi_out.len);
-    wb_u32(&w->chunk_indexes, 0);   /* compression "" */
-    wb_u64(&w->chunk_indexes, records_len);
-    wb_u64(&w->chunk_indexes, records_len);
+    wb_str(&w->chunk_indexes, w->codec_name);
+    wb_u64(&w->chunk_indexes, stored_len);     /* compressed_size */
+    wb_u64(&w->chunk_indexes, records_len);    /* uncompressed_size */
     wb_end_record(&w->chunk_indexes, at);
     if (w->chunk_indexes.oom)
         return set_err(w, TL_MCAP_ERR_NOMEM, "%s: out of memory for the chunk index", w->path);

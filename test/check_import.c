@@ -829,7 +829,8 @@ static uint16_t bag_channel(bag_t *b, const char *type, const char *topic)
     return cid;
 }
 
-static void bag_open(bag_t *b, const char *path)
+/* compression: "" (uncompressed), or "zstd" as rosbag2 records by default */
+static void bag_open_c(bag_t *b, const char *path, const char *compression)
 {
     tl_mcap_writer_options_t wo;
     char err[256];
@@ -837,7 +838,14 @@ static void bag_open(bag_t *b, const char *path)
     tl_mcap_writer_options_default(&wo);
     wo.profile = "ros2";
     wo.library = "check_import";
-    ck_assert_int_eq(tl_mcap_writer_open(&b->w, path, &wo, err, sizeof err), TL_MCAP_OK);
+    wo.compression = compression;
+    ck_assert_msg(tl_mcap_writer_open(&b->w, path, &wo, err, sizeof err) == TL_MCAP_OK, "%s",
+                  err);
+}
+
+static void bag_open(bag_t *b, const char *path)
+{
+    bag_open_c(b, path, "");
 }
 
 static void bag_put(bag_t *b, uint16_t ch, uint64_t t)
@@ -966,13 +974,13 @@ static void put_odometry(bag_t *b, uint16_t ch, uint64_t t, uint32_t k)
 
 /* A bag in the layout of `ros2 bag record -s mcap` with the scene:
  * colour at T0 + k DT, depth 10 ms later, odometry at every 50 ms. */
-static void write_bag(const char *path, const char *color_enc, const char *depth_enc,
-                      int with_odom, uint32_t info_width)
+static void write_bag_c(const char *path, const char *color_enc, const char *depth_enc,
+                        int with_odom, uint32_t info_width, const char *compression)
 {
     bag_t b;
     uint16_t c_img, c_depth, c_info, c_odom = 0, c_other;
     uint32_t k;
-    bag_open(&b, path);
+    bag_open_c(&b, path, compression);
     c_other = bag_channel(&b, "std_msgs/msg/String", "/rosout_like");
     c_img = bag_channel(&b, "sensor_msgs/msg/Image", "/camera/color/image_raw");
     c_depth = bag_channel(&b, "sensor_msgs/msg/Image", "/camera/depth/image_rect_raw");
@@ -994,6 +1002,12 @@ static void write_bag(const char *path, const char *color_enc, const char *depth
         ck_assert_int_eq(tl_mcap_writer_flush_chunk(b.w), TL_MCAP_OK);
     }
     bag_close(&b);
+}
+
+static void write_bag(const char *path, const char *color_enc, const char *depth_enc,
+                      int with_odom, uint32_t info_width)
+{
+    write_bag_c(path, color_enc, depth_enc, with_odom, info_width, "");
 }
 
 static void bag_opts(tl_import_bag_opts_t *o, const char *bag, const char *out,
@@ -1029,6 +1043,68 @@ START_TEST(test_bag_roundtrip)
         ck_assert_int_eq(unlink(bag), 0);
         ck_assert_int_eq(unlink(out), 0);
     }
+}
+END_TEST
+
+static unsigned char *slurp(const char *path, size_t *n)
+{
+    FILE *f = fopen(path, "rb");
+    unsigned char *d = (unsigned char *)malloc(8u << 20);
+    ck_assert_ptr_nonnull(f);
+    ck_assert_ptr_nonnull(d);
+    *n = fread(d, 1, 8u << 20, f);
+    ck_assert_int_eq(fclose(f), 0);
+    return d;
+}
+
+/* rosbag2 compresses chunks with zstd by default: such a bag (and an lz4
+ * one) imports to the very log the uncompressed bag gives. */
+START_TEST(test_bag_compressed)
+{
+    static const char *const codecs[2] = {"zstd", "lz4"};
+    const uint64_t times[NF] = {T0, T0 + DT, T0 + 2 * DT};
+    char bag[1024], plain_out[1024], out[1024], msg[1024];
+    tl_import_bag_opts_t o;
+    tl_import_result_t res;
+    tl_mount_t m = level_mount();
+    unsigned char *a, *b;
+    size_t na, nb, bag_plain, bag_packed;
+    int i;
+    snprintf(bag, sizeof bag, "%s", tpath("%s", "in.mcap"));
+    snprintf(plain_out, sizeof plain_out, "%s", tpath("%s", "plain_out.mcap"));
+    write_bag(bag, "rgb8", "16UC1", 1, W);
+    free(slurp(bag, &bag_plain));
+    bag_opts(&o, bag, plain_out, &m);
+    ck_assert_msg(tl_import_bag(&o, &res, msg, sizeof msg) == TL_OK, "%s", msg);
+    ck_assert_uint_eq(res.frames, NF);
+    a = slurp(plain_out, &na);
+    ck_assert_uint_gt(na, 1000);
+    for (i = 0; i < 2; i++) {
+        if (!tl_mcap_compression_supported(codecs[i])) {
+            printf("TL_SKIP: built without %s\n", codecs[i]);
+            continue;
+        }
+        /* same bag path: the log may name its source */
+        write_bag_c(bag, "rgb8", "16UC1", 1, W, codecs[i]);
+        free(slurp(bag, &bag_packed));
+        ck_assert_msg(bag_packed < bag_plain, "%s bag of %lu bytes, plain %lu", codecs[i],
+                      (unsigned long)bag_packed, (unsigned long)bag_plain);
+        snprintf(out, sizeof out, "%s", tpath("%s_out.mcap", codecs[i]));
+        bag_opts(&o, bag, out, &m);
+        ck_assert_msg(tl_import_bag(&o, &res, msg, sizeof msg) == TL_OK, "%s: %s", codecs[i],
+                      msg);
+        ck_assert_uint_eq(res.frames, NF);
+        check_log(out, NF, 1, times);
+        b = slurp(out, &nb);
+        ck_assert_uint_eq(na, nb);
+        ck_assert_msg(memcmp(a, b, na) == 0, "%s: the log differs from the uncompressed bag's",
+                      codecs[i]);
+        free(b);
+        ck_assert_int_eq(unlink(out), 0);
+    }
+    free(a);
+    ck_assert_int_eq(unlink(plain_out), 0);
+    ck_assert_int_eq(unlink(bag), 0);
 }
 END_TEST
 
@@ -1782,6 +1858,7 @@ int main(void)
     tcase_add_test(folder, test_folder_unreadable_and_too_large);
     tcase_add_test(folder, test_folder_other_bad_inputs);
     tcase_add_test(bag, test_bag_roundtrip);
+    tcase_add_test(bag, test_bag_compressed);
     tcase_add_test(bag, test_bag_topics_named_and_stationary);
     tcase_add_test(bag, test_bag_bad_inputs);
     tcase_add_test(bag, test_bag_depth_pairing);

@@ -3,8 +3,11 @@
  * MCAP reader (port layer, C99 + POSIX file I/O).
  *
  * Format: ../shared/mcap/spec.md (MCAP major version 0). Chunks are written
- * uncompressed (compression ""), each with its CRC-32; compressed chunks are
- * read as damage of kind TL_MCAP_ERR_UNSUPPORTED.
+ * uncompressed (compression "") unless the writer options ask for "zstd"
+ * or "lz4", each with the CRC-32 of its uncompressed records. The reader
+ * reads "", "zstd" (a zstd frame) and "lz4" (an LZ4 frame, LZ4F) chunks
+ * when the build has libzstd / liblz4 (tl_mcap_compression_supported());
+ * other compressions are damage of kind TL_MCAP_ERR_UNSUPPORTED.
  *
  * Writer
  * ------
@@ -85,6 +88,16 @@
  * Arbitrary input never makes the reader crash, loop or read out of
  * bounds; allocations are capped by max_record_bytes and the file size.
  *
+ * Compressed chunks are decompressed whole before the checks above (the
+ * CRC is that of the uncompressed records). Their uncompressed_size is
+ * trusted only up to max_record_bytes (beyond: TL_MCAP_ERR_LIMIT damage)
+ * and up to what the stored bytes can expand to (zstd 32768x, lz4 256x;
+ * beyond: TL_MCAP_ERR_CORRUPT). A stream that does not decode, or decodes
+ * to another size, is TL_MCAP_ERR_CORRUPT damage of that chunk, e.g.
+ * "chunk at byte 1234: zstd data is corrupt (Corrupted block detected)".
+ * Records inside a compressed chunk have no file offset of their own: their
+ * `offset` is the chunk's (chunk_data_offset locates them).
+ *
  * Checks beyond the spec (all hold for files of conforming writers): a
  * chunk's message_start/end_time equal its messages' min/max log_time; a
  * chunk holds only Schema, Channel, Message and unknown (>= 0x10) records;
@@ -129,7 +142,9 @@ enum {
     TL_MCAP_ERR_CORRUPT = -22,   /* a CRC or structure check failed */
     TL_MCAP_ERR_TRUNCATED = -23, /* tl_mcap_reader_summary: no valid footer */
     TL_MCAP_ERR_NOMEM = -25,
-    TL_MCAP_ERR_UNSUPPORTED = -26, /* compressed chunk (lz4, zstd) */
+    TL_MCAP_ERR_UNSUPPORTED = -26, /* chunk compression this build cannot
+                                      read (unknown name, or zstd/lz4 in a
+                                      build without libzstd/liblz4) */
     TL_MCAP_ERR_LIMIT = -27      /* record larger than max_record_bytes, or
                                     more than 65535 schemas/channels */
 };
@@ -165,6 +180,10 @@ enum {
 /* The record type name as in the conformance suite ("Header", "Chunk",
  * "MessageIndex"...), or "Unknown". */
 const char *tl_mcap_opcode_name(uint8_t opcode);
+
+/* 1 if this build reads and writes chunks with this compression ("" and
+ * NULL: always; "zstd", "lz4": when built with libzstd / liblz4), else 0. */
+int tl_mcap_compression_supported(const char *name);
 
 /* CRC-32 (IEEE 802.3, zlib's crc32). Chainable: start with crc = 0,
  * crc = tl_crc32(crc, part, n) for each part. */
@@ -237,7 +256,11 @@ typedef struct {
     uint64_t uncompressed_size;
     uint32_t uncompressed_crc;
     tl_mcap_str_t compression;
-    tl_mcap_bytes_t records;
+    tl_mcap_bytes_t records;             /* as stored: compressed if
+                                            compression is not "" (then
+                                            uncompressed_size, not
+                                            records.len, is the size of what
+                                            the inner records span) */
 } tl_mcap_chunk_t;
 typedef struct {
     uint16_t channel_id;
@@ -285,7 +308,9 @@ typedef struct { uint32_t data_section_crc; } tl_mcap_data_end_t;
 typedef struct {
     uint8_t opcode;              /* TL_MCAP_OP_* */
     uint64_t offset;             /* file offset of the record's opcode byte
-                                    (also for records inside a chunk) */
+                                    (also for records inside an uncompressed
+                                    chunk; inside a compressed chunk: the
+                                    chunk's offset) */
     uint64_t length;             /* content length (without the 9-byte prefix) */
     const uint8_t *content;      /* the raw content, `length` bytes */
     int in_chunk;                /* 1 for records yielded from inside a chunk */
@@ -321,6 +346,10 @@ typedef struct {
     const char *profile;         /* Header.profile, e.g. "ros2"; NULL = "" */
     const char *library;         /* Header.library; NULL = "" */
     int fsync_each_chunk;        /* fdatasync after every chunk and at finish */
+    const char *compression;     /* chunk compression: "" (default; NULL is
+                                    the same), "zstd" or "lz4". Compressed
+                                    bytes depend on the library's version;
+                                    uncompressed output is byte-stable. */
 } tl_mcap_writer_options_t;
 
 /* A key/value pair for Map<string, string> fields (NUL-terminated). */
@@ -329,12 +358,14 @@ typedef struct {
     const char *value;
 } tl_mcap_kv_t;
 
-/* Defaults: profile "", library "", no fsync. */
+/* Defaults: profile "", library "", no fsync, compression "". */
 void tl_mcap_writer_options_default(tl_mcap_writer_options_t *opts);
 
 /* Create or truncate `path`, write the magic and the Header. On success
  * *out is the writer; on failure *out = NULL and, if err != NULL, a
- * NUL-terminated description goes to err[0..errcap). opts may be NULL. */
+ * NUL-terminated description goes to err[0..errcap). opts may be NULL.
+ * An unknown compression is TL_MCAP_ERR_ARG; "zstd"/"lz4" in a build
+ * without the library TL_MCAP_ERR_UNSUPPORTED (nothing is created). */
 int tl_mcap_writer_open(tl_mcap_writer_t **out, const char *path,
                         const tl_mcap_writer_options_t *opts, char *err, size_t errcap);
 

@@ -7,18 +7,23 @@
  *  - every call returns a defined status, and the reader ends (a bounded
  *    number of next() calls) with a sticky final status;
  *  - every pointer in every record points inside the input buffer (the
- *    memory reader is zero-copy), every map iterates to its count;
+ *    memory reader is zero-copy), every map iterates to its count; records
+ *    from a compressed chunk (zstd, lz4) point into the reader's
+ *    decompression buffer instead: every byte of them is read, so ASan
+ *    reports a pointer or length that runs outside it;
  *  - the summary API agrees with itself.
  * The sanitizers (ASan, UBSan) report any out-of-bounds read.
  *
  * In CI, test/fuzz/fuzz_main.c runs this over test/fuzz/corpus_mcap_read/
  * (seeds written by our writer: a complete log, the same without summary,
  * a cut one, damaged ones, hand-made files with padding, private records,
- * messages outside chunks and a compressed chunk) plus random inputs. By
- * hand:
- *   clang -g -O1 -fsanitize=fuzzer,address,undefined -Iinclude \
- *     test/fuzz/fuzz_mcap_read.c port/mcap_read.c port/mcap_json.c \
- *     port/crc32.c -o fuzz_mcap_read && ./fuzz_mcap_read test/fuzz/corpus_mcap_read
+ * messages outside chunks and a compressed chunk; zstd and lz4 files,
+ * complete, cut and damaged) plus random inputs. By hand (cmake
+ * -DTL_FUZZ=ON with clang builds it too, as fuzz_mcap_read_libfuzzer):
+ *   clang -g -O1 -fsanitize=fuzzer,address,undefined -Iinclude -Iport \
+ *     -DTL_HAVE_ZSTD -DTL_HAVE_LZ4 test/fuzz/fuzz_mcap_read.c port/mcap_read.c \
+ *     port/mcap_parse.c port/mcap_codec.c port/mcap_json.c port/crc32.c \
+ *     -lzstd -llz4 -o fuzz_mcap_read && ./fuzz_mcap_read test/fuzz/corpus_mcap_read
  */
 #include <stdint.h>
 #include <stdio.h>
@@ -29,6 +34,8 @@
 
 typedef struct {
     const uint8_t *lo, *hi;
+    int decompressed;            /* records of a compressed chunk: no span */
+    unsigned sum;                /* bytes read in that case (kept live) */
 } tl_fz_span_t;
 
 static void tl_fz_fail(const char *what)
@@ -42,6 +49,18 @@ static void tl_fz_in(const tl_fz_span_t *s, const void *p, uint64_t len, const c
     const uint8_t *q = (const uint8_t *)p;
     if (len == 0)
         return;
+    if (s->decompressed) {
+        /* Outside the input by design: touch every byte instead. */
+        volatile const uint8_t *v = q;
+        uint64_t i;
+        unsigned acc = 0;
+        if (q == NULL)
+            tl_fz_fail(what);
+        for (i = 0; i < len; i++)
+            acc += v[i];
+        ((tl_fz_span_t *)(uintptr_t)s)->sum += acc;
+        return;
+    }
     if (q < s->lo || q > s->hi || len > (uint64_t)(s->hi - q))
         tl_fz_fail(what);
 }
@@ -148,8 +167,10 @@ static void tl_fz_read(const uint8_t *data, size_t size, tl_mcap_on_damage_t mod
     tl_mcap_summary_t sum;
     tl_fz_span_t span;
     uint64_t cursor = 0, calls = 0, limit = 64u * (uint64_t)size + 64u;
-    int rc, srx;
+    int rc, srx, in_compressed = 0;
+    uint64_t inner_left = 0;     /* records a compressed chunk may still yield */
 
+    memset(&span, 0, sizeof span);
     span.lo = data;
     span.hi = data + size;
     tl_mcap_reader_options_default(&opt);
@@ -174,12 +195,33 @@ static void tl_fz_read(const uint8_t *data, size_t size, tl_mcap_on_damage_t mod
     calls = 0;
     for (;;) {
         rc = tl_mcap_reader_next(r, &rec);
-        if (++calls > limit)
+        if (rc == TL_MCAP_OK && rec.in_chunk && in_compressed) {
+            /* A compressed chunk yields up to uncompressed_size / 9
+             * records, more than the input's size allows for. */
+            if (inner_left == 0)
+                tl_fz_fail("a compressed chunk yields more records than fit in it");
+            inner_left--;
+        } else if (++calls > limit) {
             tl_fz_fail("next() does not end");
+        }
         if (rc == TL_MCAP_OK) {
             if (rec.offset >= size)
                 tl_fz_fail("record offset past the end");
-            tl_fz_record(&span, &rec, sink);
+            if (rec.opcode == TL_MCAP_OP_CHUNK && !rec.in_chunk) {
+                in_compressed = rec.u.chunk.compression.len != 0;
+                inner_left = rec.u.chunk.uncompressed_size / TL_MCAP_RECORD_PREFIX;
+            } else if (!rec.in_chunk) {
+                in_compressed = 0;
+            }
+            if (rec.in_chunk && in_compressed) {
+                tl_fz_span_t dspan = span;
+                dspan.decompressed = 1;
+                if (rec.offset != rec.chunk_offset)
+                    tl_fz_fail("a record of a compressed chunk not at the chunk's offset");
+                tl_fz_record(&dspan, &rec, sink);
+            } else {
+                tl_fz_record(&span, &rec, sink);
+            }
             continue;
         }
         if (rc == TL_MCAP_SKIPPED) {
