@@ -159,6 +159,24 @@ const uint8_t *tl_luma_plane_row(tl_state_t *st, const tl_image_t *img, uint32_t
     return st->luma_plane[y];
 }
 
+/* The features of a pixel from its RGB, its intensity c and its eight
+ * neighbours' intensities n (clockwise from the top-left). */
+static void tl_pixel_finish(const tl_state_t *st, const uint8_t *rgb, uint32_t c,
+                            const uint32_t n[8], tl_pixel_features_t *pf)
+{
+    uint32_t lo = c, hi = c, code = 0, i;
+    for (i = 0; i < 8u; i++) {
+        code |= (uint32_t)(n[i] >= c) << i;
+        lo = n[i] < lo ? n[i] : lo;
+        hi = n[i] > hi ? n[i] : hi;
+    }
+    pf->bin[TL_HIST_RG] = st->chroma_bin[(uint32_t)rgb[0] * 256u + rgb[1]];
+    pf->bin[TL_HIST_GB] = st->chroma_bin[(uint32_t)rgb[1] * 256u + rgb[2]];
+    pf->bin[TL_HIST_INT] = (uint8_t)(c >> 5);
+    pf->bin[TL_HIST_LBP] = st->lbp_bin[code];
+    pf->contrast = (uint8_t)(hi - lo);
+}
+
 /* As tl_pixel_features, but the nine intensities come from the luma plane
  * (computing the three rows on first use): the padded rows repeat the edge
  * columns and clamping the row index repeats the edge rows, exactly like
@@ -173,17 +191,7 @@ void tl_pixel_features_plane(tl_state_t *st, const tl_image_t *img, uint32_t u, 
     const uint32_t c = mid[u + 1u];
     const uint32_t n[8] = {up[u], up[u + 1u], up[u + 2u], mid[u + 2u],
                            down[u + 2u], down[u + 1u], down[u], mid[u]};
-    uint32_t lo = c, hi = c, code = 0, i;
-    for (i = 0; i < 8u; i++) {
-        code |= (uint32_t)(n[i] >= c) << i;
-        lo = n[i] < lo ? n[i] : lo;
-        hi = n[i] > hi ? n[i] : hi;
-    }
-    pf->bin[TL_HIST_RG] = st->chroma_bin[(uint32_t)rgb[0] * 256u + rgb[1]];
-    pf->bin[TL_HIST_GB] = st->chroma_bin[(uint32_t)rgb[1] * 256u + rgb[2]];
-    pf->bin[TL_HIST_INT] = (uint8_t)(c >> 5);
-    pf->bin[TL_HIST_LBP] = st->lbp_bin[code];
-    pf->contrast = (uint8_t)(hi - lo);
+    tl_pixel_finish(st, rgb, c, n, pf);
 }
 
 /* The LBP code and contrast of (u, v), computing the nine intensities from
@@ -195,7 +203,7 @@ void tl_pixel_features(const tl_state_t *st, const tl_image_t *img, uint32_t u, 
     static const int8_t du[8] = {-1, 0, 1, 1, 1, 0, -1, -1};
     static const int8_t dv[8] = {-1, -1, -1, 0, 1, 1, 1, 0};
     const uint8_t *rgb = img->data + (size_t)v * img->stride + (size_t)u * 3u;
-    uint32_t c = tl_luma(rgb), lo = c, hi = c, code = 0, i;
+    uint32_t c = tl_luma(rgb), i;
     uint32_t n[8];
     if (u > 0u && v > 0u && u + 1u < img->width && v + 1u < img->height) {
         const size_t s = img->stride;
@@ -215,16 +223,7 @@ void tl_pixel_features(const tl_state_t *st, const tl_image_t *img, uint32_t u, 
             n[i] = tl_luma(img->data + (size_t)y * img->stride + (size_t)x * 3u);
         }
     }
-    for (i = 0; i < 8u; i++) {
-        code |= (uint32_t)(n[i] >= c) << i;
-        lo = n[i] < lo ? n[i] : lo;
-        hi = n[i] > hi ? n[i] : hi;
-    }
-    pf->bin[TL_HIST_RG] = st->chroma_bin[(uint32_t)rgb[0] * 256u + rgb[1]];
-    pf->bin[TL_HIST_GB] = st->chroma_bin[(uint32_t)rgb[1] * 256u + rgb[2]];
-    pf->bin[TL_HIST_INT] = (uint8_t)(c >> 5);
-    pf->bin[TL_HIST_LBP] = st->lbp_bin[code];
-    pf->contrast = (uint8_t)(hi - lo);
+    tl_pixel_finish(st, rgb, c, n, pf);
 }
 
 void tl_window_features(tl_state_t *st, const tl_image_t *img, uint32_t x0, uint32_t y0,
