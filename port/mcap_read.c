@@ -474,6 +474,19 @@ static int add_anchor(anchor_t *a, size_t *n, size_t cap, uint64_t off, uint64_t
     return 1;
 }
 
+/* An indexed record (attachment, metadata) at [off, off + len), when the
+ * index is plausible within the data section ending at lim: an anchor at
+ * the record and one where the next record must start. */
+static void add_indexed_record(anchor_t *a, size_t *n, size_t cap, uint64_t lim, uint64_t off,
+                               uint64_t len, uint8_t op)
+{
+    if (off >= TL_MCAP_MAGIC_SIZE && off < lim && len <= lim - off &&
+        len >= TL_MCAP_RECORD_PREFIX) {
+        (void)add_anchor(a, n, cap, off, len, op);
+        (void)add_anchor(a, n, cap, off + len, 0, 0);
+    }
+}
+
 /* ------------------------------------------------------------------------ */
 /* Open: the tail and the summary                                           */
 /* ------------------------------------------------------------------------ */
@@ -572,25 +585,15 @@ static int load_summary_records(tl_mcap_reader_t *r)
                 break;
             }
             case TL_MCAP_OP_ATTACHMENT_INDEX: {
-                const tl_mcap_attachment_index_t *a = &rec.u.attachment_index;
                 s->n_attachment_indexes++;
-                if (a->offset >= TL_MCAP_MAGIC_SIZE && a->offset < lim &&
-                    a->length <= lim - a->offset && a->length >= TL_MCAP_RECORD_PREFIX) {
-                    (void)add_anchor(r->anchors, &n_a, cap_a, a->offset, a->length,
-                                     TL_MCAP_OP_ATTACHMENT);
-                    (void)add_anchor(r->anchors, &n_a, cap_a, a->offset + a->length, 0, 0);
-                }
+                add_indexed_record(r->anchors, &n_a, cap_a, lim, rec.u.attachment_index.offset,
+                                   rec.u.attachment_index.length, TL_MCAP_OP_ATTACHMENT);
                 break;
             }
             case TL_MCAP_OP_METADATA_INDEX: {
-                const tl_mcap_metadata_index_t *m = &rec.u.metadata_index;
                 s->n_metadata_indexes++;
-                if (m->offset >= TL_MCAP_MAGIC_SIZE && m->offset < lim &&
-                    m->length <= lim - m->offset && m->length >= TL_MCAP_RECORD_PREFIX) {
-                    (void)add_anchor(r->anchors, &n_a, cap_a, m->offset, m->length,
-                                     TL_MCAP_OP_METADATA);
-                    (void)add_anchor(r->anchors, &n_a, cap_a, m->offset + m->length, 0, 0);
-                }
+                add_indexed_record(r->anchors, &n_a, cap_a, lim, rec.u.metadata_index.offset,
+                                   rec.u.metadata_index.length, TL_MCAP_OP_METADATA);
                 break;
             }
             default:
