@@ -3,13 +3,7 @@
 # every frame's digests verified, prints what was learned and evaluates the
 # run, writing the log, ground truth, outputs, per-point results and report.
 set -u
-tool=${TL_TOOL:-}
-if [ -z "$tool" ] || [ ! -x "$tool" ]; then
-    echo "SKIP: the travlearn tool is not built (TL_TOOL unset)"
-    exit 77
-fi
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+. "$(dirname "$0")/lib/tool.sh"
 fail() { echo "FAIL: $*"; cat "$tmp/out"; exit 1; }
 
 "$tool" demo --frames 30 --dir "$tmp/demo" >"$tmp/out" 2>&1 || fail "demo exited $?"

@@ -3,19 +3,9 @@
 # the per-frame digests it prints equal the committed ones, byte for byte.
 # Regenerate both only in a commit that says why (test/golden/README.md).
 set -u
-src=${TL_SOURCE_DIR:-$(cd "$(dirname "$0")/.." && pwd)}
-tool=${TL_TOOL:-}
-if [ -z "$tool" ] || [ ! -x "$tool" ]; then
-    echo "SKIP: the travlearn tool is not built (TL_TOOL unset)"
-    exit 77
-fi
-# A cross build runs the tool under its emulator (e.g. qemu-aarch64 -L ...).
-run() { ${TL_EMULATOR:-} "$tool" "$@"; }
-
-log=$src/test/golden/scenario8.mcap
+. "$(dirname "$0")/lib/tool.sh"
+log=$golden_log
 want=$src/test/golden/scenario8.digests
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
 
 run replay "$log" --verify >"$tmp/out" 2>"$tmp/err"
 rc=$?

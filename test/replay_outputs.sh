@@ -2,21 +2,9 @@
 # Two replays of the same log give byte-identical output logs (--out), and
 # the output log is a complete MCAP file `travlearn info` reads.
 set -u
-src=${TL_SOURCE_DIR:-$(cd "$(dirname "$0")/.." && pwd)}
-tool=${TL_TOOL:-}
-if [ -z "$tool" ] || [ ! -x "$tool" ]; then
-    echo "SKIP: the travlearn tool is not built (TL_TOOL unset)"
-    exit 77
-fi
-run() { ${TL_EMULATOR:-} "$tool" "$@"; }
-
-log=$src/test/golden/scenario8.mcap
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-if run info "$log" | grep -q "DIFFER from this build"; then
-    echo "SKIP: this build's capacities differ from the golden log's"
-    exit 77
-fi
+. "$(dirname "$0")/lib/tool.sh"
+skip_unless_golden_capacities
+log=$golden_log
 for out in a b; do
     # Different directories and names: neither may leak into the bytes.
     mkdir -p "$tmp/$out"
