@@ -24,6 +24,7 @@
 #include "travlearn/log.h"
 #include "travlearn/mcap.h"
 #include "travlearn/port.h"
+#include "tl_check_tmp.h"
 
 /* ------------------------------------------------------------------------ */
 /* Fixture and file helpers                                                 */
@@ -33,18 +34,12 @@ static char tmpdir[256];
 
 static void setup(void)
 {
-    snprintf(tmpdir, sizeof tmpdir, "%s/tl_check_import_XXXXXX",
-             getenv("TMPDIR") != NULL ? getenv("TMPDIR") : "/tmp");
-    ck_assert_ptr_nonnull(mkdtemp(tmpdir));
+    tl_tmpdir_make(tmpdir, sizeof tmpdir, "tl_check_import");
 }
 
 static void teardown(void)
 {
-    char cmd[400];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    if (system(cmd) != 0) {
-        fprintf(stderr, "could not remove %s\n", tmpdir);
-    }
+    tl_tmpdir_remove(tmpdir);
 }
 
 static const char *tpath(const char *fmt, const char *a)

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "travlearn/port.h"
+#include "tl_check_tmp.h"
 
 /* A 16x8 JPEG, left half pure red, right half pure blue (written once by
  * OpenCV's imencode, quality 95). */
@@ -51,18 +52,12 @@ static char tmpdir[256];
 
 static void setup(void)
 {
-    snprintf(tmpdir, sizeof tmpdir, "%s/tl_check_port_XXXXXX",
-             getenv("TMPDIR") != NULL ? getenv("TMPDIR") : "/tmp");
-    ck_assert_ptr_nonnull(mkdtemp(tmpdir));
+    tl_tmpdir_make(tmpdir, sizeof tmpdir, "tl_check_port");
 }
 
 static void teardown(void)
 {
-    char cmd[400];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    if (system(cmd) != 0) {
-        fprintf(stderr, "could not remove %s\n", tmpdir);
-    }
+    tl_tmpdir_remove(tmpdir);
 }
 
 static const char *tmp_path(const char *name)
