@@ -20,6 +20,7 @@
 #include "travlearn/core.h"
 #include "travlearn/log.h"
 #include "travlearn/mcap.h"
+#include "travlearn/port.h" /* tl_msgf */
 
 /* ---- channels ------------------------------------------------------------ */
 #define TL_TOPIC_FRAME_INPUT "/travlearn/frame_input"
@@ -155,13 +156,5 @@ extern const size_t tl_log_capacity_count;
  * yellow and obstacle tinted magenta (half and half), unknown untouched.
  * dst holds img->width * img->height * 3 bytes. */
 void tl_classified_image(const tl_image_t *img, const tl_output_t *out, uint8_t *dst);
-
-/* ---- small helpers (log_msgs.c) ------------------------------------------- */
-/* snprintf into msg when msg is not NULL. */
-void tl_log_msgf(char *msg, size_t msg_len, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 3, 4)))
-#endif
-    ;
 
 #endif /* TRAVLEARN_PORT_LOG_INTERNAL_H */

@@ -9,20 +9,9 @@
 #include "log_internal.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-void tl_log_msgf(char *msg, size_t msg_len, const char *fmt, ...)
-{
-    va_list ap;
-    if (!msg || msg_len == 0)
-        return;
-    va_start(ap, fmt);
-    vsnprintf(msg, msg_len, fmt, ap);
-    va_end(ap);
-}
 
 /* ---- common parts -------------------------------------------------------- */
 
@@ -331,10 +320,10 @@ static int cdr_fail(const tl_cdr_reader_t *r, const char *what, const char *fiel
                     size_t msg_len)
 {
     if (r->err == TL_ERR_UNSUPPORTED)
-        tl_log_msgf(msg, msg_len, "%s: not little-endian CDR (encapsulation %02x %02x)", what,
+        tl_msgf(msg, msg_len, "%s: not little-endian CDR (encapsulation %02x %02x)", what,
                     r->len > 0 ? r->data[0] : 0u, r->len > 1 ? r->data[1] : 0u);
     else
-        tl_log_msgf(msg, msg_len, "%s: %s is cut short or malformed at message byte %lu of %lu",
+        tl_msgf(msg, msg_len, "%s: %s is cut short or malformed at message byte %lu of %lu",
                     what, field, (unsigned long)r->err_pos, (unsigned long)r->len);
     return r->err;
 }
@@ -360,7 +349,7 @@ int tl_msg_decode_frame_input(const uint8_t *data, size_t len, tl_frame_store_t 
     if (r.err)
         return cdr_fail(&r, what, "the image size", msg, msg_len);
     if (out->image.width > TL_MAX_IMAGE_W || out->image.height > TL_MAX_IMAGE_H) {
-        tl_log_msgf(msg, msg_len,
+        tl_msgf(msg, msg_len,
                     "%s: image %ux%u exceeds this build's capacity TL_MAX_IMAGE_W x "
                     "TL_MAX_IMAGE_H = %ux%u",
                     what, (unsigned)out->image.width, (unsigned)out->image.height,
@@ -372,7 +361,7 @@ int tl_msg_decode_frame_input(const uint8_t *data, size_t len, tl_frame_store_t 
     if (r.err)
         return cdr_fail(&r, what, "image_rgb8", msg, msg_len);
     if (n != expect) {
-        tl_log_msgf(msg, msg_len, "%s: image_rgb8 holds %lu bytes, %ux%u RGB8 needs %lu", what,
+        tl_msgf(msg, msg_len, "%s: image_rgb8 holds %lu bytes, %ux%u RGB8 needs %lu", what,
                     (unsigned long)n, (unsigned)out->image.width, (unsigned)out->image.height,
                     (unsigned long)expect);
         return TL_ERR_CORRUPT;
@@ -381,7 +370,7 @@ int tl_msg_decode_frame_input(const uint8_t *data, size_t len, tl_frame_store_t 
     if (!px)
         return cdr_fail(&r, what, "image_rgb8", msg, msg_len);
     if ((rc = reserve((void **)&store->image, &store->image_cap, n ? n : 1, 1)) != TL_OK) {
-        tl_log_msgf(msg, msg_len, "%s: out of memory for the image", what);
+        tl_msgf(msg, msg_len, "%s: out of memory for the image", what);
         return rc;
     }
     if (n)
@@ -394,7 +383,7 @@ int tl_msg_decode_frame_input(const uint8_t *data, size_t len, tl_frame_store_t 
         return cdr_fail(&r, what, "the point count", msg, msg_len);
     if ((rc = reserve((void **)&store->points, &store->points_cap, n ? n : 1,
                       sizeof(tl_point_t))) != TL_OK) {
-        tl_log_msgf(msg, msg_len, "%s: out of memory for %lu points", what, (unsigned long)n);
+        tl_msgf(msg, msg_len, "%s: out of memory for %lu points", what, (unsigned long)n);
         return rc;
     }
     for (i = 0; i < n && !r.err; i++) {
@@ -428,7 +417,7 @@ int tl_msg_decode_frame_input(const uint8_t *data, size_t len, tl_frame_store_t 
         return cdr_fail(&r, what, "the bump count", msg, msg_len);
     if ((rc = reserve((void **)&store->bumps, &store->bumps_cap, n ? n : 1,
                       sizeof(tl_bump_t))) != TL_OK) {
-        tl_log_msgf(msg, msg_len, "%s: out of memory for %lu bumps", what, (unsigned long)n);
+        tl_msgf(msg, msg_len, "%s: out of memory for %lu bumps", what, (unsigned long)n);
         return rc;
     }
     for (i = 0; i < n && !r.err; i++) {
@@ -487,7 +476,7 @@ int tl_msg_decode_can(const uint8_t *data, size_t len, tl_can_frame_t *can, char
     if (r.err || !payload)
         return cdr_fail(&r, "can_msgs/Frame", "a field", msg, msg_len);
     if (sec < 0 || nsec >= 1000000000u) {
-        tl_log_msgf(msg, msg_len, "can_msgs/Frame: bad stamp %ld s %lu ns", (long)sec,
+        tl_msgf(msg, msg_len, "can_msgs/Frame: bad stamp %ld s %lu ns", (long)sec,
                     (unsigned long)nsec);
         return TL_ERR_CORRUPT;
     }

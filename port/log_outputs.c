@@ -93,12 +93,12 @@ int tl_log_outputs_open(tl_log_outputs_t **out, const char *path, const tl_confi
         return TL_ERR_NULL;
     *out = NULL;
     if (!path || !cfg) {
-        tl_log_msgf(msg, msg_len, "tl_log_outputs_open: no path or config");
+        tl_msgf(msg, msg_len, "tl_log_outputs_open: no path or config");
         return TL_ERR_NULL;
     }
     o = (tl_log_outputs_t *)calloc(1, sizeof *o);
     if (!o) {
-        tl_log_msgf(msg, msg_len, "%s: out of memory", path);
+        tl_msgf(msg, msg_len, "%s: out of memory", path);
         return TL_ERR_NOMEM;
     }
     tl_mcap_writer_options_default(&mo);
@@ -106,7 +106,7 @@ int tl_log_outputs_open(tl_log_outputs_t **out, const char *path, const tl_confi
     mo.library = TL_LOG_LIBRARY;
     rc = tl_mcap_writer_open(&o->mcap, path, &mo, o->msg, sizeof o->msg);
     if (rc != TL_MCAP_OK) {
-        tl_log_msgf(msg, msg_len, "%s", o->msg);
+        tl_msgf(msg, msg_len, "%s", o->msg);
         free(o);
         return rc;
     }
@@ -119,7 +119,7 @@ int tl_log_outputs_open(tl_log_outputs_t **out, const char *path, const tl_confi
         rc = tl_log_add_channel(o->mcap, channels[i].schema, channels[i].topic, &o->ch[i]);
     if (rc != TL_OK) {
         const char *m = tl_mcap_writer_errmsg(o->mcap);
-        tl_log_msgf(msg, msg_len, "%s: %s", path, m[0] ? m : tl_log_strerror(rc));
+        tl_msgf(msg, msg_len, "%s: %s", path, m[0] ? m : tl_log_strerror(rc));
         tl_mcap_writer_free(o->mcap);
         free(o);
         return rc;
@@ -199,17 +199,17 @@ int tl_log_outputs_write(tl_log_outputs_t *o, const tl_image_t *image, const tl_
 int tl_log_outputs_close(tl_log_outputs_t *o, char *msg, size_t msg_len)
 {
     int rc;
-    tl_log_msgf(msg, msg_len, "%s", "");
+    tl_msgf(msg, msg_len, "%s", "");
     if (!o)
         return TL_OK;
     rc = o->err;
     if (rc)
-        tl_log_msgf(msg, msg_len, "%s", o->msg);
+        tl_msgf(msg, msg_len, "%s", o->msg);
     if (o->mcap) {
         int fin = tl_mcap_writer_finish(o->mcap);
         if (!rc && fin != TL_MCAP_OK) {
             rc = fin;
-            tl_log_msgf(msg, msg_len, "%s", tl_mcap_writer_errmsg(o->mcap));
+            tl_msgf(msg, msg_len, "%s", tl_mcap_writer_errmsg(o->mcap));
         }
         tl_mcap_writer_free(o->mcap);
     }

@@ -366,10 +366,10 @@ int tl_log_config_check(const tl_log_reader_t *r, char *msg, size_t msg_len)
     if (!r)
         return TL_ERR_NULL;
     if (r->cfg_rc != TL_OK) {
-        tl_log_msgf(msg, msg_len, "%s", r->cfg_msg);
+        tl_msgf(msg, msg_len, "%s", r->cfg_msg);
         return TL_ERR_CONFIG;
     }
-    tl_log_msgf(msg, msg_len, "%s", "");
+    tl_msgf(msg, msg_len, "%s", "");
     return TL_OK;
 }
 
@@ -381,7 +381,7 @@ int tl_log_check_capacities(const tl_log_reader_t *r, char *msg, size_t msg_len)
     if (!r)
         return TL_ERR_NULL;
     if (r->meta_damaged) {
-        tl_log_msgf(msg, msg_len,
+        tl_msgf(msg, msg_len,
                     "the log's metadata is damaged (CRC mismatch): its capacities are unknown");
         return TL_ERR_CAPACITY;
     }
@@ -404,10 +404,10 @@ int tl_log_check_capacities(const tl_log_reader_t *r, char *msg, size_t msg_len)
             at += (size_t)n < sizeof buf - at ? (size_t)n : sizeof buf - at - 1;
     }
     if (differ) {
-        tl_log_msgf(msg, msg_len, "log capacities differ from this build: %s", buf);
+        tl_msgf(msg, msg_len, "log capacities differ from this build: %s", buf);
         return TL_ERR_CAPACITY;
     }
-    tl_log_msgf(msg, msg_len, "%s", "");
+    tl_msgf(msg, msg_len, "%s", "");
     return TL_OK;
 }
 

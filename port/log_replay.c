@@ -18,7 +18,7 @@ int tl_log_replay(tl_log_reader_t *r, tl_state_t *st, tl_output_t *out,
     if (!res)
         res = &local;
     memset(res, 0, sizeof *res);
-    tl_log_msgf(msg, msg_len, "%s", "");
+    tl_msgf(msg, msg_len, "%s", "");
     if (!r || !st || !out)
         return TL_ERR_NULL;
     if (!opts) {
@@ -41,7 +41,7 @@ int tl_log_replay(tl_log_reader_t *r, tl_state_t *st, tl_output_t *out,
     if (rc != TL_OK) {
         const char *field = NULL;
         (void)tl_config_check(cfg, &field);
-        tl_log_msgf(msg, msg_len, "tl_init: %s%s%s", tl_strerror(rc),
+        tl_msgf(msg, msg_len, "tl_init: %s%s%s", tl_strerror(rc),
                     field ? ": invalid field " : "", field ? field : "");
         return rc;
     }
@@ -50,7 +50,7 @@ int tl_log_replay(tl_log_reader_t *r, tl_state_t *st, tl_output_t *out,
         tl_log_replay_step_t step;
         rc = tl_step(st, &in.frame, out);
         if (rc != TL_OK) {
-            tl_log_msgf(msg, msg_len, "frame %lu (t_ns %llu): tl_step failed: %s",
+            tl_msgf(msg, msg_len, "frame %lu (t_ns %llu): tl_step failed: %s",
                         (unsigned long)in.index, (unsigned long long)in.frame.t_ns,
                         tl_strerror(rc));
             return rc;
@@ -76,7 +76,7 @@ int tl_log_replay(tl_log_reader_t *r, tl_state_t *st, tl_output_t *out,
         if (opts->on_step) {
             int stop = opts->on_step(opts->ctx, &step);
             if (stop != 0) {
-                tl_log_msgf(msg, msg_len, "frame %lu: stopped by the caller (%d)",
+                tl_msgf(msg, msg_len, "frame %lu: stopped by the caller (%d)",
                             (unsigned long)in.index, stop);
                 return stop;
             }
@@ -88,7 +88,7 @@ int tl_log_replay(tl_log_reader_t *r, tl_state_t *st, tl_output_t *out,
             res->mismatch_frame = in.index;
             res->expected = in.digest;
             res->actual = step.digest;
-            tl_log_msgf(msg, msg_len,
+            tl_msgf(msg, msg_len,
                         "frame %lu: digests differ from the log's: output 0x%016llx (log "
                         "0x%016llx), state 0x%016llx (log 0x%016llx), models %u (log %u)",
                         (unsigned long)in.index, (unsigned long long)step.digest.output_digest,
@@ -100,7 +100,7 @@ int tl_log_replay(tl_log_reader_t *r, tl_state_t *st, tl_output_t *out,
         }
     }
     if (rc < 0) {
-        tl_log_msgf(msg, msg_len, "%s", tl_log_reader_error(r));
+        tl_msgf(msg, msg_len, "%s", tl_log_reader_error(r));
         return rc;
     }
     return TL_OK;

@@ -16,8 +16,8 @@
  * most 255 times. The slack covers frame headers of tiny inputs.
  */
 #include "travlearn/mcap.h"
+#include "travlearn/port.h"
 
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -111,16 +111,6 @@ uint64_t tl_mcap_codec_max_output(int codec, uint64_t srclen)
     return srclen * ratio + (codec == TL_MCAP_CODEC_NONE ? 0u : TL_CODEC_SLACK);
 }
 
-static void why_set(char *why, size_t whylen, const char *fmt, ...)
-{
-    va_list ap;
-    if (why == NULL || whylen == 0)
-        return;
-    va_start(ap, fmt);
-    vsnprintf(why, whylen, fmt, ap);
-    va_end(ap);
-}
-
 void tl_mcap_codec_free(tl_mcap_codec_t *c)
 {
     if (c == NULL)
@@ -142,7 +132,7 @@ static int unzstd(tl_mcap_codec_t *c, const uint8_t *src, size_t srclen, uint8_t
     if (c->zstd == NULL) {
         c->zstd = ZSTD_createDCtx();
         if (c->zstd == NULL) {
-            why_set(why, whylen, "out of memory for a zstd context");
+            tl_msgf(why, whylen, "out of memory for a zstd context");
             return TL_MCAP_ERR_NOMEM;
         }
     }
@@ -151,18 +141,18 @@ static int unzstd(tl_mcap_codec_t *c, const uint8_t *src, size_t srclen, uint8_t
     got = ZSTD_decompressDCtx(c->zstd, dst, dstlen, src, srclen);
     if (ZSTD_isError(got)) {
         if (ZSTD_getErrorCode(got) == ZSTD_error_memory_allocation) {
-            why_set(why, whylen, "out of memory decompressing zstd");
+            tl_msgf(why, whylen, "out of memory decompressing zstd");
             return TL_MCAP_ERR_NOMEM;
         }
         if (ZSTD_getErrorCode(got) == ZSTD_error_dstSize_tooSmall)
-            why_set(why, whylen, "zstd data decompresses to more than uncompressed_size %llu",
+            tl_msgf(why, whylen, "zstd data decompresses to more than uncompressed_size %llu",
                     (unsigned long long)dstlen);
         else
-            why_set(why, whylen, "zstd data is corrupt (%s)", ZSTD_getErrorName(got));
+            tl_msgf(why, whylen, "zstd data is corrupt (%s)", ZSTD_getErrorName(got));
         return TL_MCAP_ERR_CORRUPT;
     }
     if (got != dstlen) {
-        why_set(why, whylen, "zstd data decompresses to %llu bytes, not uncompressed_size %llu",
+        tl_msgf(why, whylen, "zstd data decompresses to %llu bytes, not uncompressed_size %llu",
                 (unsigned long long)got, (unsigned long long)dstlen);
         return TL_MCAP_ERR_CORRUPT;
     }
@@ -181,7 +171,7 @@ static int unlz4(tl_mcap_codec_t *c, const uint8_t *src, size_t srclen, uint8_t 
         LZ4F_errorCode_t e = LZ4F_createDecompressionContext(&c->lz4, LZ4F_VERSION);
         if (LZ4F_isError(e)) {
             c->lz4 = NULL;
-            why_set(why, whylen, "out of memory for an lz4 context");
+            tl_msgf(why, whylen, "out of memory for an lz4 context");
             return TL_MCAP_ERR_NOMEM;
         }
     }
@@ -191,28 +181,28 @@ static int unlz4(tl_mcap_codec_t *c, const uint8_t *src, size_t srclen, uint8_t 
         hint = LZ4F_decompress(c->lz4, dst + dpos, &dn, src + spos, &sn, NULL);
         if (LZ4F_isError(hint)) {
             LZ4F_resetDecompressionContext(c->lz4);
-            why_set(why, whylen, "lz4 data is corrupt (%s)", LZ4F_getErrorName(hint));
+            tl_msgf(why, whylen, "lz4 data is corrupt (%s)", LZ4F_getErrorName(hint));
             return TL_MCAP_ERR_CORRUPT;
         }
         spos += sn;
         dpos += dn;
         if (dpos > dstlen) {
             LZ4F_resetDecompressionContext(c->lz4);
-            why_set(why, whylen, "lz4 data decompresses to more than uncompressed_size %llu",
+            tl_msgf(why, whylen, "lz4 data decompresses to more than uncompressed_size %llu",
                     (unsigned long long)dstlen);
             return TL_MCAP_ERR_CORRUPT;
         }
         if (sn == 0 && dn == 0) {
             /* no progress: the input ended inside a frame */
             LZ4F_resetDecompressionContext(c->lz4);
-            why_set(why, whylen, "lz4 data ends inside a frame (%llu of %llu bytes decoded)",
+            tl_msgf(why, whylen, "lz4 data ends inside a frame (%llu of %llu bytes decoded)",
                     (unsigned long long)dpos, (unsigned long long)dstlen);
             return TL_MCAP_ERR_CORRUPT;
         }
         /* hint 0 with input left: another frame follows (concatenated) */
     }
     if (dpos != dstlen) {
-        why_set(why, whylen, "lz4 data decompresses to %llu bytes, not uncompressed_size %llu",
+        tl_msgf(why, whylen, "lz4 data decompresses to %llu bytes, not uncompressed_size %llu",
                 (unsigned long long)dpos, (unsigned long long)dstlen);
         return TL_MCAP_ERR_CORRUPT;
     }
@@ -224,17 +214,17 @@ int tl_mcap_decompress(tl_mcap_codec_t **ctx, int codec, const uint8_t *src, uin
                        uint8_t *dst, uint64_t dstlen, char *why, size_t whylen)
 {
     if (!tl_mcap_codec_available(codec) || codec == TL_MCAP_CODEC_NONE) {
-        why_set(why, whylen, "compression not supported by this build");
+        tl_msgf(why, whylen, "compression not supported by this build");
         return TL_MCAP_ERR_UNSUPPORTED;
     }
     if (srclen > SIZE_MAX || dstlen >= SIZE_MAX) {
-        why_set(why, whylen, "too large for this machine");
+        tl_msgf(why, whylen, "too large for this machine");
         return TL_MCAP_ERR_LIMIT;
     }
     if (*ctx == NULL) {
         *ctx = (tl_mcap_codec_t *)calloc(1, sizeof **ctx);
         if (*ctx == NULL) {
-            why_set(why, whylen, "out of memory for a decompression context");
+            tl_msgf(why, whylen, "out of memory for a decompression context");
             return TL_MCAP_ERR_NOMEM;
         }
     }
@@ -248,7 +238,7 @@ int tl_mcap_decompress(tl_mcap_codec_t **ctx, int codec, const uint8_t *src, uin
 #endif
     (void)src;
     (void)dst;
-    why_set(why, whylen, "compression not supported by this build");
+    tl_msgf(why, whylen, "compression not supported by this build");
     return TL_MCAP_ERR_UNSUPPORTED;
 }
 

@@ -25,6 +25,7 @@
 #define _FILE_OFFSET_BITS 64
 
 #include "travlearn/mcap.h"
+#include "travlearn/port.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -721,22 +722,12 @@ void tl_mcap_reader_options_default(tl_mcap_reader_options_t *opts)
     opts->max_record_bytes = TL_MCAP_DEFAULT_MAX_RECORD;
 }
 
-static void put_err(char *err, size_t errcap, const char *fmt, ...)
-{
-    va_list ap;
-    if (err == NULL || errcap == 0)
-        return;
-    va_start(ap, fmt);
-    vsnprintf(err, errcap, fmt, ap);
-    va_end(ap);
-}
-
 static int reader_new(tl_mcap_reader_t **out, const tl_mcap_reader_options_t *opts,
                       const char *name, char *err, size_t errcap)
 {
     tl_mcap_reader_t *r = (tl_mcap_reader_t *)calloc(1, sizeof *r);
     if (r == NULL) {
-        put_err(err, errcap, "%s: out of memory", name);
+        tl_msgf(err, errcap, "%s: out of memory", name);
         return TL_MCAP_ERR_NOMEM;
     }
     if (opts != NULL)
@@ -753,7 +744,7 @@ static int reader_new(tl_mcap_reader_t **out, const tl_mcap_reader_options_t *op
     r->emsg[0] = '\0';
     if (!buf_reserve(&r->rbuf, 4096)) {
         free(r);
-        put_err(err, errcap, "%s: out of memory", name);
+        tl_msgf(err, errcap, "%s: out of memory", name);
         return TL_MCAP_ERR_NOMEM;
     }
     *out = r;
@@ -766,7 +757,7 @@ static int reader_start(tl_mcap_reader_t **out, tl_mcap_reader_t *r, char *err, 
     r->st.file_size = r->size;
     rc = examine_tail(r);
     if (rc != TL_MCAP_OK) {
-        put_err(err, errcap, "%s", r->emsg);
+        tl_msgf(err, errcap, "%s", r->emsg);
         tl_mcap_reader_close(r);
         return rc;
     }
@@ -783,7 +774,7 @@ int tl_mcap_reader_open(tl_mcap_reader_t **out, const char *path,
     if (out != NULL)
         *out = NULL;
     if (out == NULL || path == NULL) {
-        put_err(err, errcap, "tl_mcap_reader_open: NULL argument");
+        tl_msgf(err, errcap, "tl_mcap_reader_open: NULL argument");
         return TL_MCAP_ERR_NULL;
     }
     rc = reader_new(&r, opts, path, err, errcap);
@@ -791,17 +782,17 @@ int tl_mcap_reader_open(tl_mcap_reader_t **out, const char *path,
         return rc;
     r->fd = open(path, O_RDONLY | O_CLOEXEC);
     if (r->fd < 0) {
-        put_err(err, errcap, "%s: cannot open: %s", path, strerror(errno));
+        tl_msgf(err, errcap, "%s: cannot open: %s", path, strerror(errno));
         tl_mcap_reader_close(r);
         return TL_MCAP_ERR_IO;
     }
     if (fstat(r->fd, &sb) != 0 || sb.st_size < 0) {
-        put_err(err, errcap, "%s: cannot stat: %s", path, strerror(errno));
+        tl_msgf(err, errcap, "%s: cannot stat: %s", path, strerror(errno));
         tl_mcap_reader_close(r);
         return TL_MCAP_ERR_IO;
     }
     if (!S_ISREG(sb.st_mode)) {
-        put_err(err, errcap, "%s: not a regular file", path);
+        tl_msgf(err, errcap, "%s: not a regular file", path);
         tl_mcap_reader_close(r);
         return TL_MCAP_ERR_IO;
     }
@@ -818,7 +809,7 @@ int tl_mcap_reader_open_mem(tl_mcap_reader_t **out, const void *data, size_t len
     if (out != NULL)
         *out = NULL;
     if (out == NULL || (data == NULL && len > 0)) {
-        put_err(err, errcap, "tl_mcap_reader_open_mem: NULL argument");
+        tl_msgf(err, errcap, "tl_mcap_reader_open_mem: NULL argument");
         return TL_MCAP_ERR_NULL;
     }
     rc = reader_new(&r, opts, "memory", err, errcap);

@@ -12,6 +12,7 @@
 #define _FILE_OFFSET_BITS 64
 
 #include "travlearn/mcap.h"
+#include "travlearn/port.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -311,16 +312,6 @@ void tl_mcap_writer_options_default(tl_mcap_writer_options_t *opts)
     opts->compression = "";
 }
 
-static void put_err(char *err, size_t errcap, const char *fmt, ...)
-{
-    va_list ap;
-    if (err == NULL || errcap == 0)
-        return;
-    va_start(ap, fmt);
-    vsnprintf(err, errcap, fmt, ap);
-    va_end(ap);
-}
-
 int tl_mcap_writer_open(tl_mcap_writer_t **out, const char *path,
                         const tl_mcap_writer_options_t *opts, char *err, size_t errcap)
 {
@@ -332,7 +323,7 @@ int tl_mcap_writer_open(tl_mcap_writer_t **out, const char *path,
     if (out != NULL)
         *out = NULL;
     if (out == NULL || path == NULL) {
-        put_err(err, errcap, "tl_mcap_writer_open: NULL argument");
+        tl_msgf(err, errcap, "tl_mcap_writer_open: NULL argument");
         return TL_MCAP_ERR_NULL;
     }
     if (opts == NULL) {
@@ -340,31 +331,31 @@ int tl_mcap_writer_open(tl_mcap_writer_t **out, const char *path,
         opts = &def;
     }
     if (!str_ok(opts->profile) || !str_ok(opts->library)) {
-        put_err(err, errcap, "tl_mcap_writer_open: profile or library too long");
+        tl_msgf(err, errcap, "tl_mcap_writer_open: profile or library too long");
         return TL_MCAP_ERR_ARG;
     }
     codec = opts->compression == NULL
                 ? TL_MCAP_CODEC_NONE
                 : tl_mcap_codec_of(opts->compression, strlen(opts->compression));
     if (codec == TL_MCAP_CODEC_UNKNOWN) {
-        put_err(err, errcap, "tl_mcap_writer_open: unknown compression \"%.16s\" (use \"\", "
+        tl_msgf(err, errcap, "tl_mcap_writer_open: unknown compression \"%.16s\" (use \"\", "
                 "\"zstd\" or \"lz4\")", opts->compression);
         return TL_MCAP_ERR_ARG;
     }
     if (!tl_mcap_codec_available(codec)) {
-        put_err(err, errcap, "tl_mcap_writer_open: compression \"%s\" is not supported by this "
+        tl_msgf(err, errcap, "tl_mcap_writer_open: compression \"%s\" is not supported by this "
                 "build (it reads %s)", opts->compression, tl_mcap_codec_list());
         return TL_MCAP_ERR_UNSUPPORTED;
     }
     w = (tl_mcap_writer_t *)calloc(1, sizeof *w);
     if (w == NULL) {
-        put_err(err, errcap, "%s: out of memory", path);
+        tl_msgf(err, errcap, "%s: out of memory", path);
         return TL_MCAP_ERR_NOMEM;
     }
     w->channel_counts = (uint64_t *)calloc(1, sizeof(uint64_t));
     if (w->channel_counts == NULL) {
         free(w);
-        put_err(err, errcap, "%s: out of memory", path);
+        tl_msgf(err, errcap, "%s: out of memory", path);
         return TL_MCAP_ERR_NOMEM;
     }
     snprintf(w->path, sizeof w->path, "%s", path);
@@ -373,7 +364,7 @@ int tl_mcap_writer_open(tl_mcap_writer_t **out, const char *path,
     w->codec_name = codec == TL_MCAP_CODEC_ZSTD ? "zstd" : codec == TL_MCAP_CODEC_LZ4 ? "lz4" : "";
     w->fd = open(path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (w->fd < 0) {
-        put_err(err, errcap, "%s: cannot create: %s", path, strerror(errno));
+        tl_msgf(err, errcap, "%s: cannot create: %s", path, strerror(errno));
         free(w->channel_counts);
         free(w);
         return TL_MCAP_ERR_IO;
@@ -387,7 +378,7 @@ int tl_mcap_writer_open(tl_mcap_writer_t **out, const char *path,
     rc = write_buf(w, &w->rec);
     w->rec.len = 0;
     if (rc != TL_MCAP_OK) {
-        put_err(err, errcap, "%s", w->errmsg);
+        tl_msgf(err, errcap, "%s", w->errmsg);
         tl_mcap_writer_free(w);
         return rc;
     }
