@@ -164,6 +164,12 @@ static int tl_bench_size(uint16_t w, uint16_t h, uint32_t frames, tl_state_t *st
     *max = ms[frames - 1u];
     printf("%ux%u: %u models, %u windows, %u points/frame, warm-up %u frames\n", w, h,
            tl_model_count(st), (unsigned)out->win_cols * out->win_rows, f.n_points, warm);
+    if (tl_model_count(st) < TL_MAX_MODELS) {
+        /* small frames have too few blocks to fill the table in the warm-up */
+        printf("  note: the model table is not full (%u of %u): matching is cheaper than the "
+               "worst case\n",
+               tl_model_count(st), (unsigned)TL_MAX_MODELS);
+    }
     for (s = 0; s < TL_STAGE_DONE; s++) {
         printf("  %-11s %8.3f ms/frame (mean)\n", tl_stage_names[s], timer.stage_ms[s] / frames);
     }
