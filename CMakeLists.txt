@@ -52,18 +52,15 @@ include(GNUInstallDirs)
 # The core -------------------------------------------------------------------
 # Freestanding C99: no malloc, no float, no stdio, no clock, no static mutable
 # data (test/freestanding/ checks the compiled objects for all of that).
-file(GLOB TL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c)
-if(NOT TL_CORE_SOURCES)
-  # Other work adds src/ files: configure cleanly until the first one lands.
-  message(WARNING "src/ has no .c files yet: nothing to build (re-run cmake once it has)")
-  return()
-endif()
+file(GLOB_RECURSE TL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c)
 add_library(travlearn_core STATIC ${TL_CORE_SOURCES})
 add_library(travlearn::core ALIAS travlearn_core)
 set_target_properties(travlearn_core PROPERTIES OUTPUT_NAME travlearn EXPORT_NAME core)
 target_include_directories(travlearn_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# src/learn/ and src/classify/ include the core's one internal header.
+target_include_directories(travlearn_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(travlearn_core PRIVATE ${TL_WARNINGS} -ffreestanding)
 # The hot loops (row texture, histogram distances) are written to be
 # vectorised; -O3 does that on every optimised build. Results do not depend
@@ -74,11 +71,31 @@ if(TL_CAPACITY_DEFINITIONS)
   target_compile_definitions(travlearn_core PUBLIC ${TL_CAPACITY_DEFINITIONS})
 endif()
 
+# Layers: the core, then the port layer's and the tools' subsystems, each a
+# folder with its own CMakeLists.txt and static library; what each may use is
+# declared there and checked (cmake/tl_layering.cmake) at configure time and
+# by ctest (test `layering`). See docs/architecture.md.
+include(cmake/tl_subsystem.cmake)
+tl_declare_layer(core DIR ${CMAKE_CURRENT_SOURCE_DIR}/src HEADERS core.h
+  SYSTEM stddef.h stdint.h string.h)
+
 # The port layer and tools ---------------------------------------------------
 if(TL_BUILD_PORT)
   find_library(TL_LIBM m)   # for port/ and tools/ only; the core never needs it
   add_subdirectory(port)
   add_subdirectory(tools)
+endif()
+
+set(TL_LAYER_MANIFEST ${PROJECT_BINARY_DIR}/tl_layers.cmake)
+tl_write_layer_manifest(${TL_LAYER_MANIFEST})
+if(NOT TL_DETERMINISM_ONLY)
+  execute_process(
+    COMMAND ${CMAKE_COMMAND} -DTL_MANIFEST=${TL_LAYER_MANIFEST}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/tl_layering.cmake
+    RESULT_VARIABLE tl_layering_rc OUTPUT_VARIABLE tl_layering_out ERROR_VARIABLE tl_layering_out)
+  if(NOT tl_layering_rc EQUAL 0)
+    message(FATAL_ERROR "${tl_layering_out}")
+  endif()
 endif()
 
 # Install: travlearn::core with a package config, version file and .pc file.

@@ -3,8 +3,8 @@
 #         (-DTL_CC=gcc|clang | -DTL_TOOLCHAIN=<cmake/toolchain-*.cmake>)
 #         -DTL_OPT=-O3 [-DTL_GENERATOR=..] [-DTL_WERROR=ON] [-DTL_CAPACITIES=A=1|B=2]
 #         -P tl_determinism_build.cmake
-# It configures a build of only the core, test/tl_scenario.c and
-# test/determinism_main.c (TL_DETERMINISM_ONLY=ON, TL_BUILD_PORT=OFF) with
+# It configures a build of only the core, test/lib/tl_scenario.c and
+# test/core/determinism_main.c (TL_DETERMINISM_ONLY=ON, TL_BUILD_PORT=OFF) with
 # that compiler and optimisation level, builds it and runs its ctest: the
 # golden-digest scenario (under qemu-user for a cross toolchain, through
 # CMAKE_CROSSCOMPILING_EMULATOR) and the object checks of that archive.
@@ -32,16 +32,18 @@ foreach(var TL_SOURCE_DIR TL_SUB_DIR TL_OPT)
   endif()
 endforeach()
 
-foreach(input test/determinism_main.c src)
+# A missing input is an error, not a skip: a moved file must not turn the
+# matrix off without a word.
+foreach(input test/core/determinism_main.c test/lib/tl_scenario.c src/tl_step.c)
   if(NOT EXISTS ${TL_SOURCE_DIR}/${input})
-    tl_skip("${input} does not exist yet")
+    message(FATAL_ERROR "tl_determinism_build.cmake: ${TL_SOURCE_DIR}/${input} does not exist")
   endif()
 endforeach()
 
 if(TL_REPLAY)
   # The golden replay instead: the real `travlearn` tool, built for the
   # target without OpenCV (it needs none to replay), runs
-  # test/golden_replay.sh under the emulator.
+  # test/tools/golden_replay.sh under the emulator.
   set(args
     -DTL_DETERMINISM_ONLY=OFF -DTL_BUILD_PORT=ON -DTL_WITH_OPENCV=OFF -DBUILD_TESTING=OFF
     -DCMAKE_BUILD_TYPE=Release "-DCMAKE_C_FLAGS_RELEASE=${TL_OPT}")
@@ -105,7 +107,7 @@ if(TL_REPLAY)
   tl_run("build" ${CMAKE_COMMAND} --build ${TL_SUB_DIR} --parallel 2 --target travlearn)
   execute_process(COMMAND ${CMAKE_COMMAND} -E env "TL_TOOL=${TL_SUB_DIR}/travlearn"
       "TL_EMULATOR=${qemu_path} -L /usr/${triple}" "TL_SOURCE_DIR=${TL_SOURCE_DIR}"
-      bash ${TL_SOURCE_DIR}/test/golden_replay.sh
+      bash ${TL_SOURCE_DIR}/test/tools/golden_replay.sh
     RESULT_VARIABLE rc)
   if(rc EQUAL 77)
     tl_skip("golden_replay.sh skipped (see above)")

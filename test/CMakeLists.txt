@@ -1,6 +1,11 @@
-# Tests. Labels (for ctest -L / -LE):
-#   unit          Check suites (test/check_*.c), one per module
-#   script        test/*.sh scripts
+# Tests. The folders mirror the source tree (core/, port/<subsystem>/,
+# tools/<subsystem>/), each with a CMakeLists.txt that registers its Check
+# suites (check_*.c) and scripts (*.sh) with tl_add_checks/tl_add_scripts,
+# linking only the subsystem under test. Shared fixtures are in lib/.
+# Labels (for ctest -L / -LE):
+#   unit          Check suites (check_*.c), one per module
+#   script        *.sh scripts
+#   layering      the include check of the layers (cmake/tl_layering.cmake)
 #   determinism   the golden-digest scenario in this build
 #   freestanding  object checks of the core archive (no float, no libc but mem*, no mutable data)
 #   matrix        determinism sub-builds with gcc/clang at -O0/-O3
@@ -23,8 +28,8 @@ endif()
 if(TL_SANITIZE)
   list(APPEND TL_TEST_ENV
     # The suppressions cover third-party GUI libraries only (see the files).
-    "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1:suppressions=${CMAKE_CURRENT_SOURCE_DIR}/asan.supp"
-    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp"
+    "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1:suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lib/asan.supp"
+    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lib/lsan.supp"
     "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 endif()
 # Only an exit code marks a skip: an output pattern could hide a failing
@@ -33,37 +38,21 @@ set(TL_SKIP_PROPERTIES SKIP_RETURN_CODE 77)
 
 # The scenario helper and the determinism program --------------------------
 # Globs of exact names so that adding these files later re-runs cmake.
-file(GLOB TL_SCENARIO_C CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tl_scenario.c)
-file(GLOB TL_SCENARIO_H CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tl_scenario.h)
-file(GLOB TL_DETERMINISM_MAIN CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/determinism_main.c)
+# lib/: fixtures shared by every folder (Check helpers, scratch
+# directories, golden values, the 24-frame scenario, the tool preamble of the
+# script tests, sanitizer suppressions).
+add_library(tl_test_scenario STATIC ${CMAKE_CURRENT_SOURCE_DIR}/lib/tl_scenario.c)
+target_include_directories(tl_test_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
+target_compile_options(tl_test_scenario PRIVATE ${TL_WARNINGS})
+target_link_libraries(tl_test_scenario PUBLIC travlearn_core)
 
-if(TL_SCENARIO_C)
-  add_library(tl_test_scenario STATIC ${TL_SCENARIO_C})
-  target_include_directories(tl_test_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_options(tl_test_scenario PRIVATE ${TL_WARNINGS})
-  target_link_libraries(tl_test_scenario PUBLIC travlearn_core)
-elseif(TL_SCENARIO_H)
-  add_library(tl_test_scenario INTERFACE)
-  target_include_directories(tl_test_scenario INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(tl_test_scenario INTERFACE travlearn_core)
-else()
-  message(STATUS "test/tl_scenario.c not there yet: no tl_test_scenario")
-endif()
-
-if(TL_DETERMINISM_MAIN)
-  add_executable(tl_determinism ${TL_DETERMINISM_MAIN})
-  target_compile_options(tl_determinism PRIVATE ${TL_WARNINGS})
-  if(TARGET tl_test_scenario)
-    target_link_libraries(tl_determinism PRIVATE tl_test_scenario)
-  endif()
-  target_link_libraries(tl_determinism PRIVATE travlearn_core)
-  # COMMAND names the target, so a cross build runs it under the emulator.
-  add_test(NAME determinism COMMAND tl_determinism)
-  set_tests_properties(determinism PROPERTIES
-    ENVIRONMENT "${TL_TEST_ENV}" LABELS determinism TIMEOUT 600 ${TL_SKIP_PROPERTIES})
-else()
-  message(STATUS "test/determinism_main.c not there yet: no tl_determinism")
-endif()
+add_executable(tl_determinism ${CMAKE_CURRENT_SOURCE_DIR}/core/determinism_main.c)
+target_compile_options(tl_determinism PRIVATE ${TL_WARNINGS})
+target_link_libraries(tl_determinism PRIVATE tl_test_scenario travlearn_core)
+# COMMAND names the target, so a cross build runs it under the emulator.
+add_test(NAME determinism COMMAND tl_determinism)
+set_tests_properties(determinism PROPERTIES
+  ENVIRONMENT "${TL_TEST_ENV}" LABELS determinism TIMEOUT 600 ${TL_SKIP_PROPERTIES})
 
 # Freestanding checks on the compiled core -----------------------------------
 # Every compiler that can build the core with -mgeneral-regs-only (so any use
@@ -112,36 +101,63 @@ if(TL_DETERMINISM_ONLY)
   return()   # a matrix sub-build: nothing else (no Check, no port, no install)
 endif()
 
-# Check suites: every test/check_<module>.c --------------------------------
-file(GLOB TL_CHECK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/check_*.c)
-if(TL_CHECK_SOURCES)
-  find_package(PkgConfig REQUIRED)
-  pkg_check_modules(CHECK REQUIRED IMPORTED_TARGET check)
+# Check suites and script tests, folder by folder -----------------------------
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CHECK REQUIRED IMPORTED_TARGET check)
+
+# tl_add_checks(LIBS <targets>...): every check_<module>.c of the calling
+# folder becomes a test linked with the fixtures, Check and only LIBS (the
+# subsystem under test; it brings what it uses). Suites may reach their
+# subsystem's internal headers: the folder's source twin is on the path.
+function(tl_add_checks)
+  cmake_parse_arguments(C "" "" "LIBS;INCLUDES" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/check_*.c)
+  foreach(src IN LISTS sources)
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_compile_options(${name} PRIVATE ${TL_WARNINGS})
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${C_INCLUDES})
+    target_link_libraries(${name} PRIVATE tl_test_scenario ${C_LIBS} travlearn_core
+      PkgConfig::CHECK)
+    if(TL_LIBM)
+      target_link_libraries(${name} PRIVATE ${TL_LIBM})
+    endif()
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES
+      ENVIRONMENT "${TL_TEST_ENV}" LABELS unit TIMEOUT 600 ${TL_SKIP_PROPERTIES})
+  endforeach()
+endfunction()
+
+# tl_add_scripts(): every *.sh of the calling folder, run by bash (TL_TOOL
+# names the tool).
+function(tl_add_scripts)
+  file(GLOB scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.sh)
+  foreach(script IN LISTS scripts)
+    get_filename_component(name ${script} NAME_WE)
+    add_test(NAME ${name} COMMAND bash ${script})
+    set_tests_properties(${name} PROPERTIES
+      ENVIRONMENT "${TL_TEST_ENV}" LABELS script TIMEOUT 600 ${TL_SKIP_PROPERTIES})
+  endforeach()
+endfunction()
+
+add_subdirectory(core)
+if(TL_BUILD_PORT)
+  add_subdirectory(port)
+  add_subdirectory(tools)
+  add_subdirectory(interop)
 endif()
-foreach(src IN LISTS TL_CHECK_SOURCES)
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
-  target_compile_options(${name} PRIVATE ${TL_WARNINGS})
-  # Tests may reach internal headers of the core and the port layer.
-  target_include_directories(${name} PRIVATE
-    ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/port)
-  if(TARGET tl_test_scenario)
-    target_link_libraries(${name} PRIVATE tl_test_scenario)
-  endif()
-  if(TARGET travlearn_tools)
-    target_link_libraries(${name} PRIVATE travlearn_tools)
-  endif()
-  if(TARGET travlearn_port)
-    target_link_libraries(${name} PRIVATE travlearn_port)
-  endif()
-  target_link_libraries(${name} PRIVATE travlearn_core PkgConfig::CHECK)
-  if(TL_LIBM)
-    target_link_libraries(${name} PRIVATE ${TL_LIBM})
-  endif()
-  add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES
-    ENVIRONMENT "${TL_TEST_ENV}" LABELS unit TIMEOUT 600 ${TL_SKIP_PROPERTIES})
-endforeach()
+
+# The layering check, on the sources as they are now (the configure-time
+# check only sees them as they were at configure time), and its self-test on
+# a tree that breaks the layering on purpose.
+add_test(NAME layering
+  COMMAND ${CMAKE_COMMAND} -DTL_MANIFEST=${TL_LAYER_MANIFEST}
+    -P ${PROJECT_SOURCE_DIR}/cmake/tl_layering.cmake)
+add_test(NAME layering_selftest
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering/selftest.sh ${CMAKE_COMMAND}
+    ${PROJECT_SOURCE_DIR}/cmake/tl_layering.cmake)
+set_tests_properties(layering layering_selftest PROPERTIES
+  LABELS layering TIMEOUT 120 ${TL_SKIP_PROPERTIES})
 
 # Fuzz targets: every test/fuzz/fuzz_<name>.c -------------------------------
 # In ordinary CI each target runs as a regression test over its committed
@@ -156,7 +172,7 @@ foreach(src IN LISTS TL_FUZZ_SOURCES)
   string(REGEX REPLACE "^fuzz_" "" corpus ${name})
   add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_main.c)
   target_compile_options(${name} PRIVATE ${TL_WARNINGS})
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/port)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   if(TARGET travlearn_port)
     target_link_libraries(${name} PRIVATE travlearn_port)
   endif()
@@ -173,21 +189,12 @@ foreach(src IN LISTS TL_FUZZ_SOURCES)
     add_executable(${name}_libfuzzer ${src})
     target_compile_options(${name}_libfuzzer PRIVATE -fsanitize=fuzzer)
     target_link_options(${name}_libfuzzer PRIVATE -fsanitize=fuzzer)
-    target_include_directories(${name}_libfuzzer PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/port)
+    target_include_directories(${name}_libfuzzer PRIVATE ${PROJECT_SOURCE_DIR}/src)
     if(TARGET travlearn_port)
       target_link_libraries(${name}_libfuzzer PRIVATE travlearn_port)
     endif()
     target_link_libraries(${name}_libfuzzer PRIVATE travlearn_core)
   endif()
-endforeach()
-
-# Script tests: every test/*.sh, run by bash (TL_TOOL names the tool) ---------
-file(GLOB TL_SCRIPT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.sh)
-foreach(script IN LISTS TL_SCRIPT_TESTS)
-  get_filename_component(name ${script} NAME_WE)
-  add_test(NAME ${name} COMMAND bash ${script})
-  set_tests_properties(${name} PROPERTIES
-    ENVIRONMENT "${TL_TEST_ENV}" LABELS script TIMEOUT 600 ${TL_SKIP_PROPERTIES})
 endforeach()
 
 # Install + outside consumer (CMake package and pkg-config) --------------------

@@ -15,7 +15,7 @@
 #include <string.h>
 
 #include "commands.h"
-#include "eval.h"
+#include "eval/eval.h"
 
 static void usage(FILE *fp)
 {

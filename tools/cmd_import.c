@@ -5,7 +5,7 @@
 #include <string.h>
 
 #include "commands.h"
-#include "../port/import.h"
+#include "travlearn/import.h"
 
 static void usage(FILE *out)
 {

@@ -23,9 +23,9 @@
 #include <unistd.h>
 
 #include "commands.h"
-#include "gt_csv.h"
+#include "common/gt_csv.h"
 #include "travlearn/log.h"
-#include "travlearn/port.h"
+#include "travlearn/image.h"
 
 #define LABEL_DEFAULT_POINTS 4u
 #define LABEL_MAX_POINTS 64u

@@ -5,7 +5,7 @@
 #include <string.h>
 
 #include "commands.h"
-#include "progress.h"
+#include "common/progress.h"
 #include "travlearn/config_file.h"
 #include "travlearn/core.h"
 #include "travlearn/log.h"

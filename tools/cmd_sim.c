@@ -5,11 +5,11 @@
 #include <string.h>
 
 #include "commands.h"
-#include "progress.h"
-#include "sim_args.h"
-#include "sim_world.h"
+#include "common/progress.h"
+#include "sim/sim_args.h"
+#include "sim/sim_world.h"
 #include "travlearn/log.h"
-#include "travlearn/port.h"
+#include "travlearn/image.h"
 
 static void usage(FILE *out)
 {

@@ -34,6 +34,7 @@
 
 #include <stdint.h>
 #include "travlearn/core.h"
+#include "travlearn/port.h" /* error codes */
 
 #ifdef __cplusplus
 extern "C" {
@@ -41,21 +42,9 @@ extern "C" {
 
 #define TL_LOG_FORMAT_VERSION 1
 
-/* Error codes of the port layer, below the core's. */
-enum {
-    TL_ERR_IO = -20,            /* open/read/write/sync failed (errno in the message) */
-    TL_ERR_FORMAT = -21,        /* not an MCAP file, or not a travlearn log */
-    TL_ERR_CORRUPT = -22,       /* a CRC or structure check failed */
-    TL_ERR_TRUNCATED = -23,     /* the file ends early (no summary/footer) */
-    TL_ERR_CAPACITY = -24,      /* log capacities differ from this build */
-    TL_ERR_NOMEM = -25,
-    TL_ERR_UNSUPPORTED = -26,
-    TL_ERR_LIMIT = -27,         /* a record beyond the reader's size limit (= TL_MCAP_ERR_LIMIT) */
-    TL_ERR_MISMATCH = -28       /* replay verify: a digest differs from the log's */
-};
 
-/* A static name for any core or port error code (never NULL). */
-const char *tl_log_strerror(int err);
+
+
 
 /* A raw CAN frame (classic CAN), as received from SocketCAN. */
 typedef struct {

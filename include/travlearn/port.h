@@ -1,13 +1,17 @@
 /*
- * travlearn port layer: adapters between the outside world and the core.
+ * travlearn port layer, common part (port/common/): what every subsystem of
+ * the port layer and every tool shares.
  *
- * Camera images (OpenCV, image I/O and a window for labelling only), pose
- * sources (NMEA, CSV), bumper inputs (SocketCAN, IR) and the simulator's
- * and importer's helpers. Everything here may do I/O and allocate; nothing
- * here is needed to run the core on a vehicle computer.
+ *  - the port layer's error codes (below the core's) and their names;
+ *  - tl_msgf, the one formatter of error messages into a caller's buffer;
+ *  - the one whole-file reader;
+ *  - numbers, angles and times converted deterministically between the
+ *    outside world's doubles and text and the core's integers.
  *
- * OpenCV 4 has no C API, so port/cv_image.cpp is the only C++ file: it
- * exports the plain C functions below and catches every exception.
+ * Everything in the port layer may do I/O and allocate; nothing here is
+ * needed to run the core on a vehicle computer. The other subsystems have
+ * their own headers: mcap.h, log.h and cdr.h, vehicle.h and nmea.h,
+ * import.h, image.h (OpenCV), config_file.h.
  */
 #ifndef TRAVLEARN_PORT_H
 #define TRAVLEARN_PORT_H
@@ -15,11 +19,26 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "travlearn/core.h"
-#include "travlearn/log.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/* Error codes of the port layer, below the core's. */
+enum {
+    TL_ERR_IO = -20,            /* open/read/write/sync failed (errno in the message) */
+    TL_ERR_FORMAT = -21,        /* not an MCAP file, or not a travlearn log */
+    TL_ERR_CORRUPT = -22,       /* a CRC or structure check failed */
+    TL_ERR_TRUNCATED = -23,     /* the file ends early (no summary/footer) */
+    TL_ERR_CAPACITY = -24,      /* log capacities differ from this build */
+    TL_ERR_NOMEM = -25,
+    TL_ERR_UNSUPPORTED = -26,
+    TL_ERR_LIMIT = -27,         /* a record beyond the reader's size limit (= TL_MCAP_ERR_LIMIT) */
+    TL_ERR_MISMATCH = -28       /* replay verify: a digest differs from the log's */
+};
+
+/* A static name for any core or port error code (never NULL). */
+const char *tl_log_strerror(int err);
 
 /* printf into msg (msg_len bytes, always terminated); does nothing when msg
  * is NULL or msg_len is 0. Every function here that takes (msg, msg_len)
@@ -29,40 +48,44 @@ __attribute__((format(printf, 3, 4)))
 #endif
 void tl_msgf(char *msg, size_t msg_len, const char *fmt, ...);
 
-/* ---- images (port/cv_image.cpp) ---------------------------------------- */
+/* ---- files (port/common/file_read.c) ---------------------------------- */
 
-/* An image owned by the port layer: 1 or 3 channels (RGB order), 8 or 16
- * bits per channel, rows packed (stride = width * channels * bytes). */
-typedef struct {
-    uint32_t width, height;
-    uint32_t channels;          /* 1 or 3 */
-    uint32_t depth_bytes;       /* 1 or 2 */
-    uint32_t stride;
-    uint8_t *data;              /* malloc'd; free with tl_img_free */
-} tl_img_t;
+/* Read a whole (text) file into a malloc'd NUL-terminated buffer. */
+int tl_read_text_file(const char *path, size_t max_bytes, char **text, size_t *len, char *msg,
+                      size_t msg_len);
 
-/* Read a PNG/JPEG. want_channels 3 gives RGB8 (colour converted from
- * OpenCV's BGR); 1 with depth 2 keeps a 16-bit single channel unchanged
- * (depth images). Returns TL_OK or a negative code with msg filled. Images
- * larger than max_w x max_h (0 = no limit) are refused without decoding
- * the pixels. */
-int tl_img_read(const char *path, uint32_t want_channels, uint32_t want_depth_bytes,
-                uint32_t max_w, uint32_t max_h, tl_img_t *out, char *msg, size_t msg_len);
-/* Write a PNG (RGB8, gray8 or gray16). */
-int tl_img_write_png(const char *path, const tl_img_t *img, char *msg, size_t msg_len);
-void tl_img_free(tl_img_t *img);
+/* ---- numbers, angles, text (port/common/numbers.c) ------------------- */
 
-/* A window for the labelling GUI (OpenCV highgui). */
-int tl_gui_open(const char *title, char *msg, size_t msg_len);
-/* Show an RGB8 image scaled (up or down, keeping its aspect) to fit
- * max_w x max_h, with `text` (may be NULL) drawn as a help line along the
- * bottom of the window. *scale_q16 (may be NULL) receives the scale used
- * (65536 = 1.0) so callers can map window pixels back to image pixels. */
-int tl_gui_show(const char *title, const tl_img_t *rgb, uint32_t max_w, uint32_t max_h,
-                const char *text, uint32_t *scale_q16);
-/* Wait up to ms milliseconds for a key; returns the key code or -1. */
-int tl_gui_wait_key(int ms);
-void tl_gui_close(const char *title);
+
+/* Round half away from zero, saturating to the int32/int64 range. */
+int32_t tl_round_i32(double x);
+int64_t tl_round_i64(double x);
+/* Degrees / radians to a binary angle (65536 = one turn), rounded, wrapped.
+ * Plain multiplications: no libm. */
+uint16_t tl_deg_to_angle(double deg);
+uint16_t tl_rad_to_angle(double rad);
+/* A binary angle as signed degrees in (-180, 180], for printing. */
+double tl_angle_to_deg(uint16_t a);
+/* Binary angle of the vector (x, y) given as doubles: scaled to Q30
+ * integers and passed to tl_atan2, so the result is bit-stable. */
+uint16_t tl_atan2_d(double y, double x);
+
+/* Roll, pitch and yaw (ZYX: R = Rz(yaw) Ry(pitch) Rx(roll), the tf / REP-103
+ * convention) of a rotation given as a unit quaternion or a 3x3 row-major
+ * matrix. The quaternion is normalised first; TL_ERR_INPUT if it is (near)
+ * zero or not finite. */
+int tl_quat_to_rpy(double qx, double qy, double qz, double qw, uint16_t *roll,
+                   uint16_t *pitch, uint16_t *yaw);
+int tl_matrix_to_rpy(const double r[9], uint16_t *roll, uint16_t *pitch, uint16_t *yaw,
+                     char *msg, size_t msg_len);
+
+/* Parse "1436509052.249713" (digits, optionally a point and up to 9
+ * fraction digits; no sign, no exponent) to nanoseconds, exactly.
+ * TL_ERR_INPUT if the text is not of that form or overflows. */
+int tl_parse_seconds_ns(const char *s, size_t len, uint64_t *ns);
+/* Parse a whole string as a finite double (strtod, C locale). 0 or
+ * TL_ERR_INPUT. */
+int tl_parse_double(const char *s, size_t len, double *out);
 
 #ifdef __cplusplus
 }

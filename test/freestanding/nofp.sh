@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# No floating point in the core: compile every src/*.c with -mgeneral-regs-only,
+# No floating point in the core: compile every src/**/*.c with -mgeneral-regs-only,
 # which makes any floating-point type or operation a compile error (gcc on
 # x86-64, aarch64 and arm). Compilers that do not accept the flag are skipped;
 # if none does, the whole test is skipped (exit 77).
@@ -11,8 +11,8 @@ while [ $# -gt 0 ] && [ "$1" != "--" ]; do compilers+=("$1"); shift; done
 [ $# -gt 0 ] && shift
 extra=("$@")
 
-shopt -s nullglob
-sources=("$repo"/src/*.c)
+shopt -s nullglob globstar
+sources=("$repo"/src/**/*.c)
 if [ ${#sources[@]} -eq 0 ]; then
     echo "SKIP: $repo/src has no .c files"
     exit 77

@@ -2,7 +2,7 @@
 # itself: it lives outside test/*.sh). Sets src (the repository), tool,
 # tmp (removed on exit) and run (the tool, under TL_EMULATOR for a cross
 # build); skips (77) when the tool is not built.
-src=${TL_SOURCE_DIR:-$(cd "$(dirname "${BASH_SOURCE[1]}")/.." && pwd)}
+src=${TL_SOURCE_DIR:-$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)}
 tool=${TL_TOOL:-}
 if [ -z "$tool" ] || [ ! -x "$tool" ]; then
     echo "SKIP: the travlearn tool is not built (TL_TOOL unset)"

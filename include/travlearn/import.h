@@ -1,0 +1,249 @@
+/*
+ * travlearn port layer, import part (port/import/): the dataset importer's
+ * building blocks (camera_info YAML, camera mounting, depth back-projection,
+ * the ground-plane fit) and the two importers (a folder, a ROS 2 bag) that
+ * `travlearn import` drives. Pose tracks and CAN input come from vehicle.h.
+ *
+ * All floating point lives here, in the port layer; what leaves it for the
+ * core and the log is integers (mm, milli-pixels, binary angles). Anything
+ * that ends up in a log avoids libm's transcendental functions: angles come
+ * from tl_atan2 (core.h) on scaled integers and rotations use tl_sin_q16 /
+ * tl_cos_q16, so the output bits are the same on every machine. Only +, -,
+ * *, / and sqrt on doubles are used, which IEEE 754 makes exact (the build
+ * has -ffp-contract=off).
+ *
+ * Messages: functions that take (msg, msg_len) fill msg with a description
+ * on error. On TL_OK, a non-empty msg is a warning the caller should print.
+ */
+#ifndef TRAVLEARN_IMPORT_H
+#define TRAVLEARN_IMPORT_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include "travlearn/core.h"
+#include "travlearn/log.h"
+#include "travlearn/port.h"
+#include "travlearn/vehicle.h" /* pose tracks, CAN */
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- camera_info YAML (camera_info.c) ---------------------------------- */
+
+/* What a ROS camera_info file gives. Accepted keys (others are ignored):
+ * image_width / width, image_height / height, camera_matrix.data / K / k
+ * (3x3 row-major), distortion_model, distortion_coefficients.data / D / d,
+ * projection_matrix.data / P / p. */
+typedef struct {
+    uint32_t width, height;
+    double fx, fy, cx, cy;      /* pixels, from K */
+    double skew;                /* K[1]: the core's pinhole has none */
+    char distortion_model[32];
+    uint32_t n_distortion;      /* coefficients given */
+    int distortion_nonzero;     /* any of them non-zero (they are ignored) */
+} tl_camera_info_t;
+
+/* Parse YAML text (a tolerant subset: block mappings by indentation, flow
+ * [..] lists over several lines, block "- x" lists, {..} flow mappings one
+ * level deep, comments, quoted scalars, %/---/!! lines and tags ignored).
+ * `origin` names the text in messages ("cam.yaml:7: camera_matrix.data:
+ * expected 9 numbers, found 6"). On TL_OK, msg holds notes (distortion or
+ * skew ignored) or is empty. */
+int tl_camera_info_parse(const char *text, size_t len, const char *origin, tl_camera_info_t *ci,
+                         char *msg, size_t msg_len);
+int tl_camera_info_read(const char *path, tl_camera_info_t *ci, char *msg, size_t msg_len);
+/* Put intrinsics and image size into a config (milli-pixels, rounded).
+ * cx and cy gain half a pixel: ROS puts pixel centres at whole numbers, the
+ * core at u + 0.5 (see tl_ground.c), so this keeps every pixel's ray.
+ * TL_ERR_IMAGE_CAPACITY beyond TL_MAX_IMAGE_*, TL_ERR_INPUT when the
+ * values do not fit the config. */
+int tl_camera_info_to_config(const tl_camera_info_t *ci, tl_config_t *cfg, char *msg,
+                             size_t msg_len);
+
+/* ---- camera mounting (depth_points.c) ---------------------------------- */
+
+/* The camera in the vehicle frame (x forward, y left, z up, origin on the
+ * wheel plane), as tl_config_t holds it. Pitch positive looking down, roll
+ * positive with the right side down. */
+typedef struct {
+    int32_t forward_mm, left_mm, height_mm;
+    uint16_t pitch, roll;
+} tl_mount_t;
+
+/* "height=1.2,pitch=10,roll=0[,forward=0.3,left=0]": metres and degrees;
+ * height is required, the rest default to 0. */
+int tl_mount_parse(const char *spec, tl_mount_t *m, char *msg, size_t msg_len);
+/* A camera-to-vehicle transform (the pose of the camera body frame,
+ * x forward / y left / z up, in the vehicle frame; metres):
+ *   7 numbers "x,y,z,qx,qy,qz,qw"  (tf2 static_transform_publisher order)
+ *  12 numbers  3x4 row-major [R | t]
+ *  16 numbers  4x4 row-major homogeneous (last row 0,0,0,1)
+ * The core models a forward-looking camera: a yaw above 5 degrees is an
+ * error, above 0.5 a warning (in msg). */
+int tl_transform_parse(const char *spec, tl_mount_t *m, char *msg, size_t msg_len);
+void tl_mount_to_config(const tl_mount_t *m, tl_config_t *cfg);
+
+/* ---- depth back-projection (depth_points.c) ---------------------------- */
+
+typedef enum { TL_DEPTH_U16 = 0, TL_DEPTH_F32 = 1 } tl_depth_kind_t;
+
+/* A depth image registered to the colour image: z-depth along the optical
+ * axis (not the ray length). U16: raw / units_per_metre metres (256 KITTI,
+ * 1000 millimetres), 0 = no depth. F32: metres; 0, negative, NaN and
+ * infinity = no depth. */
+typedef struct {
+    uint32_t width, height;
+    uint32_t stride;            /* bytes between rows */
+    uint8_t kind;               /* tl_depth_kind_t */
+    uint8_t big_endian;         /* samples stored big endian (ROS is_bigendian) */
+    const uint8_t *data;
+    double units_per_metre;     /* U16 only */
+} tl_depth_view_t;
+
+/* Which pixels become points. */
+typedef struct {
+    uint32_t step;              /* every step-th column and row; 0: the
+                                   importers pick tl_depth_auto_step */
+    double min_depth_m;         /* closer is ignored (0: keep all) */
+    double max_depth_m;         /* farther is ignored (0: no limit) */
+} tl_depth_opts_t;
+
+/* The default step samples any image as densely as every pixel of a
+ * 320-pixel-wide one (1 at 320x240, 2 at 640x480, 4 at 1280x720): about
+ * 77k points a frame, enough for the learner's 73-point cells out to a few
+ * metres, without making high-resolution logs huge. */
+uint32_t tl_depth_auto_step(uint32_t width);
+/* Depth beyond this is treated as invalid whatever the options say: it
+ * keeps every coordinate far inside int32 millimetres. */
+#define TL_DEPTH_HARD_MAX_M 1000.0
+
+void tl_depth_opts_default(tl_depth_opts_t *o);
+/* Depth in metres at (u, v), or 0 if there is none. */
+double tl_depth_at(const tl_depth_view_t *d, uint32_t u, uint32_t v);
+/* The most points tl_depth_to_points can make from a w x h image. */
+uint32_t tl_depth_max_points(uint32_t w, uint32_t h, uint32_t step);
+/* Back-project the sampled pixels with the config's intrinsics (fx_milli...)
+ * and mounting (cam_*) and place them in the world under pose (ENU mm).
+ * Points are in row-major pixel order, unlabelled (TL_LABEL_NONE). Then,
+ * when lab is not NULL, labels them with tl_label_points. *n gets the
+ * count. TL_ERR_IMAGE_SIZE if the depth size differs from the config's. */
+int tl_depth_to_points(const tl_depth_view_t *d, const tl_config_t *cfg, const tl_pose_t *pose,
+                       const tl_depth_opts_t *opts, tl_labeler_t *lab, tl_point_t *pts,
+                       uint32_t max_pts, uint32_t *n, char *msg, size_t msg_len);
+
+/* ---- ground-plane fit (ground_fit.c) ----------------------------------- */
+
+typedef struct {
+    uint32_t iterations;        /* RANSAC hypotheses (default 400) */
+    double inlier_m;            /* distance to count as on the plane (0.04) */
+    uint32_t max_samples;       /* points drawn from the images (20000) */
+    uint64_t seed;              /* fixed PRNG seed: same input, same fit */
+} tl_ground_fit_opts_t;
+
+typedef struct {
+    tl_mount_t mount;           /* height, pitch, roll (forward/left 0) */
+    double height_m;            /* as fitted, before rounding */
+    uint32_t n_samples, n_inliers;
+    double rms_m;               /* inlier distance to the final plane */
+} tl_ground_fit_t;
+
+void tl_ground_fit_opts_default(tl_ground_fit_opts_t *o);
+/* Fit the ground plane to the lower half of one or more depth images (the
+ * same camera, so the same mounting) with the config's intrinsics: RANSAC
+ * over 3-point hypotheses with a fixed-seed PRNG, then least-squares
+ * refinement on the inliers. TL_ERR_INPUT with a message when no plausible
+ * ground is found (too few points, too few inliers, a height or tilt a
+ * ground vehicle's camera cannot have). Deterministic. */
+int tl_ground_fit(const tl_depth_view_t *views, uint32_t n_views, const tl_config_t *cfg,
+                  const tl_ground_fit_opts_t *opts, tl_ground_fit_t *out, char *msg,
+                  size_t msg_len);
+
+/* ---- the importers (import_folder.c, import_bag.c) --------------------- */
+
+typedef struct {
+    const char *out_path;       /* the log to write */
+    tl_depth_opts_t depth;
+    tl_pose_interp_t pose_interp;
+    const tl_mount_t *mount;    /* NULL: fit the ground plane */
+    tl_ground_fit_opts_t fit;
+    const char *bumper_layout;  /* NULL: the default (see can.h) */
+    FILE *info;                 /* progress and warnings; NULL = silent */
+} tl_import_common_t;
+
+typedef struct {
+    tl_import_common_t c;
+    const char *dir;            /* DIR/color/, DIR/depth/ */
+    const char *camera_info;    /* YAML path */
+    double depth_scale;         /* units per metre */
+    const char *poses_csv;      /* NULL: stationary (warning) */
+    const char *candump;        /* NULL: no bumper events */
+    double fps;                 /* frame rate when names are not times (0: 10) */
+    double t0;                  /* time of the first frame then, seconds */
+} tl_import_folder_opts_t;
+
+typedef struct {
+    tl_import_common_t c;
+    const char *bag;            /* the ROS 2 bag's .mcap file */
+    const char *color_topic, *depth_topic, *info_topic, *pose_topic; /* NULL: by type */
+    const char *can_topic;      /* can_msgs/msg/Frame bumper frames; NULL: by type */
+    double max_dt;              /* depth/colour stamp difference allowed, s (0: 0.05) */
+} tl_import_bag_opts_t;
+
+typedef struct {
+    uint32_t frames;
+    uint64_t points, points_ground, points_obstacle;
+    uint32_t warnings;
+    uint32_t can_frames, bumps;
+    int fitted;                 /* the mounting came from tl_ground_fit */
+    tl_ground_fit_t fit;
+    tl_config_t cfg;            /* as written to the log */
+} tl_import_result_t;
+
+void tl_import_common_default(tl_import_common_t *c);
+
+/* ---- shared by the two importers (import_common.c) --------------------- */
+
+/* The log being written: back-projects, labels and records each frame. */
+typedef struct {
+    tl_log_writer_t *w;
+    const char *out_path;
+    tl_labeler_t *lab;
+    tl_point_t *pts;
+    uint32_t max_pts;
+    tl_config_t cfg;
+    tl_depth_opts_t depth;
+    tl_import_result_t *res;
+    FILE *info;
+    uint64_t last_t_ns;
+} tl_import_sink_t;
+
+/* Check cfg (error naming the field), open the log at c->out_path. */
+int tl_import_sink_open(tl_import_sink_t *s, const tl_import_common_t *c, const tl_config_t *cfg,
+                        const char *source, tl_import_result_t *res, char *msg, size_t msg_len);
+/* One frame: the image must have the config's size; depth is registered
+ * to it. Times must increase. */
+int tl_import_sink_frame(tl_import_sink_t *s, uint64_t t_ns, const tl_image_t *img,
+                         const tl_depth_view_t *depth, const tl_pose_t *pose,
+                         const tl_bump_t *bumps, uint32_t n_bumps, const tl_can_frame_t *can,
+                         uint32_t n_can, char *msg, size_t msg_len);
+/* ok: finish the log; !ok: abandon it and remove the partial file. */
+int tl_import_sink_close(tl_import_sink_t *s, int ok, char *msg, size_t msg_len);
+/* Print "warning: ..." to info (if any) and count it. */
+void tl_import_warn(FILE *info, tl_import_result_t *res, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+/* Print the ground fit the way both importers report it. */
+void tl_import_print_fit(FILE *info, const tl_ground_fit_t *fit, const tl_ground_fit_opts_t *o);
+int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, char *msg,
+                     size_t msg_len);
+int tl_import_bag(const tl_import_bag_opts_t *o, tl_import_result_t *res, char *msg,
+                  size_t msg_len);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* TRAVLEARN_IMPORT_H */

@@ -1,0 +1,160 @@
+/*
+ * Internal interfaces of the log layer (port/log_*.c). Not installed.
+ *
+ * log_schema.c  ros2msg schema texts of every channel
+ * log_msgs.c    CDR encoders of every message we write, decoders of the
+ *               ones we read back (FrameInput, StepDigest, can Frame)
+ * log_meta.c    the "travlearn" metadata record: build and parse
+ * log_write.c   tl_log_writer_*
+ * log_read.c    tl_log_reader_*
+ * log_replay.c  tl_log_replay
+ * log_outputs.c tl_log_outputs_* (replay output logs)
+ */
+#ifndef TRAVLEARN_PORT_LOG_INTERNAL_H
+#define TRAVLEARN_PORT_LOG_INTERNAL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "travlearn/cdr.h"
+#include "travlearn/core.h"
+#include "travlearn/log.h"
+#include "travlearn/mcap.h"
+#include "travlearn/port.h" /* tl_msgf */
+
+/* ---- channels ------------------------------------------------------------ */
+#define TL_TOPIC_FRAME_INPUT "/travlearn/frame_input"
+#define TL_TOPIC_DIGEST "/travlearn/digest"
+#define TL_TOPIC_IMAGE "/camera/image"
+#define TL_TOPIC_POINTS "/stereo/points"
+#define TL_TOPIC_POSE "/vehicle/pose"
+#define TL_TOPIC_BUMPER_CAN "/vehicle/bumper_can"
+#define TL_TOPIC_COSTMAP "/travlearn/costmap"
+#define TL_TOPIC_CLASSIFIED "/travlearn/classified"
+#define TL_TOPIC_STATS "/travlearn/stats"
+
+/* Frame ids of the standard messages' headers. */
+#define TL_FRAME_ID_WORLD "map"     /* local ENU: points, pose, cost grid */
+#define TL_FRAME_ID_CAMERA "camera"
+#define TL_FRAME_ID_BUMPER "bumper"
+
+#define TL_LOG_PROFILE "ros2"
+#define TL_LOG_LIBRARY "travlearn " TL_VERSION_STRING
+#define TL_LOG_META_NAME "travlearn"
+
+/* ros2 profile: every channel carries its offered QoS (registry.md). */
+extern const char tl_log_qos_yaml[];
+
+/* ---- schemas (log_schema.c) ---------------------------------------------- */
+typedef enum {
+    TL_SCHEMA_FRAME_INPUT = 0,
+    TL_SCHEMA_STEP_DIGEST,
+    TL_SCHEMA_STEP_STATS,
+    TL_SCHEMA_IMAGE,
+    TL_SCHEMA_POINT_CLOUD2,
+    TL_SCHEMA_POSE_STAMPED,
+    TL_SCHEMA_CAN_FRAME,
+    TL_SCHEMA_OCCUPANCY_GRID,
+    TL_SCHEMA_COUNT
+} tl_schema_id_t;
+
+/* "sensor_msgs/msg/Image" etc. ("" for an unknown id). */
+const char *tl_schema_name(tl_schema_id_t id);
+/* The ros2msg schema data (definition + dependencies), malloc'd,
+ * NUL-terminated; *len excludes the NUL. */
+int tl_schema_text(tl_schema_id_t id, char **text, size_t *len);
+/* Add the schema and a cdr channel on `topic` to an MCAP writer. */
+int tl_log_add_channel(tl_mcap_writer_t *w, tl_schema_id_t schema, const char *topic,
+                       uint16_t *channel_id);
+
+/* ---- message codecs (log_msgs.c) ------------------------------------------ */
+/* Every encoder starts a new message in w (tl_cdr_writer_begin) and returns
+ * TL_OK or the writer's error. */
+int tl_msg_encode_frame_input(tl_cdr_writer_t *w, const tl_frame_t *f);
+int tl_msg_encode_step_digest(tl_cdr_writer_t *w, uint32_t frame, uint64_t t_ns,
+                              const tl_step_digest_t *d);
+int tl_msg_encode_step_stats(tl_cdr_writer_t *w, const tl_output_t *out);
+/* rgb8 image from a view (rows repacked to width * 3). */
+int tl_msg_encode_image(tl_cdr_writer_t *w, uint64_t t_ns, const char *frame_id,
+                        const tl_image_t *img);
+int tl_msg_encode_points(tl_cdr_writer_t *w, uint64_t t_ns, const tl_point_t *pts, uint32_t n);
+int tl_msg_encode_pose(tl_cdr_writer_t *w, uint64_t t_ns, const tl_pose_t *pose);
+int tl_msg_encode_can(tl_cdr_writer_t *w, const tl_can_frame_t *can);
+/* The cost grid of out as an OccupancyGrid (nav2 cost translation). */
+int tl_msg_encode_costmap(tl_cdr_writer_t *w, const tl_output_t *out);
+
+/* nav2_costmap_2d's cost -> occupancy translation: 0 -> 0, 1..252 ->
+ * 1..98 (1 + 97 (c - 1) / 251), 253 (inscribed) -> 99, 254 (lethal) ->
+ * 100, 255 (unknown) -> -1. */
+int8_t tl_cost_to_occupancy(uint8_t cost);
+
+/* Quaternion (x, y, z, w) of a heading about +z, from the core's integer
+ * trigonometry so it is identical on every machine. */
+void tl_heading_quaternion(uint16_t heading, double q[4]);
+
+/* Reader-owned storage a decoded frame points into. */
+typedef struct {
+    uint8_t *image;
+    size_t image_cap;
+    tl_point_t *points;
+    size_t points_cap;
+    tl_bump_t *bumps;
+    size_t bumps_cap;
+} tl_frame_store_t;
+void tl_frame_store_free(tl_frame_store_t *s);
+
+/* Decode a FrameInput: every count is checked against the bytes present and
+ * the image against TL_MAX_IMAGE_W x TL_MAX_IMAGE_H before anything is
+ * allocated. Returns TL_OK, TL_ERR_CORRUPT / TL_ERR_CAPACITY /
+ * TL_ERR_UNSUPPORTED / TL_ERR_NOMEM with msg saying which field. */
+int tl_msg_decode_frame_input(const uint8_t *data, size_t len, tl_frame_store_t *store,
+                              tl_frame_t *out, char *msg, size_t msg_len);
+int tl_msg_decode_step_digest(const uint8_t *data, size_t len, uint32_t *frame, uint64_t *t_ns,
+                              tl_step_digest_t *d, char *msg, size_t msg_len);
+int tl_msg_decode_can(const uint8_t *data, size_t len, tl_can_frame_t *can, char *msg,
+                      size_t msg_len);
+
+/* ---- metadata (log_meta.c) ------------------------------------------------ */
+/* Key/value strings of the "travlearn" metadata record. */
+typedef struct {
+    tl_mcap_kv_t *kv;           /* room for one more pair than n at build */
+    size_t n;
+    char *strings;              /* one block holding every key and value */
+    char crc_text[12];
+} tl_log_meta_kv_t;
+
+/* Every pair, the last one being metadata_crc (tl_log_meta_seal). */
+int tl_log_meta_build(tl_log_meta_kv_t *m, const tl_config_t *cfg, const char *source,
+                      const char *kind);
+void tl_log_meta_free(tl_log_meta_kv_t *m);
+/* Metadata records have no CRC of their own in MCAP (only the data section
+ * CRC at the very end covers them), so ours carries one: metadata_crc is
+ * the CRC-32, as 8 hex digits, of "key=value\n" over every other pair in
+ * record order. Seal (re)computes it after the pairs changed. */
+void tl_log_meta_seal(tl_log_meta_kv_t *m);
+uint32_t tl_log_meta_crc(const char *const *keys, const char *const *values, size_t n);
+
+/* Capacities recorded in every log. */
+typedef struct {
+    const char *name;           /* the macro's name, also the metadata key */
+    int64_t value;              /* in this build */
+} tl_log_capacity_t;
+extern const tl_log_capacity_t tl_log_capacities[];
+extern const size_t tl_log_capacity_count;
+
+#define TL_META_KEY_LIBRARY_VERSION "library_version"
+#define TL_META_KEY_FORMAT_VERSION "log_format_version"
+#define TL_META_KEY_SOURCE "source"
+#define TL_META_KEY_KIND "log_kind"
+#define TL_META_KEY_CRC "metadata_crc"
+#define TL_META_CONFIG_PREFIX "config."
+#define TL_META_KIND_INPUT "input"
+#define TL_META_KIND_REPLAY_OUTPUT "replay_output"
+
+/* ---- outputs (log_outputs.c) ---------------------------------------------- */
+/* Classified image: the camera image with windows classified ground tinted
+ * yellow and obstacle tinted magenta (half and half), unknown untouched.
+ * dst holds img->width * img->height * 3 bytes. */
+void tl_classified_image(const tl_image_t *img, const tl_output_t *out, uint8_t *dst);
+
+#endif /* TRAVLEARN_PORT_LOG_INTERNAL_H */

@@ -1,0 +1,686 @@
+/*
+ * Image I/O and the labelling window, behind the plain C functions of
+ * travlearn/port.h. OpenCV 4 has no C API, so this is the project's only
+ * C++ file. Every exported function catches every exception (cv::Exception,
+ * std::bad_alloc, anything else) and turns it into a negative code plus a
+ * message: no exception ever crosses into C.
+ *
+ * Size limits are enforced BEFORE decoding: the file's header is parsed here
+ * in plain code (PNG: the IHDR chunk; JPEG: the first SOFn marker), so an
+ * oversized or hostile image is refused without OpenCV allocating its pixels.
+ * Only PNG and JPEG are accepted for that reason: for other formats we could
+ * not read the size without decoding. After decoding, the decoded size is
+ * checked against the header too (a disagreement means a corrupt file).
+ *
+ * OpenCV's pixel order is BGR; the port layer's is RGB. The conversion is a
+ * pure byte shuffle (cv::cvtColor with COLOR_BGR2RGB), so it is exact.
+ */
+#include "travlearn/image.h"
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/highgui.hpp>
+
+#include <cerrno>
+#include <cstddef>
+#include <cstdarg>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <new>
+#include <string>
+#include <vector>
+
+#if defined(__unix__) || defined(__APPLE__)
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+#define TL_HAVE_UNIX_SOCKETS 1
+#endif
+
+namespace {
+
+/* Files larger than this are refused before reading: no PNG/JPEG within the
+ * core's capacity comes anywhere near it, and it bounds what a hostile file
+ * can make us allocate. */
+const long TL_IMG_MAX_FILE_BYTES = 512L * 1024L * 1024L;
+
+void set_msg(char *msg, size_t msg_len, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+void set_msg(char *msg, size_t msg_len, const char *fmt, ...)
+{
+    if (msg == NULL || msg_len == 0) {
+        return;
+    }
+    va_list ap;
+    va_start(ap, fmt);
+    std::vsnprintf(msg, msg_len, fmt, ap);
+    va_end(ap);
+}
+
+uint32_t be32(const unsigned char *p)
+{
+    return ((uint32_t)p[0] << 24) | ((uint32_t)p[1] << 16) | ((uint32_t)p[2] << 8) | (uint32_t)p[3];
+}
+
+uint32_t be16(const unsigned char *p)
+{
+    return ((uint32_t)p[0] << 8) | (uint32_t)p[1];
+}
+
+enum img_kind { KIND_PNG, KIND_JPEG };
+
+/* What the header says, before any pixel is decoded. */
+struct img_header {
+    img_kind kind;
+    uint32_t width, height;
+    uint32_t channels;      /* as stored: 1 (gray), 2 (gray+alpha), 3, 4 */
+    uint32_t bits;          /* per channel as stored */
+};
+
+/* Parse the PNG signature and IHDR (the first chunk, by the PNG spec). */
+int parse_png_header(const std::vector<unsigned char> &buf, img_header *h, char *msg,
+                     size_t msg_len, const char *path)
+{
+    static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    if (buf.size() < 8 + 8 + 13 || std::memcmp(buf.data(), sig, 8) != 0) {
+        set_msg(msg, msg_len, "%s: truncated PNG header", path);
+        return TL_ERR_CORRUPT;
+    }
+    const unsigned char *c = buf.data() + 8;
+    if (be32(c) != 13 || std::memcmp(c + 4, "IHDR", 4) != 0) {
+        set_msg(msg, msg_len, "%s: PNG does not start with an IHDR chunk", path);
+        return TL_ERR_CORRUPT;
+    }
+    const unsigned char *d = c + 8;
+    h->kind = KIND_PNG;
+    h->width = be32(d);
+    h->height = be32(d + 4);
+    h->bits = d[8];
+    switch (d[9]) {
+    case 0: h->channels = 1; break;
+    case 2: h->channels = 3; break;
+    case 3: h->channels = 3; h->bits = 8; break; /* palette expands to RGB8 */
+    case 4: h->channels = 2; break;
+    case 6: h->channels = 4; break;
+    default:
+        set_msg(msg, msg_len, "%s: PNG colour type %u is invalid", path, (unsigned)d[9]);
+        return TL_ERR_CORRUPT;
+    }
+    if (h->width == 0 || h->height == 0) {
+        set_msg(msg, msg_len, "%s: PNG header gives an empty image (%ux%u)", path,
+                (unsigned)h->width, (unsigned)h->height);
+        return TL_ERR_CORRUPT;
+    }
+    return TL_OK;
+}
+
+/* Walk JPEG markers to the first start-of-frame (SOF0..SOF15 except DHT,
+ * JPG and DAC, which share the 0xC4/0xC8/0xCC codes). */
+int parse_jpeg_header(const std::vector<unsigned char> &buf, img_header *h, char *msg,
+                      size_t msg_len, const char *path)
+{
+    size_t i = 2; /* after SOI */
+    const size_t n = buf.size();
+    while (i + 4 <= n) {
+        if (buf[i] != 0xFF) {
+            set_msg(msg, msg_len, "%s: JPEG marker expected at byte %lu", path, (unsigned long)i);
+            return TL_ERR_CORRUPT;
+        }
+        unsigned m = buf[i + 1];
+        if (m == 0xFF) { /* fill byte */
+            i++;
+            continue;
+        }
+        if (m == 0xD8 || m == 0x01 || (m >= 0xD0 && m <= 0xD7)) { /* no length */
+            i += 2;
+            continue;
+        }
+        if (m == 0xD9 || m == 0xDA) {
+            set_msg(msg, msg_len, "%s: JPEG has no frame header before its scan data", path);
+            return TL_ERR_CORRUPT;
+        }
+        uint32_t seglen = be16(&buf[i + 2]);
+        if (seglen < 2 || i + 2 + seglen > n) {
+            set_msg(msg, msg_len, "%s: truncated JPEG segment at byte %lu", path, (unsigned long)i);
+            return TL_ERR_CORRUPT;
+        }
+        if (m >= 0xC0 && m <= 0xCF && m != 0xC4 && m != 0xC8 && m != 0xCC) {
+            if (seglen < 8) {
+                set_msg(msg, msg_len, "%s: JPEG frame header too short", path);
+                return TL_ERR_CORRUPT;
+            }
+            const unsigned char *d = &buf[i + 4];
+            h->kind = KIND_JPEG;
+            h->bits = d[0];
+            h->height = be16(d + 1);
+            h->width = be16(d + 3);
+            h->channels = d[5];
+            if (h->height == 0) {
+                /* Height given later by a DNL marker: legal but rare, and
+                 * it would force a decode to learn the size. */
+                set_msg(msg, msg_len, "%s: JPEG with the height in a DNL marker is not supported",
+                        path);
+                return TL_ERR_UNSUPPORTED;
+            }
+            if (h->width == 0 || h->channels == 0) {
+                set_msg(msg, msg_len, "%s: JPEG frame header gives an empty image", path);
+                return TL_ERR_CORRUPT;
+            }
+            return TL_OK;
+        }
+        i += 2 + seglen;
+    }
+    set_msg(msg, msg_len, "%s: truncated JPEG (no frame header)", path);
+    return TL_ERR_CORRUPT;
+}
+
+int read_file(const char *path, std::vector<unsigned char> *buf, char *msg, size_t msg_len)
+{
+    FILE *f = std::fopen(path, "rb");
+    if (f == NULL) {
+        set_msg(msg, msg_len, "%s: cannot open: %s", path, std::strerror(errno));
+        return TL_ERR_IO;
+    }
+    int rc = TL_OK;
+    long size = -1;
+    if (std::fseek(f, 0, SEEK_END) != 0 || (size = std::ftell(f)) < 0 ||
+        std::fseek(f, 0, SEEK_SET) != 0) {
+        set_msg(msg, msg_len, "%s: cannot determine file size: %s", path, std::strerror(errno));
+        rc = TL_ERR_IO;
+    } else if (size > TL_IMG_MAX_FILE_BYTES) {
+        set_msg(msg, msg_len, "%s: file of %ld bytes is too large for an image", path, size);
+        rc = TL_ERR_IMAGE_CAPACITY;
+    } else {
+        buf->resize((size_t)size);
+        if (size > 0 && std::fread(buf->data(), 1, (size_t)size, f) != (size_t)size) {
+            set_msg(msg, msg_len, "%s: read failed: %s", path,
+                    std::ferror(f) ? std::strerror(errno) : "file shrank while reading");
+            rc = TL_ERR_IO;
+        }
+    }
+    std::fclose(f);
+    return rc;
+}
+
+const char *cv_depth_name(int depth)
+{
+    switch (depth) {
+    case CV_8U: return "8-bit";
+    case CV_8S: return "8-bit signed";
+    case CV_16U: return "16-bit";
+    case CV_16S: return "16-bit signed";
+    case CV_32S: return "32-bit integer";
+    case CV_32F: return "32-bit float";
+    case CV_64F: return "64-bit float";
+    default: return "unknown-depth";
+    }
+}
+
+int read_impl(const char *path, uint32_t want_channels, uint32_t want_depth_bytes,
+              uint32_t max_w, uint32_t max_h, tl_img_t *out, char *msg, size_t msg_len)
+{
+    if (!((want_channels == 1 || want_channels == 3) &&
+          (want_depth_bytes == 1 || want_depth_bytes == 2))) {
+        set_msg(msg, msg_len, "%s: cannot read as %u channel(s) of %u byte(s)", path,
+                (unsigned)want_channels, (unsigned)want_depth_bytes);
+        return TL_ERR_UNSUPPORTED;
+    }
+    std::vector<unsigned char> buf;
+    int rc = read_file(path, &buf, msg, msg_len);
+    if (rc != TL_OK) {
+        return rc;
+    }
+
+    img_header h;
+    if (buf.size() >= 8 && buf[0] == 0x89 && buf[1] == 'P' && buf[2] == 'N' && buf[3] == 'G') {
+        rc = parse_png_header(buf, &h, msg, msg_len, path);
+    } else if (buf.size() >= 3 && buf[0] == 0xFF && buf[1] == 0xD8 && buf[2] == 0xFF) {
+        rc = parse_jpeg_header(buf, &h, msg, msg_len, path);
+    } else {
+        set_msg(msg, msg_len, "%s: not a PNG or JPEG file%s", path,
+                buf.empty() ? " (empty)" : "");
+        return TL_ERR_FORMAT;
+    }
+    if (rc != TL_OK) {
+        return rc;
+    }
+    if ((max_w != 0 && h.width > max_w) || (max_h != 0 && h.height > max_h)) {
+        set_msg(msg, msg_len, "%s: image is %ux%u, larger than the limit %ux%u", path,
+                (unsigned)h.width, (unsigned)h.height, (unsigned)max_w, (unsigned)max_h);
+        return TL_ERR_IMAGE_CAPACITY;
+    }
+    /* Keep the sizes within what OpenCV's int-based Mat and our uint32
+     * stride can hold even without a caller limit. */
+    if (h.width > 65535u || h.height > 65535u) {
+        set_msg(msg, msg_len, "%s: image is %ux%u, larger than 65535 pixels on a side", path,
+                (unsigned)h.width, (unsigned)h.height);
+        return TL_ERR_IMAGE_CAPACITY;
+    }
+
+    /* 16-bit single channel is for depth maps: the stored data must already
+     * be exactly that, a silent gray conversion of colour or an 8-bit
+     * rescale would invent depths. */
+    int flags;
+    if (want_channels == 1 && want_depth_bytes == 2) {
+        if (h.kind != KIND_PNG || h.channels != 1 || h.bits != 16) {
+            set_msg(msg, msg_len,
+                    "%s: expected a 16-bit single-channel PNG, file is a %u-bit %u-channel %s",
+                    path, (unsigned)h.bits, (unsigned)h.channels,
+                    h.kind == KIND_PNG ? "PNG" : "JPEG");
+            return TL_ERR_UNSUPPORTED;
+        }
+        flags = cv::IMREAD_UNCHANGED;
+    } else if (want_depth_bytes == 2) {
+        if (h.bits != 16) {
+            set_msg(msg, msg_len, "%s: expected 16 bits per channel, file has %u", path,
+                    (unsigned)h.bits);
+            return TL_ERR_UNSUPPORTED;
+        }
+        flags = cv::IMREAD_COLOR | cv::IMREAD_ANYDEPTH | cv::IMREAD_IGNORE_ORIENTATION;
+    } else if (want_channels == 3) {
+        /* EXIF orientation is ignored so pixels stay registered with the
+         * depth image and with pixel coordinates recorded elsewhere. */
+        flags = cv::IMREAD_COLOR | cv::IMREAD_IGNORE_ORIENTATION;
+    } else {
+        flags = cv::IMREAD_GRAYSCALE | cv::IMREAD_IGNORE_ORIENTATION;
+    }
+
+    cv::Mat m = cv::imdecode(buf, flags);
+    if (m.empty()) {
+        set_msg(msg, msg_len, "%s: cannot decode the %s data (corrupt or truncated file)", path,
+                h.kind == KIND_PNG ? "PNG" : "JPEG");
+        return TL_ERR_CORRUPT;
+    }
+    const int want_cv_depth = want_depth_bytes == 2 ? CV_16U : CV_8U;
+    if (m.depth() != want_cv_depth || (uint32_t)m.channels() != want_channels) {
+        set_msg(msg, msg_len, "%s: decoded as %d channel(s) %s, wanted %u channel(s) %s", path,
+                m.channels(), cv_depth_name(m.depth()), (unsigned)want_channels,
+                want_depth_bytes == 2 ? "16-bit" : "8-bit");
+        return TL_ERR_UNSUPPORTED;
+    }
+    if ((uint32_t)m.cols != h.width || (uint32_t)m.rows != h.height) {
+        set_msg(msg, msg_len, "%s: decoded size %dx%d differs from the header's %ux%u", path,
+                m.cols, m.rows, (unsigned)h.width, (unsigned)h.height);
+        return TL_ERR_CORRUPT;
+    }
+    if (want_channels == 3) {
+        cv::cvtColor(m, m, cv::COLOR_BGR2RGB);
+    }
+
+    const uint32_t w = (uint32_t)m.cols;
+    const uint32_t ht = (uint32_t)m.rows;
+    const size_t row = (size_t)w * want_channels * want_depth_bytes;
+    uint8_t *data = static_cast<uint8_t *>(std::malloc(row * ht));
+    if (data == NULL) {
+        set_msg(msg, msg_len, "%s: out of memory for %ux%u pixels", path, (unsigned)w,
+                (unsigned)ht);
+        return TL_ERR_NOMEM;
+    }
+    for (uint32_t y = 0; y < ht; y++) {
+        std::memcpy(data + (size_t)y * row, m.ptr((int)y), row);
+    }
+    out->width = w;
+    out->height = ht;
+    out->channels = want_channels;
+    out->depth_bytes = want_depth_bytes;
+    out->stride = (uint32_t)row;
+    out->data = data;
+    return TL_OK;
+}
+
+/* A cv::Mat header over a tl_img_t (no copy). */
+int img_to_mat(const tl_img_t *img, cv::Mat *m, char *msg, size_t msg_len)
+{
+    if (img->data == NULL) {
+        set_msg(msg, msg_len, "image has no pixel data");
+        return TL_ERR_NULL;
+    }
+    if (!(img->channels == 1 || img->channels == 3) ||
+        !(img->depth_bytes == 1 || img->depth_bytes == 2)) {
+        set_msg(msg, msg_len, "unsupported image layout: %u channel(s) of %u byte(s)",
+                (unsigned)img->channels, (unsigned)img->depth_bytes);
+        return TL_ERR_UNSUPPORTED;
+    }
+    if (img->width == 0 || img->height == 0 || img->width > 65535u || img->height > 65535u) {
+        set_msg(msg, msg_len, "invalid image size %ux%u", (unsigned)img->width,
+                (unsigned)img->height);
+        return TL_ERR_INPUT;
+    }
+    const uint64_t row = (uint64_t)img->width * img->channels * img->depth_bytes;
+    if ((uint64_t)img->stride < row) {
+        set_msg(msg, msg_len, "stride %u is smaller than a row (%lu bytes)",
+                (unsigned)img->stride, (unsigned long)row);
+        return TL_ERR_STRIDE;
+    }
+    const int type = CV_MAKETYPE(img->depth_bytes == 2 ? CV_16U : CV_8U, (int)img->channels);
+    *m = cv::Mat((int)img->height, (int)img->width, type, (void *)img->data, (size_t)img->stride);
+    return TL_OK;
+}
+
+int write_png_impl(const char *path, const tl_img_t *img, char *msg, size_t msg_len)
+{
+    cv::Mat m;
+    int rc = img_to_mat(img, &m, msg, msg_len);
+    if (rc != TL_OK) {
+        return rc;
+    }
+    cv::Mat bgr;
+    const cv::Mat *src = &m;
+    if (img->channels == 3) {
+        cv::cvtColor(m, bgr, cv::COLOR_RGB2BGR);
+        src = &bgr;
+    }
+    std::vector<unsigned char> enc;
+    /* A fixed compression level so the same pixels give the same bytes with
+     * the same zlib. */
+    std::vector<int> params;
+    params.push_back(cv::IMWRITE_PNG_COMPRESSION);
+    params.push_back(6);
+    if (!cv::imencode(".png", *src, enc, params)) {
+        set_msg(msg, msg_len, "%s: PNG encoding failed", path);
+        return TL_ERR_IO;
+    }
+    FILE *f = std::fopen(path, "wb");
+    if (f == NULL) {
+        set_msg(msg, msg_len, "%s: cannot create: %s", path, std::strerror(errno));
+        return TL_ERR_IO;
+    }
+    size_t wrote = std::fwrite(enc.data(), 1, enc.size(), f);
+    int werr = errno;
+    if (wrote != enc.size()) {
+        std::fclose(f);
+        set_msg(msg, msg_len, "%s: write failed: %s", path, std::strerror(werr));
+        return TL_ERR_IO;
+    }
+    if (std::fclose(f) != 0) {
+        set_msg(msg, msg_len, "%s: close failed: %s", path, std::strerror(errno));
+        return TL_ERR_IO;
+    }
+    return TL_OK;
+}
+
+#ifdef TL_HAVE_UNIX_SOCKETS
+/* Qt (OpenCV's GUI backend here) calls abort() when it cannot reach the X
+ * server, which no catch block can stop. So before the first window we
+ * check that a display is there: Wayland, an explicit Qt platform (e.g.
+ * QT_QPA_PLATFORM=offscreen), or an X display we can connect to. Only local
+ * X displays (":N") are probed; a remote "host:N" is trusted as given. */
+bool display_reachable(std::string *why)
+{
+    const char *qpa = std::getenv("QT_QPA_PLATFORM");
+    if (qpa != NULL && qpa[0] != '\0') {
+        return true;
+    }
+    const char *wl = std::getenv("WAYLAND_DISPLAY");
+    if (wl != NULL && wl[0] != '\0') {
+        return true;
+    }
+    const char *disp = std::getenv("DISPLAY");
+    if (disp == NULL || disp[0] == '\0') {
+        *why = "no display: DISPLAY is not set (run under X, or xvfb-run)";
+        return false;
+    }
+    const char *colon = std::strrchr(disp, ':');
+    if (colon == NULL) {
+        *why = std::string("DISPLAY=") + disp + " is not of the form [host]:N";
+        return false;
+    }
+    std::string host(disp, (size_t)(colon - disp));
+    if (!(host.empty() || host == "unix")) {
+        return true;
+    }
+    char *end = NULL;
+    long n = std::strtol(colon + 1, &end, 10);
+    if (end == colon + 1 || n < 0 || n > 65535) {
+        *why = std::string("DISPLAY=") + disp + " has no display number";
+        return false;
+    }
+    int fd = socket(AF_UNIX, SOCK_STREAM, 0);
+    if (fd < 0) {
+        return true; /* cannot probe: let Qt try */
+    }
+    struct sockaddr_un sa;
+    std::memset(&sa, 0, sizeof sa);
+    sa.sun_family = AF_UNIX;
+    std::snprintf(sa.sun_path, sizeof sa.sun_path, "/tmp/.X11-unix/X%ld", n);
+    bool ok = connect(fd, (struct sockaddr *)&sa, (socklen_t)sizeof sa) == 0;
+#ifdef __linux__
+    if (!ok) { /* the abstract-namespace socket Xorg also listens on */
+        std::memset(&sa, 0, sizeof sa);
+        sa.sun_family = AF_UNIX;
+        int len = std::snprintf(sa.sun_path + 1, sizeof sa.sun_path - 1, "/tmp/.X11-unix/X%ld", n);
+        close(fd);
+        fd = socket(AF_UNIX, SOCK_STREAM, 0);
+        if (fd >= 0) {
+            socklen_t alen = (socklen_t)(offsetof(struct sockaddr_un, sun_path) + 1 + (size_t)len);
+            ok = connect(fd, (struct sockaddr *)&sa, alen) == 0;
+        }
+    }
+#endif
+    if (fd >= 0) {
+        close(fd);
+    }
+    if (!ok) {
+        *why = std::string("cannot connect to the X display ") + disp;
+    }
+    return ok;
+}
+#else
+bool display_reachable(std::string *) { return true; }
+#endif
+
+/* Scale (Q16) that fits w x h into max_w x max_h keeping the aspect; a zero
+ * limit leaves that side free; with both free the scale is 1.0. */
+uint32_t fit_scale_q16(uint32_t w, uint32_t h, uint32_t max_w, uint32_t max_h)
+{
+    uint64_t s = UINT64_MAX;
+    if (max_w != 0) {
+        s = ((uint64_t)max_w << 16) / w;
+    }
+    if (max_h != 0) {
+        uint64_t sh = ((uint64_t)max_h << 16) / h;
+        if (sh < s) {
+            s = sh;
+        }
+    }
+    if (s == UINT64_MAX) {
+        s = 65536u;
+    }
+    if (s > 64u * 65536u) { /* a 1-pixel image need not fill the screen */
+        s = 64u * 65536u;
+    }
+    if (s == 0) {
+        s = 1;
+    }
+    return (uint32_t)s;
+}
+
+int gui_show_impl(const char *title, const tl_img_t *rgb, uint32_t max_w, uint32_t max_h,
+                  const char *text, uint32_t *scale_q16)
+{
+    if (rgb->channels != 3 || rgb->depth_bytes != 1) {
+        return TL_ERR_UNSUPPORTED;
+    }
+    cv::Mat m;
+    int rc = img_to_mat(rgb, &m, NULL, 0);
+    if (rc != TL_OK) {
+        return rc;
+    }
+    const uint32_t s = fit_scale_q16(rgb->width, rgb->height, max_w, max_h);
+    uint64_t dw = ((uint64_t)rgb->width * s) >> 16;
+    uint64_t dh = ((uint64_t)rgb->height * s) >> 16;
+    if (dw < 1) dw = 1;
+    if (dh < 1) dh = 1;
+    if (dw > 16384u || dh > 16384u) {
+        return TL_ERR_INPUT;
+    }
+
+    /* The help text goes in a band under the image so it never hides the
+     * pixels being labelled; window row y < dh maps to image row y / scale. */
+    const int band = (text != NULL && text[0] != '\0') ? 22 : 0;
+    cv::Mat canvas((int)dh + band, (int)dw, CV_8UC3, cv::Scalar(0, 0, 0));
+    cv::Mat view = canvas(cv::Rect(0, 0, (int)dw, (int)dh));
+    cv::Mat bgr;
+    cv::cvtColor(m, bgr, cv::COLOR_RGB2BGR);
+    if (dw == rgb->width && dh == rgb->height) {
+        bgr.copyTo(view);
+    } else {
+        /* Nearest neighbour when enlarging keeps pixel edges crisp for
+         * labelling; area averaging when shrinking avoids aliasing. */
+        int interp = s >= 65536u ? cv::INTER_NEAREST : cv::INTER_AREA;
+        cv::resize(bgr, view, cv::Size((int)dw, (int)dh), 0, 0, interp);
+    }
+    if (band > 0) {
+        cv::putText(canvas, text, cv::Point(4, (int)dh + band - 6), cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                    cv::Scalar(255, 255, 255), 1, cv::LINE_8);
+    }
+    cv::imshow(title, canvas);
+    if (scale_q16 != NULL) {
+        *scale_q16 = s;
+    }
+    return TL_OK;
+}
+
+} /* namespace */
+
+extern "C" {
+
+int tl_img_read(const char *path, uint32_t want_channels, uint32_t want_depth_bytes,
+                uint32_t max_w, uint32_t max_h, tl_img_t *out, char *msg, size_t msg_len)
+{
+    if (msg != NULL && msg_len > 0) {
+        msg[0] = '\0';
+    }
+    if (path == NULL || out == NULL) {
+        set_msg(msg, msg_len, "tl_img_read: NULL %s", path == NULL ? "path" : "output");
+        return TL_ERR_NULL;
+    }
+    std::memset(out, 0, sizeof *out);
+    try {
+        return read_impl(path, want_channels, want_depth_bytes, max_w, max_h, out, msg, msg_len);
+    } catch (const cv::Exception &e) {
+        set_msg(msg, msg_len, "%s: OpenCV error: %s", path, e.what());
+        return TL_ERR_CORRUPT;
+    } catch (const std::bad_alloc &) {
+        set_msg(msg, msg_len, "%s: out of memory", path);
+        return TL_ERR_NOMEM;
+    } catch (const std::exception &e) {
+        set_msg(msg, msg_len, "%s: %s", path, e.what());
+        return TL_ERR_IO;
+    } catch (...) {
+        set_msg(msg, msg_len, "%s: unknown error while reading", path);
+        return TL_ERR_IO;
+    }
+}
+
+int tl_img_write_png(const char *path, const tl_img_t *img, char *msg, size_t msg_len)
+{
+    if (msg != NULL && msg_len > 0) {
+        msg[0] = '\0';
+    }
+    if (path == NULL || img == NULL) {
+        set_msg(msg, msg_len, "tl_img_write_png: NULL %s", path == NULL ? "path" : "image");
+        return TL_ERR_NULL;
+    }
+    try {
+        return write_png_impl(path, img, msg, msg_len);
+    } catch (const cv::Exception &e) {
+        set_msg(msg, msg_len, "%s: OpenCV error: %s", path, e.what());
+        return TL_ERR_IO;
+    } catch (const std::bad_alloc &) {
+        set_msg(msg, msg_len, "%s: out of memory", path);
+        return TL_ERR_NOMEM;
+    } catch (const std::exception &e) {
+        set_msg(msg, msg_len, "%s: %s", path, e.what());
+        return TL_ERR_IO;
+    } catch (...) {
+        set_msg(msg, msg_len, "%s: unknown error while writing", path);
+        return TL_ERR_IO;
+    }
+}
+
+void tl_img_free(tl_img_t *img)
+{
+    if (img == NULL) {
+        return;
+    }
+    std::free(img->data);
+    std::memset(img, 0, sizeof *img);
+}
+
+int tl_gui_open(const char *title, char *msg, size_t msg_len)
+{
+    if (msg != NULL && msg_len > 0) {
+        msg[0] = '\0';
+    }
+    if (title == NULL) {
+        set_msg(msg, msg_len, "tl_gui_open: NULL title");
+        return TL_ERR_NULL;
+    }
+    try {
+        std::string why;
+        if (!display_reachable(&why)) {
+            set_msg(msg, msg_len, "%s", why.c_str());
+            return TL_ERR_UNSUPPORTED;
+        }
+        cv::namedWindow(title, cv::WINDOW_AUTOSIZE);
+        return TL_OK;
+    } catch (const cv::Exception &e) {
+        set_msg(msg, msg_len, "cannot open a window: %s", e.what());
+        return TL_ERR_UNSUPPORTED;
+    } catch (const std::exception &e) {
+        set_msg(msg, msg_len, "cannot open a window: %s", e.what());
+        return TL_ERR_UNSUPPORTED;
+    } catch (...) {
+        set_msg(msg, msg_len, "cannot open a window: unknown error");
+        return TL_ERR_UNSUPPORTED;
+    }
+}
+
+int tl_gui_show(const char *title, const tl_img_t *rgb, uint32_t max_w, uint32_t max_h,
+                const char *text, uint32_t *scale_q16)
+{
+    if (title == NULL || rgb == NULL) {
+        return TL_ERR_NULL;
+    }
+    try {
+        return gui_show_impl(title, rgb, max_w, max_h, text, scale_q16);
+    } catch (const std::bad_alloc &) {
+        return TL_ERR_NOMEM;
+    } catch (...) {
+        return TL_ERR_UNSUPPORTED;
+    }
+}
+
+int tl_gui_wait_key(int ms)
+{
+    try {
+        /* waitKey treats ms <= 0 as "forever"; keep that. The low byte is
+         * the ASCII code for ordinary keys on every backend. */
+        int k = cv::waitKey(ms);
+        return k < 0 ? -1 : (k & 0xFF);
+    } catch (...) {
+        return -1;
+    }
+}
+
+void tl_gui_close(const char *title)
+{
+    if (title == NULL) {
+        return;
+    }
+    try {
+        cv::destroyWindow(title);
+        cv::waitKey(1); /* let the backend process the close */
+    } catch (...) {
+        /* nothing to report: the window is gone or never was */
+    }
+}
+
+} /* extern "C" */

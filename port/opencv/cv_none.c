@@ -1,0 +1,76 @@
+/*
+ * The image and GUI functions of port.h for builds without OpenCV
+ * (TL_WITH_OPENCV=OFF: cross builds for vehicle computers, which replay and
+ * certify logs but do not decode PNGs or open windows). Each one fails with
+ * a message saying so, never silently.
+ */
+#include <stdio.h>
+#include <string.h>
+
+#include "travlearn/image.h"
+
+static int tl_no_opencv(char *msg, size_t msg_len, const char *what)
+{
+    if (msg != NULL && msg_len > 0) {
+        snprintf(msg, msg_len, "%s: this build of travlearn has no OpenCV (TL_WITH_OPENCV=OFF)",
+                 what);
+    }
+    return TL_ERR_UNSUPPORTED;
+}
+
+int tl_img_read(const char *path, uint32_t want_channels, uint32_t want_depth_bytes,
+                uint32_t max_w, uint32_t max_h, tl_img_t *out, char *msg, size_t msg_len)
+{
+    (void)want_channels;
+    (void)want_depth_bytes;
+    (void)max_w;
+    (void)max_h;
+    if (out != NULL) {
+        memset(out, 0, sizeof(*out));
+    }
+    return tl_no_opencv(msg, msg_len, path != NULL ? path : "image");
+}
+
+int tl_img_write_png(const char *path, const tl_img_t *img, char *msg, size_t msg_len)
+{
+    (void)img;
+    return tl_no_opencv(msg, msg_len, path != NULL ? path : "image");
+}
+
+void tl_img_free(tl_img_t *img)
+{
+    if (img != NULL) {
+        memset(img, 0, sizeof(*img));
+    }
+}
+
+int tl_gui_open(const char *title, char *msg, size_t msg_len)
+{
+    (void)title;
+    return tl_no_opencv(msg, msg_len, "window");
+}
+
+int tl_gui_show(const char *title, const tl_img_t *rgb, uint32_t max_w, uint32_t max_h,
+                const char *text, uint32_t *scale_q16)
+{
+    (void)title;
+    (void)rgb;
+    (void)max_w;
+    (void)max_h;
+    (void)text;
+    if (scale_q16 != NULL) {
+        *scale_q16 = 0;
+    }
+    return TL_ERR_UNSUPPORTED;
+}
+
+int tl_gui_wait_key(int ms)
+{
+    (void)ms;
+    return -1;
+}
+
+void tl_gui_close(const char *title)
+{
+    (void)title;
+}

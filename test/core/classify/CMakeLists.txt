@@ -1,0 +1,1 @@
+tl_add_checks(INCLUDES ${PROJECT_SOURCE_DIR}/src)

@@ -1,0 +1,125 @@
+/* Classification from the image alone, after learning from range labels. */
+#include <string.h>
+#include "tl_check.h"
+#include "tl_scenario.h"
+#include "tl_internal.h"
+
+static tl_scn_buffers_t buf;
+static tl_output_t out;
+
+static const tl_window_t *tl_win_at(const tl_output_t *o, uint32_t x, uint32_t y)
+{
+    uint32_t c = x / o->window, r = (y - o->win_top) / o->window;
+    ck_assert_uint_ge(y, o->win_top);
+    return &o->windows[r * o->win_cols + c];
+}
+
+START_TEST(test_learned_appearances_classify)
+{
+    tl_state_t *st;
+    tl_config_t cfg;
+    tl_frame_t f;
+    uint32_t k, x, y;
+    tl_scn_config(&cfg);
+    st = tl_check_state(&cfg);
+    /* a few frames: orange fine texture labelled OBSTACLE, green coarse
+     * ground labelled GROUND */
+    for (k = 0; k < 8u; k++) {
+        tl_scn_frame(k, &buf, &f);
+        f.n_bumps = 0;
+        ck_assert_int_eq(tl_step(st, &f, &out), TL_OK);
+    }
+    ck_assert_uint_ge(st->n_models, 2);
+    /* a later frame, no points: grass, an orange block and a blue block the
+     * learner has never seen, each covering whole windows */
+    tl_scn_paint(buf.rgb, TL_SCN_W, TL_SCN_H, 0, 0, TL_SCN_W, TL_SCN_H, TL_SCN_GRASS, 99);
+    tl_scn_paint(buf.rgb, TL_SCN_W, TL_SCN_H, 16, 56, 48, 88, TL_SCN_ORANGE, 99);
+    tl_scn_paint(buf.rgb, TL_SCN_W, TL_SCN_H, 96, 56, 128, 88, TL_SCN_BLUE, 99);
+    f.n_points = 0;
+    f.n_bumps = 0;
+    ck_assert_int_eq(tl_step(st, &f, &out), TL_OK);
+    ck_assert_uint_eq(out.window, 16);
+    ck_assert_uint_eq(out.win_cols, TL_SCN_W / 16);
+    for (y = 56; y < 88; y += 16) {
+        for (x = 16; x < 48; x += 16) {
+            const tl_window_t *w = tl_win_at(&out, x, y);
+            ck_assert_uint_eq(w->cls, TL_CLASS_OBSTACLE);
+            ck_assert_uint_ge(w->obstacle_ratio, cfg.obstacle_ratio_q16);
+            ck_assert_uint_le(w->distance, cfg.match_distance);
+            ck_assert_uint_ne(w->model, TL_NO_MODEL);
+        }
+        for (x = 96; x < 128; x += 16) {
+            const tl_window_t *w = tl_win_at(&out, x, y);
+            ck_assert_uint_eq(w->cls, TL_CLASS_UNKNOWN);
+            ck_assert_uint_gt(w->distance, cfg.match_distance);
+        }
+    }
+    for (x = 0; x < TL_SCN_W; x += 16) {
+        const tl_window_t *w = tl_win_at(&out, x, TL_SCN_H - 1);
+        ck_assert_uint_eq(w->cls, TL_CLASS_GROUND);
+        ck_assert_uint_lt(w->obstacle_ratio, cfg.obstacle_ratio_q16);
+    }
+    free(st);
+}
+END_TEST
+
+START_TEST(test_no_models_all_unknown)
+{
+    tl_state_t *st;
+    tl_config_t cfg;
+    tl_frame_t f;
+    uint32_t i;
+    tl_scn_config(&cfg);
+    st = tl_check_state(&cfg);
+    tl_scn_frame(0, &buf, &f);
+    f.n_points = 0;
+    ck_assert_int_eq(tl_step(st, &f, &out), TL_OK);
+    ck_assert_uint_gt((uint32_t)out.win_rows * out.win_cols, 0);
+    for (i = 0; i < (uint32_t)out.win_rows * out.win_cols; i++) {
+        ck_assert_uint_eq(out.windows[i].cls, TL_CLASS_UNKNOWN);
+        ck_assert_uint_eq(out.windows[i].model, TL_NO_MODEL);
+    }
+    for (i = 0; i < TL_MAP_CELLS; i++) {
+        ck_assert_uint_eq(out.cost[i], TL_COST_UNKNOWN);
+    }
+    free(st);
+}
+END_TEST
+
+START_TEST(test_feature_switches_change_distance)
+{
+    /* with colour only, a grey window of the orange's texture is far from the
+     * orange model; with texture only it is near it */
+    tl_state_t *st;
+    tl_config_t cfg;
+    tl_frame_t f;
+    uint32_t k, i, d_tex, d_col;
+    tl_scn_config(&cfg);
+    st = tl_check_state(&cfg);
+    for (k = 0; k < 8u; k++) {
+        tl_scn_frame(k, &buf, &f);
+        ck_assert_int_eq(tl_step(st, &f, &out), TL_OK);
+    }
+    tl_scn_paint(buf.rgb, TL_SCN_W, TL_SCN_H, 0, 0, TL_SCN_W, TL_SCN_H, TL_SCN_ORANGE, 5);
+    for (i = 0; i < (uint32_t)TL_SCN_W * TL_SCN_H; i++) {
+        uint8_t g = buf.rgb[i * 3u + 1u];
+        buf.rgb[i * 3u] = g;          /* make it grey, keep its texture */
+        buf.rgb[i * 3u + 2u] = g;
+    }
+    f.n_points = 0;
+    f.n_bumps = 0;
+    st->cfg.w_color = 256;
+    st->cfg.w_intensity = st->cfg.w_texture = st->cfg.w_contrast = 0;
+    ck_assert_int_eq(tl_step(st, &f, &out), TL_OK);
+    d_col = out.windows[out.win_cols * out.win_rows - 1].distance;
+    st->cfg.w_texture = 256;
+    st->cfg.w_color = st->cfg.w_intensity = st->cfg.w_contrast = 0;
+    ck_assert_int_eq(tl_step(st, &f, &out), TL_OK);
+    d_tex = out.windows[out.win_cols * out.win_rows - 1].distance;
+    ck_assert_uint_gt(d_col, 4u * d_tex);
+    free(st);
+}
+END_TEST
+
+TL_SUITE("classify", test_learned_appearances_classify, test_no_models_all_unknown,
+         test_feature_switches_change_distance)

@@ -1,0 +1,6 @@
+# The port layer's suites, one folder per subsystem as in port/.
+add_subdirectory(mcap)
+add_subdirectory(log)
+add_subdirectory(opencv)
+add_subdirectory(vehicle)
+add_subdirectory(import)

@@ -1,0 +1,2 @@
+tl_add_checks(LIBS travlearn_vehicle)
+tl_add_scripts()

@@ -1,0 +1,5 @@
+# The tools' tests: scripts that drive the travlearn command (here), and the
+# simulator's and the evaluator's suites (sim/, eval/).
+tl_add_scripts()
+add_subdirectory(sim)
+add_subdirectory(eval)

@@ -1,0 +1,18 @@
+#!/bin/bash
+# `travlearn bench` runs and prints what the README promises: the state's
+# size against its budget, a full model table, a row per stage and the
+# machine-readable line per size. A smoke test of the tool only: it never
+# judges the times (numbers come from the benchmark, not from tests).
+set -u
+. "$(dirname "$0")/../lib/tool.sh"
+fail() { echo "FAIL: $*"; cat "$tmp/out"; exit 1; }
+run bench --frames 3 --size 320x240 >"$tmp/out" 2>&1 || fail "bench exited $?"
+grep -Eq '^sizeof\(tl_state_t\) = [0-9]+ bytes \(budget [0-9]+\)' "$tmp/out" || fail "no state size"
+grep -Eq '^320x240: 256 models' "$tmp/out" || fail "the model table was not full"
+for stage in scroll learn experience classify smooth project output; do
+    grep -Eq "^  $stage +[0-9.]+ ms/frame" "$tmp/out" || fail "no $stage stage"
+done
+grep -Eq '^size=320x240 median_ms=[0-9]+\.[0-9]+ max_ms=[0-9]+\.[0-9]+$' "$tmp/out" || fail "no size= line"
+run bench --size 99999x1 >"$tmp/bad" 2>&1 && fail "a bad --size was accepted"
+grep -q -- "--size needs WxH" "$tmp/bad" || { cat "$tmp/bad"; fail "no message for a bad --size"; }
+echo "PASS: bench printed the state size, a full table, every stage and the size= line"
