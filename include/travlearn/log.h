@@ -23,7 +23,7 @@
  * pairs (MCAP gives metadata no CRC of its own).
  *
  * Schemas are ros2msg texts (the travlearn_msgs definitions are in
- * port/log_schema.c); messages are CDR little endian. Every record a frame
+ * port/log/log_schema.c); messages are CDR little endian. Every record a frame
  * needs is inside its chunk except the Schema/Channel records, which are
  * written once before the first chunk and repeated in the summary.
  *
