@@ -156,7 +156,15 @@ add_test(NAME layering
 add_test(NAME layering_selftest
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering/selftest.sh ${CMAKE_COMMAND}
     ${PROJECT_SOURCE_DIR}/cmake/tl_layering.cmake)
-set_tests_properties(layering layering_selftest PROPERTIES
+# No circles between files, read off the compiled libraries of every layer.
+get_property(tl_layers GLOBAL PROPERTY TL_LAYERS)
+set(tl_layer_libs "")
+foreach(l IN LISTS tl_layers)
+  list(APPEND tl_layer_libs $<TARGET_FILE:travlearn_${l}>)
+endforeach()
+add_test(NAME file_cycles
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering/file_cycles.sh ${CMAKE_NM} ${tl_layer_libs})
+set_tests_properties(layering layering_selftest file_cycles PROPERTIES
   LABELS layering TIMEOUT 120 ${TL_SKIP_PROPERTIES})
 
 # Fuzz targets: every test/fuzz/fuzz_<name>.c -------------------------------
