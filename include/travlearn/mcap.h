@@ -497,7 +497,7 @@ int tl_mcap_reader_summary(tl_mcap_reader_t *r, tl_mcap_summary_t *sum);
 int tl_mcap_reader_summary_next(tl_mcap_reader_t *r, uint64_t *cursor, tl_mcap_record_t *rec);
 
 /* ------------------------------------------------------------------------ */
-/* JSON (the conformance suite's format, port/mcap_json.c)                  */
+/* JSON (the conformance suite's format, port/mcap/mcap_json.c)             */
 /* ------------------------------------------------------------------------ */
 /* Print one record as {"type": "...", "fields": [[name, value], ...]}:
  * fields sorted by name, numbers as decimal strings, bytes as arrays of

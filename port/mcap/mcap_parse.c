@@ -1,7 +1,7 @@
 /*
  * MCAP record parsing: a bounds-checked cursor, the map and array views,
  * and one parser for every record type; plus the names of codes and
- * opcodes. Shared by the reader (port/mcap_read.c) and its summary API.
+ * opcodes. Shared by the reader (mcap_read*.c) and its summary API.
  *
  * Every read checks what is left first ("n - i < k", which cannot
  * overflow), so no input makes it read outside [content, content + len).
