@@ -10,8 +10,9 @@
  *   mcap_read_summary.c  the tail at open, anchors, the summary API
  *   mcap_read_src.c      file or memory access, errors, data section CRC
  *
- * The writer is mcap_write.c (tl_mcap_writer_*). Both use mcap_codec.c
- * (chunk compression) and crc32.c.
+ * The writer: mcap_write.c (tl_mcap_writer_*: records, chunks, summary,
+ * footer) over mcap_write_out.c (the record buffer, checked write(),
+ * sticky errors). Both use mcap_codec.c (chunk compression) and crc32.c.
  * mcap_parse.c parses record fields for the reader and names opcodes;
  * mcap_json.c prints records.
  */
@@ -264,5 +265,88 @@ int tl_mcap_rd_damage_to(tl_mcap_reader_t *r, uint64_t x, uint64_t to, const cha
  * where to go on and return SKIPPED, in STOP mode return kind for good. */
 int tl_mcap_rd_damage(tl_mcap_reader_t *r, int kind, uint64_t x, uint64_t end, int framing_ok,
                       int is_chunk, const char *fmt, ...);
+
+/* ------------------------------------------------------------------------ */
+/* Writer state (mcap_write*.c)                                             */
+/* ------------------------------------------------------------------------ */
+typedef struct {
+    uint8_t *p;
+    size_t len, cap;
+    int oom;                     /* sticky: an append could not grow */
+} tl_wbuf_t;
+
+typedef struct {
+    uint16_t channel_id;
+    uint32_t seq;                /* position in the chunk: a total order */
+    uint64_t log_time;
+    uint64_t offset;             /* within the chunk's records */
+} tl_mi_entry_t;
+
+struct tl_mcap_writer {
+    int fd;
+    int err;                     /* first error (sticky), 0 if none */
+    int finished;
+    int fsync_each_chunk;
+    char errmsg[256];
+    char path[200];              /* for messages (truncated if long) */
+
+    uint64_t offset;             /* bytes written to the file */
+    uint32_t crc;                /* running CRC of the current section */
+
+    tl_wbuf_t rec;               /* scratch for one record outside chunks */
+
+    /* pending chunk */
+    tl_wbuf_t chunk;             /* inner records */
+    uint64_t chunk_t0, chunk_t1;
+    tl_mi_entry_t *mi;
+    size_t n_mi, cap_mi;
+    tl_wbuf_t mi_out;            /* MessageIndex records being built */
+    tl_wbuf_t mi_map;            /* ChunkIndex.message_index_offsets */
+
+    /* kept for the summary */
+    tl_wbuf_t schemas, channels, chunk_indexes, attachment_indexes, metadata_indexes;
+    uint32_t n_schemas, n_channels, n_chunks, n_attachments, n_metadata;
+    uint64_t *channel_counts;    /* [n_channels + 1], by channel id */
+    uint64_t n_messages, t_first, t_last;
+    uint64_t last_chunk_offset;
+    int codec;                   /* TL_MCAP_CODEC_*: how chunks are compressed */
+    const char *codec_name;      /* its static name ("" for none) */
+};
+
+/* ---- the record buffer (mcap_write_out.c) ------------------------------- */
+/* Appenders set b->oom (sticky) instead of failing: check it once. */
+void tl_wb_bytes(tl_wbuf_t *b, const void *d, size_t n);
+void tl_wb_u8(tl_wbuf_t *b, uint8_t v);
+void tl_wb_u16(tl_wbuf_t *b, uint16_t v);
+void tl_wb_u32(tl_wbuf_t *b, uint32_t v);
+void tl_wb_u64(tl_wbuf_t *b, uint64_t v);
+/* Overwrite a uint32 at `at` (a placeholder). */
+void tl_wb_set_u32(tl_wbuf_t *b, size_t at, uint32_t v);
+/* A string: uint32 length + bytes (tl_wb_str_ok(s) checked). */
+void tl_wb_str(tl_wbuf_t *b, const char *s);
+/* Start a record (opcode + length placeholder); returns the placeholder's
+ * position, which tl_wb_end_record fills in. */
+size_t tl_wb_begin_record(tl_wbuf_t *b, uint8_t op);
+void tl_wb_end_record(tl_wbuf_t *b, size_t at);
+void tl_wb_free(tl_wbuf_t *b);
+/* 1 if s (NULL is "") fits a uint32 length. */
+int tl_wb_str_ok(const char *s);
+/* 1 if the map's keys and values are set and it fits a uint32 length
+ * (*size = its encoded size), else 0. */
+int tl_wb_map_ok(const tl_mcap_kv_t *kv, size_t n, uint64_t *size);
+/* A map of `size` bytes (from tl_wb_map_ok). */
+void tl_wb_map(tl_wbuf_t *b, const tl_mcap_kv_t *kv, size_t n, uint64_t size);
+
+/* ---- output (mcap_write_out.c) ------------------------------------------ */
+/* Record the first failure (sticky; later ones keep its message). Returns
+ * code. */
+int tl_mcap_wr_fail(tl_mcap_writer_t *w, int code, const char *fmt, ...);
+/* Write all n bytes (a checked write() loop), adding them to w->crc.
+ * Returns TL_MCAP_OK or the writer's (sticky) error. */
+int tl_mcap_wr_write(tl_mcap_writer_t *w, const void *data, size_t n);
+/* Write b, or fail with TL_MCAP_ERR_NOMEM if building it ran out. */
+int tl_mcap_wr_write_buf(tl_mcap_writer_t *w, tl_wbuf_t *b);
+/* fdatasync (files that cannot be synced pass). */
+int tl_mcap_wr_sync(tl_mcap_writer_t *w);
 
 #endif /* TRAVLEARN_PORT_MCAP_INTERNAL_H */
