@@ -1,5 +1,5 @@
 /*
- * Fuzz target for the MCAP reader (port/mcap_read.c, mcap_json.c).
+ * Fuzz target for the MCAP reader (port/mcap/mcap_read*.c, mcap_json.c).
  *
  * Arbitrary bytes are read as an MCAP file from memory, in SKIP and in STOP
  * mode, once as given and once behind the magic (so that random inputs get
@@ -18,12 +18,11 @@
  * (seeds written by our writer: a complete log, the same without summary,
  * a cut one, damaged ones, hand-made files with padding, private records,
  * messages outside chunks and a compressed chunk; zstd and lz4 files,
- * complete, cut and damaged) plus random inputs. By hand (cmake
- * -DTL_FUZZ=ON with clang builds it too, as fuzz_mcap_read_libfuzzer):
- *   clang -g -O1 -fsanitize=fuzzer,address,undefined -Iinclude -Iport \
- *     -DTL_HAVE_ZSTD -DTL_HAVE_LZ4 test/fuzz/fuzz_mcap_read.c port/mcap_read.c \
- *     port/mcap_parse.c port/mcap_codec.c port/mcap_json.c port/crc32.c \
- *     -lzstd -llz4 -o fuzz_mcap_read && ./fuzz_mcap_read test/fuzz/corpus_mcap_read
+ * complete, cut and damaged) plus random inputs. By hand, configure with
+ * clang and -DTL_FUZZ=ON, which builds fuzz_mcap_read_libfuzzer against
+ * the same libraries:
+ *   CC=clang cmake -S . -B build-fuzz -DTL_FUZZ=ON && cmake --build build-fuzz
+ *   build-fuzz/test/fuzz_mcap_read_libfuzzer test/fuzz/corpus_mcap_read
  */
 #include <stdint.h>
 #include <stdio.h>
