@@ -1,8 +1,11 @@
 /*
- * NMEA 0183 parser and ENU conversion (port/nmea.c): GGA, RMC, HDT and VTG
- * from several talkers, empty fields, checksum errors, every bad field
- * named, bounded reads, the tangent-plane conversion against hand-computed
- * distances, REP-103 headings and golden integers for determinism.
+ * NMEA 0183 parser and ENU conversion (port/vehicle/nmea*.c): GGA, RMC, HDT
+ * and VTG from several talkers, empty fields, checksum errors, every bad
+ * field named and dropped, bounded reads, the tangent-plane conversion
+ * against hand-computed distances, REP-103 headings and golden integers for
+ * determinism. The receiver defects of issue 14 are in check_nmea_defects.c,
+ * the accuracy against Vincenty in check_nmea_enu.c, gpsd's captures in
+ * check_nmea_reference.c.
  */
 #include <check.h>
 #include <math.h>
@@ -16,7 +19,7 @@
 /* "$" body "*HH" with the checksum computed here, plus an optional tail. */
 static const char *sentence(const char *body, const char *tail)
 {
-    static char buf[256];
+    static char buf[512];
     unsigned sum = 0;
     const char *p;
     for (p = body; *p != '\0'; p++) {
@@ -113,7 +116,7 @@ START_TEST(test_rmc_hdt_vtg)
     ck_assert_int_eq(parse_body("GPVTG,054.7,T,034.4,M,005.5,N,010.2,K,A", &fix, msg, sizeof msg),
                      TL_OK);
     NEAR(fix.course_deg, 54.7, 1e-12);
-    NEAR(fix.speed_mps, 10.2 * 1000.0 / 3600.0, 1e-12);
+    NEAR(fix.speed_mps, 5.5 * 1852.0 / 3600.0, 1e-12); /* knots, not km/h */
     ck_assert_int_eq(parse_body("GPVTG,,T,,M,5.0,N,,K", &fix, msg, sizeof msg), TL_OK);
     ck_assert(!(fix.valid & TL_NMEA_COURSE));
     NEAR(fix.speed_mps, 5.0 * 1852.0 / 3600.0, 1e-12);
@@ -174,87 +177,107 @@ START_TEST(test_checksum)
 }
 END_TEST
 
+/* A field-level problem drops the field: the sentence is still read
+ * (TL_NMEA_PARTIAL), the field's bit is clear, msg names it. */
+static void expect_dropped(const char *body, uint32_t gone, const char *want)
+{
+    tl_nmea_fix_t fix;
+    char msg[256] = "";
+    tl_nmea_fix_clear(&fix);
+    ck_assert_int_eq(tl_nmea_parse(sentence(body, ""), &fix, msg, sizeof msg), TL_NMEA_PARTIAL);
+    ck_assert_msg(strstr(msg, want) != NULL, "'%s': message '%s' lacks '%s'", body, msg, want);
+    ck_assert_msg(strstr(msg, "dropped") != NULL, "'%s': message '%s'", body, msg);
+    ck_assert_msg(!(fix.valid & gone), "'%s': valid 0x%x still has 0x%x", body, fix.valid, gone);
+}
+
 START_TEST(test_bad_fields)
 {
-    char line[160];
+    char line[400];
     char msg[64];
     char *unterminated;
     tl_nmea_fix_t fix;
-    expect_error(sentence("GPGGA,123519,9107.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,", ""),
-                 TL_ERR_FORMAT, "latitude");
-    expect_error(sentence("GPGGA,123519,4867.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,", ""),
-                 TL_ERR_FORMAT, "latitude: '4867.038' has 67.038 minutes");
-    expect_error(sentence("GPGGA,123519,48.1173,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,", ""),
-                 TL_ERR_FORMAT, "latitude: '48.1173' is not ddmm.mmmm");
-    expect_error(sentence("GPGGA,123519,4807.038,X,01131.000,E,1,08,0.9,545.4,M,46.9,M,,", ""),
-                 TL_ERR_FORMAT, "latitude: hemisphere 'X'");
-    expect_error(sentence("GPGGA,123519,4807.038,,01131.000,E,1,08,0.9,545.4,M,46.9,M,,", ""),
-                 TL_ERR_FORMAT, "latitude: value '4807.038' and hemisphere ''");
-    expect_error(sentence("GPGGA,123519,4807.038,N,18131.000,E,1,08,0.9,545.4,M,46.9,M,,", ""),
-                 TL_ERR_FORMAT, "longitude: '18131.000' is 181.516667 degrees, beyond 180");
-    expect_error(sentence("GPGGA,123519,4807.038,N,0113-1.000,E,1,08,0.9,545.4,M,46.9,M,,", ""),
-                 TL_ERR_FORMAT, "longitude");
-    expect_error(sentence("GPGGA,123519,,,01131.000,E,1,08,0.9,545.4,M,46.9,M,,", ""),
-                 TL_ERR_FORMAT, "longitude is given without latitude");
-    expect_error(sentence("GPGGA,123519,4807.038,N,01131.000,E,9,08,0.9,545.4,M,46.9,M,,", ""),
-                 TL_ERR_FORMAT, "fix quality: 9 is above 8");
-    expect_error(sentence("GPGGA,123519,4807.038,N,01131.000,E,1,8.5,0.9,545.4,M,46.9,M,,", ""),
-                 TL_ERR_FORMAT, "satellites: '8.5' is not an integer");
-    expect_error(sentence("GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9x,545.4,M,46.9,M,,", ""),
-                 TL_ERR_FORMAT, "hdop: '0.9x'");
-    expect_error(sentence("GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,5.4.5,M,46.9,M,,", ""),
-                 TL_ERR_FORMAT, "altitude: '5.4.5'");
-    expect_error(sentence("GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,F,46.9,M,,", ""),
-                 TL_ERR_FORMAT, "altitude unit: 'F'");
-    expect_error(sentence("GPGGA,1235,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,", ""),
-                 TL_ERR_FORMAT, "time: '1235' is not hhmmss");
-    expect_error(sentence("GPGGA,246000,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,", ""),
-                 TL_ERR_FORMAT, "time: '246000' is not a time of day");
+    expect_dropped("GPGGA,123519,9107.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,", TL_NMEA_POS,
+                   "latitude");
+    expect_dropped("GPGGA,123519,4867.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,", TL_NMEA_POS,
+                   "latitude: '4867.038' has 67.038 minutes");
+    expect_dropped("GPGGA,123519,48.1173,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,", TL_NMEA_POS,
+                   "latitude: '48.1173' is not ddmm.mmmm");
+    expect_dropped("GPGGA,123519,4807.038,X,01131.000,E,1,08,0.9,545.4,M,46.9,M,,", TL_NMEA_POS,
+                   "latitude: hemisphere 'X'");
+    expect_dropped("GPGGA,123519,4807.038,,01131.000,E,1,08,0.9,545.4,M,46.9,M,,", TL_NMEA_POS,
+                   "latitude: value '4807.038' and hemisphere ''");
+    expect_dropped("GPGGA,123519,4807.038,N,18131.000,E,1,08,0.9,545.4,M,46.9,M,,", TL_NMEA_POS,
+                   "longitude: '18131.000' is 181.516667 degrees, beyond 180");
+    expect_dropped("GPGGA,123519,4807.038,N,0113-1.000,E,1,08,0.9,545.4,M,46.9,M,,", TL_NMEA_POS,
+                   "longitude");
+    expect_dropped("GPGGA,123519,,,01131.000,E,1,08,0.9,545.4,M,46.9,M,,", TL_NMEA_POS,
+                   "longitude is given without latitude");
+    expect_dropped("GPGGA,123519,4807.038,N,01131.000,E,12,08,0.9,545.4,M,46.9,M,,",
+                   TL_NMEA_POS | TL_NMEA_QUALITY, "fix quality: 12 is above 9");
+    expect_dropped("GPGGA,123519,4807.038,N,01131.000,E,1,8.5,0.9,545.4,M,46.9,M,,", TL_NMEA_SATS,
+                   "satellites: '8.5' is not an integer");
+    expect_dropped("GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9x,545.4,M,46.9,M,,", TL_NMEA_HDOP,
+                   "hdop: '0.9x'");
+    expect_dropped("GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,5.4.5,M,46.9,M,,", TL_NMEA_ALT,
+                   "altitude: '5.4.5'");
+    expect_dropped("GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,F,46.9,M,,", TL_NMEA_ALT,
+                   "altitude unit: 'F'");
+    expect_dropped("GPGGA,1235,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,", TL_NMEA_TIME,
+                   "time: '1235' is not hhmmss");
+    expect_dropped("GPGGA,246000,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,", TL_NMEA_TIME,
+                   "time: '246000' is not a time of day");
     expect_error(sentence("GPGGA,123519,4807.038,N,01131.000,E,1,08", ""), TL_ERR_FORMAT,
-                 "GGA: 7 fields after the address, expected 9..14");
-    expect_error(sentence("GPRMC,225446,A,4916.45,N,12311.12,W,000.5,054.7,321194,020.3,E", ""),
-                 TL_ERR_FORMAT, "date: '321194'");
-    expect_error(sentence("GPRMC,225446,X,4916.45,N,12311.12,W,000.5,054.7,191194,020.3,E", ""),
-                 TL_ERR_FORMAT, "status: 'X'");
-    expect_error(sentence("GPRMC,225446,A,4916.45,N,12311.12,W,000.5,361.0,191194,020.3,E", ""),
-                 TL_ERR_FORMAT, "course: 361.0 is outside 0..360");
-    expect_error(sentence("GPRMC,225446,A,4916.45,N,12311.12,W,-1,054.7,191194,020.3,E", ""),
-                 TL_ERR_FORMAT, "speed: '-1'");
-    expect_error(sentence("GPHDT,274.07,M", ""), TL_ERR_FORMAT, "heading reference: 'M'");
-    expect_error(sentence("GPHDT,abc,T", ""), TL_ERR_FORMAT, "heading: 'abc'");
-    expect_error(sentence("GPVTG,054.7,T,034.4,M,005.5,N,010.2,X", ""), TL_ERR_FORMAT,
-                 "speed unit: 'X'");
+                 "GGA: 7 fields after the address, expected at least 9");
+    expect_dropped("GPRMC,225446,A,4916.45,N,12311.12,W,000.5,054.7,321194,020.3,E", TL_NMEA_DATE,
+                   "date: '321194'");
+    expect_dropped("GPRMC,225446,A,4916.45,N,12311.12,W,000.5,054.7,300294,020.3,E", TL_NMEA_DATE,
+                   "date: '300294' has no such day");
+    expect_dropped("GPRMC,225446,X,4916.45,N,12311.12,W,000.5,054.7,191194,020.3,E",
+                   TL_NMEA_STATUS | TL_NMEA_POS, "status: 'X'");
+    expect_dropped("GPRMC,225446,A,4916.45,N,12311.12,W,000.5,361.0,191194,020.3,E",
+                   TL_NMEA_COURSE, "course: 361.0 is outside 0..360");
+    expect_dropped("GPRMC,225446,A,4916.45,N,12311.12,W,-1,054.7,191194,020.3,E", TL_NMEA_SPEED,
+                   "speed: '-1'");
+    expect_dropped("GPHDT,274.07,M", TL_NMEA_HEADING, "heading reference: 'M'");
+    expect_dropped("GPHDT,abc,T", TL_NMEA_HEADING, "heading: 'abc'");
+    expect_dropped("GPVTG,054.7,T,034.4,M,,N,010.2,X", TL_NMEA_SPEED, "speed unit: 'X'");
     expect_error(sentence("GPGG,1", ""), TL_ERR_FORMAT, "address 'GPGG'");
     expect_error(sentence("GPgga,1", ""), TL_ERR_FORMAT, "address 'GPgga'");
     expect_error("GPGGA,1*00", TL_ERR_FORMAT, "does not start with '$'");
     expect_error("", TL_ERR_FORMAT, "does not start with '$'");
     expect_error("$GPHDT,1\t,T*00", TL_ERR_FORMAT, "byte 0x09 at column 9");
-    expect_error(sentence("GPHDT,1", "\r\n\r\n"), TL_ERR_FORMAT, "byte 0x0D");
+    expect_error(sentence("GPHDT,1", "\r\nx\r\n"), TL_ERR_FORMAT, "byte 0x0D");
     /* 15 significant digits at most. */
-    expect_error(sentence("GPHDT,1.000000000000000,T", ""), TL_ERR_FORMAT, "heading");
+    expect_dropped("GPHDT,1.000000000000000,T", TL_NMEA_HEADING, "heading");
 
-    /* Length: 82 characters pass (with CR LF after them), 83 do not. */
+    /* Length: TL_NMEA_MAX_LEN characters pass (with CR LF after them), one
+     * more does not for a type that is read, an unknown type is ignored. */
     memset(line, 0, sizeof line);
-    strcpy(line, "GPTXT,01,01,02,");
-    while (strlen(sentence(line, "")) < 82) {
-        strcat(line, "x");
+    strcpy(line, "GPHDT,1.5,T,");
+    while (strlen(sentence(line, "")) < TL_NMEA_MAX_LEN) {
+        strcat(line, ",");
     }
     tl_nmea_fix_clear(&fix);
-    ck_assert_int_eq(tl_nmea_parse(sentence(line, "\r\n"), &fix, msg, sizeof msg),
-                     TL_NMEA_IGNORED);
-    strcat(line, "x");
-    expect_error(sentence(line, "\r\n"), TL_ERR_FORMAT, "longer than 82");
-    while (strlen(sentence(line, "")) < 150) {
-        strcat(line, "x");
+    ck_assert_int_eq(tl_nmea_parse(sentence(line, "\r\n"), &fix, msg, sizeof msg), TL_OK);
+    strcat(line, ",");
+    expect_error(sentence(line, "\r\n"), TL_ERR_FORMAT, "longer than 255");
+    while (strlen(sentence(line, "")) < 350) {
+        strcat(line, ",");
     }
-    expect_error(sentence(line, ""), TL_ERR_FORMAT, "longer than 82");
+    expect_error(sentence(line, ""), TL_ERR_FORMAT, "longer than 255");
+    memcpy(line, "GPTXT", 5);
+    ck_assert_int_eq(tl_nmea_parse(sentence(line, ""), &fix, msg, sizeof msg), TL_NMEA_IGNORED);
 
     /* A buffer with no NUL at all: the scan stops at the limit (ASan would
      * flag a read past the allocation). */
-    unterminated = (char *)malloc(TL_NMEA_MAX_LEN + 3);
+    unterminated = (char *)malloc(TL_NMEA_MAX_LEN + 64);
     ck_assert_ptr_nonnull(unterminated);
-    memset(unterminated, '$', TL_NMEA_MAX_LEN + 3);
+    memset(unterminated, '$', TL_NMEA_MAX_LEN + 64);
     ck_assert_int_eq(tl_nmea_parse(unterminated, &fix, msg, sizeof msg), TL_ERR_FORMAT);
+    memcpy(unterminated, "$GPGGA,", 7);
+    ck_assert_int_eq(tl_nmea_parse(unterminated, &fix, msg, sizeof msg), TL_ERR_FORMAT);
+    memcpy(unterminated, "$GPGSV,", 7);
+    ck_assert_int_eq(tl_nmea_parse(unterminated, &fix, msg, sizeof msg), TL_NMEA_IGNORED);
     free(unterminated);
 
     ck_assert_int_eq(tl_nmea_parse(NULL, &fix, msg, sizeof msg), TL_ERR_NULL);
@@ -269,25 +292,32 @@ END_TEST
 START_TEST(test_origin_radii)
 {
     tl_nmea_origin_t o;
+    double xyz[3];
     char msg[200] = "";
-    /* cos(lat0) from the polynomial against exact values. */
-    ck_assert_int_eq(tl_nmea_origin_set(&o, 60.0, 0.0, 0.0, 0, msg, sizeof msg), TL_OK);
-    NEAR(o.cos_lat0, 0.5, 1e-15);
-    ck_assert_int_eq(tl_nmea_origin_set(&o, -45.0, 0.0, 0.0, 0, msg, sizeof msg), TL_OK);
-    NEAR(o.cos_lat0, sqrt(0.5), 1e-15);
+    /* Published lengths of one degree on WGS-84 (from the radii of
+     * curvature): latitude 110574 m at the equator and 111694 m at the pole;
+     * longitude 111319.49 m (a * pi / 180) at the equator and 55800 m at 60
+     * degrees. A thousandth of a degree is a thousandth of those (to the
+     * plane's shortening, far below the tolerances). */
+    tl_nmea_origin_clear(&o);
     ck_assert_int_eq(tl_nmea_origin_set(&o, 0.0, 0.0, 0.0, 0, msg, sizeof msg), TL_OK);
-    NEAR(o.cos_lat0, 1.0, 0.0);
-    /* Published lengths of one degree on WGS-84: latitude 110574 m at the
-     * equator and 111694 m at the pole; longitude 111319.49 m (a * pi / 180)
-     * at the equator. */
-    NEAR(o.m_per_deg_north, 110574.0, 1.0);
-    NEAR(o.m_per_deg_east, 111319.4908, 0.001);
-    ck_assert_int_eq(tl_nmea_origin_set(&o, 90.0, 0.0, 0.0, 0, msg, sizeof msg), TL_OK);
-    NEAR(o.m_per_deg_north, 111694.0, 1.0);
-    NEAR(o.m_per_deg_east, 0.0, 1e-6);
-    /* Longitude degree at 60 degrees: N(60) cos 60 pi/180 = 55800 m. */
+    tl_nmea_frame_coords(&o, 0.001, 0.0, 0.0, xyz);
+    NEAR(xyz[1], 110.574, 0.001);
+    NEAR(xyz[0], 0.0, 1e-9);
+    tl_nmea_frame_coords(&o, 0.0, 0.001, 0.0, xyz);
+    NEAR(xyz[0], 111.3194908, 0.00001);
+    NEAR(xyz[1], 0.0, 1e-9);
+    ck_assert_int_eq(tl_nmea_origin_set(&o, 89.999, 0.0, 0.0, 0, msg, sizeof msg), TL_OK);
+    tl_nmea_frame_coords(&o, 90.0, 0.0, 0.0, xyz);
+    NEAR(xyz[1], 111.694, 0.001);
     ck_assert_int_eq(tl_nmea_origin_set(&o, 60.0, 0.0, 0.0, 0, msg, sizeof msg), TL_OK);
-    NEAR(o.m_per_deg_east, 55800.0, 5.0);
+    tl_nmea_frame_coords(&o, 60.0, 0.001, 0.0, xyz);
+    NEAR(xyz[0], 55.800, 0.005);
+    /* Up is up: 10 m higher at the origin. */
+    tl_nmea_frame_coords(&o, 60.0, 0.0, 10.0, xyz);
+    NEAR(xyz[2], 10.0, 1e-9);
+    NEAR(xyz[0], 0.0, 1e-9);
+    NEAR(xyz[1], 0.0, 1e-9);
 
     ck_assert_int_eq(tl_nmea_origin_set(&o, 90.5, 0.0, 0.0, 0, msg, sizeof msg), TL_ERR_INPUT);
     ck_assert(strstr(msg, "latitude 90.5") != NULL);
@@ -310,7 +340,7 @@ START_TEST(test_enu)
     ck_assert_int_eq(parse_body("GPGGA,100000,4800.000,N,01100.000,E,1,10,0.8,500.0,M,47.0,M,,",
                                 &fix, msg, sizeof msg), TL_OK);
     ck_assert_int_eq(parse_body("GPHDT,0.0,T", &fix, msg, sizeof msg), TL_OK);
-    ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, TL_NMEA_HEADING_HDT, &p, msg, sizeof msg), TL_OK);
+    ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, TL_NMEA_HEADING_HDT, &p, NULL, msg, sizeof msg), TL_OK);
     ck_assert(o.set && o.has_alt);
     ck_assert_int_eq(p.x_mm, 0);
     ck_assert_int_eq(p.y_mm, 0);
@@ -320,34 +350,34 @@ START_TEST(test_enu)
     /* 0.001 degree north (0.06 minutes) is 111.2 m; 2.5 m up. */
     ck_assert_int_eq(parse_body("GPGGA,100001,4800.060,N,01100.000,E,1,10,0.8,502.5,M,47.0,M,,",
                                 &fix, msg, sizeof msg), TL_OK);
-    ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, TL_NMEA_HEADING_HDT, &p, msg, sizeof msg), TL_OK);
+    ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, TL_NMEA_HEADING_HDT, &p, NULL, msg, sizeof msg), TL_OK);
     ck_assert_int_eq(p.x_mm, 0);
     ck_assert_msg(abs(p.y_mm - 111200) <= 500, "north %d mm", p.y_mm);
-    ck_assert_int_eq(p.z_mm, 2500);
+    ck_assert_msg(abs(p.z_mm - 2499) <= 1, "up %d mm", p.z_mm); /* 1 mm of curvature */
 
     /* 0.001 degree east scales with cos(48) = 0.66913: 74.5 m (N(48) > M). */
     ck_assert_int_eq(parse_body("GPGGA,100002,4800.000,N,01100.060,E,1,10,0.8,500.0,M,47.0,M,,",
                                 &fix, msg, sizeof msg), TL_OK);
-    ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, TL_NMEA_HEADING_HDT, &p, msg, sizeof msg), TL_OK);
+    ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, TL_NMEA_HEADING_HDT, &p, NULL, msg, sizeof msg), TL_OK);
     ck_assert_msg(abs(p.x_mm - 74550) <= 300, "east %d mm", p.x_mm);
     ck_assert_int_eq(p.y_mm, 0);
     /* West and south are negative. */
     ck_assert_int_eq(parse_body("GPGGA,100003,4759.940,N,01059.940,E,1,10,0.8,499.0,M,47.0,M,,",
                                 &fix, msg, sizeof msg), TL_OK);
-    ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, TL_NMEA_HEADING_HDT, &p, msg, sizeof msg), TL_OK);
+    ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, TL_NMEA_HEADING_HDT, &p, NULL, msg, sizeof msg), TL_OK);
     ck_assert_msg(abs(p.x_mm + 74550) <= 300, "east %d mm", p.x_mm);
     ck_assert_msg(abs(p.y_mm + 111200) <= 500, "north %d mm", p.y_mm);
-    ck_assert_int_eq(p.z_mm, -1000);
+    ck_assert_msg(abs(p.z_mm + 1001) <= 1, "up %d mm", p.z_mm); /* 1.5 mm of curvature */
 
     /* Across the antimeridian: 179.999 E to 179.999 W is 0.002 degrees east. */
     ck_assert_int_eq(tl_nmea_origin_set(&o, 0.0, 179.999, 0.0, 0, msg, sizeof msg), TL_OK);
     tl_nmea_fix_clear(&fix);
     ck_assert_int_eq(parse_body("GPRMC,000000,A,0000.000,N,17959.940,W,1.0,90.0,010124,,", &fix,
                                 msg, sizeof msg), TL_OK);
-    ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, TL_NMEA_HEADING_COURSE, &p, msg, sizeof msg),
+    ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, TL_NMEA_HEADING_COURSE, &p, NULL, msg, sizeof msg),
                      TL_OK);
     ck_assert_msg(abs(p.x_mm - 222639) <= 2, "east %d mm", p.x_mm);
-    ck_assert_int_eq(p.z_mm, 0); /* no altitude in RMC */
+    ck_assert_int_eq(p.z_mm, -4); /* no altitude in RMC: at the origin's, 4 mm below the plane */
     ck_assert_uint_eq(p.heading, 0);
 }
 END_TEST
@@ -362,38 +392,38 @@ START_TEST(test_pose_errors)
     tl_nmea_fix_clear(&fix);
     memset(&p, 0x11, sizeof p);
     before = p;
-    ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, TL_NMEA_HEADING_BEST, &p, msg, sizeof msg),
+    ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, TL_NMEA_HEADING_BEST, &p, NULL, msg, sizeof msg),
                      TL_ERR_INPUT);
     ck_assert(strstr(msg, "no valid position") != NULL);
     ck_assert_int_eq(parse_body("GPGGA,100000,4800.000,N,01100.000,E,1,10,0.8,500.0,M,47.0,M,,",
                                 &fix, msg, sizeof msg), TL_OK);
-    ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, TL_NMEA_HEADING_HDT, &p, msg, sizeof msg),
+    ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, TL_NMEA_HEADING_HDT, &p, NULL, msg, sizeof msg),
                      TL_ERR_INPUT);
     ck_assert(strstr(msg, "HDT") != NULL);
-    ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, TL_NMEA_HEADING_COURSE, &p, msg, sizeof msg),
+    ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, TL_NMEA_HEADING_COURSE, &p, NULL, msg, sizeof msg),
                      TL_ERR_INPUT);
     ck_assert(strstr(msg, "course") != NULL);
-    ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, TL_NMEA_HEADING_BEST, &p, msg, sizeof msg),
+    ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, TL_NMEA_HEADING_BEST, &p, NULL, msg, sizeof msg),
                      TL_ERR_INPUT);
-    ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, (tl_nmea_heading_source_t)7, &p, msg, sizeof msg),
+    ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, (tl_nmea_heading_source_t)7, &p, NULL, msg, sizeof msg),
                      TL_ERR_INPUT);
     ck_assert(memcmp(&p, &before, sizeof p) == 0);
     ck_assert(!o.set); /* a failed conversion does not define the origin */
-    ck_assert_int_eq(tl_nmea_to_pose(NULL, &fix, TL_NMEA_HEADING_BEST, &p, msg, sizeof msg),
+    ck_assert_int_eq(tl_nmea_to_pose(NULL, &fix, TL_NMEA_HEADING_BEST, &p, NULL, msg, sizeof msg),
                      TL_ERR_NULL);
     /* BEST falls back to the course when there is no HDT. */
     ck_assert_int_eq(parse_body("GPVTG,270.0,T,,M,1.0,N,,K", &fix, msg, sizeof msg), TL_OK);
-    ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, TL_NMEA_HEADING_BEST, &p, msg, sizeof msg), TL_OK);
+    ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, TL_NMEA_HEADING_BEST, &p, NULL, msg, sizeof msg), TL_OK);
     ck_assert_uint_eq(p.heading, 32768);
     /* and prefers HDT when both are there. */
     ck_assert_int_eq(parse_body("GPHDT,180.0,T", &fix, msg, sizeof msg), TL_OK);
-    ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, TL_NMEA_HEADING_BEST, &p, msg, sizeof msg), TL_OK);
+    ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, TL_NMEA_HEADING_BEST, &p, NULL, msg, sizeof msg), TL_OK);
     ck_assert_uint_eq(p.heading, 49152);
     /* Farther than int32 millimetres reach. */
     ck_assert_int_eq(tl_nmea_origin_set(&o, 0.0, 0.0, 0.0, 0, msg, sizeof msg), TL_OK);
     ck_assert_int_eq(parse_body("GPGGA,100000,4800.000,N,01100.000,E,1,10,0.8,500.0,M,47.0,M,,",
                                 &fix, msg, sizeof msg), TL_OK);
-    ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, TL_NMEA_HEADING_BEST, &p, msg, sizeof msg),
+    ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, TL_NMEA_HEADING_BEST, &p, NULL, msg, sizeof msg),
                      TL_ERR_INPUT);
     ck_assert(strstr(msg, "2147 km") != NULL);
 }
@@ -417,8 +447,10 @@ START_TEST(test_heading)
 END_TEST
 
 /* Golden integers: computed once from this implementation and checked to
- * be plausible by the hand estimates in test_enu; any change in parsing or
- * arithmetic on any machine shows up here. */
+ * be plausible by the hand estimates in test_enu and against Vincenty in
+ * check_nmea_enu.c; any change in parsing or arithmetic on any machine
+ * shows up here. (The ECEF conversion moved the third point by 10 mm from
+ * the old radii-of-curvature one: the old error at 300 m, 52.5 N.) */
 START_TEST(test_determinism)
 {
     static const char *const bodies[] = {
@@ -428,14 +460,20 @@ START_TEST(test_determinism)
         "GNRMC,101010.30,A,5229.98765,N,01323.60001,E,3.21,301.99,150624,,,R",
         "GNGGA,101010.40,5229.98765,N,01323.60001,E,4,14,0.7,33.333,M,39.1,M,1.2,0042",
     };
-    static const int32_t golden[][4] = {
-        {0, 0, 0, 59446},
-        {-64263, 12148, 434, 59446},
-        {162105, -251857, 434, 59446},  /* RMC: altitude kept from the GGA */
-        {162105, -251857, -1234, 59446},
+    static const int32_t golden[][5] = {
+        /* x, y, z mm, heading, where it came from */
+        {0, 0, 0, 59446, TL_NMEA_FROM_HDT},
+        /* 64 m west: the meridians' convergence turns the heading by 0.14 unit */
+        {-64263, 12148, 434, 59445, TL_NMEA_FROM_HDT},
+        /* RMC: a new epoch without altitude (put at the origin's: z is the
+         * 7 mm the plane rises over 300 m); the HDT of two epochs ago expired */
+        {162115, -251855, -7, 26945, TL_NMEA_FROM_COURSE},
+        /* GGA-only epoch: no course, the last one held */
+        {162115, -251855, -1241, 26945, TL_NMEA_FROM_HELD},
     };
     tl_nmea_origin_t o;
     tl_nmea_fix_t fix;
+    tl_nmea_pose_info_t info;
     tl_pose_t p;
     char msg[200] = "";
     size_t i, k = 0;
@@ -446,8 +484,9 @@ START_TEST(test_determinism)
         if (i == 0) {
             continue; /* no heading yet */
         }
-        ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, TL_NMEA_HEADING_BEST, &p, msg, sizeof msg),
-                         TL_OK);
+        ck_assert_int_eq(tl_nmea_to_pose(&o, &fix, TL_NMEA_HEADING_BEST, &p, &info, msg,
+                                         sizeof msg), TL_OK);
+        ck_assert_int_eq((int)info.heading_from, golden[k][4]);
         ck_assert_int_eq(p.x_mm, golden[k][0]);
         ck_assert_int_eq(p.y_mm, golden[k][1]);
         ck_assert_int_eq(p.z_mm, golden[k][2]);
