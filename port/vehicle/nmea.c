@@ -4,7 +4,8 @@
  *
  * A sentence is checked whole before any field is read: '$', length,
  * printable ASCII, the "*HH" checksum, the address. It is then copied (it
- * is at most TL_NMEA_MAX_LEN bytes) and split at the commas. Receivers are
+ * is at most TL_NMEA_MAX_LEN bytes) and split at the commas. Encapsulated
+ * sentences ('!', AIS) are checked the same way and ignored. Receivers are
  * looser than the standard, so any run of CR/LF at the end and blanks
  * before the '$' are allowed (Telit ends lines in CR CR LF; a SiRF capture
  * has a space before one sentence).
@@ -98,11 +99,14 @@ int tl_nmea_parse_ex(const char *line, tl_nmea_fix_t *fix, tl_nmea_result_t *res
     while (len < TL_NMEA_SCAN_MAX && line[len] != '\0') {
         len++;
     }
-    if (len == 0 || line[0] != '$') {
+    if (len == 0 || (line[0] != '$' && line[0] != '!')) {
         tl_msgf(msg, msg_len, "NMEA: sentence does not start with '$'");
         return tl_nmea_reject(res, TL_NMEA_REJ_START, TL_ERR_FORMAT);
     }
     known = tl_nmea_address(line + 1, len - 1, res);
+    if (line[0] == '!' && known == 1) {
+        known = 0; /* '!' starts encapsulated data, never a type read here */
+    }
     if (len < TL_NMEA_SCAN_MAX) {
         while (len > 0 && (line[len - 1] == '\n' || line[len - 1] == '\r')) {
             len--;
@@ -167,6 +171,11 @@ int tl_nmea_parse_ex(const char *line, tl_nmea_fix_t *fix, tl_nmea_result_t *res
                 field[++nf] = buf + i + 1;
             }
         }
+    }
+    if (line[0] == '!') { /* encapsulation (AIS !AIVDM): none is read */
+        tl_msgf(msg, msg_len, "NMEA: encapsulated sentence '%s' ignored", field[0]);
+        res->outcome = TL_NMEA_UNREAD;
+        return TL_NMEA_IGNORED;
     }
     if (field[0][0] == 'P') { /* proprietary: $P + maker + type */
         tl_msgf(msg, msg_len, "NMEA: proprietary sentence '%s' ignored", field[0]);
