@@ -38,6 +38,10 @@ void tl_cell_clear(tl_cell_t *c);
 void tl_map_clear_all(tl_state_t *st);
 /* Move the map under the pose; returns 1 if the whole map was cleared. */
 int tl_map_scroll(tl_state_t *st, const tl_pose_t *pose);
+/* The world frame moved by (kx, ky) map extents (tl_frame_t.recentre_x/y):
+ * the map's world cells follow; no cell moves. 0 if the vehicle's cell
+ * stays within int32, else -1 (and nothing changes). */
+int tl_map_recentre(tl_state_t *st, int32_t kx, int32_t ky);
 
 /* ---- features (tl_features.c) ---- */
 void tl_features_init(tl_state_t *st);

@@ -124,3 +124,18 @@ int tl_map_scroll(tl_state_t *st, const tl_pose_t *pose)
     st->vcell_y = ny;
     return 0;
 }
+
+int tl_map_recentre(tl_state_t *st, int32_t kx, int32_t ky)
+{
+    /* World cell w becomes w - k * N, and (w - k * N) mod N = w mod N: the
+     * torus index of every cell is unchanged, so only the vehicle's world
+     * cell is rewritten. */
+    int64_t nx = (int64_t)st->vcell_x - (int64_t)kx * TL_MAP_SIZE;
+    int64_t ny = (int64_t)st->vcell_y - (int64_t)ky * TL_MAP_SIZE;
+    if (nx > INT32_MAX || nx < -INT32_MAX || ny > INT32_MAX || ny < -INT32_MAX) {
+        return -1;
+    }
+    st->vcell_x = (int32_t)nx;
+    st->vcell_y = (int32_t)ny;
+    return 0;
+}

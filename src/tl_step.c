@@ -5,6 +5,10 @@ TL_STATIC_ASSERT(sizeof(tl_state_t) <= TL_STATE_BUDGET_BYTES, state_within_budge
 TL_STATIC_ASSERT(sizeof(int32_t) == 4 && sizeof(uint64_t) == 8, integer_widths);
 /* Cell counters are uint16: a cell must be able to qualify. */
 TL_STATIC_ASSERT(TL_MAP_SIZE * TL_CELL_MM / 2 < 30000000L, map_fits_int32);
+/* Re-centres of up to twice the pose range, in extents: the vehicle's cell
+ * stays within int32 (|vcell| <= limit / cell, plus limit * 2 / cell). */
+#define TL_RECENTRE_LIMIT ((int32_t)(2 * (int64_t)TL_POSE_LIMIT_MM / TL_MAP_EXTENT_MM))
+TL_STATIC_ASSERT(3 * (TL_POSE_LIMIT_MM / TL_CELL_MM) < 2147483647L, recentre_fits_int32);
 
 int tl_init(tl_state_t *st, const tl_config_t *cfg)
 {
@@ -79,6 +83,11 @@ static int tl_frame_check(const tl_state_t *st, const tl_frame_t *f)
             return TL_ERR_INPUT;
         }
     }
+    /* A re-centre moves the map by at most the pose range each way. */
+    if (f->recentre_x > TL_RECENTRE_LIMIT || f->recentre_x < -TL_RECENTRE_LIMIT ||
+        f->recentre_y > TL_RECENTRE_LIMIT || f->recentre_y < -TL_RECENTRE_LIMIT) {
+        return TL_ERR_INPUT;
+    }
     return TL_OK;
 }
 
@@ -113,6 +122,9 @@ int tl_step(tl_state_t *st, const tl_frame_t *f, tl_output_t *out)
     tl_luma_plane_reset(st, f->image.height);
 
     tl_stage(st, TL_STAGE_SCROLL);
+    if ((f->recentre_x != 0 || f->recentre_y != 0) && st->map_valid) {
+        (void)tl_map_recentre(st, f->recentre_x, f->recentre_y); /* fits: TL_RECENTRE_LIMIT */
+    }
     out->map_cleared = (uint8_t)tl_map_scroll(st, &f->pose);
     tl_stage(st, TL_STAGE_LEARN);
     tl_learn_points(st, f, out);

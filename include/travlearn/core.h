@@ -78,6 +78,8 @@ extern "C" {
 #endif
 
 #define TL_MAP_CELLS ((uint32_t)TL_MAP_SIZE * (uint32_t)TL_MAP_SIZE)
+/* The map's edge in millimetres: re-centres move the world by whole ones. */
+#define TL_MAP_EXTENT_MM ((int32_t)TL_MAP_SIZE * (int32_t)TL_CELL_MM)
 #define TL_MAX_WIN_COLS (TL_MAX_IMAGE_W / TL_MIN_WINDOW)
 #define TL_MAX_WIN_ROWS (TL_MAX_IMAGE_H / TL_MIN_WINDOW)
 #define TL_MAX_WINDOWS (TL_MAX_WIN_COLS * TL_MAX_WIN_ROWS)
@@ -180,7 +182,8 @@ typedef struct {
     uint8_t reserved[2];        /* zero */
 } tl_bump_t;
 
-/* Everything tl_step consumes for one frame. Arrays are read in place. */
+/* Everything tl_step consumes for one frame. Arrays are read in place.
+ * Zero-initialise frames: a field added later is then "nothing new". */
 typedef struct {
     uint64_t t_ns;
     tl_image_t image;
@@ -189,6 +192,14 @@ typedef struct {
     tl_pose_t pose;
     const tl_bump_t *bumps;
     uint32_t n_bumps;
+    /* Re-centre: before this frame the local ENU origin moved by
+     * (recentre_x, recentre_y) whole map extents (TL_MAP_EXTENT_MM) east and
+     * north, so every world coordinate of earlier frames is that much less
+     * now (this frame's pose and points are already in the new frame). The
+     * map moves with it: each cell keeps its torus slot and its content.
+     * 0, 0 (the usual case) for none. A GPS port layer re-centres to keep
+     * its conversion accurate (see nmea.h). */
+    int32_t recentre_x, recentre_y;
 } tl_frame_t;
 
 /* ------------------------------------------------------------------------ */
