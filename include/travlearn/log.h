@@ -40,7 +40,9 @@
 extern "C" {
 #endif
 
-#define TL_LOG_FORMAT_VERSION 1
+/* 2: FrameInput ends with the frame's re-centre (recentre_x/y). Version 1
+ * logs (no re-centre) are still read. */
+#define TL_LOG_FORMAT_VERSION 2
 
 
 

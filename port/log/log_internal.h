@@ -100,6 +100,9 @@ typedef struct {
     size_t points_cap;
     tl_bump_t *bumps;
     size_t bumps_cap;
+    /* The log's format version, if older than TL_LOG_FORMAT_VERSION (0:
+     * the current one): version 1 FrameInputs end after the bumps. */
+    int format_version;
 } tl_frame_store_t;
 void tl_frame_store_free(tl_frame_store_t *s);
 

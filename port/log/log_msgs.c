@@ -103,6 +103,8 @@ int tl_msg_encode_frame_input(tl_cdr_writer_t *w, const tl_frame_t *f)
         tl_cdr_put_u8(w, f->bumps[i].side);
         tl_cdr_put_raw(w, f->bumps[i].reserved, sizeof f->bumps[i].reserved);
     }
+    tl_cdr_put_i32(w, f->recentre_x);
+    tl_cdr_put_i32(w, f->recentre_y);
     return tl_cdr_writer_status(w);
 }
 
@@ -433,6 +435,12 @@ int tl_msg_decode_frame_input(const uint8_t *data, size_t len, tl_frame_store_t 
         return cdr_fail(&r, what, "bumps", msg, msg_len);
     out->bumps = store->bumps;
     out->n_bumps = n;
+    if (store->format_version != 1) { /* version 1 has no re-centre */
+        out->recentre_x = tl_cdr_get_i32(&r);
+        out->recentre_y = tl_cdr_get_i32(&r);
+        if (r.err)
+            return cdr_fail(&r, what, "recentre", msg, msg_len);
+    }
     /* Trailing bytes (CDR padding, or fields a later format appends) are
      * ignored like MCAP ignores extra record bytes. */
     return TL_OK;

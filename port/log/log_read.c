@@ -286,10 +286,11 @@ static int take_meta(tl_log_reader_t *r, const tl_mcap_metadata_t *m, uint64_t o
     if (!ver || parse_i64(ver, &x) != 0)
         return set_msg(r, TL_ERR_FORMAT, "the log metadata has no valid '%s'",
                        TL_META_KEY_FORMAT_VERSION);
-    if (x != TL_LOG_FORMAT_VERSION)
+    if (x < 1 || x > TL_LOG_FORMAT_VERSION)
         return set_msg(r, TL_ERR_UNSUPPORTED,
-                       "log format version %s, this build reads version %d", ver,
+                       "log format version %s, this build reads versions 1 to %d", ver,
                        TL_LOG_FORMAT_VERSION);
+    r->store.format_version = x < TL_LOG_FORMAT_VERSION ? (int)x : 0;
 
     /* The config: every field must be there, nothing else may be. */
     memset(&r->cfg, 0, sizeof r->cfg);

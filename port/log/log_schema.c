@@ -38,7 +38,13 @@ static const char def_travlearn_frame_input[] =
     "\n"
     "FramePoint[] points         # range points, in the order tl_step saw them\n"
     "FramePose pose              # vehicle pose\n"
-    "FrameBump[] bumps           # bumper events of this frame\n";
+    "FrameBump[] bumps           # bumper events of this frame\n"
+    "\n"
+    "# Re-centre (log format 2 on): before this frame the local ENU origin\n"
+    "# moved by this many map extents (TL_MAP_SIZE * TL_CELL_MM mm) east and\n"
+    "# north; the pose and points are in the new frame. 0, 0 for none.\n"
+    "int32 recentre_x\n"
+    "int32 recentre_y\n";
 
 static const char def_travlearn_frame_point[] =
     "# tl_point_t: a range point in local ENU millimetres and its pixel.\n"

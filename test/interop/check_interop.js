@@ -96,7 +96,7 @@ async function checkInput(dir, expect) {
     const md = meta[0].metadata;
     check(md.get("config.image_width") === String(frames[0].width), "metadata config.image_width");
     check(md.get("TL_MAP_SIZE") === String(expect.map_size), "metadata TL_MAP_SIZE");
-    check(md.get("log_format_version") === "1", "metadata log_format_version");
+    check(md.get("log_format_version") === "2", "metadata log_format_version");
   }
   for (const topic of ["/travlearn/frame_input", "/camera/image", "/stereo/points", "/vehicle/pose"])
     check((byTopic[topic] || []).length === frames.length, `${topic}: ${(byTopic[topic] || []).length} messages`);
