@@ -13,7 +13,7 @@ static void usage(FILE *out)
             "usage: travlearn import --folder DIR --camera-info FILE.yaml --depth-scale S\n"
             "                        [--mount height=H,pitch=P,roll=R[,forward=F,left=L]\n"
             "                         | --transform 'x y z qx qy qz qw']\n"
-            "                        [--poses POSES.csv] [--candump BUMPER.log]\n"
+            "                        [--poses POSES.csv | --nmea GPS.nmea] [--candump BUMPER.log]\n"
             "                        [--bumper-layout SPEC] [--fps F] [--t0 S] --out LOG.mcap\n"
             "       travlearn import --bag BAG.mcap [--color-topic T] [--depth-topic T]\n"
             "                        [--info-topic T] [--pose-topic T] [--can-topic T]\n"
@@ -39,6 +39,11 @@ static void usage(FILE *out)
             "  --poses FILE       CSV t,x,y,z,yaw (s, m ENU, rad REP-103); without it the\n"
             "                     vehicle is stationary (warning)\n"
             "  --pose-interp M    linear (default) or nearest\n"
+            "  --nmea FILE        poses from an NMEA 0183 GPS/INS log instead (GGA, RMC, GLL,\n"
+            "                     GNS, VTG, HDT, ZDA): fixes interpolated to each frame's time\n"
+            "                     (UTC, the frames' clock), ENU around the first frame, heading\n"
+            "                     from HDT else the course (held while stationary); what became\n"
+            "                     of each line is counted and printed\n"
             "  --candump FILE     candump -l log of bumper CAN frames\n"
             "  --bumper-layout S  changes to the default bumper frame layout, e.g.\n"
             "                     id=0x350,dlc=2,phys_left=1.0 (see port/IMPORT.md)\n"
@@ -68,6 +73,7 @@ int tl_cmd_import(int argc, char **argv)
     tl_import_result_t res;
     tl_mount_t mount;
     const char *folder = NULL, *bag = NULL, *camera_info = NULL, *poses = NULL, *candump = NULL;
+    const char *nmea = NULL;
     const char *mount_spec = NULL, *transform_spec = NULL;
     const char *color_topic = NULL, *depth_topic = NULL, *info_topic = NULL, *pose_topic = NULL;
     const char *can_topic = NULL;
@@ -109,6 +115,8 @@ int tl_cmd_import(int argc, char **argv)
             transform_spec = val;
         } else if (strcmp(a, "--poses") == 0) {
             poses = val;
+        } else if (strcmp(a, "--nmea") == 0) {
+            nmea = val;
         } else if (strcmp(a, "--candump") == 0) {
             candump = val;
         } else if (strcmp(a, "--bumper-layout") == 0) {
@@ -174,6 +182,10 @@ int tl_cmd_import(int argc, char **argv)
         fprintf(stderr, "travlearn import: --out LOG.mcap is required\n");
         return TL_EXIT_USAGE;
     }
+    if (poses != NULL && nmea != NULL) {
+        fprintf(stderr, "travlearn import: give --poses or --nmea, not both\n");
+        return TL_EXIT_USAGE;
+    }
     if (mount_spec != NULL && transform_spec != NULL) {
         fprintf(stderr, "travlearn import: give --mount or --transform, not both\n");
         return TL_EXIT_USAGE;
@@ -205,13 +217,16 @@ int tl_cmd_import(int argc, char **argv)
         fo.camera_info = camera_info;
         fo.depth_scale = depth_scale;
         fo.poses_csv = poses;
+        fo.nmea = nmea;
         fo.candump = candump;
         fo.fps = fps;
         fo.t0 = t0;
         rc = tl_import_folder(&fo, &res, msg, sizeof msg);
     } else {
-        if (camera_info || poses || candump || depth_scale != 0.0 || fps != 0.0 || t0 != 0.0) {
-            fprintf(stderr, "travlearn import: --camera-info, --depth-scale, --poses, --candump, "
+        if (camera_info || poses || nmea || candump || depth_scale != 0.0 || fps != 0.0 ||
+            t0 != 0.0) {
+            fprintf(stderr, "travlearn import: --camera-info, --depth-scale, --poses, --nmea, "
+                    "--candump, "
                     "--fps and --t0 are for --folder (a bag carries them as topics)\n");
             return TL_EXIT_USAGE;
         }
@@ -239,5 +254,11 @@ int tl_cmd_import(int argc, char **argv)
            (unsigned)res.cfg.image_height, (unsigned long long)res.points,
            (unsigned long long)res.points_ground, (unsigned long long)res.points_obstacle,
            (unsigned)res.can_frames, (unsigned)res.bumps, (unsigned)res.warnings);
+    if (res.has_nmea) {
+        char counts[1024];
+        printf("import: NMEA %s: %s; %u fixes, %u frames held their heading, %u re-centres\n",
+               nmea, tl_nmea_counts_format(&res.nmea, counts, sizeof counts),
+               (unsigned)res.nmea_fixes, (unsigned)res.nmea_held, (unsigned)res.nmea_recentres);
+    }
     return TL_EXIT_OK;
 }

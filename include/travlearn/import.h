@@ -24,6 +24,7 @@
 #include "travlearn/core.h"
 #include "travlearn/log.h"
 #include "travlearn/port.h"
+#include "travlearn/nmea.h"    /* GPS/INS poses */
 #include "travlearn/vehicle.h" /* pose tracks, CAN */
 
 #ifdef __cplusplus
@@ -178,6 +179,8 @@ typedef struct {
     const char *camera_info;    /* YAML path */
     double depth_scale;         /* units per metre */
     const char *poses_csv;      /* NULL: stationary (warning) */
+    const char *nmea;           /* NMEA 0183 log for the poses instead of poses_csv: the
+                                   fixes' UTC times on the frames' clock (see docs/import.md) */
     const char *candump;        /* NULL: no bumper events */
     double fps;                 /* frame rate when names are not times (0: 10) */
     double t0;                  /* time of the first frame then, seconds */
@@ -197,6 +200,12 @@ typedef struct {
     uint32_t warnings;
     uint32_t can_frames, bumps;
     int fitted;                 /* the mounting came from tl_ground_fit */
+    int has_nmea;               /* poses came from an NMEA log: */
+    tl_nmea_counts_t nmea;      /*   what became of its lines */
+    uint32_t nmea_fixes;        /*   dated fixes with a position */
+    uint32_t nmea_held;         /*   frames whose heading was held (none in the fix) */
+    uint32_t nmea_recentres;    /*   re-centres of the ENU origin (in the frames' FrameInput) */
+    uint32_t nmea_far;          /*   frames more than 1 s from the nearest fix */
     tl_ground_fit_t fit;
     tl_config_t cfg;            /* as written to the log */
 } tl_import_result_t;
@@ -217,6 +226,7 @@ typedef struct {
     tl_import_result_t *res;
     FILE *info;
     uint64_t last_t_ns;
+    int32_t recentre_x, recentre_y; /* the next frame's re-centre (then cleared) */
 } tl_import_sink_t;
 
 /* Check cfg (error naming the field), open the log at c->out_path. */

@@ -229,6 +229,17 @@ typedef struct {
  * be NULL). TL_ERR_IO / TL_ERR_NOMEM with msg; bad lines are only counted. */
 int tl_nmea_track_read(const char *path, tl_nmea_track_t *trk, tl_nmea_counts_t *c, char *msg,
                        size_t msg_len);
+/* Fixes farther apart than this are not interpolated between (a gap or a
+ * splice in the log): the nearer one is taken. */
+#define TL_NMEA_INTERP_MAX_NS 5000000000ull
+/* The fix at t_ns: position (and altitude, speed, heading and course where
+ * both have them; a heading or course only one has comes from the nearer
+ * fix) interpolated linearly between the fixes around t, headings along the
+ * shorter arc; before the first or after the last fix, that fix. *gap_ns
+ * (may be NULL) gets the time to the nearest fix. TL_ERR_INPUT if the track
+ * is empty. */
+int tl_nmea_track_at(const tl_nmea_track_t *trk, uint64_t t_ns, tl_nmea_fix_t *out,
+                     uint64_t *gap_ns);
 void tl_nmea_track_free(tl_nmea_track_t *trk);
 
 /* ---- poses (nmea_enu.c) ------------------------------------------------ */

@@ -148,6 +148,8 @@ int tl_import_sink_frame(tl_import_sink_t *s, uint64_t t_ns, const tl_image_t *i
     f.points = s->pts;
     f.n_points = n;
     f.pose = *pose;
+    f.recentre_x = s->recentre_x;
+    f.recentre_y = s->recentre_y;
     f.bumps = bumps;
     f.n_bumps = n_bumps;
     rc = tl_log_write_frame(s->w, &f, can, n_can, NULL);
@@ -156,6 +158,8 @@ int tl_import_sink_frame(tl_import_sink_t *s, uint64_t t_ns, const tl_image_t *i
         return rc;
     }
     s->last_t_ns = t_ns;
+    s->recentre_x = 0;
+    s->recentre_y = 0;
     if (s->res != NULL) {
         s->res->frames++;
         s->res->points += n;

@@ -9,7 +9,9 @@
  * needs the depth image of the same stem. When every stem is a decimal time
  * in seconds with a fractional part ("1436509052.249713"), those are the
  * frame times; otherwise frame i is at t0 + i / fps. Pose and candump times
- * must be on the same clock.
+ * must be on the same clock. Poses come from a pose CSV or an NMEA log
+ * (GPS/INS: fixes interpolated to each frame's time, then ENU around the
+ * first frame's position, re-centred as nmea.h says).
  */
 #define _POSIX_C_SOURCE 200809L /* opendir, stat */
 
@@ -201,6 +203,91 @@ static void tl_capacity_hint(int rc, char *msg, size_t msg_len)
     }
 }
 
+/* Read the NMEA log, say what became of its lines, and put the origin at
+ * the fix of the first frame's time. Frames before the first heading hold
+ * the first one there is (east if none). */
+static int tl_folder_nmea_open(const char *path, uint64_t t0_ns, tl_nmea_track_t *trk,
+                               tl_nmea_origin_t *origin, FILE *info, tl_import_result_t *res,
+                               char *msg, size_t msg_len)
+{
+    char counts[1024];
+    tl_nmea_fix_t fix;
+    size_t i;
+    int rc = tl_nmea_track_read(path, trk, &res->nmea, msg, msg_len);
+    if (rc != TL_OK) {
+        return rc;
+    }
+    res->has_nmea = 1;
+    res->nmea_fixes = (uint32_t)trk->n;
+    if (info != NULL) {
+        fprintf(info, "import: NMEA %s: %s\n", path,
+                tl_nmea_counts_format(&res->nmea, counts, sizeof counts));
+        fprintf(info, "import: NMEA %s: %u epochs, %lu dated fixes with a position (%u "
+                "without a date yet left out)\n", path, (unsigned)trk->epochs,
+                (unsigned long)trk->n, (unsigned)trk->undated);
+    }
+    if (trk->n == 0) {
+        tl_msgf(msg, msg_len, "%s: no NMEA fix with a position, a time and a date (%s)", path,
+                tl_nmea_counts_format(&res->nmea, counts, sizeof counts));
+        return TL_ERR_INPUT;
+    }
+    for (i = 0; i < trk->n && !(trk->fix[i].valid & (TL_NMEA_HEADING | TL_NMEA_COURSE)); i++) {
+    }
+    origin->has_heading = 1;
+    if (i < trk->n) {
+        origin->last_heading_deg = (trk->fix[i].valid & TL_NMEA_HEADING)
+                                       ? trk->fix[i].heading_deg : trk->fix[i].course_deg;
+    } else {
+        origin->last_heading_deg = 90.0;
+        tl_import_warn(info, res, "%s: no fix has a heading (HDT) or a course: the vehicle is "
+                       "taken as facing east", path);
+    }
+    (void)tl_nmea_track_at(trk, t0_ns, &fix, NULL);
+    return tl_nmea_origin_set(origin, fix.lat_deg, fix.lon_deg, fix.alt_m,
+                              (fix.valid & TL_NMEA_ALT) != 0, msg, msg_len);
+}
+
+/* The pose of a frame from the NMEA track; its re-centre goes to the sink. */
+static int tl_folder_nmea_pose(const tl_nmea_track_t *trk, tl_nmea_origin_t *origin,
+                               uint64_t t_ns, tl_pose_t *pose, tl_import_sink_t *sink,
+                               tl_import_result_t *res, const char *frame, char *msg,
+                               size_t msg_len)
+{
+    tl_nmea_fix_t fix;
+    tl_nmea_pose_info_t pi;
+    uint64_t gap = 0;
+    char why[256];
+    int rc;
+    (void)tl_nmea_track_at(trk, t_ns, &fix, &gap);
+    if (gap > TL_POSE_GAP_WARN_NS) {
+        if (res->nmea_far == 0) {
+            tl_import_warn(sink->info, res, "%s: the nearest NMEA fix is %.3f s away (fixes cover "
+                           "%.3f..%.3f s UTC: are the clocks the same?)", frame,
+                           (double)gap / 1e9, (double)trk->t_ns[0] / 1e9,
+                           (double)trk->t_ns[trk->n - 1] / 1e9);
+        } else {
+            res->warnings++;
+        }
+        res->nmea_far++;
+    }
+    rc = tl_nmea_to_pose(origin, &fix, TL_NMEA_HEADING_BEST, pose, &pi, why, sizeof why);
+    if (rc != TL_OK) {
+        tl_msgf(msg, msg_len, "%s: %s", frame, why);
+        return rc;
+    }
+    res->nmea_held += pi.heading_from == TL_NMEA_FROM_HELD;
+    if (pi.recentre_x != 0 || pi.recentre_y != 0) {
+        res->nmea_recentres++;
+        sink->recentre_x = pi.recentre_x;
+        sink->recentre_y = pi.recentre_y;
+        if (sink->info != NULL) {
+            fprintf(sink->info, "import: %s is %.0f m from the ENU origin: re-centred by (%d, %d) "
+                    "map extents\n", frame, pi.dist_m, (int)pi.recentre_x, (int)pi.recentre_y);
+        }
+    }
+    return TL_OK;
+}
+
 int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, char *msg,
                      size_t msg_len)
 {
@@ -225,6 +312,8 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
     tl_bump_t *bumps = NULL;
     size_t bumps_cap = 0;
     uint32_t can_ignored = 0, pose_far = 0;
+    tl_nmea_track_t ntrk;
+    tl_nmea_origin_t norigin;
 
     if (msg != NULL && msg_len > 0) {
         msg[0] = '\0';
@@ -241,6 +330,8 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
     memset(&colors, 0, sizeof colors);
     memset(&depths, 0, sizeof depths);
     memset(&track, 0, sizeof track);
+    memset(&ntrk, 0, sizeof ntrk);
+    tl_nmea_origin_clear(&norigin);
     memset(&can, 0, sizeof can);
     memset(&bstate, 0, sizeof bstate);
 
@@ -421,8 +512,18 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
     }
 
     /* Poses. */
+    if (o->poses_csv != NULL && o->nmea != NULL) {
+        tl_msgf(msg, msg_len, "poses come from a CSV or an NMEA log, not both");
+        rc = TL_ERR_INPUT;
+        goto done;
+    }
     if (o->poses_csv != NULL) {
         rc = tl_pose_csv_read(o->poses_csv, &track, msg, msg_len);
+        if (rc != TL_OK) {
+            goto done;
+        }
+    } else if (o->nmea != NULL) {
+        rc = tl_folder_nmea_open(o->nmea, fr[0].t_ns, &ntrk, &norigin, info, res, msg, msg_len);
         if (rc != TL_OK) {
             goto done;
         }
@@ -517,8 +618,13 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
 
     /* The log. */
     {
-        char source[TL_PATH_MAX + 32];
-        snprintf(source, sizeof source, "import folder %s", o->dir);
+        char source[2 * TL_PATH_MAX + 96];
+        if (o->nmea != NULL) {
+            snprintf(source, sizeof source, "import folder %s, poses from NMEA %s around %.9f "
+                     "%.9f", o->dir, o->nmea, norigin.lat0_deg, norigin.lon0_deg);
+        } else {
+            snprintf(source, sizeof source, "import folder %s", o->dir);
+        }
         rc = tl_import_sink_open(&sink, &o->c, &cfg, source, res, msg, msg_len);
         if (rc != TL_OK) {
             goto done;
@@ -575,6 +681,9 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
                     }
                     pose_far++;
                 }
+            } else if (o->nmea != NULL) {
+                rc = tl_folder_nmea_pose(&ntrk, &norigin, fr[i].t_ns, &pose, &sink, res, path,
+                                         msg, msg_len);
             }
             for (k = fr[i].can_lo; k < fr[i].can_hi && rc == TL_OK; k++) {
                 char why[256];
@@ -619,6 +728,10 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
     if (can_ignored > TL_CAN_WARN_SHOWN && info != NULL) {
         fprintf(info, "warning: ... %u CAN frames ignored in all\n", (unsigned)can_ignored);
     }
+    if (res->nmea_far > 1 && info != NULL) {
+        fprintf(info, "warning: ... %u frames more than 1 s from the nearest NMEA fix\n",
+                (unsigned)res->nmea_far);
+    }
     if (pose_far > 1 && info != NULL) {
         fprintf(info, "warning: ... %u frames more than 1 s from the nearest pose\n",
                 (unsigned)pose_far);
@@ -637,6 +750,7 @@ done:
     tl_names_free(&colors);
     tl_names_free(&depths);
     tl_pose_track_free(&track);
+    tl_nmea_track_free(&ntrk);
     tl_can_log_free(&can);
     return rc;
 }

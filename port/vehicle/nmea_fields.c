@@ -261,18 +261,19 @@ static int tl_nmea_angle(const char *val, const char *hemi, int is_lat, double *
 static int tl_nmea_latlon(char **f, const char *type, tl_nmea_fix_t *fix, tl_nmea_ctx_t *ctx)
 {
     double lat = 0, lon = 0;
+    uint32_t before = ctx->dropped;
     int has_lat = tl_nmea_angle(f[0], f[1], 1, &lat, ctx);
     int has_lon = tl_nmea_angle(f[2], f[3], 0, &lon, ctx);
-    if (has_lat != has_lon) {
+    if (has_lat != has_lon && ctx->dropped == before) { /* one was dropped: said so */
         tl_nmea_drop(ctx, "%s: %s is given without %s (position dropped)", type,
                      has_lat ? "latitude" : "longitude", has_lat ? "longitude" : "latitude");
         return 0;
     }
-    if (has_lat) {
+    if (has_lat && has_lon) {
         fix->lat_deg = lat;
         fix->lon_deg = lon;
     }
-    return has_lat;
+    return has_lat && has_lon;
 }
 
 static void tl_nmea_flag(tl_nmea_fix_t *fix, uint32_t bit, int present)

@@ -310,3 +310,91 @@ int tl_nmea_track_read(const char *path, tl_nmea_track_t *trk, tl_nmea_counts_t 
     }
     return rc;
 }
+
+/* a + w (b - a) for angles in degrees [0, 360), along the shorter arc. */
+static double tl_nmea_lerp_deg(double a, double b, double w)
+{
+    double d = b - a, r;
+    if (d > 180.0) {
+        d -= 360.0;
+    } else if (d < -180.0) {
+        d += 360.0;
+    }
+    r = a + w * d;
+    if (r < 0.0) {
+        r += 360.0;
+    } else if (r >= 360.0) {
+        r -= 360.0;
+    }
+    return r;
+}
+
+int tl_nmea_track_at(const tl_nmea_track_t *trk, uint64_t t_ns, tl_nmea_fix_t *out,
+                     uint64_t *gap_ns)
+{
+    const tl_nmea_fix_t *a, *b, *near;
+    size_t lo = 0, hi;
+    uint64_t ta, tb, gap;
+    double w, d;
+    if (trk == NULL || out == NULL || trk->n == 0) {
+        return TL_ERR_INPUT;
+    }
+    hi = trk->n;
+    while (lo < hi) { /* the first fix after t */
+        size_t mid = lo + (hi - lo) / 2;
+        if (trk->t_ns[mid] <= t_ns) {
+            lo = mid + 1;
+        } else {
+            hi = mid;
+        }
+    }
+    if (lo == 0 || lo == trk->n) {
+        size_t i = lo == 0 ? 0 : trk->n - 1;
+        *out = trk->fix[i];
+        gap = trk->t_ns[i] > t_ns ? trk->t_ns[i] - t_ns : t_ns - trk->t_ns[i];
+        if (gap_ns != NULL) {
+            *gap_ns = gap;
+        }
+        return TL_OK;
+    }
+    a = &trk->fix[lo - 1];
+    b = &trk->fix[lo];
+    ta = trk->t_ns[lo - 1];
+    tb = trk->t_ns[lo];
+    near = t_ns - ta <= tb - t_ns ? a : b;
+    gap = t_ns - ta <= tb - t_ns ? t_ns - ta : tb - t_ns;
+    if (gap_ns != NULL) {
+        *gap_ns = gap;
+    }
+    *out = *near;
+    if (tb - ta > TL_NMEA_INTERP_MAX_NS) {
+        return TL_OK;
+    }
+    w = (double)(t_ns - ta) / (double)(tb - ta);
+    out->lat_deg = a->lat_deg + w * (b->lat_deg - a->lat_deg);
+    d = b->lon_deg - a->lon_deg; /* across the antimeridian the short way */
+    if (d > 180.0) {
+        d -= 360.0;
+    } else if (d < -180.0) {
+        d += 360.0;
+    }
+    out->lon_deg = a->lon_deg + w * d;
+    if (out->lon_deg > 180.0) {
+        out->lon_deg -= 360.0;
+    } else if (out->lon_deg < -180.0) {
+        out->lon_deg += 360.0;
+    }
+    if ((a->valid & b->valid & TL_NMEA_ALT) != 0) {
+        out->alt_m = a->alt_m + w * (b->alt_m - a->alt_m);
+    }
+    if ((a->valid & b->valid & TL_NMEA_SPEED) != 0) {
+        out->speed_mps = a->speed_mps + w * (b->speed_mps - a->speed_mps);
+    }
+    if ((a->valid & b->valid & TL_NMEA_HEADING) != 0) {
+        out->heading_deg = tl_nmea_lerp_deg(a->heading_deg, b->heading_deg, w);
+    }
+    if ((a->valid & b->valid & TL_NMEA_COURSE) != 0) {
+        out->course_deg = tl_nmea_lerp_deg(a->course_deg, b->course_deg, w);
+    }
+    return TL_OK;
+}
