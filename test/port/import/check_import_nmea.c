@@ -19,6 +19,7 @@
 #include "travlearn/image.h"
 #include "travlearn/import.h"
 #include "travlearn/log.h"
+#include "tl_check.h"
 #include "tl_check_tmp.h"
 
 #define W 32
@@ -100,31 +101,43 @@ static void write_folder(const char *dir)
     write_text(p, nmea_log);
 }
 
+/* A scratch folder with the frames, the camera and the NMEA log, and the
+ * options that import it. */
+typedef struct {
+    char dir[256], yaml[300], nmea[300], out[300];
+    tl_mount_t m;
+} tl_fixture_t;
+
+static void folder_opts(tl_fixture_t *f, tl_import_folder_opts_t *o)
+{
+    tl_tmpdir_make(f->dir, sizeof f->dir, "tl_import_nmea");
+    write_folder(f->dir);
+    snprintf(f->yaml, sizeof f->yaml, "%s/camera.yaml", f->dir);
+    snprintf(f->nmea, sizeof f->nmea, "%s/gps.nmea", f->dir);
+    snprintf(f->out, sizeof f->out, "%s/out.mcap", f->dir);
+    memset(&f->m, 0, sizeof f->m);
+    f->m.height_mm = 1000;
+    memset(o, 0, sizeof *o);
+    tl_import_common_default(&o->c);
+    o->c.out_path = f->out;
+    o->c.mount = &f->m;
+    o->dir = f->dir;
+    o->camera_info = f->yaml;
+    o->depth_scale = 1000.0;
+    o->nmea = f->nmea;
+}
+
 START_TEST(test_folder_nmea_poses)
 {
-    char dir[256], yaml[300], nmea[300], out[300], msg[1024];
+    char msg[1024];
+    tl_fixture_t f;
     tl_import_folder_opts_t o;
     tl_import_result_t res;
-    tl_mount_t m;
     tl_log_reader_t *r = NULL;
     tl_log_frame_t lf;
     tl_nmea_origin_t origin;
     double at15[3], at2[3];
-    tl_tmpdir_make(dir, sizeof dir, "tl_import_nmea");
-    write_folder(dir);
-    snprintf(yaml, sizeof yaml, "%s/camera.yaml", dir);
-    snprintf(nmea, sizeof nmea, "%s/gps.nmea", dir);
-    snprintf(out, sizeof out, "%s/out.mcap", dir);
-    memset(&m, 0, sizeof m);
-    m.height_mm = 1000;
-    memset(&o, 0, sizeof o);
-    tl_import_common_default(&o.c);
-    o.c.out_path = out;
-    o.c.mount = &m;
-    o.dir = dir;
-    o.camera_info = yaml;
-    o.depth_scale = 1000.0;
-    o.nmea = nmea;
+    folder_opts(&f, &o);
     ck_assert_msg(tl_import_folder(&o, &res, msg, sizeof msg) == TL_OK, "%s", msg);
     ck_assert_uint_eq(res.frames, 4);
     /* Where the fixes are: 0.0049331 minutes of longitude a second. */
@@ -145,7 +158,7 @@ START_TEST(test_folder_nmea_poses)
     ck_assert_uint_eq(res.nmea_held, 1);
     ck_assert_uint_eq(res.nmea_recentres, 1);
 
-    ck_assert_int_eq(tl_log_reader_open(&r, out, NULL), TL_OK);
+    ck_assert_int_eq(tl_log_reader_open(&r, f.out, NULL), TL_OK);
     ck_assert_ptr_nonnull(strstr(tl_log_meta_get(r, "source"), "poses from NMEA"));
     /* Frame 0: the origin, facing east. */
     ck_assert_int_eq(tl_log_read_frame(r, &lf), 1);
@@ -179,55 +192,26 @@ START_TEST(test_folder_nmea_poses)
     tl_log_reader_close(r);
 
     /* Both pose sources at once is refused. */
-    o.poses_csv = nmea;
+    o.poses_csv = f.nmea;
     ck_assert_int_eq(tl_import_folder(&o, NULL, msg, sizeof msg), TL_ERR_INPUT);
     ck_assert_ptr_nonnull(strstr(msg, "not both"));
-    tl_tmpdir_remove(dir);
+    tl_tmpdir_remove(f.dir);
 }
 END_TEST
 
 /* A log without one usable fix says what it held. */
 START_TEST(test_folder_nmea_no_fix)
 {
-    char dir[256], yaml[300], nmea[300], out[300], msg[1024];
+    char msg[1024];
+    tl_fixture_t f;
     tl_import_folder_opts_t o;
-    tl_mount_t m;
-    tl_tmpdir_make(dir, sizeof dir, "tl_import_nmea");
-    write_folder(dir);
-    snprintf(yaml, sizeof yaml, "%s/camera.yaml", dir);
-    snprintf(nmea, sizeof nmea, "%s/gps.nmea", dir);
-    snprintf(out, sizeof out, "%s/out.mcap", dir);
-    write_text(nmea, "$GPRMC,,V,,,,,,,,,,N*53\n$GPGGA,,,,,,0,00,99.99,,,,,,*48\nnot nmea\n");
-    memset(&m, 0, sizeof m);
-    m.height_mm = 1000;
-    memset(&o, 0, sizeof o);
-    tl_import_common_default(&o.c);
-    o.c.out_path = out;
-    o.c.mount = &m;
-    o.dir = dir;
-    o.camera_info = yaml;
-    o.depth_scale = 1000.0;
-    o.nmea = nmea;
+    folder_opts(&f, &o);
+    write_text(f.nmea, "$GPRMC,,V,,,,,,,,,,N*53\n$GPGGA,,,,,,0,00,99.99,,,,,,*48\nnot nmea\n");
     ck_assert_int_eq(tl_import_folder(&o, NULL, msg, sizeof msg), TL_ERR_INPUT);
     ck_assert_msg(strstr(msg, "no NMEA fix") != NULL && strstr(msg, "3 lines") != NULL &&
                   strstr(msg, "no '$' 1") != NULL, "%s", msg);
-    tl_tmpdir_remove(dir);
+    tl_tmpdir_remove(f.dir);
 }
 END_TEST
 
-int main(void)
-{
-    Suite *s = suite_create("import_nmea");
-    TCase *tc = tcase_create("folder");
-    SRunner *sr;
-    int failed;
-    tcase_set_timeout(tc, 120);
-    tcase_add_test(tc, test_folder_nmea_poses);
-    tcase_add_test(tc, test_folder_nmea_no_fix);
-    suite_add_tcase(s, tc);
-    sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
-}
+TL_SUITE("import_nmea", test_folder_nmea_poses, test_folder_nmea_no_fix)

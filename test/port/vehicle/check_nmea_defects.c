@@ -14,20 +14,8 @@
 #include <string.h>
 
 #include "travlearn/nmea.h"
+#include "nmea_sentence.h"
 #include "tl_check.h"
-
-/* "$" body "*HH" with the checksum computed here, plus a tail. */
-static const char *sentence(const char *body, const char *tail)
-{
-    static char buf[512];
-    unsigned sum = 0;
-    const char *p;
-    for (p = body; *p != '\0'; p++) {
-        sum ^= (unsigned char)*p;
-    }
-    snprintf(buf, sizeof buf, "$%s*%02X%s", body, sum, tail);
-    return buf;
-}
 
 static int feed(tl_nmea_fix_t *fix, const char *line)
 {

@@ -16,10 +16,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "travlearn/nmea.h"
 #include "tl_check.h"
+#include "tl_check_shared.h"
 
 static char g_dir[1024];
 
@@ -49,37 +49,6 @@ static const tl_known_t known[] = {
      "the first fix epoch: gpsd sends no time until the second"},
     {NULL, NULL, NULL, NULL},
 };
-
-static int is_dir(const char *p)
-{
-    struct stat sb;
-    return stat(p, &sb) == 0 && S_ISDIR(sb.st_mode);
-}
-
-static int find_captures(void)
-{
-    const char *env = getenv("TL_SHARED_DIR");
-    char here[900];
-    char *slash;
-    if (env != NULL && env[0] != '\0') {
-        snprintf(g_dir, sizeof g_dir, "%.900s/nmea", env);
-        if (is_dir(g_dir)) {
-            return 1;
-        }
-    }
-    /* __FILE__ is <repo>/test/port/vehicle/check_nmea_reference.c. */
-    snprintf(here, sizeof here, "%.880s", __FILE__);
-    slash = strrchr(here, '/');
-    if (slash != NULL) {
-        *slash = '\0';
-        snprintf(g_dir, sizeof g_dir, "%.900s/../../../../shared/nmea", here);
-        if (is_dir(g_dir)) {
-            return 1;
-        }
-    }
-    snprintf(g_dir, sizeof g_dir, "../shared/nmea");
-    return is_dir(g_dir);
-}
 
 /* ---- gpsd's TPV records ------------------------------------------------ */
 
@@ -237,6 +206,28 @@ static void differ(tl_score_t *sc, const char *capture, const char *time, const 
     sc->failures++;
 }
 
+/* One field: present on both sides or neither, and then within half of
+ * gpsd's last printed digit. */
+static void field(tl_score_t *sc, const char *capture, const char *time, const char *what,
+                  int ours, double ov, int theirs, double tv, double half_digit, int *compared,
+                  double *max_err)
+{
+    char d[200];
+    if (ours != theirs) {
+        snprintf(d, sizeof d, "gpsd %s, ours %s", theirs ? "has one" : "none",
+                 ours ? "has one" : "none");
+        differ(sc, capture, time, what, d);
+    } else if (ours) {
+        double e = fabs(ov - tv);
+        (*compared)++;
+        *max_err = e > *max_err ? e : *max_err;
+        if (e > half_digit + 1e-9) {
+            snprintf(d, sizeof d, "%.6f vs gpsd %.6f", ov, tv);
+            differ(sc, capture, time, what, d);
+        }
+    }
+}
+
 static void compare(const char *capture, const tl_tpv_t *t, const tl_nmea_fix_t *f,
                     tl_score_t *sc)
 {
@@ -258,45 +249,12 @@ static void compare(const char *capture, const tl_tpv_t *t, const tl_nmea_fix_t 
             differ(sc, capture, t->time, "position", d);
         }
     }
-    if (((f->valid & TL_NMEA_ALT) != 0) != t->has_alt) {
-        snprintf(d, sizeof d, "gpsd %s, ours %s", t->has_alt ? "has one" : "none",
-                 (f->valid & TL_NMEA_ALT) ? "has one" : "none");
-        differ(sc, capture, t->time, "alt", d);
-    } else if (t->has_alt) {
-        double e = fabs(f->alt_m - t->alt);
-        sc->compared_alt++;
-        sc->max_alt = e > sc->max_alt ? e : sc->max_alt;
-        if (e > 0.00005 + 1e-9) {
-            snprintf(d, sizeof d, "%.4f vs gpsd %.4f", f->alt_m, t->alt);
-            differ(sc, capture, t->time, "alt", d);
-        }
-    }
-    if (((f->valid & TL_NMEA_SPEED) != 0) != t->has_speed) {
-        snprintf(d, sizeof d, "gpsd %s, ours %s", t->has_speed ? "has one" : "none",
-                 (f->valid & TL_NMEA_SPEED) ? "has one" : "none");
-        differ(sc, capture, t->time, "speed", d);
-    } else if (t->has_speed) {
-        double e = fabs(f->speed_mps - t->speed);
-        sc->compared_speed++;
-        sc->max_speed = e > sc->max_speed ? e : sc->max_speed;
-        if (e > 0.0005 + 1e-9) {
-            snprintf(d, sizeof d, "%.4f vs gpsd %.3f", f->speed_mps, t->speed);
-            differ(sc, capture, t->time, "speed", d);
-        }
-    }
-    if (((f->valid & TL_NMEA_COURSE) != 0) != t->has_track) {
-        snprintf(d, sizeof d, "gpsd %s, ours %s", t->has_track ? "has one" : "none",
-                 (f->valid & TL_NMEA_COURSE) ? "has one" : "none");
-        differ(sc, capture, t->time, "track", d);
-    } else if (t->has_track) {
-        double e = fabs(f->course_deg - t->track);
-        sc->compared_track++;
-        sc->max_track = e > sc->max_track ? e : sc->max_track;
-        if (e > 0.00005 + 1e-9) {
-            snprintf(d, sizeof d, "%.4f vs gpsd %.4f", f->course_deg, t->track);
-            differ(sc, capture, t->time, "track", d);
-        }
-    }
+    field(sc, capture, t->time, "alt", (f->valid & TL_NMEA_ALT) != 0, f->alt_m, t->has_alt,
+          t->alt, 0.00005, &sc->compared_alt, &sc->max_alt);
+    field(sc, capture, t->time, "speed", (f->valid & TL_NMEA_SPEED) != 0, f->speed_mps,
+          t->has_speed, t->speed, 0.0005, &sc->compared_speed, &sc->max_speed);
+    field(sc, capture, t->time, "track", (f->valid & TL_NMEA_COURSE) != 0, f->course_deg,
+          t->has_track, t->track, 0.00005, &sc->compared_track, &sc->max_track);
 }
 
 #define TL_MAX_EPOCHS 2048
@@ -366,26 +324,4 @@ START_TEST(test_captures)
 }
 END_TEST
 
-int main(void)
-{
-    Suite *s;
-    TCase *tc;
-    SRunner *sr;
-    int failed;
-    if (!find_captures()) {
-        printf("TL_SKIP: gpsd's NMEA captures not found ($TL_SHARED_DIR/nmea or ../shared/nmea "
-               "next to the repository)\n");
-        return 77;
-    }
-    s = suite_create("nmea_reference");
-    tc = tcase_create("captures");
-    tcase_set_timeout(tc, 120);
-    tcase_add_test(tc, test_captures);
-    suite_add_tcase(s, tc);
-    sr = srunner_create(s);
-    srunner_set_fork_status(sr, CK_NOFORK); /* the per-capture lines go to stdout in order */
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
-}
+TL_SUITE_NEEDING_SHARED("nmea_reference", "nmea", g_dir, test_captures)
