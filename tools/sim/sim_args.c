@@ -1,4 +1,8 @@
-/* Parsing of `travlearn sim` arguments (no I/O). */
+/*
+ * Parsing of `travlearn sim` arguments (no I/O).
+ *
+ * May call: no other sim_*.c (it only includes sim_world.h for the limits).
+ */
 #include "sim_args.h"
 
 #include <stdarg.h>

@@ -1,6 +1,19 @@
 /*
- * Simulator internals shared by tools/sim_*.c. Not an API: the world's
+ * Simulator internals shared by tools/sim/sim_*.c. Not an API: the world's
  * layout may change at any time; tools use sim_world.h.
+ *
+ * The files form layers: each may call only those below it (listed in its
+ * header comment), never one above, so the file-level call graph has no
+ * cycle (nm on the objects shows it):
+ *   sim_world.c      creating a world, frames, tl_sim_render    calls all below
+ *   sim_render.c     the image and the truth per pixel          noise, model, raycast
+ *   sim_stereo.c     stereo range points                        noise
+ *   sim_raycast.c    camera, pixel rays, hits, normals, culling noise, route
+ *   sim_scenarios.c  scenes: layout and route of a world        noise, model, route
+ *   sim_route.c      the vehicle: route, poses, wobble, bumpers noise, model
+ *   sim_model.c      materials, obstacles, footprints, terrain  noise
+ *   sim_noise.c      hashes, random numbers, noise, trig        nothing
+ * (sim_args.c parses the command line and calls none of them.)
  *
  * Units: metres and seconds as IEEE doubles inside, headings in turns
  * (1.0 = one full turn, REP-103: 0 = east, counter-clockwise). Only
@@ -13,6 +26,17 @@
 #include <math.h>   /* sqrt only: exact under IEEE */
 
 #include "sim_world.h"
+
+/* Small vector helpers every layer may use (inline, so no file owns them). */
+static inline double tl_sim_dot(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static inline double tl_sim_clamp(double x, double lo, double hi)
+{
+    return x < lo ? lo : (x > hi ? hi : x);
+}
 
 /* ---- noise and random numbers (sim_noise.c) ------------------------------ */
 uint64_t tl_sim_mix64(uint64_t x);
@@ -225,9 +249,9 @@ struct tl_sim_world {
     double baseline, disp_sigma, outlier_rate, dropout_rate, flat_dropout_rate, flat_contrast;
 };
 
-/* Scenario builders (sim_scenarios.c). */
-int tl_sim_scenario_find(const char *name);
-int tl_sim_scenario_build(tl_sim_world_t *w, char *msg, size_t msg_len);
+/* ---- the world model (sim_model.c) --------------------------------------- */
+/* The default palette of every material. */
+void tl_sim_default_materials(tl_sim_material_t mat[TL_SIM_MAT_COUNT]);
 
 /* Add an obstacle (computes its bounds); returns its index or -1 when full. */
 int tl_sim_add_obstacle(tl_sim_world_t *w, const tl_sim_obstacle_t *ob);
@@ -237,13 +261,20 @@ tl_sim_obstacle_t tl_sim_make_fence(double x0, double y0, double x1, double y1, 
 tl_sim_obstacle_t tl_sim_make_box(double x, double y, double hl, double hw, double h,
                                   double yaw_turns, uint8_t mat);
 
-/* Terrain query (sim_world.c): ground material at (x, y), with the lateral
- * offset from the winning path's centre line (for mowing stripes). */
-uint8_t tl_sim_ground_material(const tl_sim_world_t *w, double x, double y, double *lateral);
 /* 2D distance from segment (ax, ay)-(bx, by) to obstacle ob's footprint
  * (negative inside). */
 double tl_sim_footprint_distance(const tl_sim_obstacle_t *ob, double ax, double ay, double bx,
                                  double by);
+/* Derive the paths' bounding boxes (bx0..by1) once the paths are laid. */
+void tl_sim_path_bounds(tl_sim_terrain_t *t);
+/* Terrain query: ground material at (x, y), with the lateral offset from
+ * the winning path's centre line (for mowing stripes). */
+uint8_t tl_sim_ground_material(const tl_sim_world_t *w, double x, double y, double *lateral);
+
+/* ---- scenes (sim_scenarios.c) -------------------------------------------- */
+int tl_sim_scenario_find(const char *name);
+/* Lay out scenario w->scenario (terrain, obstacles, route) on w's defaults. */
+int tl_sim_scenario_build(tl_sim_world_t *w, char *msg, size_t msg_len);
 
 /* Vehicle state at frame k (sim_route.c): true pose, recorded pose, body
  * wobble, bumps. */
@@ -255,7 +286,7 @@ uint8_t tl_sim_bumper_levels(const tl_sim_world_t *w, uint32_t k);
 uint32_t tl_sim_bumps(const tl_sim_world_t *w, uint32_t k, tl_bump_t *out, uint32_t max);
 tl_pose_t tl_sim_pose_to_core(const tl_sim_vpose_t *p);
 
-/* ---- rendering (sim_render.c, sim_stereo.c) ------------------------------ */
+/* ---- ray casting (sim_raycast.c), rendering (sim_render.c, sim_stereo.c) - */
 /* Camera of one frame: position and world-frame axes, plus intrinsics. */
 typedef struct {
     double pos[3];
@@ -285,6 +316,9 @@ struct tl_sim_scratch {
     uint32_t max_obs;
 };
 
+#define TL_SIM_NEAR 0.05            /* m: nothing closer than this to the lens */
+#define TL_SIM_FAR 1e30             /* "no hit" depth */
+
 /* Build the camera of frame k (true pose and wobble). */
 void tl_sim_frame_camera(const tl_sim_world_t *w, uint32_t k, tl_sim_camera_t *cam);
 /* The camera at a vehicle pose, with extra pitch and roll (turns) on top of
@@ -293,6 +327,20 @@ void tl_sim_camera_at(const tl_sim_world_t *w, const tl_sim_vpose_t *pose, doubl
                       double droll, tl_sim_camera_t *cam);
 /* Unnormalised ray of pixel (u, v) (camera z component 1). */
 void tl_sim_pixel_ray(const tl_sim_camera_t *cam, double u, double v, double d[3]);
+/* Ray o + t d against an opaque obstacle (not a fence): the ray parameter
+ * t (camera depth for a pixel ray) of the first hit beyond TL_SIM_NEAR, or
+ * -1 for none. */
+double tl_sim_hit(const tl_sim_obstacle_t *ob, const double o[3], const double d[3]);
+/* The same for a fence's plane within its rectangle; *cover gets the share
+ * of a pixel of footprint foot_per_t * t that the mesh covers. */
+double tl_sim_hit_fence(const tl_sim_obstacle_t *ob, const double o[3], const double d[3],
+                        double foot_per_t, double *cover);
+/* Unit outward normal of ob at q, the hit of ray o + t d (for shading). */
+void tl_sim_normal(const tl_sim_obstacle_t *ob, const double o[3], const double d[3],
+                   const double q[3], double n[3]);
+/* Projected bounding box of ob (inclusive pixels, clipped to the image) in
+ * box[4] = {u0, v0, u1, v1}; 0 when it cannot be seen. */
+int tl_sim_bbox(const tl_sim_obstacle_t *ob, const tl_sim_camera_t *cam, int32_t box[4]);
 void tl_sim_render_image(const tl_sim_world_t *w, uint32_t k, const tl_sim_camera_t *cam,
                          tl_sim_frame_t *f);
 void tl_sim_render_truth(const tl_sim_world_t *w, tl_sim_frame_t *f);

@@ -3,6 +3,8 @@
  * stateless coordinate hash, value noise and trigonometry on turns. Every
  * value is a function of integers and exact double operations, so a world
  * looks the same on every machine.
+ *
+ * May call: no other sim_*.c (the bottom layer; only the core's trigonometry).
  */
 #include "sim_internal.h"
 

@@ -7,6 +7,8 @@
  * Everything is a function of the frame number, never of the previous
  * frame, so any frame can be rendered on its own. A bumper event is an edge:
  * the bumper touches at frame k but did not at frame k - 1.
+ *
+ * May call: sim_noise.c, sim_model.c (obstacle footprints).
  */
 #include "sim_internal.h"
 

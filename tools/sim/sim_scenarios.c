@@ -10,6 +10,8 @@
  * Layouts are fixed per scenario (so the route makes sense); the seed
  * scatters trees, bushes and posts, changes the light, the GPS error and
  * every texture.
+ *
+ * May call: sim_noise.c, sim_model.c (obstacles), sim_route.c (the route).
  */
 #include "sim_internal.h"
 

@@ -10,6 +10,8 @@
  * through the nominal mounting and the recorded pose, so pose error and
  * the body wobble the pose does not report move it, as on a vehicle. The
  * core's geometric labeller then labels the points.
+ *
+ * May call: sim_noise.c (and the core).
  */
 #include "sim_internal.h"
 
