@@ -50,9 +50,28 @@ void tl_msgf(char *msg, size_t msg_len, const char *fmt, ...);
 
 /* ---- files (port/common/file_read.c) ---------------------------------- */
 
-/* Read a whole (text) file into a malloc'd NUL-terminated buffer. */
-int tl_read_text_file(const char *path, size_t max_bytes, char **text, size_t *len, char *msg,
-                      size_t msg_len);
+/* What a caller of tl_read_file accepts. */
+typedef struct {
+    /* Larger files are refused (TL_ERR_INPUT) after reading at most 4 KiB
+     * past the cap: size it for the largest file the parser should see. */
+    size_t max_bytes;
+    /* 0: a NUL byte anywhere refuses the file (TL_ERR_FORMAT), for text
+     * that is then handled as C strings. 1: NUL bytes are kept, for binary
+     * files and for parsers that report them with a line number. */
+    int allow_nul;
+    /* What the file should be, for messages ("config file": "x.cfg:
+     * larger than 16777216 bytes, not the config file expected"). NULL
+     * means "file". */
+    const char *what;
+} tl_read_opts_t;
+
+/* Read the whole file at path into a malloc'd buffer (*data, free() it)
+ * of *len bytes plus a terminating NUL. Errors (msg starts with the path):
+ * TL_ERR_NULL, TL_ERR_IO (cannot open or read: errno's text), TL_ERR_INPUT
+ * (larger than opt->max_bytes), TL_ERR_FORMAT (a NUL byte, unless
+ * allowed), TL_ERR_NOMEM; *data is then NULL and *len 0. */
+int tl_read_file(const char *path, const tl_read_opts_t *opt, char **data, size_t *len,
+                 char *msg, size_t msg_len);
 
 /* ---- numbers, angles, text (port/common/numbers.c) ------------------- */
 

@@ -8,6 +8,9 @@
 
 #include "travlearn/port.h"
 
+/* No config is that long: a larger file is not one. */
+#define TL_CONFIG_FILE_MAX_BYTES ((size_t)16u * 1024u * 1024u)
+
 #define F(name, type) {#name, offsetof(tl_config_t, name), type}
 
 /* Declaration order of tl_config_t. check_log tests that the table covers
@@ -316,9 +319,11 @@ int tl_config_parse(const char *text, size_t len, const char *origin, tl_config_
 
 int tl_config_file_read(const char *path, tl_config_t *cfg, char *msg, size_t msg_len)
 {
-    FILE *fp;
+    /* NUL bytes are left to tl_config_parse, which names their line. */
+    static const tl_read_opts_t opt = {
+        .max_bytes = TL_CONFIG_FILE_MAX_BYTES, .allow_nul = 1, .what = "config file"};
     char *buf = NULL;
-    size_t len = 0, cap = 0;
+    size_t len = 0;
     int rc;
     char dummy[1];
     if (!msg || msg_len == 0) {
@@ -329,43 +334,9 @@ int tl_config_file_read(const char *path, tl_config_t *cfg, char *msg, size_t ms
         snprintf(msg, msg_len, "config file: no path or config given");
         return TL_ERR_NULL;
     }
-    fp = fopen(path, "rb");
-    if (!fp) {
-        snprintf(msg, msg_len, "%s: cannot open: %s", path, strerror(errno));
-        return TL_ERR_IO;
-    }
-    for (;;) {
-        size_t got;
-        if (len == cap) {
-            char *nb;
-            if (cap >= (size_t)1 << 24) { /* 16 MiB: no config is that long */
-                fclose(fp);
-                free(buf);
-                snprintf(msg, msg_len, "%s: file is too large for a config", path);
-                return TL_ERR_INPUT;
-            }
-            cap = cap ? cap * 2 : 4096;
-            nb = (char *)realloc(buf, cap);
-            if (!nb) {
-                fclose(fp);
-                free(buf);
-                snprintf(msg, msg_len, "%s: out of memory", path);
-                return TL_ERR_NOMEM;
-            }
-            buf = nb;
-        }
-        got = fread(buf + len, 1, cap - len, fp);
-        len += got;
-        if (got == 0)
-            break;
-    }
-    if (ferror(fp)) {
-        snprintf(msg, msg_len, "%s: read error: %s", path, strerror(errno));
-        fclose(fp);
-        free(buf);
-        return TL_ERR_IO;
-    }
-    fclose(fp);
+    rc = tl_read_file(path, &opt, &buf, &len, msg, msg_len);
+    if (rc != TL_OK)
+        return rc;
     rc = tl_config_parse(buf, len, path, cfg, msg, msg_len);
     free(buf);
     return rc;

@@ -1,20 +1,46 @@
-/* The one whole-file reader of the port layer and the tools. */
+/*
+ * The one whole-file reader of the port layer and the tools (port.h):
+ * configs, ground truth, candump and pose logs, camera info, eval results
+ * and the report's pictures are all read here, so every one of them refuses
+ * an unreadable, oversized or (where text is expected) binary file the same
+ * way and in the same words. What differs is the caller's policy, passed in
+ * tl_read_opts_t: the size cap, whether NUL bytes are allowed, and what the
+ * file should be.
+ */
 #include <errno.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "travlearn/port.h"
 
-int tl_read_text_file(const char *path, size_t max_bytes, char **text, size_t *len, char *msg,
-                      size_t msg_len)
+/* Read in steps of at least this much, so a file of max_bytes + 1 bytes is
+ * known to be too large after reading at most max_bytes + TL_READ_STEP. */
+#define TL_READ_STEP 4096u
+
+int tl_read_file(const char *path, const tl_read_opts_t *opt, char **data, size_t *len,
+                 char *msg, size_t msg_len)
 {
-    FILE *f;
+    const char *what;
+    size_t max, cap = 0, n = 0;
     char *buf = NULL;
-    size_t cap = 0, n = 0;
+    FILE *f;
     int rc = TL_OK;
-    *text = NULL;
-    *len = 0;
+    if (data != NULL) {
+        *data = NULL;
+    }
+    if (len != NULL) {
+        *len = 0;
+    }
+    if (path == NULL || opt == NULL || data == NULL || len == NULL) {
+        tl_msgf(msg, msg_len, "tl_read_file: NULL %s",
+                path == NULL ? "path" : (opt == NULL ? "options" : "output"));
+        return TL_ERR_NULL;
+    }
+    what = opt->what != NULL ? opt->what : "file";
+    /* Keep the buffer arithmetic below SIZE_MAX whatever the cap. */
+    max = opt->max_bytes < SIZE_MAX / 2u ? opt->max_bytes : SIZE_MAX / 2u;
     f = fopen(path, "rb");
     if (f == NULL) {
         tl_msgf(msg, msg_len, "%s: cannot open: %s", path, strerror(errno));
@@ -22,11 +48,13 @@ int tl_read_text_file(const char *path, size_t max_bytes, char **text, size_t *l
     }
     for (;;) {
         size_t got;
-        if (n + 4096 + 1 > cap) {
-            size_t ncap = cap == 0 ? 8192 : cap * 2;
+        if (n + TL_READ_STEP + 1u > cap) {
+            /* Grow by doubling up to what a file of max + 1 bytes needs
+             * (one byte stays free for the terminating NUL). */
+            size_t ncap = cap == 0u ? 2u * TL_READ_STEP : cap * 2u;
             char *nb;
-            if (ncap > max_bytes + 4096 + 1) {
-                ncap = max_bytes + 4096 + 1;
+            if (ncap > max + TL_READ_STEP + 1u) {
+                ncap = max + TL_READ_STEP + 1u;
             }
             nb = (char *)realloc(buf, ncap);
             if (nb == NULL) {
@@ -37,15 +65,15 @@ int tl_read_text_file(const char *path, size_t max_bytes, char **text, size_t *l
             buf = nb;
             cap = ncap;
         }
-        got = fread(buf + n, 1, cap - n - 1, f);
+        got = fread(buf + n, 1, cap - n - 1u, f);
         n += got;
-        if (n > max_bytes) {
-            tl_msgf(msg, msg_len, "%s: larger than %lu bytes, not the text file expected",
-                          path, (unsigned long)max_bytes);
+        if (n > max) {
+            tl_msgf(msg, msg_len, "%s: larger than %lu bytes, not the %s expected", path,
+                    (unsigned long)max, what);
             rc = TL_ERR_INPUT;
             break;
         }
-        if (got == 0) {
+        if (got == 0u) {
             if (ferror(f)) {
                 tl_msgf(msg, msg_len, "%s: read failed: %s", path, strerror(errno));
                 rc = TL_ERR_IO;
@@ -54,8 +82,8 @@ int tl_read_text_file(const char *path, size_t max_bytes, char **text, size_t *l
         }
     }
     fclose(f);
-    if (rc == TL_OK && memchr(buf, '\0', n) != NULL) {
-        tl_msgf(msg, msg_len, "%s: contains NUL bytes: not a text file", path);
+    if (rc == TL_OK && !opt->allow_nul && memchr(buf, '\0', n) != NULL) {
+        tl_msgf(msg, msg_len, "%s: contains NUL bytes, not the %s expected", path, what);
         rc = TL_ERR_FORMAT;
     }
     if (rc != TL_OK) {
@@ -63,7 +91,7 @@ int tl_read_text_file(const char *path, size_t max_bytes, char **text, size_t *l
         return rc;
     }
     buf[n] = '\0';
-    *text = buf;
+    *data = buf;
     *len = n;
     return TL_OK;
 }

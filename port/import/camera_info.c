@@ -696,9 +696,11 @@ int tl_camera_info_parse(const char *text, size_t len, const char *origin, tl_ca
 
 int tl_camera_info_read(const char *path, tl_camera_info_t *ci, char *msg, size_t msg_len)
 {
+    static const tl_read_opts_t opt = {
+        .max_bytes = TL_CAMERA_INFO_MAX_BYTES, .allow_nul = 0, .what = "camera info file"};
     char *text = NULL;
     size_t len = 0;
-    int rc = tl_read_text_file(path, TL_CAMERA_INFO_MAX_BYTES, &text, &len, msg, msg_len);
+    int rc = tl_read_file(path, &opt, &text, &len, msg, msg_len);
     if (rc != TL_OK) {
         return rc;
     }

@@ -275,9 +275,11 @@ int tl_candump_parse(const char *text, size_t len, const char *origin, tl_can_lo
 
 int tl_candump_read(const char *path, tl_can_log_t *log, char *msg, size_t msg_len)
 {
+    static const tl_read_opts_t opt = {
+        .max_bytes = TL_CANDUMP_MAX_BYTES, .allow_nul = 0, .what = "candump log"};
     char *text = NULL;
     size_t len = 0;
-    int rc = tl_read_text_file(path, TL_CANDUMP_MAX_BYTES, &text, &len, msg, msg_len);
+    int rc = tl_read_file(path, &opt, &text, &len, msg, msg_len);
     if (rc != TL_OK) {
         return rc;
     }

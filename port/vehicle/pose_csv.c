@@ -292,9 +292,11 @@ int tl_pose_csv_parse(const char *text, size_t len, const char *origin, tl_pose_
 
 int tl_pose_csv_read(const char *path, tl_pose_track_t *trk, char *msg, size_t msg_len)
 {
+    static const tl_read_opts_t opt = {
+        .max_bytes = TL_POSE_CSV_MAX_BYTES, .allow_nul = 0, .what = "pose CSV file"};
     char *text = NULL;
     size_t len = 0;
-    int rc = tl_read_text_file(path, TL_POSE_CSV_MAX_BYTES, &text, &len, msg, msg_len);
+    int rc = tl_read_file(path, &opt, &text, &len, msg, msg_len);
     if (rc != TL_OK) {
         return rc;
     }

@@ -268,54 +268,21 @@ int tl_gt_parse(const char *text, size_t len, const char *source, const tl_gt_li
 int tl_gt_read_file(const char *path, const tl_gt_limits_t *lim, tl_gt_set_t *out, char *msg,
                     size_t msg_len)
 {
-    FILE *f;
+    /* NUL bytes are left to tl_gt_parse, which names their line. */
+    static const tl_read_opts_t opt = {
+        .max_bytes = TL_GT_MAX_FILE_BYTES, .allow_nul = 1, .what = "ground-truth file"};
     char *buf = NULL;
-    size_t len = 0, cap = 0;
+    size_t len = 0;
     int rc;
     if (path == NULL || out == NULL) {
         tl_msgf(msg, msg_len, "tl_gt_read_file: NULL %s", path == NULL ? "path" : "output");
         return TL_ERR_NULL;
     }
     out->n = 0;
-    f = fopen(path, "rb");
-    if (f == NULL) {
-        tl_msgf(msg, msg_len, "%s: cannot open: %s", path, strerror(errno));
-        return TL_ERR_IO;
+    rc = tl_read_file(path, &opt, &buf, &len, msg, msg_len);
+    if (rc != TL_OK) {
+        return rc;
     }
-    for (;;) {
-        size_t got;
-        if (len == cap) {
-            char *nb;
-            if (cap >= TL_GT_MAX_FILE_BYTES) {
-                tl_msgf(msg, msg_len, "%s: larger than %u bytes: not a ground-truth file?", path,
-                          TL_GT_MAX_FILE_BYTES);
-                free(buf);
-                fclose(f);
-                return TL_ERR_FORMAT;
-            }
-            cap = cap == 0u ? 65536u : cap * 2u;
-            nb = (char *)realloc(buf, cap);
-            if (nb == NULL) {
-                tl_msgf(msg, msg_len, "%s: out of memory", path);
-                free(buf);
-                fclose(f);
-                return TL_ERR_NOMEM;
-            }
-            buf = nb;
-        }
-        got = fread(buf + len, 1, cap - len, f);
-        len += got;
-        if (got == 0u) {
-            break;
-        }
-    }
-    if (ferror(f)) {
-        tl_msgf(msg, msg_len, "%s: read error: %s", path, strerror(errno));
-        free(buf);
-        fclose(f);
-        return TL_ERR_IO;
-    }
-    fclose(f);
     rc = tl_gt_parse(buf, len, path, lim, out, msg, msg_len);
     free(buf);
     return rc;

@@ -29,8 +29,8 @@ extern "C" {
 
 #define TL_GT_HEADER "frame,x,y,label,labeler"
 #define TL_GT_LABELER_MAX 31u
-/* Files larger than this are refused before reading (2^28 bytes: about ten
- * million points). */
+/* Larger files are refused (TL_ERR_INPUT) after reading at most 4 KiB past
+ * this (2^28 bytes: about ten million points). */
 #define TL_GT_MAX_FILE_BYTES (256u * 1024u * 1024u)
 
 typedef struct {
@@ -61,6 +61,8 @@ int tl_gt_labeler_valid(const char *s);
  * is reset first); on error out is empty and msg says where and what. */
 int tl_gt_parse(const char *text, size_t len, const char *source, const tl_gt_limits_t *lim,
                 tl_gt_set_t *out, char *msg, size_t msg_len);
+/* Read a whole file (tl_read_file: TL_ERR_IO, TL_ERR_INPUT when larger than
+ * TL_GT_MAX_FILE_BYTES, TL_ERR_NOMEM) and parse it as tl_gt_parse does. */
 int tl_gt_read_file(const char *path, const tl_gt_limits_t *lim, tl_gt_set_t *out, char *msg,
                     size_t msg_len);
 void tl_gt_set_free(tl_gt_set_t *s);

@@ -32,6 +32,9 @@ extern "C" {
 #endif
 
 #define TL_EVAL_JSON_FORMAT 1       /* "travlearn_eval" field of results files */
+/* Results files larger than this are refused on reading (256 MiB: the per-frame
+ * series of millions of frames). */
+#define TL_EVAL_JSON_MAX_BYTES ((size_t)256u * 1024u * 1024u)
 #define TL_EVAL_NAME_LEN 64         /* labeller and variant names, with the NUL */
 #define TL_EVAL_MAX_LABELERS 8      /* distinct labeller names tracked per log */
 #define TL_EVAL_MAX_PAIRS (TL_EVAL_MAX_LABELERS * (TL_EVAL_MAX_LABELERS - 1) / 2)
@@ -314,9 +317,10 @@ int tl_eval_write_points_csv(const char *path, const tl_eval_run_t *run, char *m
  * integer counts and series, and the derived figures for convenience. */
 int tl_eval_write_json(const char *path, const tl_eval_run_t *run, char *msg, size_t msg_len);
 int tl_eval_write_json_fp(FILE *fp, const tl_eval_run_t *run);
-/* Read a results file and append its logs to run (run->merged is set).
- * Only the integer counts are read; derived figures are recomputed.
- * Errors name the file, line and what is wrong. */
+/* Read a results file (at most TL_EVAL_JSON_MAX_BYTES) and append its logs
+ * to run (run->merged is set). Only the integer counts are read; derived
+ * figures are recomputed. Returns 0, or -1 with run as it was and msg
+ * naming the file, line and what is wrong. */
 int tl_eval_read_json(const char *path, tl_eval_run_t *run, char *msg, size_t msg_len);
 
 /* One self-contained HTML file (inline SVG, images as data: URIs, no

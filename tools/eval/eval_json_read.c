@@ -1,17 +1,17 @@
 /*
  * Reading evaluation results back (eval_json_write.c writes them) for
- * --merge: the whole file into memory, a small JSON parser into a tree
- * with line numbers, and from the tree into a run. Only the integer counts
- * are read; percentages, intervals and kappa are recomputed from
+ * --merge: the whole file through tl_read_file, a small JSON parser into a
+ * tree with line numbers, and from the tree into a run. Only the integer
+ * counts are read; percentages, intervals and kappa are recomputed from
  * them, so a merge computes exactly what one run over all the logs would
  * have.
  */
-#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "eval.h"
+#include "travlearn/port.h"
 
 /* ------------------------------------------------------------------------ */
 /* A small JSON reader: the whole file into a tree, with line numbers.       */
@@ -530,9 +530,12 @@ static int jlog(jctx_t *c, const jnode_t *o, tl_eval_run_t *run)
 
 int tl_eval_read_json(const char *path, tl_eval_run_t *run, char *msg, size_t msg_len)
 {
-    FILE *fp = fopen(path, "rb");
+    /* JSON never holds a raw NUL byte: refusing them says "binary file"
+     * rather than "unexpected character" somewhere in it. */
+    static const tl_read_opts_t opt = {
+        .max_bytes = TL_EVAL_JSON_MAX_BYTES, .allow_nul = 0, .what = "eval results file"};
     char *text = NULL;
-    size_t len = 0, cap = 0;
+    size_t len = 0;
     jparser_t p;
     jnode_t *root;
     const jnode_t *fmt, *logs, *e;
@@ -540,36 +543,8 @@ int tl_eval_read_json(const char *path, tl_eval_run_t *run, char *msg, size_t ms
     int rc = -1;
     uint32_t first = run->n_logs;
 
-    if (!fp) {
-        snprintf(msg, msg_len, "%s: cannot open: %s", path, strerror(errno));
+    if (tl_read_file(path, &opt, &text, &len, msg, msg_len) != TL_OK)
         return -1;
-    }
-    for (;;) {
-        size_t got;
-        if (len + 4096 > cap) {
-            size_t ncap = cap ? cap * 2 : 65536;
-            char *nt = realloc(text, ncap);
-            if (!nt) {
-                snprintf(msg, msg_len, "%s: out of memory", path);
-                free(text);
-                fclose(fp);
-                return -1;
-            }
-            text = nt;
-            cap = ncap;
-        }
-        got = fread(text + len, 1, cap - len, fp);
-        len += got;
-        if (got == 0)
-            break;
-    }
-    if (ferror(fp)) {
-        snprintf(msg, msg_len, "%s: read failed: %s", path, strerror(errno));
-        free(text);
-        fclose(fp);
-        return -1;
-    }
-    fclose(fp);
 
     memset(&p, 0, sizeof p);
     p.s = text;

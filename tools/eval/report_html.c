@@ -14,6 +14,7 @@
 
 #include "eval.h"
 #include "travlearn/image.h"
+#include "travlearn/port.h"
 
 #define REPORT_MAX_W 320u
 #define CHART_W 760
@@ -116,9 +117,8 @@ static uint8_t *encode_png(const uint8_t *rgb, uint32_t w, uint32_t h, size_t *l
     const char *tmp = getenv("TMPDIR");
     char dirbuf[512];
     tl_img_t img;
-    FILE *fp;
+    tl_read_opts_t opt;
     uint8_t *buf = NULL;
-    long n;
     char *d;
     if (tmp && *tmp && strlen(tmp) < sizeof dirbuf - 24) {
         snprintf(dirbuf, sizeof dirbuf, "%s/tl_report_XXXXXX", tmp);
@@ -139,16 +139,17 @@ static uint8_t *encode_png(const uint8_t *rgb, uint32_t w, uint32_t h, size_t *l
     img.depth_bytes = 1;
     img.stride = w * 3u;
     img.data = (uint8_t *)(uintptr_t)rgb;
-    if (tl_img_write_png(file, &img, msg, sizeof msg) == TL_OK && (fp = fopen(file, "rb"))) {
-        if (fseek(fp, 0, SEEK_END) == 0 && (n = ftell(fp)) > 0 && fseek(fp, 0, SEEK_SET) == 0) {
-            buf = malloc((size_t)n);
-            if (buf && fread(buf, 1, (size_t)n, fp) != (size_t)n) {
-                free(buf);
-                buf = NULL;
-            }
-            *len = (size_t)n;
-        }
-        fclose(fp);
+    /* Deflate never grows the pixels by more than its block and row
+     * overheads, well inside 64 KiB plus one byte a row. */
+    opt.max_bytes = (size_t)w * h * 3u + h + 65536u;
+    opt.allow_nul = 1;
+    opt.what = "PNG";
+    if (tl_img_write_png(file, &img, msg, sizeof msg) == TL_OK) {
+        char *data = NULL;
+        if (tl_read_file(file, &opt, &data, len, msg, sizeof msg) == TL_OK && *len > 0)
+            buf = (uint8_t *)data;
+        else
+            free(data);
     }
     unlink(file);
     rmdir(d);
