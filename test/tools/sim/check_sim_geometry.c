@@ -1,0 +1,171 @@
+/*
+ * The simulator's geometry against the core: the renderer's rays meet the
+ * ground where the core's projection says, the core's labeller agrees with
+ * what the stereo points hit, and the truth image.
+ */
+#include <stdint.h>
+#include <stdlib.h>
+
+#include "sim_fixtures.h"
+#include "sim/sim_internal.h"   /* the camera and its rays */
+
+/* ---- geometry ------------------------------------------------------------- */
+
+/* The renderer's rays meet the ground where the core's flat-ground
+ * projection says the same pixels land. */
+START_TEST(test_camera_matches_core_projection)
+{
+    const uint32_t sizes[3][2] = {{320, 240}, {640, 480}, {1280, 720}};
+    int z;
+    for (z = 0; z < 3; z++) {
+        tl_sim_world_t *w = make_world("posts", 3, sizes[z][0], sizes[z][1]);
+        tl_state_t *st = tl_check_state(tl_sim_world_config(w));
+        const tl_config_t *cfg = tl_sim_world_config(w);
+        const uint32_t n = TL_PROJ_SAMPLES, win = cfg->window;
+        tl_sim_camera_t cam;
+        tl_sim_vpose_t pose;
+        uint32_t i, checked = 0;
+        pose.x = 0.0;
+        pose.y = 0.0;
+        pose.h = 0.0;
+        pose.moving = 0;
+        tl_sim_camera_at(w, &pose, 0.0, 0.0, &cam);
+        ck_assert_uint_eq(cfg->image_width, sizes[z][0]);
+        ck_assert_uint_eq(cfg->image_height, sizes[z][1]);
+        for (i = 0; i < (uint32_t)st->win_rows * st->win_cols; i++) {
+            uint32_t x0 = (i % st->win_cols) * win, y0 = st->win_top + (i / st->win_cols) * win;
+            uint32_t si, sj;
+            for (sj = 0; sj < n; sj++) {
+                for (si = 0; si < n; si++) {
+                    uint32_t k = (i * n + sj) * n + si;
+                    double u = (double)x0 + (double)(2u * si + 1u) * win / (2.0 * n);
+                    double v = (double)y0 + (double)(2u * sj + 1u) * win / (2.0 * n);
+                    double d[3], t, fwd, left, ef, el;
+                    if (st->ground_fwd_cm[k] == INT16_MIN) {
+                        continue;
+                    }
+                    /* tl_sim_pixel_ray takes pixel indices (centre at +0.5). */
+                    tl_sim_pixel_ray(&cam, u - 0.5, v - 0.5, d);
+                    ck_assert(d[2] < 0.0);
+                    t = -cam.pos[2] / d[2];
+                    fwd = (cam.pos[0] + t * d[0]) * 100.0;
+                    left = (cam.pos[1] + t * d[1]) * 100.0;
+                    ef = fwd - st->ground_fwd_cm[k];
+                    el = left - st->ground_left_cm[k];
+                    /* 1 cm of rounding plus 0.5% of range for Q16 rays */
+                    ck_assert_msg(ef * ef + el * el <= (1.5 + 0.005 * fwd) * (1.5 + 0.005 * fwd),
+                                  "%ux%u window %u sample %u: sim (%.1f, %.1f) cm, core (%d, %d)",
+                                  sizes[z][0], sizes[z][1], i, k, fwd, left,
+                                  st->ground_fwd_cm[k], st->ground_left_cm[k]);
+                    checked++;
+                }
+            }
+        }
+        ck_assert_uint_gt(checked, 1000u);
+        free(st);
+        tl_sim_world_free(w);
+    }
+}
+END_TEST
+
+/* The core's labeller on the simulated stereo points agrees with what the
+ * points really hit: ground points are GROUND, obstacle points mostly
+ * OBSTACLE (low points at an obstacle's foot, range noise and pose error
+ * make a detector err a little, as a real one does). */
+START_TEST(test_labels_agree_with_geometry)
+{
+    size_t s;
+    uint64_t tot_gg = 0, tot_g = 0, tot_oo = 0, tot_o = 0;
+    for (s = 0; s < N_SCENARIOS; s++) {
+        tl_sim_world_t *w = make_world(scenarios[s], 5, 320, 240);
+        tl_sim_frame_t f;
+        uint32_t n = tl_sim_world_route_frames(w), k;
+        uint64_t gg = 0, g = 0, oo = 0, o = 0;
+        make_frame(w, &f);
+        for (k = 0; k < n; k += n / 12u) {
+            uint32_t i;
+            ck_assert_int_eq(tl_sim_render(w, k, &f), TL_OK);
+            for (i = 0; i < f.n_points; i++) {
+                ck_assert(f.point_source[i] != TL_SIM_CLASS_SKY);
+                if (f.point_source[i] == TL_SIM_CLASS_GROUND) {
+                    g++;
+                    gg += f.points[i].label == TL_LABEL_GROUND;
+                } else {
+                    o++;
+                    oo += f.points[i].label == TL_LABEL_OBSTACLE;
+                }
+            }
+        }
+        ck_assert_msg(gg * 1000u >= g * 990u, "%s: %llu of %llu ground points GROUND", scenarios[s],
+                      (unsigned long long)gg, (unsigned long long)g);
+        if (o >= 200u) {
+            ck_assert_msg(oo * 100u >= o * 85u, "%s: %llu of %llu obstacle points OBSTACLE",
+                          scenarios[s], (unsigned long long)oo, (unsigned long long)o);
+        }
+        tot_gg += gg;
+        tot_g += g;
+        tot_oo += oo;
+        tot_o += o;
+        tl_sim_frame_free(&f);
+        tl_sim_world_free(w);
+    }
+    ck_assert_msg(tot_oo * 100u >= tot_o * 90u, "%llu of %llu obstacle points OBSTACLE",
+                  (unsigned long long)tot_oo, (unsigned long long)tot_o);
+    ck_assert_msg(tot_gg * 1000u >= tot_g * 995u, "%llu of %llu ground points GROUND",
+                  (unsigned long long)tot_gg, (unsigned long long)tot_g);
+    ck_assert_uint_gt(tot_o, 2000u);
+    ck_assert_uint_gt(tot_g, 20000u);
+}
+END_TEST
+
+/* Truth: sky is U, G only on ground, O only on obstacles, U around every
+ * obstacle/ground boundary, and tl_sim_truth_at refuses pixels outside. */
+START_TEST(test_truth)
+{
+    tl_sim_world_t *w = make_world("fences", 3, 320, 240);
+    tl_sim_frame_t f;
+    const uint32_t m = tl_sim_world_truth_margin(w);
+    uint32_t u, v, sky = 0;
+    make_frame(w, &f);
+    ck_assert_uint_eq(m, 3u);
+    ck_assert_int_eq(tl_sim_render(w, 100, &f), TL_OK);
+    for (v = 0; v < 240u; v++) {
+        for (u = 0; u < 320u; u++) {
+            size_t i = (size_t)v * 320u + u;
+            int t = tl_sim_truth_at(&f, u, v);
+            ck_assert_int_eq(t, f.truth[i]);
+            if (f.scene[i] == TL_SIM_CLASS_SKY) {
+                ck_assert_int_eq(t, TL_SIM_TRUTH_UNKNOWN);
+                sky++;
+            } else if (t == TL_SIM_TRUTH_GROUND) {
+                ck_assert_uint_eq(f.scene[i], TL_SIM_CLASS_GROUND);
+            } else if (t == TL_SIM_TRUTH_OBSTACLE) {
+                ck_assert_uint_eq(f.scene[i], TL_SIM_CLASS_OBSTACLE);
+            }
+            /* an obstacle/ground boundary here: U within the margin */
+            if (u + 1u < 320u && f.scene[i] != TL_SIM_CLASS_SKY &&
+                f.scene[i + 1u] != TL_SIM_CLASS_SKY && f.scene[i] != f.scene[i + 1u]) {
+                uint32_t a, b;
+                for (b = v >= m ? v - m : 0u; b <= v + m && b < 240u; b++) {
+                    for (a = u >= m ? u - m : 0u; a <= u + 1u + m && a < 320u; a++) {
+                        ck_assert_int_eq(tl_sim_truth_at(&f, a, b), TL_SIM_TRUTH_UNKNOWN);
+                    }
+                }
+            }
+        }
+    }
+    ck_assert_uint_gt(sky, 0u);
+    ck_assert_int_eq(tl_sim_truth_at(&f, 320, 0), TL_ERR_INPUT);
+    ck_assert_int_eq(tl_sim_truth_at(&f, 0, 240), TL_ERR_INPUT);
+    ck_assert_int_eq(tl_sim_truth_at(NULL, 0, 0), TL_ERR_NULL);
+    ck_assert_int_eq(tl_sim_truth_char(TL_SIM_TRUTH_GROUND), 'G');
+    ck_assert_int_eq(tl_sim_truth_char(TL_SIM_TRUTH_OBSTACLE), 'O');
+    ck_assert_int_eq(tl_sim_truth_char(TL_SIM_TRUTH_UNKNOWN), 'U');
+    ck_assert_int_eq(tl_sim_truth_char(TL_ERR_INPUT), 'U');
+    tl_sim_frame_free(&f);
+    tl_sim_world_free(w);
+}
+END_TEST
+
+TL_SUITE("sim_geometry", test_camera_matches_core_projection, test_labels_agree_with_geometry,
+         test_truth)
