@@ -100,7 +100,17 @@ START_TEST(test_json_merge)
     fclose(fp);
     ck_assert_int_ne(tl_eval_read_json(bad, &m, msg, sizeof msg), 0);
     ck_assert_msg(strstr(msg, "not a travlearn eval results file") != NULL, "%s", msg);
+    /* a raw NUL is never JSON: the file is refused as a whole, by name */
+    fp = fopen(bad, "wb");
+    ck_assert_ptr_nonnull(fp);
+    ck_assert_uint_eq(fwrite("{\"travlearn_eval\": 1,\0 \"logs\": []}", 1, 34, fp), 34);
+    fclose(fp);
+    ck_assert_int_ne(tl_eval_read_json(bad, &m, msg, sizeof msg), 0);
+    ck_assert_msg(strstr(msg, "contains NUL bytes, not the eval results file expected") != NULL &&
+                      strstr(msg, bad) == msg,
+                  "%s", msg);
     ck_assert_int_ne(tl_eval_read_json("/nonexistent/x.json", &m, msg, sizeof msg), 0);
+    ck_assert_msg(strstr(msg, "/nonexistent/x.json: cannot open") != NULL, "%s", msg);
     ck_assert_uint_eq(m.n_logs, 3);
 
     unlink(pa);

@@ -194,4 +194,36 @@ START_TEST(test_gt_csv_round_trip)
 }
 END_TEST
 
-TL_SUITE("sim_gt", test_gt_points, test_gt_csv_reader, test_gt_csv_round_trip)
+/* A file is read whole with its NUL bytes kept (tl_read_file's allow_nul):
+ * the parser then names the line that holds one, and an empty file is
+ * called empty, both with the file's path. */
+START_TEST(test_gt_csv_file_nul_and_empty)
+{
+    static const char nul[] = "frame,x,y,label,labeler\n0,1,2,G,sim\n0,1,2,G,s\0m\n";
+    char path[] = "/tmp/check_sim_gt_XXXXXX", want[64], msg[256];
+    tl_gt_set_t set = {NULL, 0, 0};
+    FILE *fp;
+    int fd = mkstemp(path);
+    ck_assert_int_ge(fd, 0);
+    close(fd);
+    fp = fopen(path, "wb");
+    ck_assert_ptr_nonnull(fp);
+    ck_assert_uint_eq(fwrite(nul, 1, sizeof(nul) - 1u, fp), sizeof(nul) - 1u);
+    ck_assert_int_eq(fclose(fp), 0);
+    ck_assert_int_eq(tl_gt_read_file(path, NULL, &set, msg, sizeof(msg)), TL_ERR_FORMAT);
+    snprintf(want, sizeof(want), "%s:3: holds a NUL byte", path);
+    ck_assert_msg(strstr(msg, want) != NULL, "message '%s' lacks '%s'", msg, want);
+    ck_assert_uint_eq(set.n, 0u);
+    fp = fopen(path, "wb");
+    ck_assert_ptr_nonnull(fp);
+    ck_assert_int_eq(fclose(fp), 0);
+    ck_assert_int_eq(tl_gt_read_file(path, NULL, &set, msg, sizeof(msg)), TL_ERR_FORMAT);
+    snprintf(want, sizeof(want), "%s: empty file", path);
+    ck_assert_msg(strstr(msg, want) != NULL, "message '%s' lacks '%s'", msg, want);
+    (void)remove(path);
+    tl_gt_set_free(&set);
+}
+END_TEST
+
+TL_SUITE("sim_gt", test_gt_points, test_gt_csv_reader, test_gt_csv_round_trip,
+         test_gt_csv_file_nul_and_empty)
