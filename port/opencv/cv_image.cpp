@@ -44,24 +44,7 @@ namespace {
 /* Files larger than this are refused before reading: no PNG/JPEG within the
  * core's capacity comes anywhere near it, and it bounds what a hostile file
  * can make us allocate. */
-const long TL_IMG_MAX_FILE_BYTES = 512L * 1024L * 1024L;
-
-void set_msg(char *msg, size_t msg_len, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 3, 4)))
-#endif
-    ;
-
-void set_msg(char *msg, size_t msg_len, const char *fmt, ...)
-{
-    if (msg == NULL || msg_len == 0) {
-        return;
-    }
-    va_list ap;
-    va_start(ap, fmt);
-    std::vsnprintf(msg, msg_len, fmt, ap);
-    va_end(ap);
-}
+const size_t TL_IMG_MAX_FILE_BYTES = (size_t)512 * 1024 * 1024;
 
 uint32_t be32(const unsigned char *p)
 {
@@ -89,12 +72,12 @@ int parse_png_header(const std::vector<unsigned char> &buf, img_header *h, char 
 {
     static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
     if (buf.size() < 8 + 8 + 13 || std::memcmp(buf.data(), sig, 8) != 0) {
-        set_msg(msg, msg_len, "%s: truncated PNG header", path);
+        tl_msgf(msg, msg_len, "%s: truncated PNG header", path);
         return TL_ERR_CORRUPT;
     }
     const unsigned char *c = buf.data() + 8;
     if (be32(c) != 13 || std::memcmp(c + 4, "IHDR", 4) != 0) {
-        set_msg(msg, msg_len, "%s: PNG does not start with an IHDR chunk", path);
+        tl_msgf(msg, msg_len, "%s: PNG does not start with an IHDR chunk", path);
         return TL_ERR_CORRUPT;
     }
     const unsigned char *d = c + 8;
@@ -109,11 +92,11 @@ int parse_png_header(const std::vector<unsigned char> &buf, img_header *h, char 
     case 4: h->channels = 2; break;
     case 6: h->channels = 4; break;
     default:
-        set_msg(msg, msg_len, "%s: PNG colour type %u is invalid", path, (unsigned)d[9]);
+        tl_msgf(msg, msg_len, "%s: PNG colour type %u is invalid", path, (unsigned)d[9]);
         return TL_ERR_CORRUPT;
     }
     if (h->width == 0 || h->height == 0) {
-        set_msg(msg, msg_len, "%s: PNG header gives an empty image (%ux%u)", path,
+        tl_msgf(msg, msg_len, "%s: PNG header gives an empty image (%ux%u)", path,
                 (unsigned)h->width, (unsigned)h->height);
         return TL_ERR_CORRUPT;
     }
@@ -129,7 +112,7 @@ int parse_jpeg_header(const std::vector<unsigned char> &buf, img_header *h, char
     const size_t n = buf.size();
     while (i + 4 <= n) {
         if (buf[i] != 0xFF) {
-            set_msg(msg, msg_len, "%s: JPEG marker expected at byte %lu", path, (unsigned long)i);
+            tl_msgf(msg, msg_len, "%s: JPEG marker expected at byte %lu", path, (unsigned long)i);
             return TL_ERR_CORRUPT;
         }
         unsigned m = buf[i + 1];
@@ -142,17 +125,17 @@ int parse_jpeg_header(const std::vector<unsigned char> &buf, img_header *h, char
             continue;
         }
         if (m == 0xD9 || m == 0xDA) {
-            set_msg(msg, msg_len, "%s: JPEG has no frame header before its scan data", path);
+            tl_msgf(msg, msg_len, "%s: JPEG has no frame header before its scan data", path);
             return TL_ERR_CORRUPT;
         }
         uint32_t seglen = be16(&buf[i + 2]);
         if (seglen < 2 || i + 2 + seglen > n) {
-            set_msg(msg, msg_len, "%s: truncated JPEG segment at byte %lu", path, (unsigned long)i);
+            tl_msgf(msg, msg_len, "%s: truncated JPEG segment at byte %lu", path, (unsigned long)i);
             return TL_ERR_CORRUPT;
         }
         if (m >= 0xC0 && m <= 0xCF && m != 0xC4 && m != 0xC8 && m != 0xCC) {
             if (seglen < 8) {
-                set_msg(msg, msg_len, "%s: JPEG frame header too short", path);
+                tl_msgf(msg, msg_len, "%s: JPEG frame header too short", path);
                 return TL_ERR_CORRUPT;
             }
             const unsigned char *d = &buf[i + 4];
@@ -164,48 +147,40 @@ int parse_jpeg_header(const std::vector<unsigned char> &buf, img_header *h, char
             if (h->height == 0) {
                 /* Height given later by a DNL marker: legal but rare, and
                  * it would force a decode to learn the size. */
-                set_msg(msg, msg_len, "%s: JPEG with the height in a DNL marker is not supported",
+                tl_msgf(msg, msg_len, "%s: JPEG with the height in a DNL marker is not supported",
                         path);
                 return TL_ERR_UNSUPPORTED;
             }
             if (h->width == 0 || h->channels == 0) {
-                set_msg(msg, msg_len, "%s: JPEG frame header gives an empty image", path);
+                tl_msgf(msg, msg_len, "%s: JPEG frame header gives an empty image", path);
                 return TL_ERR_CORRUPT;
             }
             return TL_OK;
         }
         i += 2 + seglen;
     }
-    set_msg(msg, msg_len, "%s: truncated JPEG (no frame header)", path);
+    tl_msgf(msg, msg_len, "%s: truncated JPEG (no frame header)", path);
     return TL_ERR_CORRUPT;
 }
 
+/* The project's one whole-file reader, with binary content allowed; the
+ * decoders take a vector, so the bytes are moved into one. */
 int read_file(const char *path, std::vector<unsigned char> *buf, char *msg, size_t msg_len)
 {
-    FILE *f = std::fopen(path, "rb");
-    if (f == NULL) {
-        set_msg(msg, msg_len, "%s: cannot open: %s", path, std::strerror(errno));
-        return TL_ERR_IO;
+    tl_read_opts_t opt;
+    char *data = NULL;
+    size_t len = 0;
+    opt.max_bytes = TL_IMG_MAX_FILE_BYTES;
+    opt.allow_nul = 1;
+    opt.what = "image";
+    int rc = tl_read_file(path, &opt, &data, &len, msg, msg_len);
+    if (rc != TL_OK) {
+        return rc == TL_ERR_INPUT ? TL_ERR_IMAGE_CAPACITY : rc;
     }
-    int rc = TL_OK;
-    long size = -1;
-    if (std::fseek(f, 0, SEEK_END) != 0 || (size = std::ftell(f)) < 0 ||
-        std::fseek(f, 0, SEEK_SET) != 0) {
-        set_msg(msg, msg_len, "%s: cannot determine file size: %s", path, std::strerror(errno));
-        rc = TL_ERR_IO;
-    } else if (size > TL_IMG_MAX_FILE_BYTES) {
-        set_msg(msg, msg_len, "%s: file of %ld bytes is too large for an image", path, size);
-        rc = TL_ERR_IMAGE_CAPACITY;
-    } else {
-        buf->resize((size_t)size);
-        if (size > 0 && std::fread(buf->data(), 1, (size_t)size, f) != (size_t)size) {
-            set_msg(msg, msg_len, "%s: read failed: %s", path,
-                    std::ferror(f) ? std::strerror(errno) : "file shrank while reading");
-            rc = TL_ERR_IO;
-        }
-    }
-    std::fclose(f);
-    return rc;
+    buf->assign(reinterpret_cast<unsigned char *>(data),
+                reinterpret_cast<unsigned char *>(data) + len);
+    std::free(data);
+    return TL_OK;
 }
 
 const char *cv_depth_name(int depth)
@@ -227,7 +202,7 @@ int read_impl(const char *path, uint32_t want_channels, uint32_t want_depth_byte
 {
     if (!((want_channels == 1 || want_channels == 3) &&
           (want_depth_bytes == 1 || want_depth_bytes == 2))) {
-        set_msg(msg, msg_len, "%s: cannot read as %u channel(s) of %u byte(s)", path,
+        tl_msgf(msg, msg_len, "%s: cannot read as %u channel(s) of %u byte(s)", path,
                 (unsigned)want_channels, (unsigned)want_depth_bytes);
         return TL_ERR_UNSUPPORTED;
     }
@@ -243,7 +218,7 @@ int read_impl(const char *path, uint32_t want_channels, uint32_t want_depth_byte
     } else if (buf.size() >= 3 && buf[0] == 0xFF && buf[1] == 0xD8 && buf[2] == 0xFF) {
         rc = parse_jpeg_header(buf, &h, msg, msg_len, path);
     } else {
-        set_msg(msg, msg_len, "%s: not a PNG or JPEG file%s", path,
+        tl_msgf(msg, msg_len, "%s: not a PNG or JPEG file%s", path,
                 buf.empty() ? " (empty)" : "");
         return TL_ERR_FORMAT;
     }
@@ -251,14 +226,14 @@ int read_impl(const char *path, uint32_t want_channels, uint32_t want_depth_byte
         return rc;
     }
     if ((max_w != 0 && h.width > max_w) || (max_h != 0 && h.height > max_h)) {
-        set_msg(msg, msg_len, "%s: image is %ux%u, larger than the limit %ux%u", path,
+        tl_msgf(msg, msg_len, "%s: image is %ux%u, larger than the limit %ux%u", path,
                 (unsigned)h.width, (unsigned)h.height, (unsigned)max_w, (unsigned)max_h);
         return TL_ERR_IMAGE_CAPACITY;
     }
     /* Keep the sizes within what OpenCV's int-based Mat and our uint32
      * stride can hold even without a caller limit. */
     if (h.width > 65535u || h.height > 65535u) {
-        set_msg(msg, msg_len, "%s: image is %ux%u, larger than 65535 pixels on a side", path,
+        tl_msgf(msg, msg_len, "%s: image is %ux%u, larger than 65535 pixels on a side", path,
                 (unsigned)h.width, (unsigned)h.height);
         return TL_ERR_IMAGE_CAPACITY;
     }
@@ -269,7 +244,7 @@ int read_impl(const char *path, uint32_t want_channels, uint32_t want_depth_byte
     int flags;
     if (want_channels == 1 && want_depth_bytes == 2) {
         if (h.kind != KIND_PNG || h.channels != 1 || h.bits != 16) {
-            set_msg(msg, msg_len,
+            tl_msgf(msg, msg_len,
                     "%s: expected a 16-bit single-channel PNG, file is a %u-bit %u-channel %s",
                     path, (unsigned)h.bits, (unsigned)h.channels,
                     h.kind == KIND_PNG ? "PNG" : "JPEG");
@@ -278,7 +253,7 @@ int read_impl(const char *path, uint32_t want_channels, uint32_t want_depth_byte
         flags = cv::IMREAD_UNCHANGED;
     } else if (want_depth_bytes == 2) {
         if (h.bits != 16) {
-            set_msg(msg, msg_len, "%s: expected 16 bits per channel, file has %u", path,
+            tl_msgf(msg, msg_len, "%s: expected 16 bits per channel, file has %u", path,
                     (unsigned)h.bits);
             return TL_ERR_UNSUPPORTED;
         }
@@ -293,19 +268,19 @@ int read_impl(const char *path, uint32_t want_channels, uint32_t want_depth_byte
 
     cv::Mat m = cv::imdecode(buf, flags);
     if (m.empty()) {
-        set_msg(msg, msg_len, "%s: cannot decode the %s data (corrupt or truncated file)", path,
+        tl_msgf(msg, msg_len, "%s: cannot decode the %s data (corrupt or truncated file)", path,
                 h.kind == KIND_PNG ? "PNG" : "JPEG");
         return TL_ERR_CORRUPT;
     }
     const int want_cv_depth = want_depth_bytes == 2 ? CV_16U : CV_8U;
     if (m.depth() != want_cv_depth || (uint32_t)m.channels() != want_channels) {
-        set_msg(msg, msg_len, "%s: decoded as %d channel(s) %s, wanted %u channel(s) %s", path,
+        tl_msgf(msg, msg_len, "%s: decoded as %d channel(s) %s, wanted %u channel(s) %s", path,
                 m.channels(), cv_depth_name(m.depth()), (unsigned)want_channels,
                 want_depth_bytes == 2 ? "16-bit" : "8-bit");
         return TL_ERR_UNSUPPORTED;
     }
     if ((uint32_t)m.cols != h.width || (uint32_t)m.rows != h.height) {
-        set_msg(msg, msg_len, "%s: decoded size %dx%d differs from the header's %ux%u", path,
+        tl_msgf(msg, msg_len, "%s: decoded size %dx%d differs from the header's %ux%u", path,
                 m.cols, m.rows, (unsigned)h.width, (unsigned)h.height);
         return TL_ERR_CORRUPT;
     }
@@ -318,7 +293,7 @@ int read_impl(const char *path, uint32_t want_channels, uint32_t want_depth_byte
     const size_t row = (size_t)w * want_channels * want_depth_bytes;
     uint8_t *data = static_cast<uint8_t *>(std::malloc(row * ht));
     if (data == NULL) {
-        set_msg(msg, msg_len, "%s: out of memory for %ux%u pixels", path, (unsigned)w,
+        tl_msgf(msg, msg_len, "%s: out of memory for %ux%u pixels", path, (unsigned)w,
                 (unsigned)ht);
         return TL_ERR_NOMEM;
     }
@@ -338,23 +313,23 @@ int read_impl(const char *path, uint32_t want_channels, uint32_t want_depth_byte
 int img_to_mat(const tl_img_t *img, cv::Mat *m, char *msg, size_t msg_len)
 {
     if (img->data == NULL) {
-        set_msg(msg, msg_len, "image has no pixel data");
+        tl_msgf(msg, msg_len, "image has no pixel data");
         return TL_ERR_NULL;
     }
     if (!(img->channels == 1 || img->channels == 3) ||
         !(img->depth_bytes == 1 || img->depth_bytes == 2)) {
-        set_msg(msg, msg_len, "unsupported image layout: %u channel(s) of %u byte(s)",
+        tl_msgf(msg, msg_len, "unsupported image layout: %u channel(s) of %u byte(s)",
                 (unsigned)img->channels, (unsigned)img->depth_bytes);
         return TL_ERR_UNSUPPORTED;
     }
     if (img->width == 0 || img->height == 0 || img->width > 65535u || img->height > 65535u) {
-        set_msg(msg, msg_len, "invalid image size %ux%u", (unsigned)img->width,
+        tl_msgf(msg, msg_len, "invalid image size %ux%u", (unsigned)img->width,
                 (unsigned)img->height);
         return TL_ERR_INPUT;
     }
     const uint64_t row = (uint64_t)img->width * img->channels * img->depth_bytes;
     if ((uint64_t)img->stride < row) {
-        set_msg(msg, msg_len, "stride %u is smaller than a row (%lu bytes)",
+        tl_msgf(msg, msg_len, "stride %u is smaller than a row (%lu bytes)",
                 (unsigned)img->stride, (unsigned long)row);
         return TL_ERR_STRIDE;
     }
@@ -383,23 +358,23 @@ int write_png_impl(const char *path, const tl_img_t *img, char *msg, size_t msg_
     params.push_back(cv::IMWRITE_PNG_COMPRESSION);
     params.push_back(6);
     if (!cv::imencode(".png", *src, enc, params)) {
-        set_msg(msg, msg_len, "%s: PNG encoding failed", path);
+        tl_msgf(msg, msg_len, "%s: PNG encoding failed", path);
         return TL_ERR_IO;
     }
     FILE *f = std::fopen(path, "wb");
     if (f == NULL) {
-        set_msg(msg, msg_len, "%s: cannot create: %s", path, std::strerror(errno));
+        tl_msgf(msg, msg_len, "%s: cannot create: %s", path, std::strerror(errno));
         return TL_ERR_IO;
     }
     size_t wrote = std::fwrite(enc.data(), 1, enc.size(), f);
     int werr = errno;
     if (wrote != enc.size()) {
         std::fclose(f);
-        set_msg(msg, msg_len, "%s: write failed: %s", path, std::strerror(werr));
+        tl_msgf(msg, msg_len, "%s: write failed: %s", path, std::strerror(werr));
         return TL_ERR_IO;
     }
     if (std::fclose(f) != 0) {
-        set_msg(msg, msg_len, "%s: close failed: %s", path, std::strerror(errno));
+        tl_msgf(msg, msg_len, "%s: close failed: %s", path, std::strerror(errno));
         return TL_ERR_IO;
     }
     return TL_OK;
@@ -558,23 +533,23 @@ int tl_img_read(const char *path, uint32_t want_channels, uint32_t want_depth_by
         msg[0] = '\0';
     }
     if (path == NULL || out == NULL) {
-        set_msg(msg, msg_len, "tl_img_read: NULL %s", path == NULL ? "path" : "output");
+        tl_msgf(msg, msg_len, "tl_img_read: NULL %s", path == NULL ? "path" : "output");
         return TL_ERR_NULL;
     }
     std::memset(out, 0, sizeof *out);
     try {
         return read_impl(path, want_channels, want_depth_bytes, max_w, max_h, out, msg, msg_len);
     } catch (const cv::Exception &e) {
-        set_msg(msg, msg_len, "%s: OpenCV error: %s", path, e.what());
+        tl_msgf(msg, msg_len, "%s: OpenCV error: %s", path, e.what());
         return TL_ERR_CORRUPT;
     } catch (const std::bad_alloc &) {
-        set_msg(msg, msg_len, "%s: out of memory", path);
+        tl_msgf(msg, msg_len, "%s: out of memory", path);
         return TL_ERR_NOMEM;
     } catch (const std::exception &e) {
-        set_msg(msg, msg_len, "%s: %s", path, e.what());
+        tl_msgf(msg, msg_len, "%s: %s", path, e.what());
         return TL_ERR_IO;
     } catch (...) {
-        set_msg(msg, msg_len, "%s: unknown error while reading", path);
+        tl_msgf(msg, msg_len, "%s: unknown error while reading", path);
         return TL_ERR_IO;
     }
 }
@@ -585,22 +560,22 @@ int tl_img_write_png(const char *path, const tl_img_t *img, char *msg, size_t ms
         msg[0] = '\0';
     }
     if (path == NULL || img == NULL) {
-        set_msg(msg, msg_len, "tl_img_write_png: NULL %s", path == NULL ? "path" : "image");
+        tl_msgf(msg, msg_len, "tl_img_write_png: NULL %s", path == NULL ? "path" : "image");
         return TL_ERR_NULL;
     }
     try {
         return write_png_impl(path, img, msg, msg_len);
     } catch (const cv::Exception &e) {
-        set_msg(msg, msg_len, "%s: OpenCV error: %s", path, e.what());
+        tl_msgf(msg, msg_len, "%s: OpenCV error: %s", path, e.what());
         return TL_ERR_IO;
     } catch (const std::bad_alloc &) {
-        set_msg(msg, msg_len, "%s: out of memory", path);
+        tl_msgf(msg, msg_len, "%s: out of memory", path);
         return TL_ERR_NOMEM;
     } catch (const std::exception &e) {
-        set_msg(msg, msg_len, "%s: %s", path, e.what());
+        tl_msgf(msg, msg_len, "%s: %s", path, e.what());
         return TL_ERR_IO;
     } catch (...) {
-        set_msg(msg, msg_len, "%s: unknown error while writing", path);
+        tl_msgf(msg, msg_len, "%s: unknown error while writing", path);
         return TL_ERR_IO;
     }
 }
@@ -620,25 +595,25 @@ int tl_gui_open(const char *title, char *msg, size_t msg_len)
         msg[0] = '\0';
     }
     if (title == NULL) {
-        set_msg(msg, msg_len, "tl_gui_open: NULL title");
+        tl_msgf(msg, msg_len, "tl_gui_open: NULL title");
         return TL_ERR_NULL;
     }
     try {
         std::string why;
         if (!display_reachable(&why)) {
-            set_msg(msg, msg_len, "%s", why.c_str());
+            tl_msgf(msg, msg_len, "%s", why.c_str());
             return TL_ERR_UNSUPPORTED;
         }
         cv::namedWindow(title, cv::WINDOW_AUTOSIZE);
         return TL_OK;
     } catch (const cv::Exception &e) {
-        set_msg(msg, msg_len, "cannot open a window: %s", e.what());
+        tl_msgf(msg, msg_len, "cannot open a window: %s", e.what());
         return TL_ERR_UNSUPPORTED;
     } catch (const std::exception &e) {
-        set_msg(msg, msg_len, "cannot open a window: %s", e.what());
+        tl_msgf(msg, msg_len, "cannot open a window: %s", e.what());
         return TL_ERR_UNSUPPORTED;
     } catch (...) {
-        set_msg(msg, msg_len, "cannot open a window: unknown error");
+        tl_msgf(msg, msg_len, "cannot open a window: unknown error");
         return TL_ERR_UNSUPPORTED;
     }
 }
