@@ -1,14 +1,18 @@
 /*
- * Internal interfaces of the log layer (port/log_*.c). Not installed.
+ * Internal interfaces of the log layer (port/log/log_*.c). Not installed.
  *
- * log_schema.c  ros2msg schema texts of every channel
- * log_msgs.c    CDR encoders of every message we write, decoders of the
- *               ones we read back (FrameInput, StepDigest, can Frame)
- * log_meta.c    the "travlearn" metadata record: build and parse
- * log_write.c   tl_log_writer_*
- * log_read.c    tl_log_reader_*
- * log_replay.c  tl_log_replay
- * log_outputs.c tl_log_outputs_* (replay output logs)
+ * log_schema.c     ros2msg schema texts of every channel
+ * log_msgs.c       CDR encoders of every message we write, decoders of the
+ *                  ones we read back (FrameInput, StepDigest, can Frame)
+ * log_meta.c       the "travlearn" metadata record: build and parse
+ * log_write.c      tl_log_writer_*
+ * log_read.c       tl_log_reader_*: the frame reader and its recovery
+ * log_read_meta.c  the reader's metadata: tl_log_meta_*, tl_log_config*,
+ *                  tl_log_check_capacities
+ * log_read_state.c the reader's error message, damage reports, schemas and
+ *                  channels (tl_log_channel_*)
+ * log_replay.c     tl_log_replay
+ * log_outputs.c    tl_log_outputs_* (replay output logs)
  */
 #ifndef TRAVLEARN_PORT_LOG_INTERNAL_H
 #define TRAVLEARN_PORT_LOG_INTERNAL_H
@@ -150,6 +154,100 @@ extern const size_t tl_log_capacity_count;
 #define TL_META_CONFIG_PREFIX "config."
 #define TL_META_KIND_INPUT "input"
 #define TL_META_KIND_REPLAY_OUTPUT "replay_output"
+
+/* ---- the reader (log_read.c, log_read_meta.c, log_read_state.c) ----------- */
+/* Calls go one way: log_read.c -> log_read_meta.c -> log_read_state.c (and
+ * log_read.c -> log_read_state.c). */
+
+/* What the reader does with a channel's messages. */
+typedef enum {
+    TL_READER_CHAN_OTHER = 0,
+    TL_READER_CHAN_FRAME_INPUT,
+    TL_READER_CHAN_DIGEST,
+    TL_READER_CHAN_CAN
+} tl_reader_chan_kind_t;
+
+typedef struct {
+    uint16_t id;
+    char *name;
+} tl_reader_schema_t;
+
+typedef struct {
+    uint16_t id, schema_id;
+    char *topic;
+    tl_reader_chan_kind_t kind;
+    int identified;             /* one of the channels our writer makes */
+    uint64_t messages;
+} tl_reader_chan_t;
+
+struct tl_log_reader {
+    tl_mcap_reader_t *mcap;
+    tl_log_reader_opts_t opts;
+
+    /* the "travlearn" metadata */
+    int have_meta;
+    int meta_damaged;           /* its metadata_crc does not match */
+    int kind_input;             /* an input log: every chunk holds one frame */
+    uint32_t n_meta;
+    char **meta_key, **meta_value;
+    tl_config_t cfg;
+    int cfg_rc;                 /* TL_OK or the problem found parsing it */
+    char cfg_msg[256];
+
+    tl_reader_schema_t *schemas;
+    uint32_t n_schemas, cap_schemas;
+    tl_reader_chan_t *chans;
+    uint32_t n_chans, cap_chans;
+
+    /* the chunk being assembled */
+    int in_chunk;
+    uint64_t chunk_offset, chunk_len;
+    int have_input, have_digest, bad_frame;
+    uint32_t input_seq;
+    uint32_t unknown_channel_msgs;
+    tl_log_frame_t cur;
+    tl_frame_store_t store;
+    tl_can_frame_t *can;
+    uint32_t n_can, cap_can;
+
+    /* a record read but not yet handled (it ended the pending chunk) */
+    int have_stash, stash_rc, stash_chunk_damaged;
+    tl_mcap_record_t stash;
+
+    uint32_t next_index;        /* index expected for the next frame */
+    int done;                   /* 0 reading, 1 end, <0 fatal code */
+    tl_log_status_t status;
+    char msg[1024];
+    char frame_msg[400];          /* why the pending frame is bad */
+    char damage_msg[768];
+};
+
+/* log_read_state.c. A malloc'd, NUL-terminated copy (NULL: out of memory). */
+char *tl_reader_dup_str(tl_mcap_str_t s);
+/* Set the reader's error message; returns code. */
+int tl_reader_set_msg(tl_log_reader_t *r, int code, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+/* Count the damage in the status, say what and where in r->damage_msg and
+ * tell the on_damage callback. is_frame: the frame r->next_index is lost
+ * (and the next one is expected after it); skipped: reading goes on. */
+void tl_reader_report_damage(tl_log_reader_t *r, int code, uint64_t offset, int is_frame,
+                             int skipped, const char *what);
+tl_reader_chan_t *tl_reader_find_chan(tl_log_reader_t *r, uint16_t id);
+/* Record a Schema / Channel (the first of an id wins); TL_OK or
+ * TL_ERR_NOMEM. A channel is identified as ours by its topic or schema. */
+int tl_reader_add_schema(tl_log_reader_t *r, const tl_mcap_schema_t *s);
+int tl_reader_add_chan(tl_log_reader_t *r, const tl_mcap_channel_t *c);
+/* Channels and schemas from an intact summary, so that a damaged Channel
+ * record in the data section does not lose its messages. */
+int tl_reader_preload_summary(tl_log_reader_t *r);
+
+/* log_read_meta.c. Take the "travlearn" metadata record at offset: its
+ * pairs, CRC, kind, format version and config. TL_OK (a config problem is
+ * kept for tl_log_config_check) or the error, with r->msg set. */
+int tl_reader_take_meta(tl_log_reader_t *r, const tl_mcap_metadata_t *m, uint64_t offset);
 
 /* ---- outputs (log_outputs.c) ---------------------------------------------- */
 /* Classified image: the camera image with windows classified ground tinted
