@@ -3,7 +3,7 @@
 # Foxglove's ROS 2 decoder (@foxglove/rosmsg2-serialization) read logs our
 # writer produced; test/interop/check_interop.js checks image sizes and
 # pixels, points, poses, CAN frames, the cost grid and the classified image
-# against the sidecar JSON check_log writes with them.
+# against the sidecar JSON check_log_replay writes with them.
 # Needs node and `npm ci` (or `npm install`) in test/interop; skips without.
 set -u
 src=${TL_SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
@@ -19,15 +19,16 @@ for pkg in @mcap/core @foxglove/rosmsg @foxglove/rosmsg2-serialization; do
         exit 77
     fi
 done
-gen=$build/test/port/log/check_log
+gen=$build/test/port/log/check_log_replay
 if [ -z "$build" ] || [ ! -x "$gen" ]; then
-    echo "SKIP: check_log is not built (TL_BUILD_DIR unset or no test/port/log/check_log in it)"
+    echo "SKIP: check_log_replay is not built" \
+        "(TL_BUILD_DIR unset or no test/port/log/check_log_replay in it)"
     exit 77
 fi
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 if ! ${TL_EMULATOR:-} "$gen" --write-interop "$tmp" >"$tmp/gen.txt" 2>&1; then
-    echo "FAIL: check_log --write-interop failed"
+    echo "FAIL: check_log_replay --write-interop failed"
     cat "$tmp/gen.txt"
     exit 1
 fi
