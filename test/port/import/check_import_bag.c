@@ -1,0 +1,483 @@
+/*
+ * The ROS 2 bag importer (import_bag.c and bag_*.c): a generated bag in
+ * the layout of `ros2 bag record -s mcap` (uncompressed and compressed) is
+ * imported and the log read back must hold exactly the scene; topics by
+ * name and by type, depth pairing by stamp, bumper CAN frames; bad inputs
+ * fail with messages that name the topic and message.
+ */
+#define _POSIX_C_SOURCE 200809L /* mkdtemp, mkdir */
+
+#include "import_check.h"
+
+/* ------------------------------------------------------------------------ */
+/* ROS 2 bag import                                                         */
+/* ------------------------------------------------------------------------ */
+
+typedef struct {
+    tl_mcap_writer_t *w;
+    tl_cdr_writer_t cdr;
+    uint32_t seq;
+} bag_t;
+
+static uint16_t bag_channel(bag_t *b, const char *type, const char *topic)
+{
+    uint16_t sid, cid;
+    const char *def = "# a definition (not read by the importer)\n";
+    ck_assert_int_eq(tl_mcap_writer_add_schema(b->w, type, "ros2msg", def, strlen(def), &sid),
+                     TL_MCAP_OK);
+    ck_assert_int_eq(tl_mcap_writer_add_channel(b->w, sid, topic, "cdr", NULL, 0, &cid),
+                     TL_MCAP_OK);
+    return cid;
+}
+
+/* compression: "" (uncompressed), or "zstd" as rosbag2 records by default */
+static void bag_open_c(bag_t *b, const char *path, const char *compression)
+{
+    tl_mcap_writer_options_t wo;
+    char err[256];
+    memset(b, 0, sizeof *b);
+    tl_mcap_writer_options_default(&wo);
+    wo.profile = "ros2";
+    wo.library = "check_import";
+    wo.compression = compression;
+    ck_assert_msg(tl_mcap_writer_open(&b->w, path, &wo, err, sizeof err) == TL_MCAP_OK, "%s",
+                  err);
+}
+
+static void bag_open(bag_t *b, const char *path)
+{
+    bag_open_c(b, path, "");
+}
+
+static void bag_put(bag_t *b, uint16_t ch, uint64_t t)
+{
+    ck_assert_int_eq(tl_cdr_writer_status(&b->cdr), 0);
+    ck_assert_int_eq(tl_mcap_writer_write_message(b->w, ch, b->seq++, t, t, b->cdr.buf,
+                                                  b->cdr.len), TL_MCAP_OK);
+}
+
+static void bag_close(bag_t *b)
+{
+    ck_assert_int_eq(tl_mcap_writer_close(b->w), TL_MCAP_OK);
+    tl_cdr_writer_free(&b->cdr);
+}
+
+static void put_header(tl_cdr_writer_t *w, uint64_t t, const char *frame)
+{
+    tl_cdr_put_i32(w, (int32_t)(t / 1000000000u));
+    tl_cdr_put_u32(w, (uint32_t)(t % 1000000000u));
+    tl_cdr_put_string(w, frame);
+}
+
+/* sensor_msgs/Image of frame k: rgb8, bgr8, 16UC1 (mm) or 32FC1 (m). */
+static void put_image(bag_t *b, uint16_t ch, uint64_t t, uint32_t k, const char *enc)
+{
+    tl_cdr_writer_t *w = &b->cdr;
+    uint32_t u, v, bpp = strcmp(enc, "32FC1") == 0 ? 4u : (strcmp(enc, "16UC1") == 0 ||
+                                                          strcmp(enc, "mono16") == 0) ? 2u : 3u;
+    uint32_t step = W * bpp + 4; /* rows padded: step must be honoured */
+    uint8_t *d;
+    tl_cdr_writer_begin(w);
+    put_header(w, t, "camera");
+    tl_cdr_put_u32(w, H);
+    tl_cdr_put_u32(w, W);
+    tl_cdr_put_string(w, enc);
+    tl_cdr_put_u8(w, 0);
+    tl_cdr_put_u32(w, step);
+    tl_cdr_put_seq_len(w, (size_t)step * H);
+    d = tl_cdr_put_space(w, (size_t)step * H);
+    ck_assert_ptr_nonnull(d);
+    memset(d, 0xEE, (size_t)step * H);
+    for (v = 0; v < H; v++) {
+        for (u = 0; u < W; u++) {
+            uint8_t *p = d + v * step + u * bpp;
+            if (bpp == 3) {
+                int bgr = strcmp(enc, "bgr8") == 0;
+                p[0] = color_px(k, u, v, bgr ? 2u : 0u);
+                p[1] = color_px(k, u, v, 1);
+                p[2] = color_px(k, u, v, bgr ? 0u : 2u);
+            } else if (bpp == 2) {
+                uint16_t mm = depth_mm(k, u, v);
+                p[0] = (uint8_t)(mm & 0xFF);
+                p[1] = (uint8_t)(mm >> 8);
+            } else {
+                uint16_t mm = depth_mm(k, u, v);
+                float m = mm == 0 ? (v % 2 ? 0.0f / 0.0f : 0.0f) : (float)mm / 1000.0f;
+                uint32_t bits;
+                memcpy(&bits, &m, 4);
+                p[0] = (uint8_t)bits;
+                p[1] = (uint8_t)(bits >> 8);
+                p[2] = (uint8_t)(bits >> 16);
+                p[3] = (uint8_t)(bits >> 24);
+            }
+        }
+    }
+    bag_put(b, ch, t);
+}
+
+static void put_camera_info(bag_t *b, uint16_t ch, uint64_t t, uint32_t w_px)
+{
+    static const double k[9] = {100, 0, 31.5, 0, 100, 23.5, 0, 0, 1};
+    tl_cdr_writer_t *w = &b->cdr;
+    int i;
+    tl_cdr_writer_begin(w);
+    put_header(w, t, "camera");
+    tl_cdr_put_u32(w, H);
+    tl_cdr_put_u32(w, w_px);
+    tl_cdr_put_string(w, "plumb_bob");
+    tl_cdr_put_seq_len(w, 5);
+    for (i = 0; i < 5; i++) {
+        tl_cdr_put_f64(w, 0.0);
+    }
+    for (i = 0; i < 9; i++) {
+        tl_cdr_put_f64(w, k[i]);
+    }
+    for (i = 0; i < 9; i++) {
+        tl_cdr_put_f64(w, i % 4 == 0 ? 1.0 : 0.0);
+    }
+    for (i = 0; i < 12; i++) {
+        tl_cdr_put_f64(w, i < 3 ? k[i] : (i >= 4 && i < 7 ? k[i - 1] : (i == 10 ? 1.0 : 0.0)));
+    }
+    tl_cdr_put_u32(w, 0);
+    tl_cdr_put_u32(w, 0);
+    for (i = 0; i < 4; i++) {
+        tl_cdr_put_u32(w, 0);
+    }
+    tl_cdr_put_bool(w, 0);
+    bag_put(b, ch, t);
+}
+
+static void put_odometry(bag_t *b, uint16_t ch, uint64_t t, uint32_t k)
+{
+    /* The scene's pose k: yaw k * 90 degrees as a quaternion. */
+    static const double qz[3] = {0.0, 0.70710678118654752, 1.0};
+    static const double qw[3] = {1.0, 0.70710678118654752, 0.0};
+    tl_cdr_writer_t *w = &b->cdr;
+    int i;
+    tl_cdr_writer_begin(w);
+    put_header(w, t, "odom");
+    tl_cdr_put_string(w, "base_link");
+    tl_cdr_put_f64(w, (double)k);
+    tl_cdr_put_f64(w, 0.5);
+    tl_cdr_put_f64(w, 0.0);
+    tl_cdr_put_f64(w, 0.0);
+    tl_cdr_put_f64(w, 0.0);
+    tl_cdr_put_f64(w, qz[k]);
+    tl_cdr_put_f64(w, qw[k]);
+    for (i = 0; i < 36 + 6 + 36; i++) {
+        tl_cdr_put_f64(w, 0.0);
+    }
+    bag_put(b, ch, t);
+}
+
+#define T0 1700000000000000000ull
+#define DT 100000000ull
+
+/* A bag in the layout of `ros2 bag record -s mcap` with the scene:
+ * colour at T0 + k DT, depth 10 ms later, odometry at every 50 ms. */
+static void write_bag_c(const char *path, const char *color_enc, const char *depth_enc,
+                        int with_odom, uint32_t info_width, const char *compression)
+{
+    bag_t b;
+    uint16_t c_img, c_depth, c_info, c_odom = 0, c_other;
+    uint32_t k;
+    bag_open_c(&b, path, compression);
+    c_other = bag_channel(&b, "std_msgs/msg/String", "/rosout_like");
+    c_img = bag_channel(&b, "sensor_msgs/msg/Image", "/camera/color/image_raw");
+    c_depth = bag_channel(&b, "sensor_msgs/msg/Image", "/camera/depth/image_rect_raw");
+    c_info = bag_channel(&b, "sensor_msgs/msg/CameraInfo", "/camera/color/camera_info");
+    if (with_odom) {
+        c_odom = bag_channel(&b, "nav_msgs/msg/Odometry", "/odom");
+    }
+    for (k = 0; k < NF; k++) {
+        uint64_t t = T0 + k * DT;
+        tl_cdr_writer_begin(&b.cdr);
+        tl_cdr_put_string(&b.cdr, "hello");
+        bag_put(&b, c_other, t);
+        put_camera_info(&b, c_info, t, info_width);
+        if (with_odom) {
+            put_odometry(&b, c_odom, t, k);
+        }
+        put_image(&b, c_img, t, k, color_enc);
+        put_image(&b, c_depth, t + 10000000ull, k, depth_enc);
+        ck_assert_int_eq(tl_mcap_writer_flush_chunk(b.w), TL_MCAP_OK);
+    }
+    bag_close(&b);
+}
+
+static void write_bag(const char *path, const char *color_enc, const char *depth_enc,
+                      int with_odom, uint32_t info_width)
+{
+    write_bag_c(path, color_enc, depth_enc, with_odom, info_width, "");
+}
+
+static void bag_opts(tl_import_bag_opts_t *o, const char *bag, const char *out,
+                     const tl_mount_t *m)
+{
+    memset(o, 0, sizeof *o);
+    tl_import_common_default(&o->c);
+    o->c.out_path = out;
+    o->c.mount = m;
+    o->c.depth.step = 2;
+    o->bag = bag;
+}
+
+START_TEST(test_bag_roundtrip)
+{
+    static const char *const variants[3][2] = {
+        {"rgb8", "16UC1"}, {"bgr8", "32FC1"}, {"rgb8", "mono16"}};
+    const uint64_t times[NF] = {T0, T0 + DT, T0 + 2 * DT};
+    tl_import_bag_opts_t o;
+    tl_import_result_t res;
+    tl_mount_t m = level_mount();
+    char msg[1024];
+    int i;
+    for (i = 0; i < 3; i++) {
+        const char *bag = tpath("%s", "in.mcap");
+        const char *out = tpath("%s", "out.mcap");
+        write_bag(bag, variants[i][0], variants[i][1], 1, W);
+        bag_opts(&o, bag, out, &m);
+        ck_assert_msg(tl_import_bag(&o, &res, msg, sizeof msg) == TL_OK, "%s/%s: %s",
+                      variants[i][0], variants[i][1], msg);
+        ck_assert_uint_eq(res.frames, NF);
+        check_log(out, NF, 1, times);
+        ck_assert_int_eq(unlink(bag), 0);
+        ck_assert_int_eq(unlink(out), 0);
+    }
+}
+END_TEST
+
+static unsigned char *slurp(const char *path, size_t *n)
+{
+    FILE *f = fopen(path, "rb");
+    unsigned char *d = (unsigned char *)malloc(8u << 20);
+    ck_assert_ptr_nonnull(f);
+    ck_assert_ptr_nonnull(d);
+    *n = fread(d, 1, 8u << 20, f);
+    ck_assert_int_eq(fclose(f), 0);
+    return d;
+}
+
+/* rosbag2 compresses chunks with zstd by default: such a bag (and an lz4
+ * one) imports to the very log the uncompressed bag gives. */
+START_TEST(test_bag_compressed)
+{
+    static const char *const codecs[2] = {"zstd", "lz4"};
+    const uint64_t times[NF] = {T0, T0 + DT, T0 + 2 * DT};
+    char bag[1024], plain_out[1024], out[1024], msg[1024];
+    tl_import_bag_opts_t o;
+    tl_import_result_t res;
+    tl_mount_t m = level_mount();
+    unsigned char *a, *b;
+    size_t na, nb, bag_plain, bag_packed;
+    int i;
+    snprintf(bag, sizeof bag, "%s", tpath("%s", "in.mcap"));
+    snprintf(plain_out, sizeof plain_out, "%s", tpath("%s", "plain_out.mcap"));
+    write_bag(bag, "rgb8", "16UC1", 1, W);
+    free(slurp(bag, &bag_plain));
+    bag_opts(&o, bag, plain_out, &m);
+    ck_assert_msg(tl_import_bag(&o, &res, msg, sizeof msg) == TL_OK, "%s", msg);
+    ck_assert_uint_eq(res.frames, NF);
+    a = slurp(plain_out, &na);
+    ck_assert_uint_gt(na, 1000);
+    for (i = 0; i < 2; i++) {
+        if (!tl_mcap_compression_supported(codecs[i])) {
+            printf("TL_SKIP: built without %s\n", codecs[i]);
+            continue;
+        }
+        /* same bag path: the log may name its source */
+        write_bag_c(bag, "rgb8", "16UC1", 1, W, codecs[i]);
+        free(slurp(bag, &bag_packed));
+        ck_assert_msg(bag_packed < bag_plain, "%s bag of %lu bytes, plain %lu", codecs[i],
+                      (unsigned long)bag_packed, (unsigned long)bag_plain);
+        snprintf(out, sizeof out, "%s", tpath("%s_out.mcap", codecs[i]));
+        bag_opts(&o, bag, out, &m);
+        ck_assert_msg(tl_import_bag(&o, &res, msg, sizeof msg) == TL_OK, "%s: %s", codecs[i],
+                      msg);
+        ck_assert_uint_eq(res.frames, NF);
+        check_log(out, NF, 1, times);
+        b = slurp(out, &nb);
+        ck_assert_uint_eq(na, nb);
+        ck_assert_msg(memcmp(a, b, na) == 0, "%s: the log differs from the uncompressed bag's",
+                      codecs[i]);
+        free(b);
+        ck_assert_int_eq(unlink(out), 0);
+    }
+    free(a);
+    ck_assert_int_eq(unlink(plain_out), 0);
+    ck_assert_int_eq(unlink(bag), 0);
+}
+END_TEST
+
+START_TEST(test_bag_topics_named_and_stationary)
+{
+    const uint64_t times[NF] = {T0, T0 + DT, T0 + 2 * DT};
+    const char *bag = tpath("%s", "in.mcap");
+    const char *out = tpath("%s", "out.mcap");
+    tl_import_bag_opts_t o;
+    tl_import_result_t res;
+    tl_mount_t m = level_mount();
+    char msg[1024];
+    write_bag(bag, "rgb8", "16UC1", 0, W);
+    bag_opts(&o, bag, out, &m);
+    o.color_topic = "/camera/color/image_raw";
+    o.depth_topic = "/camera/depth/image_rect_raw";
+    o.info_topic = "/camera/color/camera_info";
+    ck_assert_msg(tl_import_bag(&o, &res, msg, sizeof msg) == TL_OK, "%s", msg);
+    ck_assert_uint_ge(res.warnings, 1); /* no pose topic */
+    check_log(out, NF, 0, times);
+    /* A named topic of the wrong type, a missing one. */
+    o.color_topic = "/camera/color/camera_info";
+    ck_assert_int_lt(tl_import_bag(&o, &res, msg, sizeof msg), 0);
+    ck_assert_ptr_nonnull(strstr(msg, "is sensor_msgs/msg/CameraInfo, not a colour image"));
+    o.color_topic = "/nope";
+    ck_assert_int_lt(tl_import_bag(&o, &res, msg, sizeof msg), 0);
+    ck_assert_ptr_nonnull(strstr(msg, "no topic /nope"));
+    ck_assert(!exists(out) || unlink(out) == 0);
+}
+END_TEST
+
+START_TEST(test_bag_bad_inputs)
+{
+    const char *bag = tpath("%s", "in.mcap");
+    const char *out = tpath("%s", "out.mcap");
+    tl_import_bag_opts_t o;
+    tl_mount_t m = level_mount();
+    bag_t b;
+    uint16_t ch;
+    char msg[1024];
+
+    /* A bag without images. */
+    bag_open(&b, bag);
+    ch = bag_channel(&b, "nav_msgs/msg/Odometry", "/odom");
+    put_odometry(&b, ch, T0, 0);
+    bag_close(&b);
+    bag_opts(&o, bag, out, &m);
+    ck_assert_int_eq(tl_import_bag(&o, NULL, msg, sizeof msg), TL_ERR_INPUT);
+    ck_assert_ptr_nonnull(strstr(msg, "the bag has no images"));
+    ck_assert_ptr_nonnull(strstr(msg, "/odom (nav_msgs/msg/Odometry)"));
+    ck_assert(!exists(out));
+
+    /* Not an MCAP file. */
+    write_text(bag, "SQLite format 3\n");
+    ck_assert_int_lt(tl_import_bag(&o, NULL, msg, sizeof msg), 0);
+    ck_assert_ptr_nonnull(strstr(msg, "not an MCAP file"));
+
+    /* Images, but only colour. */
+    bag_open(&b, bag);
+    ch = bag_channel(&b, "sensor_msgs/msg/Image", "/image");
+    put_image(&b, ch, T0, 0, "rgb8");
+    bag_close(&b);
+    ck_assert_int_eq(tl_import_bag(&o, NULL, msg, sizeof msg), TL_ERR_INPUT);
+    ck_assert_ptr_nonnull(strstr(msg, "no depth image"));
+
+    /* Two colour topics: which one? */
+    bag_open(&b, bag);
+    ch = bag_channel(&b, "sensor_msgs/msg/Image", "/left");
+    put_image(&b, ch, T0, 0, "rgb8");
+    ch = bag_channel(&b, "sensor_msgs/msg/Image", "/right");
+    put_image(&b, ch, T0, 0, "bgr8");
+    bag_close(&b);
+    ck_assert_int_eq(tl_import_bag(&o, NULL, msg, sizeof msg), TL_ERR_INPUT);
+    ck_assert_ptr_nonnull(strstr(msg, "several colour image"));
+    ck_assert_ptr_nonnull(strstr(msg, "/left, /right"));
+    ck_assert_ptr_nonnull(strstr(msg, "--color-topic"));
+
+    /* Camera info of another size than the images. */
+    write_bag(bag, "rgb8", "16UC1", 1, W - 2);
+    ck_assert_int_eq(tl_import_bag(&o, NULL, msg, sizeof msg), TL_ERR_IMAGE_SIZE);
+    ck_assert_ptr_nonnull(strstr(msg, "size mismatch"));
+    ck_assert_ptr_nonnull(strstr(msg, "/camera/color/image_raw message 1 is 64x48"));
+    ck_assert(!exists(out));
+
+    /* A bag that does not exist. */
+    o.bag = tpath("%s", "missing.mcap");
+    ck_assert_int_lt(tl_import_bag(&o, NULL, msg, sizeof msg), 0);
+    ck_assert_ptr_nonnull(strstr(msg, "missing.mcap"));
+}
+END_TEST
+
+static void put_can(bag_t *b, uint16_t ch, uint64_t t, uint32_t id, uint8_t dlc, uint8_t d0)
+{
+    tl_cdr_writer_t *w = &b->cdr;
+    uint8_t data[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    data[0] = d0;
+    tl_cdr_writer_begin(w);
+    put_header(w, t, "can");
+    tl_cdr_put_u32(w, id);
+    tl_cdr_put_bool(w, 0);
+    tl_cdr_put_bool(w, 0);
+    tl_cdr_put_bool(w, 0);
+    tl_cdr_put_u8(w, dlc);
+    tl_cdr_put_raw(w, data, 8);
+    bag_put(b, ch, t);
+}
+
+START_TEST(test_bag_bumper_can)
+{
+    const char *bag = tpath("%s", "in.mcap");
+    const char *out = tpath("%s", "out.mcap");
+    tl_import_bag_opts_t o;
+    tl_import_result_t res;
+    tl_mount_t m = level_mount();
+    tl_log_reader_t *r = NULL;
+    tl_log_frame_t fr;
+    bag_t b;
+    uint16_t c_img, c_depth, c_info, c_can;
+    uint32_t k;
+    char msg[1024];
+    bag_open(&b, bag);
+    c_img = bag_channel(&b, "sensor_msgs/msg/Image", "/cam/image");
+    c_depth = bag_channel(&b, "sensor_msgs/msg/Image", "/cam/depth");
+    c_info = bag_channel(&b, "sensor_msgs/msg/CameraInfo", "/cam/camera_info");
+    c_can = bag_channel(&b, "can_msgs/msg/Frame", "/vehicle/bumper_can");
+    put_can(&b, c_can, T0 - 1000, 0x0B0, 1, 0x00);
+    for (k = 0; k < NF; k++) {
+        uint64_t t = T0 + k * DT;
+        put_camera_info(&b, c_info, t, W);
+        put_image(&b, c_img, t, k, "rgb8");
+        put_image(&b, c_depth, t, k, "16UC1");
+        if (k == 0) {
+            put_can(&b, c_can, t + DT / 2, 0x0B0, 1, 0x04); /* phys right, in frame 1 */
+        }
+    }
+    put_can(&b, c_can, T0 + 5 * DT, 0x0B0, 1, 0x00); /* after the last image */
+    bag_close(&b);
+    bag_opts(&o, bag, out, &m);
+    ck_assert_msg(tl_import_bag(&o, &res, msg, sizeof msg) == TL_OK, "%s", msg);
+    ck_assert_uint_eq(res.can_frames, 2);
+    ck_assert_uint_eq(res.bumps, 1);
+    ck_assert_int_eq(tl_log_reader_open(&r, out, NULL), TL_OK);
+    ck_assert_int_eq(tl_log_read_frame(r, &fr), 1);
+    ck_assert_uint_eq(fr.n_can, 1);
+    ck_assert_uint_eq(fr.frame.n_bumps, 0);
+    ck_assert_int_eq(tl_log_read_frame(r, &fr), 1);
+    ck_assert_uint_eq(fr.n_can, 1);
+    ck_assert_uint_eq(fr.can[0].t_ns, T0 + DT / 2);
+    ck_assert_uint_eq(fr.frame.n_bumps, 1);
+    ck_assert_uint_eq(fr.frame.bumps[0].side, TL_SIDE_RIGHT);
+    tl_log_reader_close(r);
+}
+END_TEST
+
+START_TEST(test_bag_depth_pairing)
+{
+    /* Depth stamps far from the colour ones: every colour frame is
+     * skipped and the import says why. */
+    const char *bag = tpath("%s", "in.mcap");
+    tl_import_bag_opts_t o;
+    tl_mount_t m = level_mount();
+    char msg[1024];
+    write_bag(bag, "rgb8", "16UC1", 1, W);
+    bag_opts(&o, bag, tpath("%s", "out.mcap"), &m);
+    o.max_dt = 0.005; /* depth is 10 ms after colour */
+    ck_assert_int_eq(tl_import_bag(&o, NULL, msg, sizeof msg), TL_ERR_INPUT);
+    ck_assert_ptr_nonnull(strstr(msg, "has a depth image"));
+    o.max_dt = 0.011;
+    ck_assert_msg(tl_import_bag(&o, NULL, msg, sizeof msg) == TL_OK, "%s", msg);
+}
+END_TEST
+
+IMPORT_SUITE("bag", 1, 300, test_bag_roundtrip, test_bag_compressed,
+             test_bag_topics_named_and_stationary, test_bag_bad_inputs, test_bag_depth_pairing,
+             test_bag_bumper_can)
