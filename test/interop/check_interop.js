@@ -4,7 +4,7 @@
 // decoder (@foxglove/rosmsg + @foxglove/rosmsg2-serialization), the way
 // Foxglove itself opens them. Checks image sizes and pixels, points, poses,
 // CAN frames, digests, the cost grid and the classified image against the
-// sidecar JSON our test wrote (check_log --write-interop DIR).
+// sidecar JSON our test wrote (check_log_replay --write-interop DIR).
 //
 // usage: node check_interop.js DIR   (DIR holds input.mcap, output.mcap, expect.json)
 "use strict";
