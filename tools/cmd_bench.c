@@ -16,6 +16,7 @@
 
 #include "travlearn/core.h"
 #include "commands.h"
+#include "common/cli_tables.h"
 
 #define TL_BENCH_BLOCK 20u
 #define TL_BENCH_GRID 4u
@@ -183,37 +184,29 @@ int tl_cmd_bench(int argc, char **argv)
 {
     uint16_t sizes[3][2] = {{320, 240}, {640, 480}, {1280, 720}};
     double med[3], mx[3];
-    uint32_t frames = 50;
-    int i, n_sizes = 3;
+    uint32_t frames;
+    int i, rc, n_sizes = 3;
+    tl_cli_args_t args;
     tl_state_t *st;
     tl_output_t *out;
-    for (i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--frames") == 0 && i + 1 < argc) {
-            char *end;
-            unsigned long v = strtoul(argv[++i], &end, 10);
-            if (*end != '\0' || v < 1 || v > 100000) {
-                fprintf(stderr, "bench: --frames needs a number from 1 to 100000, not '%s'\n", argv[i]);
-                return TL_EXIT_USAGE;
-            }
-            frames = (uint32_t)v;
-        } else if (strcmp(argv[i], "--size") == 0 && i + 1 < argc) {
-            unsigned w = 0, h = 0;
-            char extra;
-            if (sscanf(argv[++i], "%ux%u%c", &w, &h, &extra) != 2 || w < 16 || h < 16 ||
-                w > TL_MAX_IMAGE_W || h > TL_MAX_IMAGE_H) {
-                fprintf(stderr, "bench: --size needs WxH within 16x16..%ux%u, not '%s'\n",
-                        (unsigned)TL_MAX_IMAGE_W, (unsigned)TL_MAX_IMAGE_H, argv[i]);
-                return TL_EXIT_USAGE;
-            }
-            sizes[0][0] = (uint16_t)w;
-            sizes[0][1] = (uint16_t)h;
-            n_sizes = 1;
-        } else {
-            fprintf(stderr, "usage: travlearn bench [--frames N] [--size WxH]\n"
-                            "Times tl_step on synthetic frames with a full model table.\n");
-            return strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0 ? TL_EXIT_OK
-                                                                                 : TL_EXIT_USAGE;
+    rc = tl_cli_start(&tl_cli_bench, argc, argv, &args, NULL);
+    if (rc != TL_CLI_GO) {
+        return TL_CLI_EXIT(rc);
+    }
+    frames = (uint32_t)args.v[TL_BENCH_FRAMES].u;
+    if (tl_cli_given(&args, TL_BENCH_SIZE)) {
+        unsigned w = 0, h = 0;
+        char extra;
+        const char *size = tl_cli_text(&args, TL_BENCH_SIZE);
+        if (sscanf(size, "%ux%u%c", &w, &h, &extra) != 2 || w < 16 || h < 16 ||
+            w > TL_MAX_IMAGE_W || h > TL_MAX_IMAGE_H) {
+            tl_cli_usage_error(&tl_cli_bench, "--size needs WxH within 16x16..%ux%u, not '%s'",
+                               (unsigned)TL_MAX_IMAGE_W, (unsigned)TL_MAX_IMAGE_H, size);
+            return TL_EXIT_USAGE;
         }
+        sizes[0][0] = (uint16_t)w;
+        sizes[0][1] = (uint16_t)h;
+        n_sizes = 1;
     }
     st = malloc(sizeof(*st));
     out = malloc(sizeof(*out));
@@ -227,6 +220,10 @@ int tl_cmd_bench(int argc, char **argv)
     printf("sizeof(tl_state_t) = %zu bytes (budget %u), sizeof(tl_output_t) = %zu bytes\n",
            sizeof(tl_state_t), (unsigned)TL_STATE_BUDGET_BYTES, sizeof(tl_output_t));
     for (i = 0; i < n_sizes; i++) {
+        if (args.verbosity > 0) {
+            fprintf(stderr, "travlearn bench: timing %ux%u, %u frames\n", sizes[i][0],
+                    sizes[i][1], frames);
+        }
         if (tl_bench_size(sizes[i][0], sizes[i][1], frames, st, out, &med[i], &mx[i]) != 0) {
             free(st);
             free(out);

@@ -14,23 +14,9 @@
 #include <sys/stat.h>
 
 #include "commands.h"
+#include "common/cli_tables.h"
 #include "travlearn/core.h"
 #include "travlearn/log.h"
-
-static void usage(FILE *out)
-{
-    fprintf(out,
-            "usage: travlearn demo [--scenario NAME] [--seed N] [--frames K] [--dir DIR]\n"
-            "\n"
-            "Simulate a run (default: fences, seed 1, 150 frames), replay it through a\n"
-            "fresh core, print what was learned, and evaluate it against the scene's\n"
-            "truth. Writes into DIR (default travlearn-demo):\n"
-            "  run.mcap      the simulated log (travlearn info/replay/eval read it)\n"
-            "  truth.csv     ground truth, 4 random points per frame\n"
-            "  outputs.mcap  cost grid and classified image per frame, for Foxglove\n"
-            "  points.csv    the evaluation's per-point results\n"
-            "  report.html   the evaluation report\n");
-}
 
 typedef struct {
     tl_log_outputs_t *outputs;
@@ -133,27 +119,21 @@ static int demo_replay(const char *log_path, const char *out_path)
 
 int tl_cmd_demo(int argc, char **argv)
 {
-    const char *scenario = "fences", *seed = "1", *frames = "150", *dir = "travlearn-demo";
+    const char *scenario, *seed, *frames, *dir;
     char log_path[4096], gt_path[4096], out_path[4096], pts_path[4096], report_path[4096];
-    int i, rc;
-    for (i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
-            usage(stdout);
-            return TL_EXIT_OK;
-        } else if (strcmp(argv[i], "--scenario") == 0 && i + 1 < argc) {
-            scenario = argv[++i];
-        } else if (strcmp(argv[i], "--seed") == 0 && i + 1 < argc) {
-            seed = argv[++i];
-        } else if (strcmp(argv[i], "--frames") == 0 && i + 1 < argc) {
-            frames = argv[++i];
-        } else if (strcmp(argv[i], "--dir") == 0 && i + 1 < argc) {
-            dir = argv[++i];
-        } else {
-            fprintf(stderr, "travlearn demo: unknown argument '%s'\n", argv[i]);
-            usage(stderr);
-            return TL_EXIT_USAGE;
-        }
+    char quiet[] = "--quiet", verbose[] = "--verbose", normal[] = "--";
+    char *level;
+    tl_cli_args_t a;
+    int rc = tl_cli_start(&tl_cli_demo, argc, argv, &a, NULL);
+    if (rc != TL_CLI_GO) {
+        return TL_CLI_EXIT(rc);
     }
+    scenario = tl_cli_text(&a, TL_DEMO_SCENARIO);
+    seed = tl_cli_text(&a, TL_DEMO_SEED);
+    frames = tl_cli_text(&a, TL_DEMO_FRAMES);
+    dir = tl_cli_text(&a, TL_DEMO_DIR);
+    /* the steps get the same verbosity ("--" when neither: ends their options) */
+    level = a.verbosity < 0 ? quiet : a.verbosity > 0 ? verbose : normal;
     if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
         fprintf(stderr, "travlearn demo: cannot create %s: %s\n", dir, strerror(errno));
         return TL_EXIT_FAIL;
@@ -168,8 +148,9 @@ int tl_cmd_demo(int argc, char **argv)
            frames);
     fflush(stdout);
     {
-        char *sim_argv[] = {"sim", "--scenario", (char *)scenario, "--seed", (char *)seed,
-                            "--frames", (char *)frames, "--out", log_path, "--gt", gt_path, NULL};
+        char *sim_argv[] = {"sim",   "--scenario", (char *)scenario, "--seed", (char *)seed,
+                            "--frames", (char *)frames, "--out", log_path, "--gt", gt_path,
+                            level,   NULL};
         rc = tl_cmd_sim((int)(sizeof sim_argv / sizeof sim_argv[0]) - 1, sim_argv);
         if (rc != TL_EXIT_OK) {
             return rc;
@@ -182,8 +163,8 @@ int tl_cmd_demo(int argc, char **argv)
     printf("\n== evaluate: travlearn eval %s %s --report %s\n\n", log_path, gt_path, report_path);
     fflush(stdout);
     {
-        char *eval_argv[] = {"eval", log_path, gt_path, "--out", pts_path, "--report", report_path,
-                             NULL};
+        char *eval_argv[] = {"eval",   "--out", pts_path, "--report", report_path,
+                             level,    log_path, gt_path, NULL};
         rc = tl_cmd_eval((int)(sizeof eval_argv / sizeof eval_argv[0]) - 1, eval_argv);
     }
     return rc;

@@ -5,27 +5,16 @@
 #include <string.h>
 
 #include "commands.h"
+#include "common/cli_tables.h"
 #include "common/progress.h"
 #include "travlearn/config_file.h"
 #include "travlearn/core.h"
 #include "travlearn/log.h"
 
-static void usage(FILE *out)
-{
-    fprintf(out,
-            "usage: travlearn info LOG\n"
-            "\n"
-            "Read LOG from start to end and print: its state (complete, or recovered\n"
-            "after truncation or damage, with where reading stopped), versions, frames\n"
-            "and time span, channels with their message counts, the capacities it was\n"
-            "recorded with (against this build's) and its config.\n"
-            "\n"
-            "exit: 0 complete, 1 unreadable, 2 usage, 3 truncated or damaged\n");
-}
-
 typedef struct {
     tl_progress_t progress;
     uint32_t shown;
+    int all_damage;             /* --verbose: every report */
 } info_ctx_t;
 
 #define MAX_DAMAGE_LINES 20
@@ -34,7 +23,7 @@ static void on_damage(void *vctx, const tl_log_damage_t *d)
 {
     info_ctx_t *c = (info_ctx_t *)vctx;
     tl_progress_clear(&c->progress);
-    if (c->shown < MAX_DAMAGE_LINES)
+    if (c->shown < MAX_DAMAGE_LINES || c->all_damage)
         printf("damage:      %s\n", d->message);
     else if (c->shown == MAX_DAMAGE_LINES)
         printf("damage:      (further reports not shown)\n");
@@ -58,29 +47,16 @@ int tl_cmd_info(int argc, char **argv)
     uint64_t size;
     const char *v;
     char msg[1024];
-    int rc, a, exit_code;
+    int rc, exit_code;
+    tl_cli_args_t args;
 
-    for (a = 1; a < argc; a++) {
-        if (strcmp(argv[a], "-h") == 0 || strcmp(argv[a], "--help") == 0) {
-            usage(stdout);
-            return TL_EXIT_OK;
-        }
-        if (argv[a][0] == '-' && argv[a][1] != '\0') {
-            fprintf(stderr, "travlearn info: unknown option '%s'\n", argv[a]);
-            return TL_EXIT_USAGE;
-        }
-        if (path) {
-            fprintf(stderr, "travlearn info: one LOG only ('%s' is extra)\n", argv[a]);
-            return TL_EXIT_USAGE;
-        }
-        path = argv[a];
-    }
-    if (!path) {
-        usage(stderr);
-        return TL_EXIT_USAGE;
-    }
+    rc = tl_cli_start(&tl_cli_info, argc, argv, &args, NULL);
+    if (rc != TL_CLI_GO)
+        return TL_CLI_EXIT(rc);
+    path = args.operands[0];
 
     memset(&ctx, 0, sizeof ctx);
+    ctx.all_damage = args.verbosity > 0;
     memset(&ropts, 0, sizeof ropts);
     ropts.on_corrupt = TL_LOG_ON_CORRUPT_SKIP; /* show everything that is readable */
     ropts.on_damage = on_damage;
@@ -93,7 +69,7 @@ int tl_cmd_info(int argc, char **argv)
     }
     tl_log_reader_progress(r, NULL, &size);
     printf("file:        %s (%" PRIu64 " bytes)\n", path, size);
-    tl_progress_begin(&ctx.progress, "reading", size, 1);
+    tl_progress_begin(&ctx.progress, "reading", size, args.verbosity >= 0);
     n = 0;
     while ((rc = tl_log_read_frame(r, &f)) == 1) {
         uint64_t pos;

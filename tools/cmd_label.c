@@ -23,31 +23,16 @@
 #include <unistd.h>
 
 #include "commands.h"
+#include "common/cli_tables.h"
 #include "common/gt_csv.h"
 #include "travlearn/log.h"
 #include "travlearn/image.h"
 
-#define LABEL_DEFAULT_POINTS 4u
-#define LABEL_MAX_POINTS 64u
+#define LABEL_MAX_POINTS 64u /* --points-per-frame's bound in tools/common/cli_tables.c */
 #define LABEL_VIEW_W 1024u
 #define LABEL_VIEW_H 720u
 #define KEY_BACKSPACE 8
 #define KEY_DELETE 127
-
-static void usage(FILE *fp)
-{
-    fprintf(fp,
-            "usage: travlearn label LOG --out GT.csv [--points-per-frame N] [--seed S]\n"
-            "                       [--labeler NAME]\n"
-            "Shows each frame of LOG with one highlighted pixel at a time; keys:\n"
-            "  g ground   o obstacle   u unknown   n next frame   backspace undo\n"
-            "  q save and quit\n"
-            "Each label is written to GT.csv (frame,x,y,label,labeler) as it is made;\n"
-            "an existing GT.csv is resumed after NAME's last label. The points of a\n"
-            "frame depend only on --seed (default 1), the frame and\n"
-            "--points-per-frame (default %u, at most %u).\n",
-            LABEL_DEFAULT_POINTS, LABEL_MAX_POINTS);
-}
 
 /* ---- the points of a frame ----------------------------------------------- */
 
@@ -93,6 +78,7 @@ typedef struct {
     tl_log_reader_t *reader;
     tl_log_frame_t cur;
     int have_cur;
+    int verbosity;              /* -1 --quiet, 0, 1 --verbose */
     char status[160];
 } session_t;
 
@@ -240,8 +226,9 @@ static int resume(session_t *s, char *msg, size_t msg_len)
             mine++;
         }
     if (mine == 0) {
-        printf("%s: %zu rows of other labellers kept; %s starts at frame 0\n", s->out_path,
-               s->rows.n, s->labeler);
+        if (s->verbosity >= 0)
+            printf("%s: %zu rows of other labellers kept; %s starts at frame 0\n",
+                   s->out_path, s->rows.n, s->labeler);
         return TL_OK;
     }
     idx = point_index(s, &s->rows.points[last]);
@@ -255,8 +242,9 @@ static int resume(session_t *s, char *msg, size_t msg_len)
         return TL_ERR_INPUT;
     }
     go_to(s, s->rows.points[last].frame, (uint32_t)idx + 1u);
-    printf("%s: resuming %s after %zu labels, at frame %u point %u\n", s->out_path, s->labeler,
-           mine, s->frame, s->point + 1);
+    if (s->verbosity >= 0)
+        printf("%s: resuming %s after %zu labels, at frame %u point %u\n", s->out_path,
+               s->labeler, mine, s->frame, s->point + 1);
     return TL_OK;
 }
 
@@ -297,6 +285,8 @@ static int record(session_t *s, char label, char *msg, size_t msg_len)
         return rc;
     }
     snprintf(s->status, sizeof s->status, "%u:%u,%u=%c", p.frame, p.x, p.y, label);
+    if (s->verbosity > 0)
+        printf("label: frame %u x %u y %u %c\n", p.frame, p.x, p.y, label);
     go_to(s, s->frame, s->point + 1);
     return TL_OK;
 }
@@ -446,70 +436,35 @@ static int show(session_t *s, tl_img_t *canvas, char *msg, size_t msg_len)
 
 /* ---- the command ---------------------------------------------------------- */
 
-static int parse_u64(const char *s, uint64_t max, uint64_t *out)
-{
-    char *end;
-    unsigned long long v;
-    if (!s || !*s || *s == '-')
-        return -1;
-    errno = 0;
-    v = strtoull(s, &end, 10);
-    if (errno || *end || v > max)
-        return -1;
-    *out = v;
-    return 0;
-}
-
 int tl_cmd_label(int argc, char **argv)
 {
     session_t s;
     tl_img_t canvas;
     char msg[512];
     const char *user = getenv("USER");
-    int i, rc = TL_OK, quit = 0;
+    int rc, quit = 0;
+    tl_cli_args_t args;
 
     memset(&s, 0, sizeof s);
     memset(&canvas, 0, sizeof canvas);
-    s.seed = 1;
-    s.per_frame = LABEL_DEFAULT_POINTS;
-    s.labeler = user && tl_gt_labeler_valid(user) ? user : "person";
-    for (i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        uint64_t v;
-        if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
-            usage(stdout);
-            return TL_EXIT_OK;
-        } else if (strcmp(a, "--out") == 0 && i + 1 < argc) {
-            s.out_path = argv[++i];
-        } else if (strcmp(a, "--labeler") == 0 && i + 1 < argc) {
-            s.labeler = argv[++i];
-        } else if (strcmp(a, "--seed") == 0 && i + 1 < argc) {
-            if (parse_u64(argv[++i], UINT64_MAX, &s.seed) != 0) {
-                fprintf(stderr, "travlearn label: --seed wants a non-negative integer, not "
-                                "\"%s\"\n", argv[i]);
-                return TL_EXIT_USAGE;
-            }
-        } else if (strcmp(a, "--points-per-frame") == 0 && i + 1 < argc) {
-            if (parse_u64(argv[++i], LABEL_MAX_POINTS, &v) != 0 || v == 0) {
-                fprintf(stderr, "travlearn label: --points-per-frame wants 1..%u, not \"%s\"\n",
-                        LABEL_MAX_POINTS, argv[i]);
-                return TL_EXIT_USAGE;
-            }
-            s.per_frame = (uint32_t)v;
-        } else if (a[0] == '-' && a[1] != '\0') {
-            fprintf(stderr, "travlearn label: unknown option or missing value: %s\n", a);
-            usage(stderr);
-            return TL_EXIT_USAGE;
-        } else if (!s.log_path) {
-            s.log_path = a;
-        } else {
-            fprintf(stderr, "travlearn label: one LOG only (got \"%s\" too)\n", a);
-            return TL_EXIT_USAGE;
-        }
+    rc = tl_cli_start(&tl_cli_label, argc, argv, &args, NULL);
+    if (rc != TL_CLI_GO)
+        return TL_CLI_EXIT(rc);
+    rc = TL_OK;
+    s.log_path = args.operands[0];
+    s.out_path = tl_cli_text(&args, TL_LABEL_OUT);
+    s.seed = args.v[TL_LABEL_SEED].u;
+    s.per_frame = (uint32_t)args.v[TL_LABEL_POINTS_PER_FRAME].u;
+    s.labeler = tl_cli_given(&args, TL_LABEL_LABELER) ? tl_cli_text(&args, TL_LABEL_LABELER)
+                : user && tl_gt_labeler_valid(user)    ? user
+                                                       : "person";
+    s.verbosity = args.verbosity;
+    if (!s.out_path) {
+        tl_cli_usage_error(&tl_cli_label, "--out GT.csv is required");
+        return TL_EXIT_USAGE;
     }
-    if (!s.log_path || !s.out_path) {
-        fprintf(stderr, "travlearn label: %s is required\n", !s.log_path ? "LOG" : "--out GT.csv");
-        usage(stderr);
+    if (s.per_frame > LABEL_MAX_POINTS) {
+        tl_cli_usage_error(&tl_cli_label, "--points-per-frame: at most %u", LABEL_MAX_POINTS);
         return TL_EXIT_USAGE;
     }
     if (!tl_gt_labeler_valid(s.labeler)) {

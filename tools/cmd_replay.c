@@ -5,35 +5,11 @@
 #include <string.h>
 
 #include "commands.h"
+#include "common/cli_tables.h"
 #include "common/progress.h"
 #include "travlearn/config_file.h"
 #include "travlearn/core.h"
 #include "travlearn/log.h"
-
-static void usage(FILE *out)
-{
-    fprintf(out,
-            "usage: travlearn replay LOG [--verify] [--out OUT.mcap] [--config FILE]\n"
-            "                        [--on-corrupt skip|stop]\n"
-            "\n"
-            "Feed every frame of LOG, in order, through a fresh core initialised with the\n"
-            "log's config, and print one line per frame:\n"
-            "  frame N output 0x<16 hex> state 0x<16 hex> models M\n"
-            "then a summary. A log whose capacities differ from this build is refused.\n"
-            "\n"
-            "  --verify         compare each frame's digests with the log's; stop at the\n"
-            "                   first difference, naming the frame (exit 1)\n"
-            "  --out OUT.mcap   write the outputs per frame for Foxglove: cost grid\n"
-            "                   (nav_msgs/OccupancyGrid, /travlearn/costmap), classified\n"
-            "                   image (sensor_msgs/Image, /travlearn/classified: ground\n"
-            "                   yellow, obstacle magenta), counters and digests\n"
-            "  --config FILE    replay with the log's config changed by FILE (key = value\n"
-            "                   lines, fields of tl_config_t); digests then differ\n"
-            "  --on-corrupt     a damaged chunk: skip it and go on, or stop (default stop)\n"
-            "\n"
-            "exit: 0 done, 1 failed or digests differ, 2 usage, 3 done but the log was\n"
-            "truncated or damaged (the recovered frames were replayed)\n");
-}
 
 typedef struct {
     tl_log_outputs_t *outputs;
@@ -41,6 +17,7 @@ typedef struct {
     tl_progress_t progress;
     tl_log_reader_t *reader;
     uint32_t damage_reports;
+    int quiet;
     char out_msg[512];
 } replay_ctx_t;
 
@@ -72,6 +49,8 @@ static void on_damage(void *ctx, const tl_log_damage_t *d)
     replay_ctx_t *c = (replay_ctx_t *)ctx;
     tl_progress_clear(&c->progress);
     c->damage_reports++;
+    if (c->quiet)
+        return;
     fprintf(stderr, "travlearn replay: damaged log: %s%s\n", d->message,
             d->skipped ? " (skipped)" : "");
 }
@@ -79,7 +58,8 @@ static void on_damage(void *ctx, const tl_log_damage_t *d)
 int tl_cmd_replay(int argc, char **argv)
 {
     const char *log_path = NULL, *out_path = NULL, *config_path = NULL;
-    int verify = 0, i, rc, exit_code = TL_EXIT_OK;
+    int verify = 0, rc, exit_code = TL_EXIT_OK;
+    tl_cli_args_t args;
     tl_log_reader_opts_t ropts;
     tl_log_reader_t *r = NULL;
     tl_log_replay_opts_t opts;
@@ -94,56 +74,23 @@ int tl_cmd_replay(int argc, char **argv)
 
     memset(&ropts, 0, sizeof ropts);
     memset(&ctx, 0, sizeof ctx);
-    ropts.on_corrupt = TL_LOG_ON_CORRUPT_STOP;
-    for (i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
-            usage(stdout);
-            return TL_EXIT_OK;
-        } else if (strcmp(a, "--verify") == 0) {
-            verify = 1;
-        } else if (strcmp(a, "--out") == 0 || strcmp(a, "--config") == 0 ||
-                   strcmp(a, "--on-corrupt") == 0) {
-            if (i + 1 >= argc) {
-                fprintf(stderr, "travlearn replay: %s needs a value\n", a);
-                return TL_EXIT_USAGE;
-            }
-            if (strcmp(a, "--out") == 0) {
-                out_path = argv[++i];
-            } else if (strcmp(a, "--config") == 0) {
-                config_path = argv[++i];
-            } else {
-                const char *v = argv[++i];
-                if (strcmp(v, "skip") == 0)
-                    ropts.on_corrupt = TL_LOG_ON_CORRUPT_SKIP;
-                else if (strcmp(v, "stop") == 0)
-                    ropts.on_corrupt = TL_LOG_ON_CORRUPT_STOP;
-                else {
-                    fprintf(stderr, "travlearn replay: --on-corrupt takes skip or stop, not '%s'\n",
-                            v);
-                    return TL_EXIT_USAGE;
-                }
-            }
-        } else if (a[0] == '-' && a[1] != '\0') {
-            fprintf(stderr, "travlearn replay: unknown option '%s'\n", a);
-            usage(stderr);
-            return TL_EXIT_USAGE;
-        } else if (!log_path) {
-            log_path = a;
-        } else {
-            fprintf(stderr, "travlearn replay: one LOG only ('%s' is extra)\n", a);
-            return TL_EXIT_USAGE;
-        }
-    }
-    if (!log_path) {
-        usage(stderr);
-        return TL_EXIT_USAGE;
-    }
+    rc = tl_cli_start(&tl_cli_replay, argc, argv, &args, NULL);
+    if (rc != TL_CLI_GO)
+        return TL_CLI_EXIT(rc);
+    log_path = args.operands[0];
+    verify = tl_cli_given(&args, TL_REPLAY_VERIFY);
+    out_path = tl_cli_text(&args, TL_REPLAY_OUT);
+    config_path = tl_cli_text(&args, TL_REPLAY_CONFIG);
+    ropts.on_corrupt = args.v[TL_REPLAY_ON_CORRUPT].choice == TL_ON_CORRUPT_SKIP
+                           ? TL_LOG_ON_CORRUPT_SKIP
+                           : TL_LOG_ON_CORRUPT_STOP;
 
+    ctx.quiet = args.verbosity < 0;
     ropts.on_damage = on_damage;
     ropts.on_damage_ctx = &ctx;
     /* Per-frame lines already show progress on a terminal. */
-    tl_progress_begin(&ctx.progress, "replay", 0, !tl_progress_isatty_stdout());
+    tl_progress_begin(&ctx.progress, "replay", 0,
+                      !tl_progress_isatty_stdout() && args.verbosity >= 0);
     rc = tl_log_reader_open(&r, log_path, &ropts);
     if (rc != TL_OK) {
         fprintf(stderr, "travlearn replay: %s\n", tl_log_reader_error(r));
@@ -169,7 +116,7 @@ int tl_cmd_replay(int argc, char **argv)
             return TL_EXIT_FAIL;
         }
         opts.config = &cfg;
-        if (verify)
+        if (verify && args.verbosity >= 0)
             printf("note: --config %s replaces the log's config: the digests are expected to "
                    "differ from the log's\n",
                    config_path);

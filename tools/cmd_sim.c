@@ -5,44 +5,21 @@
 #include <string.h>
 
 #include "commands.h"
+#include "common/cli_tables.h"
 #include "common/progress.h"
 #include "sim/sim_args.h"
 #include "sim/sim_world.h"
 #include "travlearn/log.h"
 #include "travlearn/image.h"
 
-static void usage(FILE *out)
+/* After the options in --help: the scenarios. */
+static void list_scenarios(FILE *out)
 {
     size_t i;
-    fprintf(out,
-            "usage: travlearn sim --scenario NAME --seed N [--frames K] [--size WxH]\n"
-            "                     --out LOG.mcap [--gt GT.csv] [--gt-points N] [--gt-noise RATE]\n"
-            "                     [--png-dir DIR]\n"
-            "       travlearn sim --list\n"
-            "\n"
-            "Drive a simulated vehicle along a scenario's route and record every frame\n"
-            "(camera image, labelled stereo points, GPS/INS pose, bumper events and the\n"
-            "bumper CAN frame) into LOG.mcap. The same arguments give the same bytes.\n"
-            "\n"
-            "  --scenario NAME   a scenario (--list names them)\n"
-            "  --seed N          world seed (0..2^64-1): trees, bushes, light, noise\n"
-            "  --frames K        frames at 10 Hz (default: the whole route)\n"
-            "  --size WxH        image size (default %ux%u, at most %ux%u)\n"
-            "  --out LOG.mcap    the log to write\n"
-            "  --gt GT.csv       ground truth: random pixels per frame labelled G/O/U\n"
-            "                    from the scene (CSV frame,x,y,label,labeler)\n"
-            "  --gt-points N     pixels per frame (default %u)\n"
-            "  --gt-noise RATE   share of labels replaced by another (human disagreement)\n"
-            "  --png-dir DIR     also write DIR/frame_NNNNN.png and DIR/truth_NNNNN.png\n"
-            "                    (truth: green G, red O, dark U; stereo points as dots)\n"
-            "\n"
-            "scenarios:\n",
-            TL_SIM_DEFAULT_WIDTH, TL_SIM_DEFAULT_HEIGHT, TL_MAX_IMAGE_W, TL_MAX_IMAGE_H,
-            TL_SIM_DEFAULT_GT_POINTS);
+    fprintf(out, "scenarios:\n");
     for (i = 0; i < tl_sim_scenario_count(); i++) {
         fprintf(out, "  %-10s %s\n", tl_sim_scenario_name(i), tl_sim_scenario_summary(i));
     }
-    fprintf(out, "\nexit: 0 done, 1 failed, 2 usage\n");
 }
 
 /* The truth picture: the image dimmed and tinted by truth label, with the
@@ -114,12 +91,11 @@ int tl_cmd_sim(int argc, char **argv)
 
     memset(&f, 0, sizeof(f));
     if (tl_sim_args_parse(argc, argv, &a, msg, sizeof(msg)) != TL_OK) {
-        fprintf(stderr, "travlearn sim: %s\n", msg);
-        fprintf(stderr, "(travlearn sim --help for usage)\n");
+        tl_cli_usage_error(&tl_cli_sim, "%s", msg);
         return TL_EXIT_USAGE;
     }
     if (a.help) {
-        usage(stdout);
+        tl_cli_help(stdout, &tl_cli_sim, list_scenarios);
         return TL_EXIT_OK;
     }
     if (a.list) {
@@ -199,7 +175,7 @@ int tl_cmd_sim(int argc, char **argv)
         }
     }
 
-    tl_progress_begin(&prog, "sim", frames, 1);
+    tl_progress_begin(&prog, "sim", frames, a.verbosity == 0);
     for (k = 0; k < frames; k++) {
         tl_frame_t in;
         tl_can_frame_t can;
@@ -211,6 +187,10 @@ int tl_cmd_sim(int argc, char **argv)
         }
         n_points += f.n_points;
         n_bumps += f.n_bumps;
+        if (a.verbosity > 0) {
+            printf("frame %lu: %lu stereo points, %lu bump events\n", (unsigned long)k,
+                   (unsigned long)f.n_points, (unsigned long)f.n_bumps);
+        }
         if (lw != NULL) {
             tl_sim_frame_input(&f, &in);
             tl_sim_bumper_can(&f, &can);

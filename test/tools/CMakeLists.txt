@@ -3,3 +3,4 @@
 tl_add_scripts()
 add_subdirectory(sim)
 add_subdirectory(eval)
+add_subdirectory(common)

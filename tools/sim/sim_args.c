@@ -1,5 +1,6 @@
 /*
- * Parsing of `travlearn sim` arguments (no I/O).
+ * Parsing of `travlearn sim` arguments (no I/O): the common parser over
+ * sim's table (tools/common/cli_tables.c), then what only sim checks.
  *
  * May call: no other sim_*.c (it only includes sim_world.h for the limits).
  */
@@ -10,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "common/cli_tables.h"
 #include "sim_world.h"
 
 static int tl_sim_arg_fail(char *msg, size_t msg_len, const char *fmt, ...)
@@ -100,94 +102,36 @@ int tl_sim_parse_rate(const char *text, uint32_t *ppm)
 
 int tl_sim_args_parse(int argc, char **argv, tl_sim_args_t *a, char *msg, size_t msg_len)
 {
-    int i, gt_opts = 0;
+    tl_cli_args_t c;
+    int rc;
     memset(a, 0, sizeof(*a));
-    a->width = TL_SIM_DEFAULT_WIDTH;
-    a->height = TL_SIM_DEFAULT_HEIGHT;
-    a->gt_points = TL_SIM_DEFAULT_GT_POINTS;
-    for (i = 1; i < argc; i++) {
-        const char *arg = argv[i], *val = NULL, *eq;
-        char name[32];
-        size_t nl;
-        uint64_t v;
-        if (strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0) {
-            a->help = 1;
-            return TL_OK;
-        }
-        if (strcmp(arg, "--list") == 0) {
-            a->list = 1;
-            continue;
-        }
-        if (strncmp(arg, "--", 2) != 0) {
-            return tl_sim_arg_fail(msg, msg_len, "unexpected argument '%s'", arg);
-        }
-        eq = strchr(arg, '=');
-        nl = eq != NULL ? (size_t)(eq - arg) : strlen(arg);
-        if (nl >= sizeof(name)) {
-            return tl_sim_arg_fail(msg, msg_len, "unknown option '%s'", arg);
-        }
-        memcpy(name, arg, nl);
-        name[nl] = '\0';
-        if (strcmp(name, "--scenario") != 0 && strcmp(name, "--seed") != 0 &&
-            strcmp(name, "--frames") != 0 && strcmp(name, "--size") != 0 &&
-            strcmp(name, "--out") != 0 && strcmp(name, "--gt") != 0 &&
-            strcmp(name, "--gt-points") != 0 && strcmp(name, "--gt-noise") != 0 &&
-            strcmp(name, "--png-dir") != 0) {
-            return tl_sim_arg_fail(msg, msg_len, "unknown option '%s'", name);
-        }
-        if (eq != NULL) {
-            val = eq + 1;
-        } else if (i + 1 < argc) {
-            val = argv[++i];
-        } else {
-            return tl_sim_arg_fail(msg, msg_len, "%s needs a value", name);
-        }
-        if (*val == '\0') {
-            return tl_sim_arg_fail(msg, msg_len, "%s needs a value", name);
-        }
-        if (strcmp(name, "--scenario") == 0) {
-            a->scenario = val;
-        } else if (strcmp(name, "--seed") == 0) {
-            if (!tl_sim_parse_u64(val, UINT64_MAX, &a->seed)) {
-                return tl_sim_arg_fail(msg, msg_len,
-                                       "bad --seed '%s': expected a whole number 0..%llu", val,
-                                       (unsigned long long)UINT64_MAX);
-            }
-            a->have_seed = 1;
-        } else if (strcmp(name, "--frames") == 0) {
-            if (!tl_sim_parse_u64(val, TL_SIM_MAX_FRAMES, &v) || v == 0u) {
-                return tl_sim_arg_fail(msg, msg_len,
-                                       "bad --frames '%s': expected a whole number 1..%u", val,
-                                       TL_SIM_MAX_FRAMES);
-            }
-            a->frames = (uint32_t)v;
-        } else if (strcmp(name, "--size") == 0) {
-            int rc = tl_sim_parse_size(val, &a->width, &a->height, msg, msg_len);
-            if (rc != TL_OK) {
-                return rc;
-            }
-        } else if (strcmp(name, "--out") == 0) {
-            a->out = val;
-        } else if (strcmp(name, "--gt") == 0) {
-            a->gt = val;
-        } else if (strcmp(name, "--gt-points") == 0) {
-            if (!tl_sim_parse_u64(val, TL_SIM_MAX_GT_POINTS, &v)) {
-                return tl_sim_arg_fail(msg, msg_len,
-                                       "bad --gt-points '%s': expected a whole number 0..%u", val,
-                                       TL_SIM_MAX_GT_POINTS);
-            }
-            a->gt_points = (uint32_t)v;
-            gt_opts = 1;
-        } else if (strcmp(name, "--gt-noise") == 0) {
-            if (tl_sim_parse_rate(val, &a->gt_noise_ppm) != TL_OK) {
-                return tl_sim_arg_fail(msg, msg_len,
-                                       "bad --gt-noise '%s': expected a rate from 0 to 1, e.g. 0.05",
-                                       val);
-            }
-            gt_opts = 1;
-        } else {
-            a->png_dir = val;
-        }
+    rc = tl_cli_parse(&tl_cli_sim, argc, argv, &c, msg, msg_len);
+    if (rc == TL_CLI_HELP) {
+        a->help = 1;
+        return TL_OK;
+    }
+    if (rc != TL_CLI_GO) {
+        return TL_ERR_INPUT;
+    }
+    a->verbosity = c.verbosity;
+    a->list = tl_cli_given(&c, TL_SIM_LIST);
+    a->scenario = tl_cli_text(&c, TL_SIM_SCENARIO);
+    a->have_seed = tl_cli_given(&c, TL_SIM_SEED);
+    a->seed = c.v[TL_SIM_SEED].u;
+    a->frames = (uint32_t)c.v[TL_SIM_FRAMES].u;
+    a->out = tl_cli_text(&c, TL_SIM_OUT);
+    a->gt = tl_cli_text(&c, TL_SIM_GT);
+    a->gt_points = (uint32_t)c.v[TL_SIM_GT_POINTS].u;
+    a->png_dir = tl_cli_text(&c, TL_SIM_PNG_DIR);
+    rc = tl_sim_parse_size(tl_cli_text(&c, TL_SIM_SIZE), &a->width, &a->height, msg, msg_len);
+    if (rc != TL_OK) {
+        return rc;
+    }
+    if (tl_cli_given(&c, TL_SIM_GT_NOISE) &&
+        tl_sim_parse_rate(tl_cli_text(&c, TL_SIM_GT_NOISE), &a->gt_noise_ppm) != TL_OK) {
+        return tl_sim_arg_fail(msg, msg_len,
+                               "bad --gt-noise '%s': expected a rate from 0 to 1, e.g. 0.05",
+                               tl_cli_text(&c, TL_SIM_GT_NOISE));
     }
     if (a->list) {
         return TL_OK;
@@ -201,7 +145,8 @@ int tl_sim_args_parse(int argc, char **argv, tl_sim_args_t *a, char *msg, size_t
     if (a->out == NULL && a->png_dir == NULL) {
         return tl_sim_arg_fail(msg, msg_len, "missing --out LOG.mcap");
     }
-    if (gt_opts && a->gt == NULL) {
+    if ((tl_cli_given(&c, TL_SIM_GT_POINTS) || tl_cli_given(&c, TL_SIM_GT_NOISE)) &&
+        a->gt == NULL) {
         return tl_sim_arg_fail(msg, msg_len, "--gt-points and --gt-noise need --gt GT.csv");
     }
     return TL_OK;

@@ -23,11 +23,13 @@ typedef struct {
     uint32_t gt_noise_ppm;      /* label noise, parts per million */
     const char *png_dir;        /* debug pictures or NULL */
     int list, help;
+    int verbosity;              /* -1 --quiet, 0, 1 --verbose */
 } tl_sim_args_t;
 
 /* argv[0] is the subcommand name. Returns TL_OK, or TL_ERR_INPUT with msg
- * naming the bad argument. Options take their value as the next argument
- * or after '=' (--seed=3). */
+ * naming the bad argument. The options are sim's table in
+ * tools/common/cli_tables.c (tl_cli_sim), parsed by tl_cli_parse; their
+ * bounds there must stay those below (check_sim_args checks). */
 int tl_sim_args_parse(int argc, char **argv, tl_sim_args_t *a, char *msg, size_t msg_len);
 
 /* "WxH" (x or X), each 1..65535, within the core's capacity. */

@@ -7,6 +7,7 @@
 
 #include "tl_check.h"
 
+#include "common/cli_tables.h"
 #include "sim/sim_args.h"
 #include "sim/sim_world.h"
 
@@ -47,6 +48,12 @@ START_TEST(test_argument_refusals)
     ck_assert_uint_eq(a.height, 240u);
     ck_assert_uint_eq(a.frames, 0u);
     ck_assert_uint_eq(a.gt_points, TL_SIM_DEFAULT_GT_POINTS);
+    /* the table's defaults and bounds (tools/common/cli_tables.c) are the simulator's */
+    ck_assert_uint_eq(a.width, TL_SIM_DEFAULT_WIDTH);
+    ck_assert_uint_eq(a.height, TL_SIM_DEFAULT_HEIGHT);
+    ck_assert(tl_cli_sim.opts[TL_SIM_FRAMES].umax == TL_SIM_MAX_FRAMES);
+    ck_assert(tl_cli_sim.opts[TL_SIM_GT_POINTS].umax == TL_SIM_MAX_GT_POINTS);
+    ck_assert(tl_cli_demo.opts[TL_DEMO_FRAMES].umax == TL_SIM_MAX_FRAMES);
     ck_assert_int_eq(parse("--scenario=posts --seed=18446744073709551615 --frames=5 --size=640x480 "
                            "--out=a.mcap --gt g.csv --gt-points 0 --gt-noise 0.05",
                            &a, msg, sizeof(msg)),
