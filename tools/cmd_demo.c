@@ -66,16 +66,29 @@ static int demo_replay(const char *log_path, const char *out_path)
         free(out);
         return TL_EXIT_FAIL;
     }
-    rc = tl_log_reader_open(&r, log_path, NULL);
-    if (rc == TL_OK) {
+    {
+        /* DIR's names could be links to each other */
+        tl_files_t files;
+        tl_files_init(&files);
+        rc = tl_files_input(&files, log_path, "the log", msg, sizeof msg);
+        if (rc == TL_OK)
+            rc = tl_files_output(&files, out_path, "the outputs", msg, sizeof msg);
+        tl_files_free(&files);
+        if (rc != TL_OK)
+            fprintf(stderr, "travlearn demo: %s\n", msg);
+    }
+    if (rc == TL_OK)
+        rc = tl_log_reader_open(&r, log_path, NULL);
+    if (rc != TL_OK) {
+        if (r != NULL)
+            fprintf(stderr, "travlearn demo: %s\n", tl_log_reader_error(r));
+    } else {
         tl_log_meta_t meta;
         meta.source = "travlearn demo";
         rc = tl_log_outputs_open(&ctx.outputs, out_path, tl_log_config(r), &meta, msg, sizeof msg);
         if (rc != TL_OK) {
             fprintf(stderr, "travlearn demo: %s\n", msg);
         }
-    } else {
-        fprintf(stderr, "travlearn demo: %s\n", r ? tl_log_reader_error(r) : log_path);
     }
     if (rc == TL_OK) {
         memset(&opts, 0, sizeof opts);
@@ -87,8 +100,9 @@ static int demo_replay(const char *log_path, const char *out_path)
             fprintf(stderr, "travlearn demo: replay: %s\n", ctx.msg[0] ? ctx.msg : msg);
         }
     }
-    if (ctx.outputs != NULL && tl_log_outputs_close(ctx.outputs, msg, sizeof msg) != TL_OK &&
-        rc == TL_OK) {
+    if (ctx.outputs != NULL && rc != TL_OK) {
+        tl_log_outputs_abandon(ctx.outputs); /* nothing left behind */
+    } else if (ctx.outputs != NULL && tl_log_outputs_close(ctx.outputs, msg, sizeof msg) != TL_OK) {
         fprintf(stderr, "travlearn demo: %s\n", msg);
         rc = TL_ERR_IO;
     }

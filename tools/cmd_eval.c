@@ -32,6 +32,8 @@ int tl_cmd_eval(int argc, char **argv)
     rc = tl_cli_start(&tl_cli_eval, argc, argv, &args, NULL);
     if (rc != TL_CLI_GO)
         return TL_CLI_EXIT(rc);
+    if (tl_cli_check_files(&args) != 0) /* no output over a log, a GT or a results file */
+        return TL_EXIT_FAIL;
     rc = 0;
     pos = (const char **)args.operands;
     n_pos = args.n_operands;
@@ -79,23 +81,25 @@ int tl_cmd_eval(int argc, char **argv)
         tl_eval_print_tables(stdout, &run);
         fflush(stdout);
     }
-    if (rc == 0 && out_path) {
-        if (tl_eval_write_points_csv(out_path, &run, msg, sizeof msg) != 0)
+    if (rc == 0) {
+        /* all of them or none (the output policy, eval.h) */
+        tl_eval_output_t outs[3];
+        outs[0].path = out_path;
+        outs[0].write = tl_eval_write_points_fp;
+        outs[1].path = json_path;
+        outs[1].write = tl_eval_write_json_fp;
+        outs[2].path = report_path;
+        outs[2].write = tl_report_html_write_fp;
+        if (tl_eval_write_outputs(outs, 3, &run, msg, sizeof msg) != 0) {
             rc = TL_EXIT_FAIL;
-        else
-            printf("points: %s (%zu)\n", out_path, run.n_points);
-    }
-    if (rc == 0 && json_path) {
-        if (tl_eval_write_json(json_path, &run, msg, sizeof msg) != 0)
-            rc = TL_EXIT_FAIL;
-        else
-            printf("results: %s\n", json_path);
-    }
-    if (rc == 0 && report_path) {
-        if (tl_report_html_write(report_path, &run, msg, sizeof msg) != 0)
-            rc = TL_EXIT_FAIL;
-        else
-            printf("report: %s\n", report_path);
+        } else {
+            if (out_path)
+                printf("points: %s (%zu)\n", out_path, run.n_points);
+            if (json_path)
+                printf("results: %s\n", json_path);
+            if (report_path)
+                printf("report: %s\n", report_path);
+        }
     }
     if (rc != 0)
         fprintf(stderr, "travlearn eval: %s\n", msg);

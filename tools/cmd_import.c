@@ -29,6 +29,8 @@ int tl_cmd_import(int argc, char **argv)
     rc = tl_cli_start(&tl_cli_import, argc, argv, &a, NULL);
     if (rc != TL_CLI_GO)
         return TL_CLI_EXIT(rc);
+    if (tl_cli_check_files(&a) != 0) /* --out is none of the named inputs */
+        return TL_EXIT_FAIL;
     quiet = a.verbosity < 0;
     folder = tl_cli_text(&a, TL_IMPORT_FOLDER);
     bag = tl_cli_text(&a, TL_IMPORT_BAG);

@@ -463,6 +463,8 @@ int tl_cmd_label(int argc, char **argv)
         tl_cli_usage_error(&tl_cli_label, "--out GT.csv is required");
         return TL_EXIT_USAGE;
     }
+    if (tl_cli_check_files(&args) != 0) /* --out is not LOG */
+        return TL_EXIT_FAIL;
     if (s.per_frame > LABEL_MAX_POINTS) {
         tl_cli_usage_error(&tl_cli_label, "--points-per-frame: at most %u", LABEL_MAX_POINTS);
         return TL_EXIT_USAGE;

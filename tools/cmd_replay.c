@@ -77,6 +77,8 @@ int tl_cmd_replay(int argc, char **argv)
     rc = tl_cli_start(&tl_cli_replay, argc, argv, &args, NULL);
     if (rc != TL_CLI_GO)
         return TL_CLI_EXIT(rc);
+    if (tl_cli_check_files(&args) != 0) /* --out is not LOG or --config */
+        return TL_EXIT_FAIL;
     log_path = args.operands[0];
     verify = tl_cli_given(&args, TL_REPLAY_VERIFY);
     out_path = tl_cli_text(&args, TL_REPLAY_OUT);
@@ -211,7 +213,10 @@ int tl_cmd_replay(int argc, char **argv)
 
 done:
     tl_progress_end(&ctx.progress);
-    if (ctx.outputs) {
+    if (ctx.outputs && exit_code == TL_EXIT_FAIL) {
+        /* the replay failed: no outputs file, the old one stays whole */
+        tl_log_outputs_abandon(ctx.outputs);
+    } else if (ctx.outputs) {
         rc = tl_log_outputs_close(ctx.outputs, msg, sizeof msg);
         if (rc != TL_OK) {
             fprintf(stderr, "travlearn replay: writing %s: %s\n", out_path, msg);

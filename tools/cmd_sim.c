@@ -80,7 +80,7 @@ int tl_cmd_sim(int argc, char **argv)
     tl_step_digest_t digest;
     tl_gt_point_t *gt = NULL;
     FILE *gt_file = NULL;
-    char *gt_tmp = NULL;
+    tl_out_t gt_out;
     uint8_t *pic = NULL;
     tl_progress_t prog;
     char msg[1024], source[256];
@@ -90,6 +90,7 @@ int tl_cmd_sim(int argc, char **argv)
     int rc, status = TL_EXIT_FAIL;
 
     memset(&f, 0, sizeof(f));
+    tl_out_init(&gt_out);
     if (tl_sim_args_parse(argc, argv, &a, msg, sizeof(msg)) != TL_OK) {
         tl_cli_usage_error(&tl_cli_sim, "%s", msg);
         return TL_EXIT_USAGE;
@@ -97,6 +98,9 @@ int tl_cmd_sim(int argc, char **argv)
     if (a.help) {
         tl_cli_help(stdout, &tl_cli_sim, list_scenarios);
         return TL_EXIT_OK;
+    }
+    if (tl_cli_check_files(&a.cli) != 0) { /* --out and --gt are not the same file */
+        return TL_EXIT_FAIL;
     }
     if (a.list) {
         size_t i;
@@ -118,24 +122,20 @@ int tl_cmd_sim(int argc, char **argv)
         goto done;
     }
     if (a.gt != NULL) {
-        /* Streamed to GT.csv.tmp and renamed at the end: a bad path fails
-         * at once, and a failed run never leaves a GT.csv. */
-        size_t len = strlen(a.gt);
+        /* Streamed by the output policy (port.h): a bad path fails at
+         * once, and a failed run leaves no GT.csv and the old one whole. */
         gt = (tl_gt_point_t *)malloc((a.gt_points > 0u ? a.gt_points : 1u) * sizeof(*gt));
-        gt_tmp = (char *)malloc(len + 5u);
-        if (gt == NULL || gt_tmp == NULL) {
+        if (gt == NULL) {
             fprintf(stderr, "travlearn sim: out of memory\n");
             goto done;
         }
-        memcpy(gt_tmp, a.gt, len);
-        memcpy(gt_tmp + len, ".tmp", 5u);
-        gt_file = fopen(gt_tmp, "wb");
+        gt_file = tl_out_fopen(&gt_out, a.gt, 0, msg, sizeof msg);
         if (gt_file == NULL) {
-            fprintf(stderr, "travlearn sim: %s: cannot create: %s\n", gt_tmp, strerror(errno));
+            fprintf(stderr, "travlearn sim: %s\n", msg);
             goto done;
         }
         if (tl_gt_write_header(gt_file) != TL_OK) {
-            fprintf(stderr, "travlearn sim: %s: write failed: %s\n", gt_tmp, strerror(errno));
+            fprintf(stderr, "travlearn sim: %s: write failed: %s\n", a.gt, strerror(errno));
             goto done;
         }
     }
@@ -220,7 +220,7 @@ int tl_cmd_sim(int argc, char **argv)
             }
             if (rc != TL_OK) {
                 tl_progress_end(&prog);
-                fprintf(stderr, "travlearn sim: %s: frame %lu: %s\n", gt_tmp, (unsigned long)k,
+                fprintf(stderr, "travlearn sim: %s: frame %lu: %s\n", a.gt, (unsigned long)k,
                         rc == TL_ERR_IO ? strerror(errno) : tl_strerror(rc));
                 goto done;
             }
@@ -233,6 +233,12 @@ int tl_cmd_sim(int argc, char **argv)
         tl_progress_update(&prog, (uint64_t)k + 1u);
     }
     tl_progress_end(&prog);
+    /* Every output written before any is put in place: a full disk (or
+     * /dev/full) under GT.csv must not leave a new log and no truth. */
+    if (gt_file != NULL && (fflush(gt_file) != 0 || ferror(gt_file))) {
+        fprintf(stderr, "travlearn sim: %s: write failed: %s\n", a.gt, strerror(errno));
+        goto done;
+    }
     if (lw != NULL) {
         rc = tl_log_writer_finish(lw);
         if (rc != TL_OK) {
@@ -241,11 +247,10 @@ int tl_cmd_sim(int argc, char **argv)
         }
     }
     if (gt_file != NULL) {
-        int bad = fflush(gt_file) != 0 || ferror(gt_file);
-        bad = fclose(gt_file) != 0 || bad;
+        rc = tl_out_fclose(&gt_out, gt_file, 1, msg, sizeof msg);
         gt_file = NULL;
-        if (bad || rename(gt_tmp, a.gt) != 0) {
-            fprintf(stderr, "travlearn sim: %s: %s\n", bad ? gt_tmp : a.gt, strerror(errno));
+        if (rc != TL_OK) {
+            fprintf(stderr, "travlearn sim: %s\n", msg);
             goto done;
         }
     }
@@ -267,17 +272,14 @@ done:
         if (status == TL_EXIT_OK) {
             (void)tl_log_writer_close(lw);
         } else {
-            /* Leave a truncated log rather than one that looks complete. */
+            /* nothing left behind; the old log stays whole */
             tl_log_writer_abandon(lw);
         }
     }
     if (gt_file != NULL) {
-        fclose(gt_file);
+        (void)tl_out_fclose(&gt_out, gt_file, 0, NULL, 0); /* removed: nothing left behind */
     }
-    if (status != TL_EXIT_OK && gt_tmp != NULL) {
-        (void)remove(gt_tmp);
-    }
-    free(gt_tmp);
+    tl_out_abort(&gt_out);
     free(gt);
     free(pic);
     free(core);

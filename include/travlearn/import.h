@@ -119,6 +119,9 @@ uint32_t tl_depth_auto_step(uint32_t width);
 /* Depth beyond this is treated as invalid whatever the options say: it
  * keeps every coordinate far inside int32 millimetres. */
 #define TL_DEPTH_HARD_MAX_M 1000.0
+/* The largest depth scale (units per metre) the folder importer accepts:
+ * micrometres. */
+#define TL_DEPTH_SCALE_MAX 1e6
 
 void tl_depth_opts_default(tl_depth_opts_t *o);
 /* Depth in metres at (u, v), or 0 if there is none. */
@@ -177,7 +180,7 @@ typedef struct {
     tl_import_common_t c;
     const char *dir;            /* DIR/color/, DIR/depth/ */
     const char *camera_info;    /* YAML path */
-    double depth_scale;         /* units per metre */
+    double depth_scale;         /* units per metre, (0, TL_DEPTH_SCALE_MAX] */
     const char *poses_csv;      /* NULL: stationary (warning) */
     const char *nmea;           /* NMEA 0183 log for the poses instead of poses_csv: the
                                    fixes' UTC times on the frames' clock (see docs/import.md) */
@@ -229,7 +232,13 @@ typedef struct {
     int32_t recentre_x, recentre_y; /* the next frame's re-centre (then cleared) */
 } tl_import_sink_t;
 
-/* Check cfg (error naming the field), open the log at c->out_path. */
+/* The output policy's same-file check (port.h): c->out_path must not be
+ * one of the n inputs (NULL entries skipped; roles name them in the
+ * message, NULL: "input"). TL_ERR_INPUT with the message otherwise. */
+int tl_import_check_out(const tl_import_common_t *c, const char *const *inputs,
+                        const char *const *roles, size_t n, char *msg, size_t msg_len);
+/* Check cfg (error naming the field), open the log at c->out_path (the
+ * log writer's output policy: written beside it and renamed at the end). */
 int tl_import_sink_open(tl_import_sink_t *s, const tl_import_common_t *c, const tl_config_t *cfg,
                         const char *source, tl_import_result_t *res, char *msg, size_t msg_len);
 /* One frame: the image must have the config's size; depth is registered
@@ -238,7 +247,8 @@ int tl_import_sink_frame(tl_import_sink_t *s, uint64_t t_ns, const tl_image_t *i
                          const tl_depth_view_t *depth, const tl_pose_t *pose,
                          const tl_bump_t *bumps, uint32_t n_bumps, const tl_can_frame_t *can,
                          uint32_t n_can, char *msg, size_t msg_len);
-/* ok: finish the log; !ok: abandon it and remove the partial file. */
+/* ok: finish the log and put it in place; !ok: abandon it (nothing is
+ * left behind, the old file stays whole). */
 int tl_import_sink_close(tl_import_sink_t *s, int ok, char *msg, size_t msg_len);
 /* Print "warning: ..." to info (if any) and count it. */
 void tl_import_warn(FILE *info, tl_import_result_t *res, const char *fmt, ...)

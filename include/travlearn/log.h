@@ -76,12 +76,22 @@ typedef struct {
     /* Leave out /camera/image, /stereo/points and /vehicle/pose (the
      * FrameInput alone is what replay needs), e.g. for small test logs. */
     int no_standard_messages;
+    /* Write path itself (truncated at open) instead of a temporary file
+     * renamed over it at the end: for a live recording, whose frames must
+     * survive a crash under the log's own name (port.h, TL_OUT_IN_PLACE). */
+    int in_place;
 } tl_log_writer_opts_t;
 
-/* Create (truncate) path and write the header and metadata. On failure
- * *w may still be set, in an error state, so that tl_log_writer_error(*w)
- * can say why: close it with tl_log_writer_close (which returns the same
- * error). */
+/* Start the log at path, by the output policy of port.h: the frames go to
+ * a temporary file beside path, renamed over it by a successful finish or
+ * close, removed by a failed one or by abandon (a device or FIFO, or
+ * opts->in_place, is written in place). So a failed or abandoned log
+ * leaves the old file whole; a crash leaves the frames written so far in
+ * the temporary file ("<stem>.partial-<pid>-<n>.mcap"), readable as a
+ * truncated log. On failure *w may still be set, in an error state, so
+ * that tl_log_writer_error(*w) can say why: close it with
+ * tl_log_writer_close (which returns the same error). Messages name path,
+ * never the temporary file. */
 int tl_log_writer_open(tl_log_writer_t **w, const char *path, const tl_config_t *cfg,
                        const tl_log_meta_t *meta, const tl_log_writer_opts_t *opts);
 /* Append one frame as one chunk, flushed to the OS before returning.
@@ -94,13 +104,17 @@ int tl_log_writer_open(tl_log_writer_t **w, const char *path, const tl_config_t 
  * readable as a truncated log. */
 int tl_log_write_frame(tl_log_writer_t *w, const tl_frame_t *frame, const tl_can_frame_t *can,
                        uint32_t n_can, const tl_step_digest_t *digest);
-/* Write summary and footer, close and free. Safe on NULL. Returns the
- * writer's first error, if any. */
+/* Write summary and footer, close, put the log in place and free. Safe on
+ * NULL. Returns the writer's first error, if any (then nothing is left
+ * behind). */
 int tl_log_writer_close(tl_log_writer_t *w);
-/* Write summary and footer but keep the writer, so that on failure
- * tl_log_writer_error can say why; tl_log_writer_close then frees it. */
+/* Write summary and footer and put the log in place, but keep the writer,
+ * so that on failure tl_log_writer_error can say why;
+ * tl_log_writer_close then frees it. */
 int tl_log_writer_finish(tl_log_writer_t *w);
-/* Close without summary and footer (what a crash leaves) and free. */
+/* Close without summary and footer and free: the temporary file is
+ * removed and the target left as it was. In place, the file is left as a
+ * crash leaves it (readable as a truncated log). */
 void tl_log_writer_abandon(tl_log_writer_t *w);
 /* Frames written so far. */
 uint32_t tl_log_writer_frames(const tl_log_writer_t *w);
@@ -266,8 +280,14 @@ int tl_log_outputs_open(tl_log_outputs_t **o, const char *path, const tl_config_
 /* One frame: image is the camera image the step classified. */
 int tl_log_outputs_write(tl_log_outputs_t *o, const tl_image_t *image, const tl_output_t *out,
                          const tl_step_digest_t *digest);
-/* Summary, footer, close, free (NULL ok); msg gets the first error. */
+/* Summary, footer, close, put the file in place (output policy of
+ * port.h: written to a temporary file beside path, renamed over it here),
+ * free (NULL ok); msg gets the first error, and after an error nothing is
+ * left behind. */
 int tl_log_outputs_close(tl_log_outputs_t *o, char *msg, size_t msg_len);
+/* Give up (the job failed): free, the temporary file removed, the target
+ * untouched (NULL ok). */
+void tl_log_outputs_abandon(tl_log_outputs_t *o);
 const char *tl_log_outputs_error(const tl_log_outputs_t *o);
 
 #ifdef __cplusplus

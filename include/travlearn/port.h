@@ -5,6 +5,7 @@
  *  - the port layer's error codes (below the core's) and their names;
  *  - tl_msgf, the one formatter of error messages into a caller's buffer;
  *  - the one whole-file reader;
+ *  - the output policy: no output over an input, temporary file + rename;
  *  - numbers, angles and times converted deterministically between the
  *    outside world's doubles and text and the core's integers.
  *
@@ -18,6 +19,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h> /* FILE, for the stdio form of the output policy */
 #include "travlearn/core.h"
 
 #ifdef __cplusplus
@@ -72,6 +74,80 @@ typedef struct {
  * allowed), TL_ERR_NOMEM; *data is then NULL and *len 0. */
 int tl_read_file(const char *path, const tl_read_opts_t *opt, char **data, size_t *len,
                  char *msg, size_t msg_len);
+
+/* ---- outputs (port/common/output.c) ----------------------------------- */
+/*
+ * The output policy of every writer of the port layer and every tool:
+ *  - an output is never one of the inputs, and two outputs are never the
+ *    same file (tl_files_*: same device and inode, so also through links;
+ *    an output that does not exist yet is the same as another with the
+ *    same name in the same folder; character devices such as /dev/null
+ *    are exempt);
+ *  - an output is written to a temporary file beside the target
+ *    ("<stem>.partial-<pid>-<n><ext>", same folder, so the rename cannot
+ *    cross file systems) and renamed over it when complete (tl_out_*), so
+ *    a failed run leaves the old file whole and nothing else behind; the
+ *    replacement keeps the old file's permissions;
+ *  - a character device or a FIFO (/dev/null, /dev/stdout, a pipe) is
+ *    written in place, never replaced; a symbolic link is kept and the
+ *    file it points at replaced; a dangling link, a folder, a block device
+ *    or a socket is refused;
+ *  - TL_OUT_IN_PLACE writes a regular file in place instead (truncated at
+ *    the start), for a live recording whose frames must survive a crash
+ *    under the file's own name.
+ */
+
+/* Inputs and outputs of one job, for the same-file check. */
+typedef struct {
+    struct tl_file_entry *e;
+    size_t n, cap;
+} tl_files_t;
+
+void tl_files_init(tl_files_t *f);
+void tl_files_free(tl_files_t *f);
+/* Record an input (a missing one is skipped: its reader reports it) or an
+ * output. TL_ERR_INPUT, with a message naming both roles and paths ("--out
+ * x.mcap is the same file as LOG run.mcap: refusing to write over an
+ * input"), when it is the same file as an output recorded before (for an
+ * input) or as anything recorded before (for an output). role names the
+ * argument for messages ("--out", "LOG"). */
+int tl_files_input(tl_files_t *f, const char *path, const char *role, char *msg,
+                   size_t msg_len);
+int tl_files_output(tl_files_t *f, const char *path, const char *role, char *msg,
+                    size_t msg_len);
+int tl_files_add(tl_files_t *f, const char *path, const char *role, int output, char *msg,
+                 size_t msg_len);
+
+#define TL_OUT_IN_PLACE 1u
+
+/* One output being written. */
+typedef struct {
+    char *target;       /* as given */
+    char *dest;         /* what the rename replaces (the link's file for a link) */
+    char *path;         /* where to write now: the temporary file, or the target in place */
+    int in_place;       /* 1: path is the target itself */
+    int created;        /* 1: path is a temporary file of ours (removed by abort) */
+} tl_out_t;
+
+/* All zero: nothing begun (tl_out_abort is then a no-op). */
+void tl_out_init(tl_out_t *o);
+/* Decide where to write target (see above) and create the temporary file
+ * (empty); the writer then opens o->path. Errors: TL_ERR_INPUT (a folder,
+ * a dangling link...), TL_ERR_IO (cannot create, errno's text). */
+int tl_out_begin(tl_out_t *o, const char *target, unsigned flags, char *msg, size_t msg_len);
+/* The writer has closed o->path: sync it, rename it over the target and
+ * sync the folder (nothing to do in place). Ends o either way. */
+int tl_out_commit(tl_out_t *o, char *msg, size_t msg_len);
+/* Give up: the temporary file is removed, the target untouched. Ends o. */
+void tl_out_abort(tl_out_t *o);
+/* A writer's message names o->path (the temporary file): name the target
+ * instead, for people. */
+void tl_out_msg_target(const tl_out_t *o, char *msg, size_t msg_len);
+/* stdio: tl_out_begin + fopen(o->path, "wb") (NULL with msg on failure),
+ * and fflush + fclose + (ok ? tl_out_commit : tl_out_abort), which
+ * reports a write error, e.g. ENOSPC, with the target's name. */
+FILE *tl_out_fopen(tl_out_t *o, const char *target, unsigned flags, char *msg, size_t msg_len);
+int tl_out_fclose(tl_out_t *o, FILE *fp, int ok, char *msg, size_t msg_len);
 
 /* ---- numbers, angles, text (port/common/numbers.c) ------------------- */
 

@@ -344,6 +344,7 @@ int tl_config_file_read(const char *path, tl_config_t *cfg, char *msg, size_t ms
 
 int tl_config_file_write(const char *path, const tl_config_t *cfg, char *msg, size_t msg_len)
 {
+    tl_out_t out;
     FILE *fp;
     size_t i;
     char dummy[1];
@@ -356,24 +357,14 @@ int tl_config_file_write(const char *path, const tl_config_t *cfg, char *msg, si
         snprintf(msg, msg_len, "config file: no path or config given");
         return TL_ERR_NULL;
     }
-    fp = fopen(path, "wb");
-    if (!fp) {
-        snprintf(msg, msg_len, "%s: cannot create: %s", path, strerror(errno));
+    /* the output policy (port.h): the old file or the whole new one */
+    fp = tl_out_fopen(&out, path, 0, msg, msg_len);
+    if (!fp)
         return TL_ERR_IO;
-    }
     fprintf(fp, "# travlearn %s config (fields of tl_config_t, see travlearn/core.h)\n",
             TL_VERSION_STRING);
     for (i = 0; i < tl_config_field_count; i++)
         fprintf(fp, "%s = %lld\n", tl_config_fields[i].name,
                 (long long)tl_config_field_get(cfg, &tl_config_fields[i]));
-    if (fflush(fp) != 0 || ferror(fp)) {
-        snprintf(msg, msg_len, "%s: write error: %s", path, strerror(errno));
-        fclose(fp);
-        return TL_ERR_IO;
-    }
-    if (fclose(fp) != 0) {
-        snprintf(msg, msg_len, "%s: close error: %s", path, strerror(errno));
-        return TL_ERR_IO;
-    }
-    return TL_OK;
+    return tl_out_fclose(&out, fp, 1, msg, msg_len);
 }

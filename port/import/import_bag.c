@@ -71,6 +71,14 @@ int tl_import_bag(const tl_import_bag_opts_t *o, tl_import_result_t *res, char *
     b.msg = msg;
     b.msg_len = msg_len;
     max_dt_ns = (uint64_t)tl_round_i64((o->max_dt > 0.0 ? o->max_dt : 0.05) * 1e9);
+    {
+        const char *inputs[1], *roles[1] = {"--bag"};
+        inputs[0] = o->bag;
+        rc = tl_import_check_out(&o->c, inputs, roles, 1, msg, msg_len);
+        if (rc != TL_OK) {
+            return rc;
+        }
+    }
 
     rc = tl_bag_read(&b, tl_bag_pass1_cb, NULL, 1);
     if (rc != TL_OK) {

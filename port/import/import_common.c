@@ -51,6 +51,29 @@ void tl_import_print_fit(FILE *info, const tl_ground_fit_t *fit, const tl_ground
             tl_angle_to_deg(fit->mount.roll));
 }
 
+int tl_import_check_out(const tl_import_common_t *c, const char *const *inputs,
+                        const char *const *roles, size_t n, char *msg, size_t msg_len)
+{
+    tl_files_t f;
+    size_t i;
+    int rc = TL_OK;
+    if (c->out_path == NULL) {
+        return TL_OK; /* the sink reports it */
+    }
+    tl_files_init(&f);
+    for (i = 0; i < n && rc == TL_OK; i++) {
+        if (inputs[i] != NULL) {
+            rc = tl_files_input(&f, inputs[i], roles != NULL ? roles[i] : "input", msg,
+                                msg_len);
+        }
+    }
+    if (rc == TL_OK) {
+        rc = tl_files_output(&f, c->out_path, "--out", msg, msg_len);
+    }
+    tl_files_free(&f);
+    return rc;
+}
+
 int tl_import_sink_open(tl_import_sink_t *s, const tl_import_common_t *c, const tl_config_t *cfg,
                         const char *source, tl_import_result_t *res, char *msg, size_t msg_len)
 {
@@ -189,12 +212,10 @@ int tl_import_sink_close(tl_import_sink_t *s, int ok, char *msg, size_t msg_len)
         } else {
             tl_log_writer_abandon(s->w);
         }
+        /* The log writer's output policy (port.h): a failed or abandoned
+         * log leaves nothing behind and the old file whole; the target
+         * was never opened, so it cannot be an input that is lost. */
         s->w = NULL;
-        /* A half-written log would look like a recording that stopped: do
-         * not leave one behind when the import failed. */
-        if (!ok || rc != TL_OK) {
-            (void)remove(s->out_path);
-        }
     }
     free(s->pts);
     free(s->lab);

@@ -288,6 +288,32 @@ static int tl_folder_nmea_pose(const tl_nmea_track_t *trk, tl_nmea_origin_t *ori
     return TL_OK;
 }
 
+/* The output is none of the inputs: the named files and every image. */
+static int check_out(const tl_import_folder_opts_t *o, const tl_folder_frame_t *fr, size_t n,
+                     const char *cdir, const char *ddir, char *msg, size_t msg_len)
+{
+    const char *named[4], *roles[4] = {"--camera-info", "--poses", "--nmea", "--candump"};
+    char path[TL_PATH_MAX + 320];
+    size_t i;
+    int rc;
+    named[0] = o->camera_info;
+    named[1] = o->poses_csv;
+    named[2] = o->nmea;
+    named[3] = o->candump;
+    rc = tl_import_check_out(&o->c, named, roles, 4, msg, msg_len);
+    for (i = 0; i < n && rc == TL_OK; i++) {
+        const char *one[1];
+        one[0] = path;
+        snprintf(path, sizeof path, "%s/%s", cdir, fr[i].color);
+        rc = tl_import_check_out(&o->c, one, NULL, 1, msg, msg_len);
+        if (rc == TL_OK) {
+            snprintf(path, sizeof path, "%s/%s.png", ddir, fr[i].stem);
+            rc = tl_import_check_out(&o->c, one, NULL, 1, msg, msg_len);
+        }
+    }
+    return rc;
+}
+
 int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, char *msg,
                      size_t msg_len)
 {
@@ -339,9 +365,15 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
         tl_msgf(msg, msg_len, "--camera-info FILE.yaml is required in folder mode");
         return TL_ERR_INPUT;
     }
-    if (!(o->depth_scale > 0.0)) {
+    if (o->depth_scale == 0.0) {
         tl_msgf(msg, msg_len, "--depth-scale is required: depth units per metre (256 as in "
                       "KITTI, 1000 for millimetres)");
+        return TL_ERR_INPUT;
+    }
+    if (!(o->depth_scale > 0.0 && o->depth_scale <= TL_DEPTH_SCALE_MAX)) {
+        tl_msgf(msg, msg_len, "--depth-scale %g is out of range: depth units per metre, more "
+                "than 0 and at most %.0f (256 as in KITTI, 1000 for millimetres)",
+                o->depth_scale, TL_DEPTH_SCALE_MAX);
         return TL_ERR_INPUT;
     }
 
@@ -433,6 +465,10 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
         if (!tl_stem_is_time(fr[i].stem)) {
             names_are_times = 0;
         }
+    }
+    rc = check_out(o, fr, n, cdir, ddir, msg, msg_len);
+    if (rc != TL_OK) {
+        goto done;
     }
     {
         uint32_t orphans = 0;

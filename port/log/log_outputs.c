@@ -54,6 +54,7 @@ enum { OC_COSTMAP, OC_CLASSIFIED, OC_STATS, OC_DIGEST, OC_COUNT };
 
 struct tl_log_outputs {
     tl_mcap_writer_t *mcap;
+    tl_out_t out;               /* the output policy: temporary file + rename */
     tl_cdr_writer_t cdr;
     uint16_t ch[OC_COUNT];
     uint8_t *rgb;
@@ -68,6 +69,7 @@ static int out_fail(tl_log_outputs_t *o, int code, const char *what)
     if (!o->err) {
         o->err = code;
         snprintf(o->msg, sizeof o->msg, "%s", what);
+        tl_out_msg_target(&o->out, o->msg, sizeof o->msg);
     }
     return o->err;
 }
@@ -104,9 +106,13 @@ int tl_log_outputs_open(tl_log_outputs_t **out, const char *path, const tl_confi
     tl_mcap_writer_options_default(&mo);
     mo.profile = TL_LOG_PROFILE;
     mo.library = TL_LOG_LIBRARY;
-    rc = tl_mcap_writer_open(&o->mcap, path, &mo, o->msg, sizeof o->msg);
+    rc = tl_out_begin(&o->out, path, 0, o->msg, sizeof o->msg);
+    if (rc == TL_OK)
+        rc = tl_mcap_writer_open(&o->mcap, o->out.path, &mo, o->msg, sizeof o->msg);
     if (rc != TL_MCAP_OK) {
+        tl_out_msg_target(&o->out, o->msg, sizeof o->msg);
         tl_msgf(msg, msg_len, "%s", o->msg);
+        tl_out_abort(&o->out);
         free(o);
         return rc;
     }
@@ -120,7 +126,9 @@ int tl_log_outputs_open(tl_log_outputs_t **out, const char *path, const tl_confi
     if (rc != TL_OK) {
         const char *m = tl_mcap_writer_errmsg(o->mcap);
         tl_msgf(msg, msg_len, "%s: %s", path, m[0] ? m : tl_log_strerror(rc));
+        tl_out_msg_target(&o->out, msg, msg_len);
         tl_mcap_writer_free(o->mcap);
+        tl_out_abort(&o->out);
         free(o);
         return rc;
     }
@@ -205,18 +213,29 @@ int tl_log_outputs_close(tl_log_outputs_t *o, char *msg, size_t msg_len)
     rc = o->err;
     if (rc)
         tl_msgf(msg, msg_len, "%s", o->msg);
-    if (o->mcap) {
-        int fin = tl_mcap_writer_finish(o->mcap);
-        if (!rc && fin != TL_MCAP_OK) {
-            rc = fin;
+    if (o->mcap && !rc) {
+        rc = tl_mcap_writer_finish(o->mcap);
+        if (rc != TL_MCAP_OK) {
             tl_msgf(msg, msg_len, "%s", tl_mcap_writer_errmsg(o->mcap));
+            tl_out_msg_target(&o->out, msg, msg_len);
+        } else {
+            rc = tl_out_commit(&o->out, msg, msg_len);
         }
-        tl_mcap_writer_free(o->mcap);
     }
+    /* after a failure nothing is left behind */
+    tl_log_outputs_abandon(o);
+    return rc;
+}
+
+void tl_log_outputs_abandon(tl_log_outputs_t *o)
+{
+    if (!o)
+        return;
+    tl_mcap_writer_free(o->mcap);
+    tl_out_abort(&o->out);
     tl_cdr_writer_free(&o->cdr);
     free(o->rgb);
     free(o);
-    return rc;
 }
 
 const char *tl_log_outputs_error(const tl_log_outputs_t *o)

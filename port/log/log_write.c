@@ -13,6 +13,7 @@ enum { CH_FRAME_INPUT, CH_DIGEST, CH_IMAGE, CH_POINTS, CH_POSE, CH_CAN, CH_COUNT
 
 struct tl_log_writer {
     tl_mcap_writer_t *mcap;
+    tl_out_t out;               /* the output policy: temporary file + rename */
     tl_cdr_writer_t cdr;
     uint16_t ch[CH_COUNT];
     int standard;               /* write the standard messages too */
@@ -27,6 +28,7 @@ static int fail(tl_log_writer_t *w, int code, const char *fmt, const char *detai
     if (!w->err) {
         w->err = code;
         snprintf(w->msg, sizeof w->msg, fmt, detail);
+        tl_out_msg_target(&w->out, w->msg, sizeof w->msg);
     }
     return w->err;
 }
@@ -92,7 +94,10 @@ int tl_log_writer_open(tl_log_writer_t **out, const char *path, const tl_config_
     mo.library = TL_LOG_LIBRARY;
     mo.fsync_each_chunk = opts ? opts->fsync_each_frame != 0 : 0;
     err[0] = '\0';
-    rc = tl_mcap_writer_open(&w->mcap, path, &mo, err, sizeof err);
+    rc = tl_out_begin(&w->out, path, opts && opts->in_place ? TL_OUT_IN_PLACE : 0, err,
+                      sizeof err);
+    if (rc == TL_OK)
+        rc = tl_mcap_writer_open(&w->mcap, w->out.path, &mo, err, sizeof err);
     if (rc != TL_MCAP_OK) {
         /* Keep the object so tl_log_writer_error can say why. */
         fail(w, rc, "%s", err);
@@ -224,12 +229,20 @@ int tl_log_writer_finish(tl_log_writer_t *w)
     if (w->finished)
         return w->err;
     w->finished = 1;
-    if (w->err)
-        return w->err;
-    rc = tl_mcap_writer_finish(w->mcap);
-    if (rc != TL_MCAP_OK)
-        return mcap_fail(w, rc);
-    return TL_OK;
+    if (!w->err) {
+        rc = tl_mcap_writer_finish(w->mcap);
+        if (rc != TL_MCAP_OK) {
+            mcap_fail(w, rc);
+        } else {
+            char why[512];
+            rc = tl_out_commit(&w->out, why, sizeof why);
+            if (rc != TL_OK)
+                fail(w, rc, "%s", why);
+        }
+    }
+    /* A failed log leaves nothing behind (in place: what a crash leaves). */
+    tl_out_abort(&w->out);
+    return w->err;
 }
 
 int tl_log_writer_close(tl_log_writer_t *w)
@@ -239,6 +252,7 @@ int tl_log_writer_close(tl_log_writer_t *w)
         return TL_OK;
     rc = tl_log_writer_finish(w);
     tl_mcap_writer_free(w->mcap);
+    tl_out_abort(&w->out);
     tl_cdr_writer_free(&w->cdr);
     free(w);
     return rc;
@@ -249,6 +263,7 @@ void tl_log_writer_abandon(tl_log_writer_t *w)
     if (!w)
         return;
     tl_mcap_writer_free(w->mcap);
+    tl_out_abort(&w->out);
     tl_cdr_writer_free(&w->cdr);
     free(w);
 }

@@ -15,10 +15,10 @@
 #define HELP_COLUMN 22 /* option help starts here in --help */
 
 const tl_cli_opt_t tl_cli_common_opts[] = {
-    {"help", 'h', TL_CLI_FLAG, NULL, "this help", NULL, NULL, 0, 0, 0, 0, 0},
-    {"quiet", 'q', TL_CLI_FLAG, NULL, "no progress bar, notes or warnings (errors still print)",
-     NULL, NULL, 0, 0, 0, 0, 0},
-    {"verbose", 'v', TL_CLI_FLAG, NULL, "more detail", NULL, NULL, 0, 0, 0, 0, 0},
+    {.name = "help", .short_name = 'h', .kind = TL_CLI_FLAG, .help = "this help"},
+    {.name = "quiet", .short_name = 'q', .kind = TL_CLI_FLAG,
+     .help = "no progress bar, notes or warnings (errors still print)"},
+    {.name = "verbose", .short_name = 'v', .kind = TL_CLI_FLAG, .help = "more detail"},
 };
 const size_t tl_cli_n_common_opts = sizeof tl_cli_common_opts / sizeof tl_cli_common_opts[0];
 
@@ -118,8 +118,8 @@ int tl_cli_convert(const tl_cli_opt_t *o, const char *text, tl_cli_value_t *v, c
             return -1;
         }
         if (d < o->dmin || (o->min_open && d == o->dmin) || d > o->dmax) {
-            fail(msg, msg_len, "--%s %s is out of range: expected %s %.15g and at most %.15g", o->name,
-                 text, o->min_open ? "more than" : "at least", o->dmin, o->dmax);
+            fail(msg, msg_len, "--%s %s is out of range: expected %s %.15g and at most %.15g",
+                 o->name, text, o->min_open ? "more than" : "at least", o->dmin, o->dmax);
             return -1;
         }
         v->d = d;

@@ -55,7 +55,11 @@ typedef struct {
     uint64_t umin, umax;    /* TL_CLI_UINT bounds */
     double dmin, dmax;      /* TL_CLI_NUMBER bounds */
     int min_open;           /* TL_CLI_NUMBER: dmin itself is refused */
+    int io;                 /* TL_CLI_FILE: TL_CLI_IN (read) or TL_CLI_OUT (written), for
+                               tl_cli_check_files; 0: neither */
 } tl_cli_opt_t;
+
+enum { TL_CLI_IN = 1, TL_CLI_OUT = 2 };
 
 /* A command's table. */
 typedef struct {
@@ -69,6 +73,7 @@ typedef struct {
     size_t n_opts;
     const char *operand;     /* operands' name in messages ("LOG"), NULL if none */
     int min_operands, max_operands; /* max -1: no limit */
+    int operands_in;         /* 1: the operands are files the command reads */
     const char *quiet_help;  /* what --quiet leaves out for this command */
     const char *verbose_help; /* what --verbose adds */
     const char *exits;       /* "0 done, 1 failed, 2 usage" */
@@ -139,6 +144,13 @@ const char *tl_cli_text(const tl_cli_args_t *a, int id);
  * for values that arrive another way); 0, or -1 with msg. */
 int tl_cli_convert(const tl_cli_opt_t *o, const char *text, tl_cli_value_t *v, char *msg,
                    size_t msg_len);
+
+/* The output policy's same-file check (port.h) for a parsed command line:
+ * no option marked TL_CLI_OUT names one of the input files (operands_in
+ * operands, options marked TL_CLI_IN) or another output, also through
+ * links. Returns 0, or -1 after "travlearn NAME: --out x is the same file
+ * as LOG y: ..." on stderr (the command then exits 1). */
+int tl_cli_check_files(const tl_cli_args_t *a);
 
 /* The common options every command accepts, after its own. */
 extern const tl_cli_opt_t tl_cli_common_opts[];

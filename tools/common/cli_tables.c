@@ -65,10 +65,11 @@ static const tl_cli_opt_t replay_opts[TL_REPLAY_N_OPTS] = {
                        .help = "write the outputs per frame for Foxglove: cost grid\n"
                                "(nav_msgs/OccupancyGrid, /travlearn/costmap), classified\n"
                                "image (sensor_msgs/Image, /travlearn/classified: ground\n"
-                               "yellow, obstacle magenta), counters and digests"},
+                               "yellow, obstacle magenta), counters and digests", .io = TL_CLI_OUT},
     [TL_REPLAY_CONFIG] = {.name = "config", .kind = TL_CLI_FILE, .arg = "FILE",
                           .help = "replay with the log's config changed by FILE (key = value\n"
-                                  "lines, fields of tl_config_t); digests then differ"},
+                                  "lines, fields of tl_config_t); digests then differ",
+                          .io = TL_CLI_IN},
     [TL_REPLAY_ON_CORRUPT] = {.name = "on-corrupt", .kind = TL_CLI_CHOICE, .arg = "skip|stop",
                               .choices = "skip|stop",
                               .help = "a damaged chunk: skip it and go on, or stop",
@@ -89,6 +90,7 @@ const tl_cli_cmd_t tl_cli_replay = {
     .operand = "LOG",
     .min_operands = 1,
     .max_operands = 1,
+    .operands_in = 1,
     .exits = "0 done, 1 failed or digests differ, 2 usage, 3 done but the log was\n"
              "truncated or damaged (the recovered frames were replayed)",
 };
@@ -109,6 +111,7 @@ const tl_cli_cmd_t tl_cli_info = {
     .operand = "LOG",
     .min_operands = 1,
     .max_operands = 1,
+    .operands_in = 1,
     .quiet_help = "no progress bar",
     .verbose_help = "every damage report (default: the first 20)",
     .exits = "0 complete, 1 unreadable, 2 usage, 3 truncated or damaged",
@@ -126,10 +129,10 @@ static const tl_cli_opt_t sim_opts[TL_SIM_N_OPTS] = {
     [TL_SIM_SIZE] = {.name = "size", .kind = TL_CLI_TEXT, .arg = "WxH",
                      .help = "image size, at most " TL_MAX_SIZE, .dflt = "320x240"},
     [TL_SIM_OUT] = {.name = "out", .kind = TL_CLI_FILE, .arg = "LOG.mcap",
-                    .help = "the log to write"},
+                    .help = "the log to write", .io = TL_CLI_OUT},
     [TL_SIM_GT] = {.name = "gt", .kind = TL_CLI_FILE, .arg = "GT.csv",
                    .help = "ground truth: random pixels per frame labelled G/O/U\n"
-                           "from the scene (CSV frame,x,y,label,labeler)"},
+                           "from the scene (CSV frame,x,y,label,labeler)", .io = TL_CLI_OUT},
     [TL_SIM_GT_POINTS] = {.name = "gt-points", .kind = TL_CLI_UINT, .arg = "N", .umax = 10000,
                           .help = "pixels per frame", .dflt = "4"},
     [TL_SIM_GT_NOISE] = {.name = "gt-noise", .kind = TL_CLI_TEXT, .arg = "RATE",
@@ -188,7 +191,7 @@ const tl_cli_cmd_t tl_cli_bench = {
 static const tl_cli_opt_t label_opts[TL_LABEL_N_OPTS] = {
     [TL_LABEL_OUT] = {.name = "out", .kind = TL_CLI_FILE, .arg = "GT.csv",
                       .help = "the ground-truth file (frame,x,y,label,labeler), resumed\n"
-                              "after NAME's last label if it exists"},
+                              "after NAME's last label if it exists", .io = TL_CLI_OUT},
     [TL_LABEL_POINTS_PER_FRAME] = {.name = "points-per-frame", .kind = TL_CLI_UINT, .arg = "N",
                                    .umin = 1, .umax = 64, .help = "points to label per frame",
                                    .dflt = "4"},
@@ -213,6 +216,7 @@ const tl_cli_cmd_t tl_cli_label = {
     .operand = "LOG",
     .min_operands = 1,
     .max_operands = 1,
+    .operands_in = 1,
     .quiet_help = "no notes on stdout about resuming",
     .verbose_help = "each label on stdout as it is saved",
     .exits = EXITS_WRITE,
@@ -223,16 +227,18 @@ const tl_cli_cmd_t tl_cli_label = {
 static const tl_cli_opt_t eval_opts[TL_EVAL_N_OPTS] = {
     [TL_EVAL_OUT] = {.name = "out", .kind = TL_CLI_FILE, .arg = "FILE",
                      .help = "per-point CSV: the ground-truth fields, the system's label,\n"
-                             "model id, match distance, outcome, boundary distance"},
+                             "model id, match distance, outcome, boundary distance",
+                     .io = TL_CLI_OUT},
     [TL_EVAL_REPORT] = {.name = "report", .kind = TL_CLI_FILE, .arg = "FILE",
-                        .help = "a self-contained HTML report"},
+                        .help = "a self-contained HTML report", .io = TL_CLI_OUT},
     [TL_EVAL_JSON] = {.name = "json", .kind = TL_CLI_FILE, .arg = "FILE",
-                      .help = "machine-readable results, for --merge"},
+                      .help = "machine-readable results, for --merge", .io = TL_CLI_OUT},
     [TL_EVAL_ABLATION] = {.name = "ablation", .kind = TL_CLI_FLAG,
                           .help = "also evaluate texture off, colour off, colour only and\n"
                                   "singleton removal on/off (one table)"},
     [TL_EVAL_CONFIG] = {.name = "config", .kind = TL_CLI_FILE, .arg = "FILE",
-                        .help = "settings applied on top of each log's recorded config"},
+                        .help = "settings applied on top of each log's recorded config",
+                        .io = TL_CLI_IN},
     [TL_EVAL_MERGE] = {.name = "merge", .kind = TL_CLI_FLAG,
                        .help = "the arguments are results files from --json"},
 };
@@ -255,6 +261,7 @@ const tl_cli_cmd_t tl_cli_eval = {
     .operand = "LOG GT.csv",
     .min_operands = 0,
     .max_operands = -1,
+    .operands_in = 1,
     .quiet_help = "no progress lines or warnings on stderr",
     .verbose_help = "(nothing more yet than the default output)",
     .exits = EXITS_LOG,
@@ -266,11 +273,12 @@ static const tl_cli_opt_t import_opts[TL_IMPORT_N_OPTS] = {
     [TL_IMPORT_FOLDER] = {.name = "folder", .kind = TL_CLI_DIR, .arg = "DIR",
                           .help = "import DIR/color/NAME.png|.jpg and DIR/depth/NAME.png"},
     [TL_IMPORT_BAG] = {.name = "bag", .kind = TL_CLI_FILE, .arg = "BAG.mcap",
-                       .help = "import a ROS 2 bag in MCAP"},
+                       .help = "import a ROS 2 bag in MCAP", .io = TL_CLI_IN},
     [TL_IMPORT_OUT] = {.name = "out", .kind = TL_CLI_FILE, .arg = "LOG.mcap",
-                       .help = "the log to write"},
+                       .help = "the log to write", .io = TL_CLI_OUT},
     [TL_IMPORT_CAMERA_INFO] = {.name = "camera-info", .kind = TL_CLI_FILE, .arg = "FILE.yaml",
-                               .help = "folder: intrinsics from a ROS camera_info YAML"},
+                               .help = "folder: intrinsics from a ROS camera_info YAML",
+                               .io = TL_CLI_IN},
     [TL_IMPORT_DEPTH_SCALE] = {.name = "depth-scale", .kind = TL_CLI_NUMBER, .arg = "S",
                                .dmin = 0.0, .dmax = 1e6, .min_open = 1,
                                .help = "folder: depth units per metre (256 KITTI, 1000 mm)"},
@@ -286,7 +294,8 @@ static const tl_cli_opt_t import_opts[TL_IMPORT_N_OPTS] = {
                                      "found is printed."},
     [TL_IMPORT_POSES] = {.name = "poses", .kind = TL_CLI_FILE, .arg = "FILE",
                          .help = "folder: CSV t,x,y,z,yaw (s, m ENU, rad REP-103); without it\n"
-                                 "(or --nmea) the vehicle is stationary (warning)"},
+                                 "(or --nmea) the vehicle is stationary (warning)",
+                         .io = TL_CLI_IN},
     [TL_IMPORT_POSE_INTERP] = {.name = "pose-interp", .kind = TL_CLI_CHOICE,
                                .arg = "linear|nearest", .choices = "linear|nearest",
                                .help = "how poses are brought to each frame's time",
@@ -296,9 +305,10 @@ static const tl_cli_opt_t import_opts[TL_IMPORT_N_OPTS] = {
                                 "RMC, GLL, GNS, VTG, HDT, ZDA): fixes interpolated to each\n"
                                 "frame's time (UTC, the frames' clock), ENU around the first\n"
                                 "frame, heading from HDT else the course (held while\n"
-                                "stationary); what became of each line is counted and printed"},
+                                "stationary); what became of each line is counted and printed",
+                        .io = TL_CLI_IN},
     [TL_IMPORT_CANDUMP] = {.name = "candump", .kind = TL_CLI_FILE, .arg = "FILE",
-                           .help = "folder: candump -l log of bumper CAN frames"},
+                           .help = "folder: candump -l log of bumper CAN frames", .io = TL_CLI_IN},
     [TL_IMPORT_BUMPER_LAYOUT] = {.name = "bumper-layout", .kind = TL_CLI_TEXT, .arg = "SPEC",
                                  .help = "changes to the default bumper frame layout, e.g.\n"
                                          "id=0x350,dlc=2,phys_left=1.0 (see docs/import.md)"},

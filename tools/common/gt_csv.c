@@ -315,8 +315,7 @@ int tl_gt_write_point(FILE *f, const tl_gt_point_t *p)
 int tl_gt_write_file(const char *path, const tl_gt_point_t *pts, size_t n, char *msg,
                      size_t msg_len)
 {
-    char *tmp;
-    size_t plen;
+    tl_out_t out;
     FILE *f;
     size_t i;
     int rc;
@@ -333,41 +332,20 @@ int tl_gt_write_file(const char *path, const tl_gt_point_t *pts, size_t n, char 
             return TL_ERR_FORMAT;
         }
     }
-    plen = strlen(path);
-    tmp = (char *)malloc(plen + 5u);
-    if (tmp == NULL) {
-        tl_msgf(msg, msg_len, "%s: out of memory", path);
-        return TL_ERR_NOMEM;
-    }
-    memcpy(tmp, path, plen);
-    memcpy(tmp + plen, ".tmp", 5u);
-    f = fopen(tmp, "wb");
+    f = tl_out_fopen(&out, path, 0, msg, msg_len);
     if (f == NULL) {
-        tl_msgf(msg, msg_len, "%s: cannot create: %s", tmp, strerror(errno));
-        free(tmp);
         return TL_ERR_IO;
     }
     rc = tl_gt_write_header(f);
     for (i = 0; rc == TL_OK && i < n; i++) {
         rc = tl_gt_write_point(f, &pts[i]);
     }
-    if (rc == TL_OK && fflush(f) != 0) {
-        rc = TL_ERR_IO;
-    }
     if (rc != TL_OK) {
-        tl_msgf(msg, msg_len, "%s: write failed: %s", tmp, strerror(errno));
+        tl_msgf(msg, msg_len, "%s: write failed: %s", path, strerror(errno));
     }
-    if (fclose(f) != 0 && rc == TL_OK) {
-        tl_msgf(msg, msg_len, "%s: close failed: %s", tmp, strerror(errno));
+    /* temporary file + rename (port.h): the old file or the new, never half */
+    if (tl_out_fclose(&out, f, rc == TL_OK, msg, msg_len) != TL_OK && rc == TL_OK) {
         rc = TL_ERR_IO;
     }
-    if (rc == TL_OK && rename(tmp, path) != 0) {
-        tl_msgf(msg, msg_len, "%s: cannot rename to %s: %s", tmp, path, strerror(errno));
-        rc = TL_ERR_IO;
-    }
-    if (rc != TL_OK) {
-        (void)remove(tmp);
-    }
-    free(tmp);
     return rc;
 }

@@ -71,8 +71,9 @@ void tl_gt_set_free(tl_gt_set_t *s);
  * (TL_ERR_FORMAT) before anything is written. */
 int tl_gt_write_header(FILE *f);
 int tl_gt_write_point(FILE *f, const tl_gt_point_t *p);
-/* Whole file: header then points; written to a temporary name and renamed
- * so a failed write never leaves a half file under path. */
+/* Whole file: header then points, by the output policy (port.h: a
+ * temporary file renamed over path), so a failed write never leaves a half
+ * file under path. */
 int tl_gt_write_file(const char *path, const tl_gt_point_t *pts, size_t n, char *msg,
                      size_t msg_len);
 

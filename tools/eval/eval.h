@@ -312,6 +312,7 @@ void tl_eval_print_tables(FILE *fp, const tl_eval_run_t *run);
  * -1 with msg filled. */
 int tl_eval_write_points_csv(const char *path, const tl_eval_run_t *run, char *msg,
                              size_t msg_len);
+int tl_eval_write_points_fp(FILE *fp, const tl_eval_run_t *run);
 
 /* Machine-readable results (JSON, format TL_EVAL_JSON_FORMAT): every log's
  * integer counts and series, and the derived figures for convenience. */
@@ -326,6 +327,26 @@ int tl_eval_read_json(const char *path, tl_eval_run_t *run, char *msg, size_t ms
 /* One self-contained HTML file (inline SVG, images as data: URIs, no
  * network). Returns 0 or -1 with msg filled. */
 int tl_report_html_write(const char *path, const tl_eval_run_t *run, char *msg, size_t msg_len);
+int tl_report_html_write_fp(FILE *fp, const tl_eval_run_t *run);
+
+/* ---- writing results files (eval_output.c) ----
+ * By the output policy (include/travlearn/port.h): each file is written to
+ * a temporary file beside it and renamed over it at the end, so a failed
+ * write (a full disk) leaves the old file whole and nothing behind. */
+
+/* Writes run to an open stream; 0, or -1 on a stream error. */
+typedef int (*tl_eval_fp_writer_t)(FILE *fp, const tl_eval_run_t *run);
+/* One file. Returns 0 or -1 with msg naming the file. */
+int tl_eval_write_file(const char *path, tl_eval_fp_writer_t write, const tl_eval_run_t *run,
+                       char *msg, size_t msg_len);
+/* Several files (NULL paths skipped), all or none: each is written in
+ * full before any is put in place. Returns 0 or -1 with msg. */
+typedef struct {
+    const char *path;
+    tl_eval_fp_writer_t write;
+} tl_eval_output_t;
+int tl_eval_write_outputs(const tl_eval_output_t *outs, size_t n, const tl_eval_run_t *run,
+                          char *msg, size_t msg_len);
 
 #ifdef __cplusplus
 }

@@ -184,17 +184,5 @@ int tl_eval_write_json_fp(FILE *fp, const tl_eval_run_t *run)
 
 int tl_eval_write_json(const char *path, const tl_eval_run_t *run, char *msg, size_t msg_len)
 {
-    FILE *fp = fopen(path, "w");
-    int bad;
-    if (!fp) {
-        snprintf(msg, msg_len, "%s: cannot create: %s", path, strerror(errno));
-        return -1;
-    }
-    bad = tl_eval_write_json_fp(fp, run) != 0;
-    bad |= fclose(fp) != 0;
-    if (bad) {
-        snprintf(msg, msg_len, "%s: write failed: %s", path, strerror(errno));
-        return -1;
-    }
-    return 0;
+    return tl_eval_write_file(path, tl_eval_write_json_fp, run, msg, msg_len);
 }

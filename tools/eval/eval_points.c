@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "eval.h"
+#include "travlearn/port.h"
 
 /* Quote a CSV field only when it needs it (RFC 4180). */
 static void put_field(FILE *fp, const char *s)
@@ -23,16 +24,9 @@ static void put_field(FILE *fp, const char *s)
     fputc('"', fp);
 }
 
-int tl_eval_write_points_csv(const char *path, const tl_eval_run_t *run, char *msg,
-                             size_t msg_len)
+int tl_eval_write_points_fp(FILE *fp, const tl_eval_run_t *run)
 {
-    FILE *fp = fopen(path, "w");
-    int bad;
     size_t i;
-    if (!fp) {
-        snprintf(msg, msg_len, "%s: cannot create: %s", path, strerror(errno));
-        return -1;
-    }
     fprintf(fp, "frame,x,y,label,labeler,system,model,distance,outcome,boundary_px,range_label,"
                 "log\n");
     for (i = 0; i < run->n_points; i++) {
@@ -56,11 +50,11 @@ int tl_eval_write_points_csv(const char *path, const tl_eval_run_t *run, char *m
         put_field(fp, log);
         fputc('\n', fp);
     }
-    bad = ferror(fp) != 0;
-    bad |= fclose(fp) != 0;
-    if (bad) {
-        snprintf(msg, msg_len, "%s: write failed: %s", path, strerror(errno));
-        return -1;
-    }
-    return 0;
+    return ferror(fp) ? -1 : 0;
+}
+
+int tl_eval_write_points_csv(const char *path, const tl_eval_run_t *run, char *msg,
+                             size_t msg_len)
+{
+    return tl_eval_write_file(path, tl_eval_write_points_fp, run, msg, msg_len);
 }

@@ -488,16 +488,15 @@ static const char *css =
 
 int tl_report_html_write(const char *path, const tl_eval_run_t *run, char *msg, size_t msg_len)
 {
-    FILE *fp = fopen(path, "w");
-    int bad;
+    return tl_eval_write_file(path, tl_report_html_write_fp, run, msg, msg_len);
+}
+
+int tl_report_html_write_fp(FILE *fp, const tl_eval_run_t *run)
+{
     tl_eval_total_t t;
     char all[64];
     uint32_t i, j;
     int any_pairs = 0;
-    if (!fp) {
-        snprintf(msg, msg_len, "%s: cannot create: %s", path, strerror(errno));
-        return -1;
-    }
     tl_eval_total(run, &t);
     snprintf(all, sizeof all, "all (%u log%s)", t.logs, t.logs == 1 ? "" : "s");
 
@@ -603,11 +602,5 @@ int tl_report_html_write(const char *path, const tl_eval_run_t *run, char *msg, 
             put_snapshot(fp, run, &run->snapshots[i]);
     }
     fprintf(fp, "</body></html>\n");
-    bad = ferror(fp) != 0;
-    bad |= fclose(fp) != 0;
-    if (bad) {
-        snprintf(msg, msg_len, "%s: write failed: %s", path, strerror(errno));
-        return -1;
-    }
-    return 0;
+    return ferror(fp) ? -1 : 0;
 }

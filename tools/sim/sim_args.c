@@ -102,10 +102,10 @@ int tl_sim_parse_rate(const char *text, uint32_t *ppm)
 
 int tl_sim_args_parse(int argc, char **argv, tl_sim_args_t *a, char *msg, size_t msg_len)
 {
-    tl_cli_args_t c;
+    tl_cli_args_t *cp = &a->cli;
     int rc;
     memset(a, 0, sizeof(*a));
-    rc = tl_cli_parse(&tl_cli_sim, argc, argv, &c, msg, msg_len);
+    rc = tl_cli_parse(&tl_cli_sim, argc, argv, cp, msg, msg_len);
     if (rc == TL_CLI_HELP) {
         a->help = 1;
         return TL_OK;
@@ -113,25 +113,25 @@ int tl_sim_args_parse(int argc, char **argv, tl_sim_args_t *a, char *msg, size_t
     if (rc != TL_CLI_GO) {
         return TL_ERR_INPUT;
     }
-    a->verbosity = c.verbosity;
-    a->list = tl_cli_given(&c, TL_SIM_LIST);
-    a->scenario = tl_cli_text(&c, TL_SIM_SCENARIO);
-    a->have_seed = tl_cli_given(&c, TL_SIM_SEED);
-    a->seed = c.v[TL_SIM_SEED].u;
-    a->frames = (uint32_t)c.v[TL_SIM_FRAMES].u;
-    a->out = tl_cli_text(&c, TL_SIM_OUT);
-    a->gt = tl_cli_text(&c, TL_SIM_GT);
-    a->gt_points = (uint32_t)c.v[TL_SIM_GT_POINTS].u;
-    a->png_dir = tl_cli_text(&c, TL_SIM_PNG_DIR);
-    rc = tl_sim_parse_size(tl_cli_text(&c, TL_SIM_SIZE), &a->width, &a->height, msg, msg_len);
+    a->verbosity = cp->verbosity;
+    a->list = tl_cli_given(cp, TL_SIM_LIST);
+    a->scenario = tl_cli_text(cp, TL_SIM_SCENARIO);
+    a->have_seed = tl_cli_given(cp, TL_SIM_SEED);
+    a->seed = cp->v[TL_SIM_SEED].u;
+    a->frames = (uint32_t)cp->v[TL_SIM_FRAMES].u;
+    a->out = tl_cli_text(cp, TL_SIM_OUT);
+    a->gt = tl_cli_text(cp, TL_SIM_GT);
+    a->gt_points = (uint32_t)cp->v[TL_SIM_GT_POINTS].u;
+    a->png_dir = tl_cli_text(cp, TL_SIM_PNG_DIR);
+    rc = tl_sim_parse_size(tl_cli_text(cp, TL_SIM_SIZE), &a->width, &a->height, msg, msg_len);
     if (rc != TL_OK) {
         return rc;
     }
-    if (tl_cli_given(&c, TL_SIM_GT_NOISE) &&
-        tl_sim_parse_rate(tl_cli_text(&c, TL_SIM_GT_NOISE), &a->gt_noise_ppm) != TL_OK) {
+    if (tl_cli_given(cp, TL_SIM_GT_NOISE) &&
+        tl_sim_parse_rate(tl_cli_text(cp, TL_SIM_GT_NOISE), &a->gt_noise_ppm) != TL_OK) {
         return tl_sim_arg_fail(msg, msg_len,
                                "bad --gt-noise '%s': expected a rate from 0 to 1, e.g. 0.05",
-                               tl_cli_text(&c, TL_SIM_GT_NOISE));
+                               tl_cli_text(cp, TL_SIM_GT_NOISE));
     }
     if (a->list) {
         return TL_OK;
@@ -145,7 +145,7 @@ int tl_sim_args_parse(int argc, char **argv, tl_sim_args_t *a, char *msg, size_t
     if (a->out == NULL && a->png_dir == NULL) {
         return tl_sim_arg_fail(msg, msg_len, "missing --out LOG.mcap");
     }
-    if ((tl_cli_given(&c, TL_SIM_GT_POINTS) || tl_cli_given(&c, TL_SIM_GT_NOISE)) &&
+    if ((tl_cli_given(cp, TL_SIM_GT_POINTS) || tl_cli_given(cp, TL_SIM_GT_NOISE)) &&
         a->gt == NULL) {
         return tl_sim_arg_fail(msg, msg_len, "--gt-points and --gt-noise need --gt GT.csv");
     }

@@ -8,6 +8,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "common/cli.h"
+
 #define TL_SIM_MAX_FRAMES 1000000u
 #define TL_SIM_MAX_GT_POINTS 10000u
 
@@ -24,6 +26,7 @@ typedef struct {
     const char *png_dir;        /* debug pictures or NULL */
     int list, help;
     int verbosity;              /* -1 --quiet, 0, 1 --verbose */
+    tl_cli_args_t cli;          /* the parsed command line (for tl_cli_check_files) */
 } tl_sim_args_t;
 
 /* argv[0] is the subcommand name. Returns TL_OK, or TL_ERR_INPUT with msg

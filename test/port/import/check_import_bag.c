@@ -478,6 +478,60 @@ START_TEST(test_bag_depth_pairing)
 }
 END_TEST
 
+/* Issue 13 defect 1: `import --bag B --out B` truncated B on open and the
+ * failure cleanup then deleted it. The output policy refuses it (also
+ * through a link) and B stays as it was; a good import over an old log
+ * replaces it whole, a failed one leaves it whole and nothing else (the
+ * folder suite fails one after frames were written). */
+START_TEST(test_bag_output_policy)
+{
+    const char *bag = tpath("%s", "in.mcap");
+    const char *out = tpath("%s", "out.mcap");
+    const char *link = tpath("%s", "link.mcap");
+    tl_import_bag_opts_t o;
+    tl_mount_t m = level_mount();
+    unsigned char *before, *after;
+    size_t nb, na;
+    char msg[1024];
+    write_bag(bag, "rgb8", "16UC1", 1, W);
+    before = slurp(bag, &nb);
+    bag_opts(&o, bag, bag, &m);
+    ck_assert_int_eq(tl_import_bag(&o, NULL, msg, sizeof msg), TL_ERR_INPUT);
+    ck_assert_msg(strstr(msg, "--out") && strstr(msg, "is the same file as --bag") &&
+                      strstr(msg, "refusing to write over an input"),
+                  "%s", msg);
+    ck_assert_int_eq(symlink(bag, link), 0);
+    bag_opts(&o, bag, link, &m);
+    ck_assert_int_eq(tl_import_bag(&o, NULL, msg, sizeof msg), TL_ERR_INPUT);
+    after = slurp(bag, &na);
+    ck_assert_msg(na == nb && memcmp(before, after, nb) == 0, "the bag changed");
+    free(after);
+    free(before);
+
+    /* an old log at out: replaced whole by a good import ... */
+    write_text(out, "the old log\n");
+    bag_opts(&o, bag, out, &m);
+    ck_assert_msg(tl_import_bag(&o, NULL, msg, sizeof msg) == TL_OK, "%s", msg);
+    {
+        const uint64_t times[NF] = {T0, T0 + DT, T0 + 2 * DT};
+        check_log(out, NF, 1, times);
+    }
+    /* ... and kept whole by a failed one (camera info of another size) */
+    before = slurp(out, &nb);
+    write_bag(bag, "rgb8", "16UC1", 1, W - 2);
+    ck_assert_int_eq(tl_import_bag(&o, NULL, msg, sizeof msg), TL_ERR_IMAGE_SIZE);
+    after = slurp(out, &na);
+    ck_assert_msg(na == nb && memcmp(before, after, nb) == 0, "a failed import changed %s", out);
+    free(after);
+    free(before);
+    {
+        char cmd[700];
+        snprintf(cmd, sizeof cmd, "ls '%s' | grep -q partial", tmpdir);
+        ck_assert_msg(system(cmd) != 0, "a failed import left a temporary file in %s", tmpdir);
+    }
+}
+END_TEST
+
 IMPORT_SUITE("bag", 1, 300, test_bag_roundtrip, test_bag_compressed,
              test_bag_topics_named_and_stationary, test_bag_bad_inputs, test_bag_depth_pairing,
-             test_bag_bumper_can)
+             test_bag_bumper_can, test_bag_output_policy)

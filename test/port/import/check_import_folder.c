@@ -380,6 +380,17 @@ static const char *import_fails(tl_import_folder_opts_t *o, int want_rc)
     return msg;
 }
 
+/* An import expected to fail whose output exists already (or is an
+ * input): it must still be there. */
+static const char *import_fails_keeping(tl_import_folder_opts_t *o, int want_rc)
+{
+    static char msg[2048];
+    int rc = tl_import_folder(o, NULL, msg, sizeof msg);
+    ck_assert_msg(rc == want_rc, "rc %d, expected %d: %s", rc, want_rc, msg);
+    ck_assert_msg(exists(o->c.out_path), "a failed import removed %s", o->c.out_path);
+    return msg;
+}
+
 START_TEST(test_folder_missing_depth)
 {
     const char *dir = tpath("%s", "s");
@@ -396,16 +407,11 @@ START_TEST(test_folder_missing_depth)
 }
 END_TEST
 
-START_TEST(test_folder_size_mismatch)
+/* A depth image at half the scene's size (32x24), at path. */
+static void write_half_depth(const char *path)
 {
-    const char *dir = tpath("%s", "s");
-    tl_import_folder_opts_t o;
-    tl_mount_t m = level_mount();
     tl_img_t small;
     char emsg[256];
-    const char *msg;
-    write_folder(dir, stems3, NF, 1);
-    /* Depth of f002 at half size. */
     memset(&small, 0, sizeof small);
     small.width = 32;
     small.height = 24;
@@ -414,9 +420,19 @@ START_TEST(test_folder_size_mismatch)
     small.stride = 64;
     small.data = (uint8_t *)calloc(64, 24);
     ck_assert_ptr_nonnull(small.data);
-    ck_assert_int_eq(tl_img_write_png(tpath("%s", "s/depth/f002.png"), &small, emsg, sizeof emsg),
-                     TL_OK);
+    ck_assert_int_eq(tl_img_write_png(path, &small, emsg, sizeof emsg), TL_OK);
     free(small.data);
+}
+
+START_TEST(test_folder_size_mismatch)
+{
+    const char *dir = tpath("%s", "s");
+    tl_import_folder_opts_t o;
+    tl_mount_t m = level_mount();
+    const char *msg;
+    write_folder(dir, stems3, NF, 1);
+    /* Depth of f002 at half size. */
+    write_half_depth(tpath("%s", "s/depth/f002.png"));
     folder_opts(&o, dir, tpath("%s", "o.mcap"), &m);
     msg = import_fails(&o, TL_ERR_IMAGE_SIZE);
     ck_assert_ptr_nonnull(strstr(msg, "size mismatch"));
@@ -546,7 +562,67 @@ START_TEST(test_folder_other_bad_inputs)
 }
 END_TEST
 
+static int same_bytes(const char *a, const char *b)
+{
+    char cmd[1400];
+    snprintf(cmd, sizeof cmd, "cmp -s '%s' '%s'", a, b);
+    return system(cmd) == 0;
+}
+
+/* The output policy (issue 13 defects 1 and 6): the output is none of the
+ * inputs (the YAML, an image, also through a link), and an import that
+ * fails after frames were written leaves the old log whole and no partial
+ * file; the defect 8 range message for the depth scale. */
+START_TEST(test_folder_output_policy)
+{
+    const char *dir = tpath("%s", "s");
+    const char *out = tpath("%s", "o.mcap");
+    tl_import_folder_opts_t o;
+    tl_mount_t m = level_mount();
+    char emsg[256], cmd[800];
+    const char *msg;
+    write_folder(dir, stems3, NF, 1);
+    snprintf(cmd, sizeof cmd, "cp -r '%s' '%s/orig'", dir, tmpdir);
+    ck_assert_int_eq(system(cmd), 0);
+    folder_opts(&o, dir, tpath("%s", "s/camera.yaml"), &m);
+    msg = import_fails_keeping(&o, TL_ERR_INPUT);
+    ck_assert_msg(strstr(msg, "is the same file as --camera-info"), "%s", msg);
+    folder_opts(&o, dir, tpath("%s", "s/color/f001.png"), &m);
+    msg = import_fails_keeping(&o, TL_ERR_INPUT);
+    ck_assert_msg(strstr(msg, "is the same file as input") && strstr(msg, "color/f001.png"),
+                  "%s", msg);
+    ck_assert_int_eq(symlink(tpath("%s", "s/depth/f002.png"), tpath("%s", "d.mcap")), 0);
+    folder_opts(&o, dir, tpath("%s", "d.mcap"), &m);
+    msg = import_fails_keeping(&o, TL_ERR_INPUT);
+    ck_assert_msg(strstr(msg, "depth/f002.png"), "%s", msg);
+    snprintf(cmd, sizeof cmd, "diff -r '%s' '%s/orig'", dir, tmpdir);
+    ck_assert_msg(system(cmd) == 0, "an input changed");
+
+    /* an old log, then an import that fails at the third frame */
+    folder_opts(&o, dir, out, &m);
+    ck_assert_msg(tl_import_folder(&o, NULL, emsg, sizeof emsg) == TL_OK, "%s", emsg);
+    snprintf(cmd, sizeof cmd, "cp '%s' '%s/old.mcap'", out, tmpdir);
+    ck_assert_int_eq(system(cmd), 0);
+    write_half_depth(tpath("%s", "s/depth/f002.png"));
+    msg = import_fails_keeping(&o, TL_ERR_IMAGE_SIZE);
+    ck_assert_msg(strstr(msg, "f002.png"), "%s", msg);
+    ck_assert_msg(same_bytes(out, tpath("%s", "old.mcap")), "a failed import changed %s", out);
+    snprintf(cmd, sizeof cmd, "ls '%s' | grep -q partial", tmpdir);
+    ck_assert_msg(system(cmd) != 0, "a failed import left a temporary file");
+
+    /* issue 13 defect 8: a bad scale is out of range, not "required" */
+    folder_opts(&o, dir, tpath("%s", "x.mcap"), &m);
+    o.depth_scale = -5.0;
+    msg = import_fails(&o, TL_ERR_INPUT);
+    ck_assert_msg(strstr(msg, "--depth-scale -5 is out of range"), "%s", msg);
+    o.depth_scale = 1e308;
+    msg = import_fails(&o, TL_ERR_INPUT);
+    ck_assert_msg(strstr(msg, "--depth-scale 1e+308 is out of range"), "%s", msg);
+}
+END_TEST
+
 IMPORT_SUITE("folder", 1, 300, test_folder_roundtrip, test_folder_is_deterministic,
              test_folder_stationary_and_name_times, test_folder_ground_fit, test_folder_jpeg,
              test_folder_missing_depth, test_folder_size_mismatch, test_folder_bad_yaml,
-             test_folder_unreadable_and_too_large, test_folder_other_bad_inputs)
+             test_folder_unreadable_and_too_large, test_folder_other_bad_inputs,
+             test_folder_output_policy)

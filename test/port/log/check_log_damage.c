@@ -251,7 +251,8 @@ END_TEST
 START_TEST(test_crash_leaves_readable_log)
 {
     /* A writer that never closes (power cut, kill -9): every frame written
-     * so far is read back; the log is reported as truncated. */
+     * so far is read back; the log is reported as truncated. In place, as
+     * a live recording writes (abandon leaves what a crash leaves). */
     seq_t q;
     tl_config_t cfg;
     tl_log_writer_t *w = NULL;
@@ -265,6 +266,7 @@ START_TEST(test_crash_leaves_readable_log)
     seq_make(&q, 3, 16, 16, 8);
     memset(&opts, 0, sizeof opts);
     opts.fsync_each_frame = 1;
+    opts.in_place = 1;
     ck_assert_int_eq(tl_log_writer_open(&w, tmp_path("crash.mcap"), &cfg, NULL, &opts), TL_OK);
     for (k = 0; k < q.n; k++)
         ck_assert_int_eq(tl_log_write_frame(w, &q.s[k].f, q.s[k].can, q.s[k].n_can, NULL), TL_OK);

@@ -261,5 +261,68 @@ START_TEST(test_not_a_log)
 }
 END_TEST
 
+/* The writers' output policy (port.h): the old file stays as it was until
+ * a log is finished, a failed or abandoned one leaves it whole and no
+ * temporary file, messages name the log, not the temporary file. */
+START_TEST(test_writers_replace_whole)
+{
+    static const char old[] = "the old log";
+    seq_t q;
+    tl_config_t cfg;
+    tl_log_writer_t *w = NULL;
+    tl_log_outputs_t *o = NULL;
+    tl_log_reader_t *r = NULL;
+    tl_log_frame_t lf;
+    uint8_t *buf;
+    size_t len;
+    uint32_t k, n = 0;
+    char msg[512], cmd[400];
+    FILE *fp;
+    make_tmp_dir();
+    small_config(&cfg, 16, 16);
+    seq_make(&q, 3, 16, 16, 8);
+    fp = fopen(tmp_path("a.mcap"), "wb");
+    ck_assert_ptr_nonnull(fp);
+    fputs(old, fp);
+    fclose(fp);
+    /* abandoned after two frames: the old file, nothing else */
+    ck_assert_int_eq(tl_log_writer_open(&w, tmp_path("a.mcap"), &cfg, NULL, NULL), TL_OK);
+    for (k = 0; k < 2; k++)
+        ck_assert_int_eq(tl_log_write_frame(w, &q.s[k].f, NULL, 0, NULL), TL_OK);
+    buf = read_file(tmp_path("a.mcap"), &len);
+    ck_assert(len == sizeof old - 1 && memcmp(buf, old, len) == 0);
+    free(buf);
+    tl_log_writer_abandon(w);
+    buf = read_file(tmp_path("a.mcap"), &len);
+    ck_assert(len == sizeof old - 1 && memcmp(buf, old, len) == 0);
+    free(buf);
+    snprintf(cmd, sizeof cmd, "ls '%s' | grep -q partial", tmp_dir);
+    ck_assert_msg(system(cmd) != 0, "abandon left a temporary file");
+    /* finished: replaced by the whole new log */
+    write_seq(tmp_path("a.mcap"), &q, &cfg, 0);
+    ck_assert_int_eq(tl_log_reader_open(&r, tmp_path("a.mcap"), NULL), TL_OK);
+    while (tl_log_read_frame(r, &lf) == 1)
+        n++;
+    ck_assert_uint_eq(n, q.n);
+    tl_log_reader_close(r);
+    ck_assert_msg(system(cmd) != 0, "close left a temporary file");
+    /* the replay outputs: abandon keeps the log there, close replaces it */
+    ck_assert_int_eq(tl_log_outputs_open(&o, tmp_path("a.mcap"), &cfg, NULL, msg, sizeof msg),
+                     TL_OK);
+    tl_log_outputs_abandon(o);
+    ck_assert_int_eq(tl_log_reader_open(&r, tmp_path("a.mcap"), NULL), TL_OK);
+    ck_assert_int_eq(tl_log_read_frame(r, &lf), 1);
+    tl_log_reader_close(r);
+    ck_assert_msg(system(cmd) != 0, "abandon left a temporary file");
+    /* a folder is refused with its name */
+    ck_assert_int_ne(tl_log_writer_open(&w, tmp_dir, &cfg, NULL, NULL), TL_OK);
+    ck_assert_msg(strstr(tl_log_writer_error(w), "a folder, not a file"), "%s",
+                  tl_log_writer_error(w));
+    tl_log_writer_close(w);
+    seq_free(&q);
+    remove_tmp_dir();
+}
+END_TEST
+
 LOG_SUITE("log read/write", test_round_trip, test_writer_refusals, test_capacity_mismatch_refused,
-          test_log_config_invalid_or_damaged, test_not_a_log)
+          test_log_config_invalid_or_damaged, test_not_a_log, test_writers_replace_whole)
