@@ -76,14 +76,36 @@ typedef struct {
 void tl_eval_counts_add(tl_eval_counts_t *c, uint8_t person, uint8_t system, int in_grid);
 void tl_eval_counts_sum(tl_eval_counts_t *acc, const tl_eval_counts_t *c);
 
-/* Everything the paper's table shows, derived from the counts. */
+/* Everything the paper's table shows, derived from the counts, and what
+ * judges it against chance: the majority-class baseline and per-class
+ * recall and precision. The confusion matrix itself is the counts' m
+ * (person G/O rows 1 and 2; system not classified, G, O columns 0, 1, 2).
+ *
+ * Baseline: a system that always answers the more frequent usable class of
+ * the truth (ties go to GROUND) scores baseline_correct of the usable
+ * points. Recall of class k: m[k][k] over the usable points the person put
+ * in k. Precision of k: m[k][k] over the usable points the system called
+ * k. "Not classified" is wrong for both classes: it lowers recall and is
+ * in no precision's denominator. A figure whose denominator is 0 is
+ * undefined: its *_n denominator says so, and the figure is 0. */
 typedef struct {
     uint64_t gt_points, unusable, usable, correct, incorrect;
     uint64_t not_classified, obstacle_for_ground, ground_for_obstacle, outside;
     double pct_correct;         /* 100 * correct / usable; 0 when usable == 0 */
     double ci_lo, ci_hi;        /* Wilson 95% interval, in percent */
+    uint8_t majority;           /* TL_CLASS_GROUND or _OBSTACLE; UNKNOWN when no usable
+                                   point, or (a total) when the logs' majorities differ */
+    uint64_t baseline_correct;
+    double pct_baseline;        /* 100 * baseline_correct / usable; 0 when usable == 0 */
+    uint64_t truth_n[3];        /* usable points the person put in G [1], O [2] */
+    uint64_t said_n[3];         /* usable points the system called G [1], O [2] */
+    double recall[3];           /* percent, [1] ground, [2] obstacle */
+    double precision[3];        /* percent, [1] ground, [2] obstacle */
 } tl_eval_summary_t;
 void tl_eval_summarize(const tl_eval_counts_t *c, tl_eval_summary_t *s);
+/* The majority class of the usable truth in c (ties: GROUND; UNKNOWN when
+ * there is no usable point) and how many points it gets right. */
+uint8_t tl_eval_majority(const tl_eval_counts_t *c, uint64_t *correct);
 
 /* ------------------------------------------------------------------------ */
 /* Statistics                                                               */
@@ -265,8 +287,16 @@ typedef struct {
     tl_eval_pair_t pairs[TL_EVAL_MAX_PAIRS];
     uint32_t n_variants;
     tl_eval_variant_t variants[TL_EVAL_MAX_VARIANTS];
+    /* Majority baselines over the logs (see tl_eval_summarize_total). */
+    uint64_t baseline_correct;
+    uint8_t majority;           /* common majority class, UNKNOWN when they differ */
 } tl_eval_total_t;
 void tl_eval_total(const tl_eval_run_t *run, tl_eval_total_t *t);
+/* The total's summary. Its baseline answers each log with that log's own
+ * majority class (the sum of the logs' baselines, never below the pooled
+ * majority's: the stricter comparison); majority is the class when every
+ * log with usable points has the same one, else UNKNOWN ("per log"). */
+void tl_eval_summarize_total(const tl_eval_total_t *t, tl_eval_summary_t *s);
 
 /* Stereo against the person: points where both said G or O. */
 /* stereo is the [3][3] matrix as 9 values, row-major. */
@@ -303,8 +333,11 @@ uint32_t tl_eval_ablation_variants(const tl_config_t *base, tl_config_t *cfgs,
 /* Output                                                                   */
 /* ------------------------------------------------------------------------ */
 
-/* The paper's tables as text: per log and cumulative, the error
- * distribution, boundary split, stereo and labeller agreement, ablation. */
+/* The paper's tables as text: per log and cumulative, % correct beside the
+ * majority baseline, per-class recall and precision, the confusion matrix,
+ * the error distribution, boundary split, stereo and labeller agreement,
+ * and the ablation per log (the paper's Table VI: a row per log, a column
+ * per variant) with its cumulative detail. */
 void tl_eval_print_tables(FILE *fp, const tl_eval_run_t *run);
 
 /* Per-point CSV: frame,x,y,label,labeler (the ground-truth fields), then

@@ -36,10 +36,26 @@ static void put_matrix9(FILE *fp, const uint64_t *m)
 }
 #define put_matrix(fp, m) put_matrix9((fp), &(m)[0][0])
 
-static void put_counts(FILE *fp, const char *ind, const tl_eval_counts_t *c)
+/* A derived percentage, or null when its denominator is 0. */
+static void put_pct(FILE *fp, uint64_t den, double v)
 {
-    tl_eval_summary_t s;
-    tl_eval_summarize(c, &s);
+    if (den)
+        fprintf(fp, "%.4f", v);
+    else
+        fprintf(fp, "null");
+}
+
+static const char *class_json(uint8_t cls)
+{
+    return cls == TL_CLASS_GROUND ? "\"G\"" : cls == TL_CLASS_OBSTACLE ? "\"O\"" : "null";
+}
+
+/* The counts (the record), then what is derived from them; s is their
+ * summary (a total's carries the per-log baseline). */
+static void put_counts_s(FILE *fp, const char *ind, const tl_eval_counts_t *c,
+                         const tl_eval_summary_t *sp)
+{
+    const tl_eval_summary_t s = *sp;
     fprintf(fp, "%s\"confusion\": ", ind);
     put_matrix(fp, c->m);
     fprintf(fp, ",\n%s\"outside\": %llu,\n", ind, (unsigned long long)c->outside);
@@ -53,6 +69,29 @@ static void put_counts(FILE *fp, const char *ind, const tl_eval_counts_t *c)
             (unsigned long long)s.incorrect, (unsigned long long)s.not_classified,
             (unsigned long long)s.obstacle_for_ground, (unsigned long long)s.ground_for_obstacle,
             s.pct_correct, s.ci_lo, s.ci_hi);
+    fprintf(fp, ",\n%s\"chance\": {\"majority\": %s, \"baseline_correct\": %llu, "
+                "\"pct_baseline\": ",
+            ind, class_json(s.majority), (unsigned long long)s.baseline_correct);
+    put_pct(fp, s.usable, s.pct_baseline);
+    fprintf(fp, ", \"truth_G\": %llu, \"truth_O\": %llu, \"said_G\": %llu, \"said_O\": %llu, "
+                "\"recall_G\": ",
+            (unsigned long long)s.truth_n[1], (unsigned long long)s.truth_n[2],
+            (unsigned long long)s.said_n[1], (unsigned long long)s.said_n[2]);
+    put_pct(fp, s.truth_n[1], s.recall[1]);
+    fprintf(fp, ", \"precision_G\": ");
+    put_pct(fp, s.said_n[1], s.precision[1]);
+    fprintf(fp, ", \"recall_O\": ");
+    put_pct(fp, s.truth_n[2], s.recall[2]);
+    fprintf(fp, ", \"precision_O\": ");
+    put_pct(fp, s.said_n[2], s.precision[2]);
+    fprintf(fp, "}");
+}
+
+static void put_counts(FILE *fp, const char *ind, const tl_eval_counts_t *c)
+{
+    tl_eval_summary_t s;
+    tl_eval_summarize(c, &s);
+    put_counts_s(fp, ind, c, &s);
 }
 
 static void put_boundary(FILE *fp, const char *ind, const tl_eval_boundary_t *b)
@@ -131,6 +170,7 @@ static void put_u32_array(FILE *fp, const uint32_t *a, uint32_t n)
 int tl_eval_write_json_fp(FILE *fp, const tl_eval_run_t *run)
 {
     tl_eval_total_t t;
+    tl_eval_summary_t ts;
     uint32_t i, j;
     const char *ind = "      ";
     tl_eval_total(run, &t);
@@ -169,7 +209,8 @@ int tl_eval_write_json_fp(FILE *fp, const tl_eval_run_t *run)
                 "\"gt_rows\": %llu, \"extra_rows\": %llu,\n",
             t.logs, t.frames, t.gt_frames, (unsigned long long)t.gt_rows,
             (unsigned long long)t.extra_rows);
-    put_counts(fp, "    ", &t.counts);
+    tl_eval_summarize_total(&t, &ts);
+    put_counts_s(fp, "    ", &t.counts, &ts);
     fprintf(fp, ",\n");
     put_boundary(fp, "    ", &t.boundary);
     fprintf(fp, ",\n");

@@ -195,9 +195,17 @@ int tl_eval_log_add_pair(tl_eval_log_t *lg, const char *a, uint8_t la, const cha
 void tl_eval_total(const tl_eval_run_t *run, tl_eval_total_t *t)
 {
     uint32_t i, j, k;
+    int first = 1;
     memset(t, 0, sizeof *t);
     for (i = 0; i < run->n_logs; i++) {
         const tl_eval_log_t *lg = &run->logs[i];
+        uint64_t base;
+        uint8_t maj = tl_eval_majority(&lg->counts, &base);
+        t->baseline_correct += base;
+        if (maj != TL_CLASS_UNKNOWN) {
+            t->majority = first || t->majority == maj ? maj : (uint8_t)TL_CLASS_UNKNOWN;
+            first = 0;
+        }
         t->logs++;
         t->frames += lg->frames;
         t->gt_frames += lg->gt_frames;
@@ -238,4 +246,13 @@ void tl_eval_total(const tl_eval_run_t *run, tl_eval_total_t *t)
             tl_eval_counts_sum(&t->variants[k].counts, &v->counts);
         }
     }
+}
+
+void tl_eval_summarize_total(const tl_eval_total_t *t, tl_eval_summary_t *s)
+{
+    tl_eval_summarize(&t->counts, s);
+    s->majority = t->majority;
+    s->baseline_correct = t->baseline_correct;
+    s->pct_baseline =
+        s->usable > 0 ? 100.0 * (double)s->baseline_correct / (double)s->usable : 0.0;
 }

@@ -97,6 +97,29 @@ void tl_eval_summarize(const tl_eval_counts_t *c, tl_eval_summary_t *s)
     tl_wilson95(s->correct, s->usable, &lo, &hi);
     s->ci_lo = 100.0 * lo;
     s->ci_hi = 100.0 * hi;
+    s->majority = tl_eval_majority(c, &s->baseline_correct);
+    if (s->usable > 0)
+        s->pct_baseline = 100.0 * (double)s->baseline_correct / (double)s->usable;
+    for (i = TL_CLASS_GROUND; i <= TL_CLASS_OBSTACLE; i++) {
+        s->truth_n[i] = c->m[i][0] + c->m[i][1] + c->m[i][2];
+        s->said_n[i] = c->m[1][i] + c->m[2][i];
+        if (s->truth_n[i] > 0)
+            s->recall[i] = 100.0 * (double)c->m[i][i] / (double)s->truth_n[i];
+        if (s->said_n[i] > 0)
+            s->precision[i] = 100.0 * (double)c->m[i][i] / (double)s->said_n[i];
+    }
+}
+
+uint8_t tl_eval_majority(const tl_eval_counts_t *c, uint64_t *correct)
+{
+    uint64_t g = c->m[1][0] + c->m[1][1] + c->m[1][2];
+    uint64_t o = c->m[2][0] + c->m[2][1] + c->m[2][2];
+    if (g + o == 0) {
+        *correct = 0;
+        return TL_CLASS_UNKNOWN;
+    }
+    *correct = o > g ? o : g;
+    return o > g ? TL_CLASS_OBSTACLE : TL_CLASS_GROUND;
 }
 
 int tl_wilson95(uint64_t k, uint64_t n, double *lo, double *hi)

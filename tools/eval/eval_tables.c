@@ -43,6 +43,70 @@ static void row_main(FILE *fp, const char *name, const tl_eval_counts_t *c)
                 "(no usable points)");
 }
 
+static const char *majority_name(uint8_t cls)
+{
+    return cls == TL_CLASS_GROUND ? "G" : cls == TL_CLASS_OBSTACLE ? "O" : "per log";
+}
+
+/* A percentage, or "-" when its denominator is 0. */
+static void put_pct(FILE *fp, int width, uint64_t den, double v)
+{
+    if (den)
+        fprintf(fp, " %*.1f", width, v);
+    else
+        fprintf(fp, " %*s", width, "-");
+}
+
+static void row_chance(FILE *fp, const char *name, const tl_eval_counts_t *c,
+                       const tl_eval_summary_t *s)
+{
+    fprintf(fp, "%-*s %7llu", NAME_W, name, (unsigned long long)s->usable);
+    if (!s->usable) {
+        fprintf(fp, "  (no usable points)\n");
+        return;
+    }
+    fprintf(fp, " %9.1f %8s %10.1f %+9.1f", s->pct_correct, majority_name(s->majority),
+            s->pct_baseline, s->pct_correct - s->pct_baseline);
+    put_pct(fp, 8, s->truth_n[TL_CLASS_GROUND], s->recall[TL_CLASS_GROUND]);
+    put_pct(fp, 8, s->said_n[TL_CLASS_GROUND], s->precision[TL_CLASS_GROUND]);
+    put_pct(fp, 8, s->truth_n[TL_CLASS_OBSTACLE], s->recall[TL_CLASS_OBSTACLE]);
+    put_pct(fp, 8, s->said_n[TL_CLASS_OBSTACLE], s->precision[TL_CLASS_OBSTACLE]);
+    fprintf(fp, " %6llu of %llu\n", (unsigned long long)c->m[2][2],
+            (unsigned long long)s->truth_n[TL_CLASS_OBSTACLE]);
+}
+
+static void row_confusion(FILE *fp, const char *name, const tl_eval_counts_t *c)
+{
+    fprintf(fp, "%-*s %8llu %8llu %8llu   %8llu %8llu %8llu\n", NAME_W, name,
+            (unsigned long long)c->m[1][1], (unsigned long long)c->m[1][2],
+            (unsigned long long)c->m[1][0], (unsigned long long)c->m[2][1],
+            (unsigned long long)c->m[2][2], (unsigned long long)c->m[2][0]);
+}
+
+/* The paper's Table VI: a row per log, a column per variant (matched by
+ * name to the total's order, so merged results line up). */
+static void row_ablation(FILE *fp, const char *name, const tl_eval_summary_t *base,
+                         const tl_eval_variant_t *vars, uint32_t n_vars,
+                         const tl_eval_total_t *t)
+{
+    uint32_t j, k;
+    fprintf(fp, "%-*s %7llu", NAME_W, name, (unsigned long long)base->usable);
+    put_pct(fp, 8, base->usable, base->pct_baseline);
+    for (j = 0; j < t->n_variants; j++) {
+        for (k = 0; k < n_vars; k++)
+            if (strcmp(vars[k].name, t->variants[j].name) == 0)
+                break;
+        if (k == n_vars) {
+            fprintf(fp, " %8s", "-");
+        } else {
+            tl_eval_summary_t s;
+            tl_eval_summarize(&vars[k].counts, &s);
+            put_pct(fp, 8, s.usable, s.pct_correct);
+        }
+    }
+    fprintf(fp, "\n");
+}
+
 static void row_errors(FILE *fp, const char *name, const tl_eval_counts_t *c)
 {
     tl_eval_summary_t s;
@@ -101,6 +165,7 @@ static void row_pair(FILE *fp, const char *name, const tl_eval_pair_t *p)
 void tl_eval_print_tables(FILE *fp, const tl_eval_run_t *run)
 {
     tl_eval_total_t t;
+    tl_eval_summary_t ts;
     char name[NAME_W + 1], all[NAME_W + 1];
     uint32_t i, j;
     unsigned b;
@@ -119,6 +184,31 @@ void tl_eval_print_tables(FILE *fp, const tl_eval_run_t *run)
         row_main(fp, name, &run->logs[i].counts);
     }
     row_main(fp, all, &t.counts);
+
+    fprintf(fp, "\nAgainst chance: the majority baseline always answers the more frequent "
+                "usable class of\nthe log's truth (the total: each log its own); recall and "
+                "precision per class, \"not\nclassified\" counted as wrong\n");
+    fprintf(fp, "%-*s %7s %9s %8s %10s %9s %8s %8s %8s %8s %s\n", NAME_W, "log", "usable",
+            "% correct", "majority", "% baseline", "above", "G recall", "G prec.", "O recall",
+            "O prec.", "  obstacles found");
+    for (i = 0; i < run->n_logs; i++) {
+        tl_eval_summary_t s;
+        short_name(run->logs[i].log_path, name, sizeof name);
+        tl_eval_summarize(&run->logs[i].counts, &s);
+        row_chance(fp, name, &run->logs[i].counts, &s);
+    }
+    tl_eval_summarize_total(&t, &ts);
+    row_chance(fp, all, &t.counts, &ts);
+
+    fprintf(fp, "\nConfusion matrix (usable points; person's class, then the system's: G, O, "
+                "not classified)\n");
+    fprintf(fp, "%-*s %8s %8s %8s   %8s %8s %8s\n", NAME_W, "log", "G as G", "G as O", "G as -",
+            "O as G", "O as O", "O as -");
+    for (i = 0; i < run->n_logs; i++) {
+        short_name(run->logs[i].log_path, name, sizeof name);
+        row_confusion(fp, name, &run->logs[i].counts);
+    }
+    row_confusion(fp, all, &t.counts);
 
     fprintf(fp, "\nError distribution (share of the incorrect points)\n");
     fprintf(fp, "%-*s %7s %17s %17s %17s %9s\n", NAME_W, "log", "errors", "not classified",
@@ -175,6 +265,24 @@ void tl_eval_print_tables(FILE *fp, const tl_eval_run_t *run)
     }
 
     if (t.n_variants) {
+        fprintf(fp, "\nAblation per log (the paper's Table VI): %% correct of each variant\n");
+        for (j = 0; j < t.n_variants; j++)
+            fprintf(fp, "  [%u] %s\n", j + 1, t.variants[j].name);
+        fprintf(fp, "%-*s %7s %8s", NAME_W, "log", "usable", "baseline");
+        for (j = 0; j < t.n_variants; j++) {
+            char col[16];
+            snprintf(col, sizeof col, "[%u]", j + 1);
+            fprintf(fp, " %8s", col);
+        }
+        fprintf(fp, "\n");
+        for (i = 0; i < run->n_logs; i++) {
+            tl_eval_summary_t s;
+            short_name(run->logs[i].log_path, name, sizeof name);
+            tl_eval_summarize(&run->logs[i].counts, &s);
+            row_ablation(fp, name, &s, run->logs[i].variants, run->logs[i].n_variants, &t);
+        }
+        row_ablation(fp, all, &ts, t.variants, t.n_variants, &t);
+
         fprintf(fp, "\nAblation (%s)\n", all);
         fprintf(fp, "%-*s %7s %8s %9s  %-14s %17s %17s %17s\n", 48, "variant", "usable",
                 "correct", "% correct", "Wilson 95% CI", "not classified", "obst. for ground",

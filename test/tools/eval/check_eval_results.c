@@ -75,6 +75,20 @@ START_TEST(test_json_merge)
     ck_assert_uint_eq(tm.variants[1].counts.m[2][1], 14);
     ck_assert_uint_eq(tm.n_pairs, 1);
     ck_assert_uint_eq(tm.pairs[0].m[1][2], 2);
+    /* the baseline of the merge is that of one run over all the logs */
+    ck_assert_uint_eq(tm.baseline_correct, ta.baseline_correct + tb.baseline_correct);
+    ck_assert_uint_eq(tm.baseline_correct, 15);
+    {
+        /* the derived figures are in the file, beside the counts */
+        char *text = slurp(pa);
+        ck_assert_msg(strstr(text, "\"chance\": {\"majority\": \"G\", \"baseline_correct\": 5, "
+                                   "\"pct_baseline\": 50.0000, \"truth_G\": 5, \"truth_O\": 5, "
+                                   "\"said_G\": 4, \"said_O\": 3, \"recall_G\": 60.0000, "
+                                   "\"precision_G\": 75.0000, \"recall_O\": 40.0000, "
+                                   "\"precision_O\": 66.6667}") != NULL,
+                      "%s", text);
+        free(text);
+    }
 
     /* bad files are named with the line */
     fp = fopen(bad, "w");
@@ -164,6 +178,24 @@ START_TEST(test_tables)
     ck_assert_msg(strstr(text, "crafted.mcap                    11      10        5         5"
                                "      50.0  [ 23.7,  76.3]") != NULL, "%s", text);
     ck_assert_msg(strstr(text, "all (1 log)") != NULL, "%s", text);
+    /* Against chance, by hand: person G 5 (3 as G, 1 as O, 1 not
+     * classified), person O 5 (1 as G, 2 as O, 2 not classified); a tie, so
+     * the baseline answers G: 5 of 10. Recall G 3/5, precision G 3/4,
+     * recall O 2/5, precision O 2/3. */
+    ck_assert_msg(strstr(text, "crafted.mcap                  10      50.0        G       50.0"
+                               "      +0.0     60.0     75.0     40.0     66.7      2 of 5") !=
+                      NULL,
+                  "%s", text);
+    ck_assert_msg(strstr(text, "crafted.mcap                    3        1        1          1"
+                               "        2        2") != NULL,
+                  "%s", text);
+    /* Table VI: a row per log, a column per variant; [2] is colour off, 2
+     * correct of 9 usable */
+    ck_assert_msg(strstr(text, "Ablation per log") != NULL, "%s", text);
+    ck_assert_msg(strstr(text, "  [2] colour off (w_color=0)\n") != NULL, "%s", text);
+    ck_assert_msg(strstr(text, "crafted.mcap                  10     50.0     50.0     22.2\n") !=
+                      NULL,
+                  "%s", text);
     ck_assert_msg(strstr(text, "Ablation") != NULL, "%s", text);
     ck_assert_msg(strstr(text, "alice / bob") != NULL, "%s", text);
     free(text);

@@ -257,5 +257,111 @@ START_TEST(test_labeler_pairs)
 }
 END_TEST
 
+/* counts from rows of person G and O: {not classified, G, O} each */
+static void set_counts(tl_eval_counts_t *c, const uint64_t g[3], const uint64_t o[3],
+                       uint64_t unusable)
+{
+    unsigned j;
+    memset(c, 0, sizeof *c);
+    for (j = 0; j < 3; j++) {
+        c->m[TL_CLASS_GROUND][j] = g[j];
+        c->m[TL_CLASS_OBSTACLE][j] = o[j];
+    }
+    c->m[TL_CLASS_UNKNOWN][TL_CLASS_GROUND] = unusable;
+}
+
+START_TEST(test_chance)
+{
+    tl_eval_counts_t c;
+    tl_eval_summary_t s;
+    uint64_t k;
+    /* person G: 2 not classified, 30 G, 8 O (40); person O: 5, 15, 40 (60);
+     * 7 unusable. Usable 100, correct 70. Majority O: 60 of 100. Recall G
+     * 30/40, O 40/60; precision G 30/(30+15), O 40/(8+40). */
+    const uint64_t g1[3] = {2, 30, 8}, o1[3] = {5, 15, 40};
+    /* the system never says O: its precision is undefined, its recall 0 */
+    const uint64_t g2[3] = {0, 10, 0}, o2[3] = {3, 2, 0};
+    /* a tie goes to GROUND */
+    const uint64_t g3[3] = {5, 0, 0}, o3[3] = {0, 0, 5};
+    const uint64_t none[3] = {0, 0, 0};
+
+    set_counts(&c, g1, o1, 7);
+    tl_eval_summarize(&c, &s);
+    ck_assert_uint_eq(s.usable, 100);
+    ck_assert_uint_eq(s.correct, 70);
+    ck_assert_uint_eq(s.majority, TL_CLASS_OBSTACLE);
+    ck_assert_uint_eq(s.baseline_correct, 60);
+    ck_assert_double_eq_tol(s.pct_baseline, 60.0, 1e-12);
+    ck_assert_uint_eq(s.truth_n[TL_CLASS_GROUND], 40);
+    ck_assert_uint_eq(s.truth_n[TL_CLASS_OBSTACLE], 60);
+    ck_assert_uint_eq(s.said_n[TL_CLASS_GROUND], 45);
+    ck_assert_uint_eq(s.said_n[TL_CLASS_OBSTACLE], 48);
+    ck_assert_double_eq_tol(s.recall[TL_CLASS_GROUND], 75.0, 1e-12);
+    ck_assert_double_eq_tol(s.recall[TL_CLASS_OBSTACLE], 200.0 / 3.0, 1e-12);
+    ck_assert_double_eq_tol(s.precision[TL_CLASS_GROUND], 200.0 / 3.0, 1e-12);
+    ck_assert_double_eq_tol(s.precision[TL_CLASS_OBSTACLE], 250.0 / 3.0, 1e-12);
+
+    set_counts(&c, g2, o2, 0);
+    tl_eval_summarize(&c, &s);
+    ck_assert_uint_eq(s.majority, TL_CLASS_GROUND);
+    ck_assert_uint_eq(s.baseline_correct, 10);
+    ck_assert_double_eq_tol(s.pct_baseline, 100.0 * 10.0 / 15.0, 1e-12);
+    ck_assert_uint_eq(s.said_n[TL_CLASS_OBSTACLE], 0);
+    ck_assert_double_eq(s.precision[TL_CLASS_OBSTACLE], 0.0);
+    ck_assert_double_eq(s.recall[TL_CLASS_OBSTACLE], 0.0);
+    ck_assert_double_eq_tol(s.precision[TL_CLASS_GROUND], 100.0 * 10.0 / 12.0, 1e-12);
+
+    set_counts(&c, g3, o3, 0);
+    ck_assert_uint_eq(tl_eval_majority(&c, &k), TL_CLASS_GROUND);
+    ck_assert_uint_eq(k, 5);
+
+    set_counts(&c, none, none, 3);
+    tl_eval_summarize(&c, &s);
+    ck_assert_uint_eq(s.majority, TL_CLASS_UNKNOWN);
+    ck_assert_uint_eq(s.baseline_correct, 0);
+    ck_assert_double_eq(s.pct_baseline, 0.0);
+}
+END_TEST
+
+START_TEST(test_chance_total)
+{
+    tl_eval_run_t run;
+    tl_eval_total_t t;
+    tl_eval_summary_t s;
+    tl_eval_log_t *lg;
+    /* log A: 8 G, 2 O (majority G, 8); log B: 3 G, 9 O (majority O, 9).
+     * The total answers each log with its own majority: 17 of 22, where the
+     * pooled truth (11 G, 11 O, a tie) would give 11. */
+    const uint64_t ga[3] = {0, 8, 0}, oa[3] = {0, 2, 0};
+    const uint64_t gb[3] = {1, 1, 1}, ob[3] = {0, 0, 9};
+    tl_eval_run_init(&run);
+    lg = tl_eval_run_add_log(&run, 1);
+    ck_assert_ptr_nonnull(lg);
+    set_counts(&lg->counts, ga, oa, 0);
+    lg = tl_eval_run_add_log(&run, 1);
+    ck_assert_ptr_nonnull(lg);
+    set_counts(&lg->counts, gb, ob, 4);
+    tl_eval_total(&run, &t);
+    ck_assert_uint_eq(t.baseline_correct, 17);
+    ck_assert_uint_eq(t.majority, TL_CLASS_UNKNOWN);
+    tl_eval_summarize_total(&t, &s);
+    ck_assert_uint_eq(s.usable, 22);
+    ck_assert_uint_eq(s.baseline_correct, 17);
+    ck_assert_double_eq_tol(s.pct_baseline, 1700.0 / 22.0, 1e-12);
+    ck_assert_uint_eq(s.majority, TL_CLASS_UNKNOWN);
+    ck_assert_uint_eq(s.correct, 8 + 1 + 9);
+    /* the same majority in every log is named; a log without usable
+     * points does not vote */
+    set_counts(&run.logs[1].counts, gb, oa, 0);
+    lg = tl_eval_run_add_log(&run, 1);
+    ck_assert_ptr_nonnull(lg);
+    tl_eval_total(&run, &t);
+    ck_assert_uint_eq(t.majority, TL_CLASS_GROUND);
+    ck_assert_uint_eq(t.baseline_correct, 8 + 3);
+    tl_eval_run_free(&run);
+}
+END_TEST
+
 TL_SUITE("eval_stats", test_wilson, test_kappa, test_crafted_confusion, test_window_lookup,
-         test_boundary_distance, test_range_label, test_labeler_pairs)
+         test_boundary_distance, test_range_label, test_labeler_pairs, test_chance,
+         test_chance_total)
