@@ -6,7 +6,39 @@
 
 #include "commands.h"
 #include "common/cli_tables.h"
+#include "common/gt_csv.h"
 #include "travlearn/import.h"
+
+/* Ground truth labelled on the native images, in the log's pixels: each
+ * point goes to the resized pixel holding its centre (tl_resize_pixel). */
+static int map_gt(const char *in, const char *out, const tl_import_result_t *res, char *msg,
+                  size_t msg_len)
+{
+    tl_gt_set_t gt;
+    tl_gt_limits_t lim;
+    size_t i;
+    int rc;
+    memset(&gt, 0, sizeof gt);
+    memset(&lim, 0, sizeof lim);
+    lim.n_frames = res->frames;
+    lim.width = res->resize.src_w;
+    lim.height = res->resize.src_h;
+    rc = tl_gt_read_file(in, &lim, &gt, msg, msg_len);
+    if (rc == TL_OK) {
+        for (i = 0; i < gt.n; i++) {
+            tl_resize_pixel(&res->resize, gt.points[i].x, gt.points[i].y, &gt.points[i].x,
+                            &gt.points[i].y);
+        }
+        rc = tl_gt_write_file(out, gt.points, gt.n, msg, msg_len);
+    }
+    if (rc == TL_OK) {
+        printf("import: ground truth %s -> %s: %lu points, %ux%u -> %ux%u pixels\n", in, out,
+               (unsigned long)gt.n, (unsigned)res->resize.src_w, (unsigned)res->resize.src_h,
+               (unsigned)res->cfg.image_width, (unsigned)res->cfg.image_height);
+    }
+    tl_gt_set_free(&gt);
+    return rc;
+}
 
 int tl_cmd_import(int argc, char **argv)
 {
@@ -19,7 +51,8 @@ int tl_cmd_import(int argc, char **argv)
     const char *nmea = NULL;
     const char *mount_spec = NULL, *transform_spec = NULL;
     const char *color_topic = NULL, *depth_topic = NULL, *info_topic = NULL, *pose_topic = NULL;
-    const char *can_topic = NULL;
+    const char *can_topic = NULL, *gt_in = NULL, *gt_out = NULL;
+    uint32_t resize_w = 0, resize_h = 0;
     double depth_scale = 0.0, fps = 0.0, t0 = 0.0, max_dt = 0.0;
     int quiet = 0, rc;
     tl_cli_args_t a;
@@ -60,6 +93,18 @@ int tl_cmd_import(int argc, char **argv)
     pose_topic = tl_cli_text(&a, TL_IMPORT_POSE_TOPIC);
     can_topic = tl_cli_text(&a, TL_IMPORT_CAN_TOPIC);
     max_dt = a.v[TL_IMPORT_MAX_DT].d;
+    gt_in = tl_cli_text(&a, TL_IMPORT_GT);
+    gt_out = tl_cli_text(&a, TL_IMPORT_GT_OUT);
+    if (tl_cli_given(&a, TL_IMPORT_RESIZE) &&
+        tl_resize_parse(tl_cli_text(&a, TL_IMPORT_RESIZE), &resize_w, &resize_h, msg,
+                        sizeof msg) != TL_OK) {
+        tl_cli_usage_error(&tl_cli_import, "%s", msg);
+        return TL_EXIT_USAGE;
+    }
+    if ((gt_in == NULL) != (gt_out == NULL)) {
+        tl_cli_usage_error(&tl_cli_import, "--gt and --gt-out go together");
+        return TL_EXIT_USAGE;
+    }
 
     if ((folder == NULL) == (bag == NULL)) {
         tl_cli_usage_error(&tl_cli_import, "give one of --folder DIR or --bag BAG.mcap");
@@ -108,13 +153,16 @@ int tl_cmd_import(int argc, char **argv)
         fo.candump = candump;
         fo.fps = fps;
         fo.t0 = t0;
+        fo.resize_w = resize_w;
+        fo.resize_h = resize_h;
         rc = tl_import_folder(&fo, &res, msg, sizeof msg);
     } else {
         if (camera_info || poses || nmea || candump || tl_cli_given(&a, TL_IMPORT_DEPTH_SCALE) ||
-            tl_cli_given(&a, TL_IMPORT_FPS) || tl_cli_given(&a, TL_IMPORT_T0)) {
+            tl_cli_given(&a, TL_IMPORT_FPS) || tl_cli_given(&a, TL_IMPORT_T0) ||
+            resize_w != 0 || gt_in != NULL) {
             tl_cli_usage_error(&tl_cli_import, "--camera-info, --depth-scale, --poses, --nmea, "
-                                               "--candump, --fps and --t0 are for --folder (a "
-                                               "bag carries them as topics)");
+                                               "--candump, --fps, --t0, --resize and --gt are "
+                                               "for --folder (a bag carries them as topics)");
             return TL_EXIT_USAGE;
         }
         memset(&bo, 0, sizeof bo);
@@ -141,6 +189,10 @@ int tl_cmd_import(int argc, char **argv)
            (unsigned)res.cfg.image_height, (unsigned long long)res.points,
            (unsigned long long)res.points_ground, (unsigned long long)res.points_obstacle,
            (unsigned)res.can_frames, (unsigned)res.bumps, (unsigned)res.warnings);
+    if (gt_in != NULL && map_gt(gt_in, gt_out, &res, msg, sizeof msg) != TL_OK) {
+        fprintf(stderr, "travlearn import: %s\n", msg);
+        return TL_EXIT_FAIL;
+    }
     if (res.has_nmea) {
         char counts[1024];
         printf("import: NMEA %s: %s; %u fixes, %u frames held their heading, %u re-centres\n",

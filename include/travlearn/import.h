@@ -22,6 +22,7 @@
 #include <stdint.h>
 #include <stdio.h>
 #include "travlearn/core.h"
+#include "travlearn/image.h"
 #include "travlearn/log.h"
 #include "travlearn/port.h"
 #include "travlearn/nmea.h"    /* GPS/INS poses */
@@ -164,6 +165,64 @@ int tl_ground_fit(const tl_depth_view_t *views, uint32_t n_views, const tl_confi
                   const tl_ground_fit_opts_t *opts, tl_ground_fit_t *out, char *msg,
                   size_t msg_len);
 
+/* ---- resizing frames (resize.c, folder_read.c) ------------------------- */
+
+/* Frames larger than the build's capacity (or larger than the user wants)
+ * are made smaller before anything else sees them: the log, the ground fit
+ * and the core only ever see the resized frame. All of it is integer
+ * arithmetic, or + - * / on doubles, so the bits are the same everywhere.
+ *
+ * - Colour: area averaging. Output pixel x covers source columns
+ *   [x W / w, (x + 1) W / w) (likewise rows); every source pixel adds its
+ *   value weighted by its overlap, in exact integers, rounded to nearest.
+ * - Depth: each source pixel goes to the output pixel that holds its centre
+ *   (see tl_resize_pixel), and an output pixel keeps the nearest valid
+ *   return among its source pixels. Depth is never interpolated across an
+ *   edge and a sparse return is never lost.
+ * - Intrinsics: fx' = fx w / W, and with ROS's whole-number pixel centres
+ *   cx' = (cx + 0.5) w / W - 0.5 (likewise fy, cy with h / H).
+ * - Pixel coordinates (ground truth labelled on the native images): pixel
+ *   (x, y) becomes (floor((x + 0.5) w / W), floor((y + 0.5) h / H)), the
+ *   output pixel holding its centre, the same mapping as the depth. */
+typedef struct {
+    uint32_t src_w, src_h;      /* native frames */
+    uint32_t dst_w, dst_h;      /* what the log holds; 0 x 0 or the same size: no resize */
+} tl_resize_t;
+
+/* "WIDTHxHEIGHT" (each 16..65535). */
+int tl_resize_parse(const char *spec, uint32_t *w, uint32_t *h, char *msg, size_t msg_len);
+/* Plan a resize of src_w x src_h frames to want_w x want_h, or, when
+ * want_w or want_h is 0, to the largest size within TL_MAX_IMAGE_W x
+ * TL_MAX_IMAGE_H with the same aspect ratio (the frames' own size when they
+ * fit: no resize). Errors: a size larger than the frames (frames are only
+ * made smaller), below 16 x 16, or beyond the capacity. */
+int tl_resize_plan(uint32_t src_w, uint32_t src_h, uint32_t want_w, uint32_t want_h,
+                   tl_resize_t *r, char *msg, size_t msg_len);
+/* Does r change the size? */
+int tl_resize_active(const tl_resize_t *r);
+/* Scale intrinsics and size (no change when r is not active). */
+void tl_resize_camera_info(const tl_resize_t *r, tl_camera_info_t *ci);
+/* A native pixel's coordinates in the resized frame. */
+void tl_resize_pixel(const tl_resize_t *r, uint32_t x, uint32_t y, uint32_t *ox, uint32_t *oy);
+/* RGB8 src (src_w x src_h) into dst (dst_w x dst_h). TL_OK or TL_ERR_NOMEM. */
+int tl_resize_rgb(const tl_resize_t *r, const uint8_t *src, uint32_t src_stride, uint8_t *dst,
+                  uint32_t dst_stride);
+/* U16 depth src into dst (dst_w * dst_h native-endian samples); *out views
+ * dst with src's scale. */
+int tl_resize_depth(const tl_resize_t *r, const tl_depth_view_t *src, uint16_t *dst,
+                    tl_depth_view_t *out, char *msg, size_t msg_len);
+
+/* A frame's image files as the folder importer reads them (folder_read.c):
+ * decoded at their native size, which must be r->src_w x r->src_h
+ * (errors name the file and both sizes), then resized by r (r may be NULL
+ * or inactive: the native size must then fit the build's capacity). The
+ * result is owned by img (tl_img_free). Depth: U16 with units_per_metre
+ * `scale`, *view describing img. */
+int tl_import_read_color(const char *path, const tl_resize_t *r, tl_img_t *img, char *msg,
+                         size_t msg_len);
+int tl_import_read_depth(const char *path, double scale, const tl_resize_t *r, tl_img_t *img,
+                         tl_depth_view_t *view, char *msg, size_t msg_len);
+
 /* ---- the importers (import_folder.c, import_bag.c) --------------------- */
 
 typedef struct {
@@ -187,6 +246,11 @@ typedef struct {
     const char *candump;        /* NULL: no bumper events */
     double fps;                 /* frame rate when names are not times (0: 10) */
     double t0;                  /* time of the first frame then, seconds */
+    /* Frame size in the log: 0 x 0 (the default) keeps the native size when
+     * it fits the build's capacity and otherwise fits it (the same aspect
+     * ratio, printed); else frames are resized to resize_w x resize_h (see
+     * tl_resize_t). */
+    uint32_t resize_w, resize_h;
 } tl_import_folder_opts_t;
 
 typedef struct {
@@ -210,6 +274,7 @@ typedef struct {
     uint32_t nmea_recentres;    /*   re-centres of the ENU origin (in the frames' FrameInput) */
     uint32_t nmea_far;          /*   frames more than 1 s from the nearest fix */
     tl_ground_fit_t fit;
+    tl_resize_t resize;         /* folder import: native and logged frame size */
     tl_config_t cfg;            /* as written to the log */
 } tl_import_result_t;
 

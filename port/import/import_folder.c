@@ -167,31 +167,6 @@ static int tl_find_name(const tl_names_t *l, const char *name)
     return 0;
 }
 
-/* Read a depth PNG and wrap it as a view. */
-static int tl_read_depth(const char *path, double scale, tl_img_t *img, tl_depth_view_t *v,
-                         char *msg, size_t msg_len)
-{
-    int rc = tl_img_read(path, 1, 2, TL_MAX_IMAGE_W, TL_MAX_IMAGE_H, img, msg, msg_len);
-    if (rc != TL_OK) {
-        return rc;
-    }
-    memset(v, 0, sizeof *v);
-    v->width = img->width;
-    v->height = img->height;
-    v->stride = img->stride;
-    v->kind = TL_DEPTH_U16;
-    /* tl_img_read returns native-endian uint16 samples. */
-    {
-        const uint16_t probe = 1;
-        uint8_t b;
-        memcpy(&b, &probe, 1);
-        v->big_endian = (uint8_t)(b == 0);
-    }
-    v->data = img->data;
-    v->units_per_metre = scale;
-    return TL_OK;
-}
-
 static void tl_capacity_hint(int rc, char *msg, size_t msg_len)
 {
     if (rc == TL_ERR_IMAGE_CAPACITY && msg != NULL) {
@@ -385,6 +360,29 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
     }
     if (note[0] != '\0') {
         tl_import_warn(info, res, "%s", note);
+    }
+    /* Frames larger than the capacity, or than asked for, are resized
+     * before anything else sees them (resize.c). */
+    rc = tl_resize_plan(ci.width, ci.height, o->resize_w, o->resize_h, &res->resize, note,
+                        sizeof note);
+    if (rc != TL_OK) {
+        tl_msgf(msg, msg_len, "%s: %s", o->camera_info, note);
+        return rc;
+    }
+    if (tl_resize_active(&res->resize) && info != NULL) {
+        tl_camera_info_t nat = ci;
+        tl_resize_camera_info(&res->resize, &ci);
+        fprintf(info, "import: frames are %ux%u%s: resized to %ux%u (colour area-averaged, depth "
+                "the nearest return per pixel), intrinsics fx %.3f fy %.3f cx %.3f cy %.3f -> "
+                "%.6f %.6f %.6f %.6f; ground truth labelled on the native images maps to "
+                "(floor((x + 0.5) * %u / %u), floor((y + 0.5) * %u / %u))\n",
+                (unsigned)nat.width, (unsigned)nat.height,
+                o->resize_w ? "" : ", larger than this build's capacity",
+                (unsigned)ci.width, (unsigned)ci.height, nat.fx, nat.fy, nat.cx, nat.cy, ci.fx, ci.fy,
+                ci.cx, ci.cy, (unsigned)ci.width, (unsigned)nat.width, (unsigned)ci.height,
+                (unsigned)nat.height);
+    } else {
+        tl_resize_camera_info(&res->resize, &ci);
     }
     tl_config_default(&cfg);
     rc = tl_camera_info_to_config(&ci, &cfg, note, sizeof note);
@@ -621,14 +619,8 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
         memset(imgs, 0, sizeof imgs);
         for (k = 0; k < nv && rc == TL_OK; k++) {
             snprintf(dpath, sizeof dpath, "%s/%s.png", ddir, fr[k].stem);
-            rc = tl_read_depth(dpath, o->depth_scale, &imgs[k], &views[k], msg, msg_len);
-            if (rc == TL_OK && (views[k].width != cfg.image_width ||
-                                views[k].height != cfg.image_height)) {
-                tl_msgf(msg, msg_len, "size mismatch: %s is %ux%u but %s gives %ux%u", dpath,
-                              (unsigned)views[k].width, (unsigned)views[k].height, o->camera_info,
-                              (unsigned)cfg.image_width, (unsigned)cfg.image_height);
-                rc = TL_ERR_IMAGE_SIZE;
-            }
+            rc = tl_import_read_depth(dpath, o->depth_scale, &res->resize, &imgs[k], &views[k],
+                                      msg, msg_len);
         }
         tl_capacity_hint(rc, msg, msg_len);
         if (rc == TL_OK) {
@@ -684,21 +676,18 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
         memset(&depth, 0, sizeof depth);
         snprintf(path, sizeof path, "%s/%s", cdir, fr[i].color);
         snprintf(dpath, sizeof dpath, "%s/%s.png", ddir, fr[i].stem);
-        rc = tl_img_read(path, 3, 1, TL_MAX_IMAGE_W, TL_MAX_IMAGE_H, &color, msg, msg_len);
-        if (rc == TL_OK && (color.width != cfg.image_width || color.height != cfg.image_height)) {
-            tl_msgf(msg, msg_len, "%s is %ux%u but %s gives %ux%u", path,
-                          (unsigned)color.width, (unsigned)color.height, o->camera_info,
-                          (unsigned)cfg.image_width, (unsigned)cfg.image_height);
-            rc = TL_ERR_IMAGE_SIZE;
-        }
+        rc = tl_import_read_color(path, &res->resize, &color, msg, msg_len);
         if (rc == TL_OK) {
-            rc = tl_read_depth(dpath, o->depth_scale, &depth, &view, msg, msg_len);
-        }
-        if (rc == TL_OK && (view.width != color.width || view.height != color.height)) {
-            tl_msgf(msg, msg_len, "size mismatch: %s is %ux%u but %s is %ux%u", path,
-                          (unsigned)color.width, (unsigned)color.height, dpath,
-                          (unsigned)view.width, (unsigned)view.height);
-            rc = TL_ERR_IMAGE_SIZE;
+            rc = tl_import_read_depth(dpath, o->depth_scale, &res->resize, &depth, &view, note,
+                                      sizeof note);
+            if (rc == TL_ERR_IMAGE_SIZE) {
+                /* name the colour image beside it */
+                tl_msgf(msg, msg_len, "size mismatch: %s is %ux%u but %s", path,
+                        (unsigned)res->resize.src_w, (unsigned)res->resize.src_h,
+                        strncmp(note, "size mismatch: ", 15) == 0 ? note + 15 : note);
+            } else if (rc != TL_OK) {
+                tl_msgf(msg, msg_len, "%s", note);
+            }
         }
         tl_capacity_hint(rc, msg, msg_len);
         if (rc == TL_OK) {

@@ -342,6 +342,18 @@ static const tl_cli_opt_t import_opts[TL_IMPORT_N_OPTS] = {
                           .dmax = 3600.0, .min_open = 1,
                           .help = "bag: largest colour/depth stamp difference, in seconds",
                           .dflt = "0.05"},
+    [TL_IMPORT_RESIZE] = {.name = "resize", .kind = TL_CLI_TEXT, .arg = "WxH",
+                          .help = "folder: frames into the log at WxH (smaller than the frames):\n"
+                                  "colour area-averaged, depth the nearest return per pixel,\n"
+                                  "intrinsics scaled. Without it, frames larger than this\n"
+                                  "build's capacity are fitted to it (same aspect ratio) and\n"
+                                  "what was done is printed"},
+    [TL_IMPORT_GT] = {.name = "gt", .kind = TL_CLI_FILE, .arg = "NATIVE.csv", .io = TL_CLI_IN,
+                      .help = "folder: ground truth labelled on the native images, written\n"
+                              "in the log's pixels to --gt-out (for eval and label)"},
+    [TL_IMPORT_GT_OUT] = {.name = "gt-out", .kind = TL_CLI_FILE, .arg = "LOG_GT.csv",
+                          .io = TL_CLI_OUT,
+                          .help = "folder: where --gt's points go, in the log's pixels"},
 };
 
 const tl_cli_cmd_t tl_cli_import = {
@@ -351,7 +363,8 @@ const tl_cli_cmd_t tl_cli_import = {
                 " [--mount height=H,pitch=P,roll=R[,forward=F,left=L]\n"
                 "  | --transform 'x y z qx qy qz qw']\n"
                 " [--poses POSES.csv | --nmea GPS.nmea] [--candump BUMPER.log]\n"
-                " [--bumper-layout SPEC] [--fps F] [--t0 S] --out LOG.mcap\n"
+                " [--bumper-layout SPEC] [--fps F] [--t0 S] [--resize WxH]\n"
+                " [--gt NATIVE.csv --gt-out LOG_GT.csv] --out LOG.mcap\n"
                 "--bag BAG.mcap [--color-topic T] [--depth-topic T]\n"
                 " [--info-topic T] [--pose-topic T] [--can-topic T]\n"
                 " [--max-dt S] [--bumper-layout SPEC]\n"

@@ -71,6 +71,9 @@ enum {
     TL_IMPORT_POSE_TOPIC,
     TL_IMPORT_CAN_TOPIC,
     TL_IMPORT_MAX_DT,
+    TL_IMPORT_RESIZE,
+    TL_IMPORT_GT,
+    TL_IMPORT_GT_OUT,
     TL_IMPORT_N_OPTS
 };
 enum { TL_POSE_INTERP_LINEAR, TL_POSE_INTERP_NEAREST }; /* --pose-interp's choices */

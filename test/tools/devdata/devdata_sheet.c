@@ -16,6 +16,11 @@
  *       around it, both with a crosshair that leaves the pixel itself
  *       visible. Labels are never derived here: the panels show the colour
  *       image only.
+ *   devdata_sheet range DIR LABELS.csv RADIUS
+ *       the labeller test set: prints "frame,x,y,label,u,v,depth_mm" for
+ *       every G or O row of LABELS.csv (frame,x,y,label,labeler) that has a
+ *       valid depth pixel within RADIUS pixels (Euclidean) in DIR/depth, the
+ *       nearest one (ties: the lowest row, then column).
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -275,14 +280,78 @@ static int sheet(const char *dir, const char *points, unsigned first, unsigned c
     return 0;
 }
 
+static int range(const char *dir, const char *labels, unsigned radius)
+{
+    char *names[MAX_FRAMES], line[512], path[4096], msg[512];
+    size_t n = list_colors(dir, names, MAX_FRAMES);
+    FILE *fp = fopen(labels, "r");
+    unsigned loaded = (unsigned)-1;
+    tl_img_t d;
+    memset(&d, 0, sizeof d);
+    if (!fp) {
+        fprintf(stderr, "devdata_sheet: cannot open %s\n", labels);
+        return 1;
+    }
+    printf("frame,x,y,label,u,v,depth_mm\n");
+    while (fgets(line, sizeof line, fp)) {
+        unsigned f, x, y, best_d2 = UINT32_MAX, bu = 0, bv = 0, bz = 0;
+        char lab;
+        int dy, dx;
+        if (sscanf(line, "%u,%u,%u,%c", &f, &x, &y, &lab) != 4 || (lab != 'G' && lab != 'O'))
+            continue;
+        if (f >= n)
+            return 1;
+        if (f != loaded) {
+            char stem[256], *dot;
+            snprintf(stem, sizeof stem, "%s", names[f]);
+            dot = strrchr(stem, '.');
+            if (dot)
+                *dot = '\0';
+            if (d.data)
+                tl_img_free(&d);
+            snprintf(path, sizeof path, "%s/depth/%s.png", dir, stem);
+            if (tl_img_read(path, 1, 2, 0, 0, &d, msg, sizeof msg) != TL_OK) {
+                fprintf(stderr, "devdata_sheet: %s\n", msg);
+                return 1;
+            }
+            loaded = f;
+        }
+        for (dy = -(int)radius; dy <= (int)radius; dy++)
+            for (dx = -(int)radius; dx <= (int)radius; dx++) {
+                int u = (int)x + dx, v = (int)y + dy;
+                unsigned d2 = (unsigned)(dx * dx + dy * dy);
+                uint16_t z;
+                if (u < 0 || v < 0 || (uint32_t)u >= d.width || (uint32_t)v >= d.height ||
+                    d2 > radius * radius)
+                    continue;
+                memcpy(&z, d.data + (size_t)v * d.stride + (size_t)u * 2, 2);
+                if (z != 0 && d2 < best_d2) {
+                    best_d2 = d2;
+                    bu = (unsigned)u;
+                    bv = (unsigned)v;
+                    bz = z;
+                }
+            }
+        if (best_d2 != UINT32_MAX)
+            printf("%u,%u,%u,%c,%u,%u,%u\n", f, x, y, lab, bu, bv, bz);
+    }
+    fclose(fp);
+    if (d.data)
+        tl_img_free(&d);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
+    if (argc == 5 && strcmp(argv[1], "range") == 0)
+        return range(argv[2], argv[3], (unsigned)atoi(argv[4]));
     if (argc == 5 && strcmp(argv[1], "pick") == 0)
         return pick(strtoull(argv[2], NULL, 0), (unsigned)atoi(argv[3]), argv[4]);
     if (argc == 7 && strcmp(argv[1], "sheet") == 0)
         return sheet(argv[2], argv[3], (unsigned)atoi(argv[4]), (unsigned)atoi(argv[5]),
                      argv[6]);
     fprintf(stderr, "usage: devdata_sheet pick SEED PER_FRAME DIR\n"
-                    "       devdata_sheet sheet DIR POINTS.csv FIRST COUNT OUT.png\n");
+                    "       devdata_sheet sheet DIR POINTS.csv FIRST COUNT OUT.png\n"
+                    "       devdata_sheet range DIR LABELS.csv RADIUS\n");
     return 2;
 }
