@@ -45,7 +45,7 @@ static void row_main(FILE *fp, const char *name, const tl_eval_counts_t *c)
 
 static const char *majority_name(uint8_t cls)
 {
-    return cls == TL_CLASS_GROUND ? "G" : cls == TL_CLASS_OBSTACLE ? "O" : "per log";
+    return cls == TL_CLASS_GROUND ? "G" : cls == TL_CLASS_OBSTACLE ? "O" : "per-log";
 }
 
 /* A percentage, or "-" when its denominator is 0. */
