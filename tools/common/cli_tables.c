@@ -235,7 +235,7 @@ static const tl_cli_opt_t eval_opts[TL_EVAL_N_OPTS] = {
                       .help = "machine-readable results, for --merge", .io = TL_CLI_OUT},
     [TL_EVAL_ABLATION] = {.name = "ablation", .kind = TL_CLI_FLAG,
                           .help = "also evaluate texture off, colour off, colour only and\n"
-                                  "singleton removal on/off (one table)"},
+                                  "singleton removal on/off (a row per log, as Table VI)"},
     [TL_EVAL_CONFIG] = {.name = "config", .kind = TL_CLI_FILE, .arg = "FILE",
                         .help = "settings applied on top of each log's recorded config",
                         .io = TL_CLI_IN},
@@ -253,9 +253,10 @@ const tl_cli_cmd_t tl_cli_eval = {
         "Replays each LOG from an empty model set and, at every frame with ground truth,\n"
         "scores its points by what has been learned so far. Prints per log and in total\n"
         "the points, usable points (U labels are not usable), correct, incorrect,\n"
-        "% correct with a Wilson 95% interval, the error distribution, where errors are\n"
-        "relative to class boundaries, stereo labels against the person and the\n"
-        "agreement of two labellers (Cohen's kappa).",
+        "% correct with a Wilson 95% interval beside the majority-class baseline,\n"
+        "recall and precision of ground and obstacle, the confusion matrix, the error\n"
+        "distribution, where errors are relative to class boundaries, stereo labels\n"
+        "against the person and the agreement of two labellers (Cohen's kappa).",
     .opts = eval_opts,
     .n_opts = TL_EVAL_N_OPTS,
     .operand = "LOG GT.csv",
