@@ -54,6 +54,7 @@ chance_rows() {
          on && NF == 0 {on = 0}
          on && $1 != "classified\"" && $1 != "the" {
              n = NF; name = $1; i = 2
+             sub(/\.mcap$/, "", name)
              if ($1 == "all") { name = "all"; i = 4 }
              printf "%-24s %7s %9s %8s %10s %9s %8s   %s %s %s\n", name, $(i), $(i+1), $(i+2),
                     $(i+3), $(i+4), $(i+7), $(n-2), $(n-1), $n
@@ -75,7 +76,7 @@ if [ $devdata -eq 1 ]; then
         cat "$out/devdata.txt"; exit 1
     else
         header folder
-        chance_rows "$out/devdata.txt" | sed 's/\.mcap / /'
+        chance_rows "$out/devdata.txt"
     fi
     echo
 fi
