@@ -38,21 +38,29 @@ static int check_size(const char *path, const tl_img_t *img, const tl_resize_t *
     return TL_OK;
 }
 
+/* Decode at the native size; nothing is kept on error. */
+static int read_native(const char *path, uint32_t channels, uint32_t bytes, const tl_resize_t *r,
+                       tl_img_t *img, char *msg, size_t msg_len)
+{
+    uint32_t w, h;
+    int rc;
+    native_size(r, &w, &h);
+    rc = tl_img_read(path, channels, bytes, w, h, img, msg, msg_len);
+    if (rc == TL_OK) {
+        rc = check_size(path, img, r, msg, msg_len);
+    }
+    if (rc != TL_OK) {
+        tl_img_free(img);
+    }
+    return rc;
+}
+
 int tl_import_read_color(const char *path, const tl_resize_t *r, tl_img_t *img, char *msg,
                          size_t msg_len)
 {
     tl_img_t small;
-    uint32_t w, h;
-    int rc;
-    native_size(r, &w, &h);
-    rc = tl_img_read(path, 3, 1, w, h, img, msg, msg_len);
-    if (rc == TL_OK) {
-        rc = check_size(path, img, r, msg, msg_len);
-    }
+    int rc = read_native(path, 3, 1, r, img, msg, msg_len);
     if (rc != TL_OK || !tl_resize_active(r)) {
-        if (rc != TL_OK) {
-            tl_img_free(img);
-        }
         return rc;
     }
     small = *img;
@@ -77,15 +85,8 @@ int tl_import_read_depth(const char *path, double scale, const tl_resize_t *r, t
 {
     const uint16_t probe = 1;
     uint8_t first_byte;
-    uint32_t w, h;
-    int rc;
-    native_size(r, &w, &h);
-    rc = tl_img_read(path, 1, 2, w, h, img, msg, msg_len);
-    if (rc == TL_OK) {
-        rc = check_size(path, img, r, msg, msg_len);
-    }
+    int rc = read_native(path, 1, 2, r, img, msg, msg_len);
     if (rc != TL_OK) {
-        tl_img_free(img);
         return rc;
     }
     memset(view, 0, sizeof *view);
