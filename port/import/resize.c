@@ -207,7 +207,8 @@ int tl_resize_rgb(const tl_resize_t *r, const uint8_t *src, uint32_t src_stride,
 static uint16_t depth_raw(const tl_depth_view_t *d, uint32_t u, uint32_t v)
 {
     const uint8_t *p = d->data + (size_t)v * d->stride + (size_t)u * 2u;
-    return d->big_endian ? (uint16_t)((p[0] << 8) | p[1]) : (uint16_t)(p[0] | (p[1] << 8));
+    uint32_t hi = d->big_endian ? p[0] : p[1], lo = d->big_endian ? p[1] : p[0];
+    return (uint16_t)((hi << 8) | lo);
 }
 
 int tl_resize_depth(const tl_resize_t *r, const tl_depth_view_t *src, uint16_t *dst,
