@@ -144,10 +144,17 @@ int tl_cmd_info(int argc, char **argv)
     printf("config:%s\n", rc == TL_OK ? "" : "      INVALID");
     if (rc != TL_OK)
         printf("  %s\n", msg);
-    for (i = 0; i < tl_log_meta_count(r); i++) {
-        const char *k, *val;
-        if (tl_log_meta_at(r, i, &k, &val) == TL_OK && strncmp(k, "config.", 7) == 0)
-            printf("  %s = %s\n", k + 7, val);
+    if (rc == TL_OK) {
+        /* In units, as a config file takes them, with the integer the log
+         * records after the '#' (docs/config.md). */
+        tl_config_print(stdout, tl_log_config(r), "  ", 1);
+    } else {
+        /* The recorded integers as they are: they may not even parse. */
+        for (i = 0; i < tl_log_meta_count(r); i++) {
+            const char *k, *val;
+            if (tl_log_meta_at(r, i, &k, &val) == TL_OK && strncmp(k, "config.", 7) == 0)
+                printf("  %s = %s\n", k + 7, val);
+        }
     }
 
     exit_code = st.complete ? TL_EXIT_OK : TL_EXIT_DAMAGED;

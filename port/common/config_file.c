@@ -1,4 +1,4 @@
-/* Config field table and the `key = value` config file parser. */
+/* The `key = value` config file parser and writer (units: config_units.c). */
 #include "travlearn/config_file.h"
 
 #include <errno.h>
@@ -10,172 +10,6 @@
 
 /* No config is that long: a larger file is not one. */
 #define TL_CONFIG_FILE_MAX_BYTES ((size_t)16u * 1024u * 1024u)
-
-#define F(name, type) {#name, offsetof(tl_config_t, name), type}
-
-/* Declaration order of tl_config_t. check_log tests that the table covers
- * every byte of the struct that is not padding. */
-const tl_config_field_t tl_config_fields[] = {
-    F(image_width, TL_CFG_U16),
-    F(image_height, TL_CFG_U16),
-    F(fx_milli, TL_CFG_I32),
-    F(fy_milli, TL_CFG_I32),
-    F(cx_milli, TL_CFG_I32),
-    F(cy_milli, TL_CFG_I32),
-    F(cam_forward_mm, TL_CFG_I32),
-    F(cam_left_mm, TL_CFG_I32),
-    F(cam_height_mm, TL_CFG_I32),
-    F(cam_pitch, TL_CFG_ANGLE),
-    F(cam_roll, TL_CFG_ANGLE),
-    F(min_points, TL_CFG_U32),
-    F(purity_permille, TL_CFG_U16),
-    F(merge_distance, TL_CFG_U32),
-    F(match_distance, TL_CFG_U32),
-    F(obstacle_ratio_q16, TL_CFG_U32),
-    F(window, TL_CFG_U16),
-    F(horizon_margin_px, TL_CFG_I16),
-    F(remove_singletons, TL_CFG_U8),
-    F(reserved0, TL_CFG_U8),
-    F(w_color, TL_CFG_U16),
-    F(w_intensity, TL_CFG_U16),
-    F(w_texture, TL_CFG_U16),
-    F(w_contrast, TL_CFG_U16),
-    F(traverse_weight, TL_CFG_U32),
-    F(bump_weight, TL_CFG_U32),
-    F(footprint_length_mm, TL_CFG_I32),
-    F(footprint_width_mm, TL_CFG_I32),
-    F(bumper_forward_mm, TL_CFG_I32),
-    F(ir_forward_mm, TL_CFG_I32),
-    F(lethal_ratio_q16, TL_CFG_U32),
-    F(max_range_mm, TL_CFG_I32),
-    F(label_obstacle_height_mm, TL_CFG_I32),
-    F(label_min_height_mm, TL_CFG_I32),
-    F(label_cell_spread_mm, TL_CFG_I32),
-};
-const size_t tl_config_field_count = sizeof tl_config_fields / sizeof tl_config_fields[0];
-
-#undef F
-
-const tl_config_field_t *tl_config_field_find(const char *name)
-{
-    size_t i;
-    if (!name)
-        return NULL;
-    for (i = 0; i < tl_config_field_count; i++)
-        if (strcmp(tl_config_fields[i].name, name) == 0)
-            return &tl_config_fields[i];
-    return NULL;
-}
-
-/* Fields are read and written through memcpy so the table works on any
- * alignment and never type-puns through a cast pointer. */
-int64_t tl_config_field_get(const tl_config_t *cfg, const tl_config_field_t *f)
-{
-    const unsigned char *p = (const unsigned char *)cfg + f->offset;
-    switch (f->type) {
-    case TL_CFG_U8: {
-        uint8_t v;
-        memcpy(&v, p, sizeof v);
-        return v;
-    }
-    case TL_CFG_U16:
-    case TL_CFG_ANGLE: {
-        uint16_t v;
-        memcpy(&v, p, sizeof v);
-        return v;
-    }
-    case TL_CFG_I16: {
-        int16_t v;
-        memcpy(&v, p, sizeof v);
-        return v;
-    }
-    case TL_CFG_U32: {
-        uint32_t v;
-        memcpy(&v, p, sizeof v);
-        return v;
-    }
-    case TL_CFG_I32: {
-        int32_t v;
-        memcpy(&v, p, sizeof v);
-        return v;
-    }
-    }
-    return 0;
-}
-
-static void field_range(tl_config_type_t t, int64_t *lo, int64_t *hi)
-{
-    switch (t) {
-    case TL_CFG_U8: *lo = 0; *hi = UINT8_MAX; return;
-    case TL_CFG_U16: *lo = 0; *hi = UINT16_MAX; return;
-    case TL_CFG_ANGLE: *lo = INT16_MIN; *hi = UINT16_MAX; return;
-    case TL_CFG_I16: *lo = INT16_MIN; *hi = INT16_MAX; return;
-    case TL_CFG_U32: *lo = 0; *hi = UINT32_MAX; return;
-    case TL_CFG_I32: *lo = INT32_MIN; *hi = INT32_MAX; return;
-    }
-    *lo = 0;
-    *hi = -1;
-}
-
-int tl_config_field_set(tl_config_t *cfg, const tl_config_field_t *f, int64_t v)
-{
-    unsigned char *p = (unsigned char *)cfg + f->offset;
-    int64_t lo, hi;
-    field_range(f->type, &lo, &hi);
-    if (v < lo || v > hi)
-        return TL_ERR_INPUT;
-    switch (f->type) {
-    case TL_CFG_U8: {
-        uint8_t x = (uint8_t)v;
-        memcpy(p, &x, sizeof x);
-        break;
-    }
-    case TL_CFG_U16:
-    case TL_CFG_ANGLE: {
-        /* A negative angle wraps to its binary-angle value (-1 -> 65535). */
-        uint16_t x = (uint16_t)(v < 0 ? v + 65536 : v);
-        memcpy(p, &x, sizeof x);
-        break;
-    }
-    case TL_CFG_I16: {
-        int16_t x = (int16_t)v;
-        memcpy(p, &x, sizeof x);
-        break;
-    }
-    case TL_CFG_U32: {
-        uint32_t x = (uint32_t)v;
-        memcpy(p, &x, sizeof x);
-        break;
-    }
-    case TL_CFG_I32: {
-        int32_t x = (int32_t)v;
-        memcpy(p, &x, sizeof x);
-        break;
-    }
-    }
-    return TL_OK;
-}
-
-int tl_config_field_parse(tl_config_t *cfg, const tl_config_field_t *f, const char *text)
-{
-    const char *s = text;
-    int neg = 0;
-    int64_t v = 0;
-    if (!s || !*s)
-        return TL_ERR_INPUT;
-    if (*s == '+' || *s == '-')
-        neg = *s++ == '-';
-    if (*s < '0' || *s > '9')
-        return TL_ERR_INPUT;
-    for (; *s >= '0' && *s <= '9'; s++) {
-        v = v * 10 + (*s - '0');
-        if (v > (int64_t)UINT32_MAX + 1) /* beyond every field type: stop before overflow */
-            return TL_ERR_INPUT;
-    }
-    if (*s)
-        return TL_ERR_INPUT;
-    return tl_config_field_set(cfg, f, neg ? -v : v);
-}
 
 /* ---- text parser ---------------------------------------------------------- */
 
@@ -193,7 +27,7 @@ int tl_config_parse(const char *text, size_t len, const char *origin, tl_config_
                     char *msg, size_t msg_len)
 {
     tl_config_t work;
-    unsigned set_line[sizeof tl_config_fields / sizeof tl_config_fields[0]];
+    unsigned set_line[TL_CONFIG_FIELD_COUNT];
     size_t pos = 0;
     unsigned line = 0;
     const char *bad_field = NULL;
@@ -216,8 +50,9 @@ int tl_config_parse(const char *text, size_t len, const char *origin, tl_config_
 
     while (pos < len) {
         size_t start = pos, end, k, v0, v1, klen, vlen;
-        char key[KEY_MAX + 1], value[VALUE_MAX + 1];
+        char key[KEY_MAX + 1], value[VALUE_MAX + 1], why[96];
         const tl_config_field_t *f;
+        int64_t raw;
         line++;
         while (pos < len && text[pos] != '\n')
             pos++;
@@ -270,9 +105,26 @@ int tl_config_parse(const char *text, size_t len, const char *origin, tl_config_
         v0 = k;
         v1 = end;
         vlen = v1 - v0;
-        f = tl_config_field_find(key);
+        f = tl_config_field_find_key(key);
         if (!f) {
-            snprintf(msg, msg_len, "%s:%u: unknown key '%s'", origin, line, key);
+            const tl_config_field_t *rawf = tl_config_field_find(key);
+            if (rawf && rawf->key) {
+                char example[48];
+                tl_config_field_format(&work, rawf, example, sizeof example);
+                snprintf(msg, msg_len,
+                         "%s:%u: key '%s' is the integer field logs record; config files take "
+                         "'%s' in %s units (e.g. %s = %s)",
+                         origin, line, key, rawf->key,
+                         tl_config_unit_name(rawf->unit)[0] ? tl_config_unit_name(rawf->unit)
+                                                            : "plain",
+                         rawf->key, example);
+            } else if (rawf) {
+                snprintf(msg, msg_len, "%s:%u: key '%s' is reserved and cannot be set", origin,
+                         line, key);
+            } else {
+                snprintf(msg, msg_len, "%s:%u: unknown key '%s' (docs/config.md lists them)",
+                         origin, line, key);
+            }
             return TL_ERR_INPUT;
         }
         if (vlen == 0) {
@@ -291,12 +143,12 @@ int tl_config_parse(const char *text, size_t len, const char *origin, tl_config_
                      set_line[i]);
             return TL_ERR_INPUT;
         }
-        if (tl_config_field_parse(&work, f, value) != TL_OK) {
-            int64_t lo, hi;
-            field_range(f->type, &lo, &hi);
-            snprintf(msg, msg_len,
-                     "%s:%u: key '%s': bad value '%s' (need a decimal integer in %lld..%lld)",
-                     origin, line, key, value, (long long)lo, (long long)hi);
+        if (tl_config_parse_value(f, value, &raw, why, sizeof why) != TL_OK ||
+            tl_config_field_set(&work, f, raw) != TL_OK) {
+            char range[112];
+            tl_config_field_range_text(&work, f, range, sizeof range);
+            snprintf(msg, msg_len, "%s:%u: key '%s': bad value '%s': %s (allowed %s)", origin,
+                     line, key, value, why[0] ? why : "out of range", range);
             return TL_ERR_INPUT;
         }
         set_line[i] = line;
@@ -305,9 +157,21 @@ int tl_config_parse(const char *text, size_t len, const char *origin, tl_config_
     if (tl_config_check(&work, &bad_field) != TL_OK) {
         const tl_config_field_t *f = tl_config_field_find(bad_field);
         unsigned at = f ? set_line[f - tl_config_fields] : 0u;
-        if (at)
-            snprintf(msg, msg_len, "%s:%u: key '%s': the config is invalid in field '%s'",
-                     origin, at, bad_field, bad_field);
+        char now[48], range[112];
+        if (f && f->key) {
+            tl_config_field_format(&work, f, now, sizeof now);
+            tl_config_field_range_text(&work, f, range, sizeof range);
+        }
+        if (at && f->key)
+            snprintf(msg, msg_len,
+                     "%s:%u: key '%s': %s is out of range, allowed %s with the other settings "
+                     "(the config is invalid in field '%s')",
+                     origin, at, f->key, now, range, bad_field);
+        else if (f && f->key)
+            snprintf(msg, msg_len,
+                     "%s: the config is invalid in field '%s': %s = %s, allowed %s with the "
+                     "other settings",
+                     origin, bad_field, f->key, now, range);
         else
             snprintf(msg, msg_len, "%s: the config is invalid in field '%s'", origin,
                      bad_field ? bad_field : "?");
@@ -346,7 +210,6 @@ int tl_config_file_write(const char *path, const tl_config_t *cfg, char *msg, si
 {
     tl_out_t out;
     FILE *fp;
-    size_t i;
     char dummy[1];
     if (!msg || msg_len == 0) {
         msg = dummy;
@@ -361,10 +224,25 @@ int tl_config_file_write(const char *path, const tl_config_t *cfg, char *msg, si
     fp = tl_out_fopen(&out, path, 0, msg, msg_len);
     if (!fp)
         return TL_ERR_IO;
-    fprintf(fp, "# travlearn %s config (fields of tl_config_t, see travlearn/core.h)\n",
+    fprintf(fp, "# travlearn %s config: one key = value per line (docs/config.md)\n",
             TL_VERSION_STRING);
-    for (i = 0; i < tl_config_field_count; i++)
-        fprintf(fp, "%s = %lld\n", tl_config_fields[i].name,
-                (long long)tl_config_field_get(cfg, &tl_config_fields[i]));
+    tl_config_print(fp, cfg, "", 0);
     return tl_out_fclose(&out, fp, 1, msg, msg_len);
+}
+
+void tl_config_print(FILE *fp, const tl_config_t *cfg, const char *indent, int raw)
+{
+    size_t i;
+    for (i = 0; i < tl_config_field_count; i++) {
+        const tl_config_field_t *f = &tl_config_fields[i];
+        char v[48];
+        if (!f->key)
+            continue;
+        tl_config_field_format(cfg, f, v, sizeof v);
+        if (raw)
+            fprintf(fp, "%s%-21s = %-12s # %s = %lld\n", indent, f->key, v, f->name,
+                    (long long)tl_config_field_get(cfg, f));
+        else
+            fprintf(fp, "%s%s = %s\n", indent, f->key, v);
+    }
 }

@@ -68,7 +68,7 @@ static const tl_cli_opt_t replay_opts[TL_REPLAY_N_OPTS] = {
                                "yellow, obstacle magenta), counters and digests", .io = TL_CLI_OUT},
     [TL_REPLAY_CONFIG] = {.name = "config", .kind = TL_CLI_FILE, .arg = "FILE",
                           .help = "replay with the log's config changed by FILE (key = value\n"
-                                  "lines, fields of tl_config_t); digests then differ",
+                                  "lines in units, docs/config.md); digests then differ",
                           .io = TL_CLI_IN},
     [TL_REPLAY_ON_CORRUPT] = {.name = "on-corrupt", .kind = TL_CLI_CHOICE, .arg = "skip|stop",
                               .choices = "skip|stop",
@@ -105,7 +105,8 @@ const tl_cli_cmd_t tl_cli_info = {
         "Read LOG from start to end and print: its state (complete, or recovered\n"
         "after truncation or damage, with where reading stopped), versions, frames\n"
         "and time span, channels with their message counts, the capacities it was\n"
-        "recorded with (against this build's) and its config.",
+        "recorded with (against this build's) and its config, in units as a config\n"
+        "file takes it (docs/config.md), with the integer the log records.",
     .opts = NULL,
     .n_opts = TL_INFO_N_OPTS,
     .operand = "LOG",

@@ -190,8 +190,8 @@ START_TEST(test_config_file_parse)
         "# a study\n"
         "\n"
         "window = 32   # bigger windows\n"
-        "  horizon_margin_px=-8\n"
-        "cam_pitch = -1820\r\n"
+        "  horizon_margin=-8\n"
+        "cam_pitch = -10 deg\r\n"
         "min_points = 100";
     tl_config_t cfg, def;
     char msg[256];
