@@ -35,7 +35,7 @@ static int demo_step(void *vctx, const tl_log_replay_step_t *s)
     }
     c->windows += n;
     c->frames++;
-    if (tl_log_outputs_write(c->outputs, &s->in->frame.image, s->out, &s->digest) != TL_OK) {
+    if (tl_log_outputs_write(c->outputs, s->in, s->out, &s->digest) != TL_OK) {
         snprintf(c->msg, sizeof c->msg, "%s", tl_log_outputs_error(c->outputs));
         return -1;
     }
@@ -84,8 +84,11 @@ static int demo_replay(const char *log_path, const char *out_path)
             fprintf(stderr, "travlearn demo: %s\n", tl_log_reader_error(r));
     } else {
         tl_log_meta_t meta;
+        /* Inputs and outputs in one file: the Foxglove layout shows it all. */
+        tl_log_outputs_opts_t oopts = {1};
         meta.source = "travlearn demo";
-        rc = tl_log_outputs_open(&ctx.outputs, out_path, tl_log_config(r), &meta, msg, sizeof msg);
+        rc = tl_log_outputs_open(&ctx.outputs, out_path, tl_log_config(r), &meta, &oopts, msg,
+                                 sizeof msg);
         if (rc != TL_OK) {
             fprintf(stderr, "travlearn demo: %s\n", msg);
         }

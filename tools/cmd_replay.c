@@ -32,7 +32,7 @@ static int on_step(void *vctx, const tl_log_replay_step_t *s)
                (unsigned)s->digest.n_models);
     }
     if (c->outputs) {
-        int rc = tl_log_outputs_write(c->outputs, &s->in->frame.image, s->out, &s->digest);
+        int rc = tl_log_outputs_write(c->outputs, s->in, s->out, &s->digest);
         if (rc != TL_OK) {
             snprintf(c->out_msg, sizeof c->out_msg, "%s", tl_log_outputs_error(c->outputs));
             return rc;
@@ -152,7 +152,7 @@ int tl_cmd_replay(int argc, char **argv)
             exit_code = TL_EXIT_FAIL;
             goto done;
         }
-        rc = tl_log_outputs_open(&ctx.outputs, out_path, &cfg, &meta, msg, sizeof msg);
+        rc = tl_log_outputs_open(&ctx.outputs, out_path, &cfg, &meta, NULL, msg, sizeof msg);
         if (rc != TL_OK) {
             fprintf(stderr, "travlearn replay: %s\n", msg);
             exit_code = TL_EXIT_FAIL;

@@ -266,19 +266,45 @@ int tl_log_replay(tl_log_reader_t *r, tl_state_t *st, tl_output_t *out,
                   size_t msg_len);
 
 /* ---- replay output logs ---- */
-/* An MCAP file (profile ros2) for Foxglove with, per frame: the cost grid
- * as nav_msgs/msg/OccupancyGrid on /travlearn/costmap (nav2's
- * cost-to-occupancy translation), the camera image with the classified
- * windows tinted (ground yellow, obstacle magenta, unknown untouched) as
- * sensor_msgs/msg/Image rgb8 on /travlearn/classified, the step's counters
- * (model count...) as travlearn_msgs/msg/StepStats on /travlearn/stats
- * and its digests on /travlearn/digest. Deterministic: the same replay
- * gives the same bytes. */
+/* An MCAP file (profile ros2) that Foxglove shows in one layout
+ * (docs/foxglove/travlearn-layout.json) and ROS 2 tools read, with per
+ * frame, all stamped with the frame's time:
+ *  - /tf_static (first frame) tf2_msgs/msg/TFMessage: base_link -> camera
+ *    (the config's mount) and camera -> camera_optical (REP-103 optical)
+ *  - /tf                     map -> base_link, from the frame's pose
+ *  - /travlearn/camera_info  sensor_msgs/msg/CameraInfo of the config's
+ *                            pinhole, in camera_optical
+ *  - /travlearn/costmap      nav_msgs/msg/OccupancyGrid in map (nav2's
+ *                            cost -> occupancy table, tl_cost_to_occupancy)
+ *  - /travlearn/costmap_raw  nav2_msgs/msg/Costmap in map: the costs
+ *                            themselves (0 free .. 252, 253 inscribed, 254
+ *                            lethal, 255 unknown)
+ *  - /travlearn/classified   sensor_msgs/msg/Image rgb8: the camera image
+ *                            with the windows tinted (ground yellow,
+ *                            obstacle magenta, unknown untouched)
+ *  - /travlearn/class_ids    Image mono8: each pixel's class (0 unknown,
+ *                            1 ground, 2 obstacle, 255 no window)
+ *  - /travlearn/class_colors Image rgb8: those classes in colour (ground
+ *                            yellow, obstacle magenta, unknown grey, no
+ *                            window black)
+ *  - /travlearn/stats, /travlearn/digest  the step's counters and digests
+ * and with opts->with_inputs also the frame's inputs as the log writer's
+ * standard messages: /camera/image (rgb8, camera_optical),
+ * /camera/camera_info, /stereo/points (map), /vehicle/pose (map),
+ * /vehicle/bumper_can. Images and CameraInfo are in camera_optical,
+ * grids, points and poses in map. Deterministic: the same replay gives
+ * the same bytes. */
 typedef struct tl_log_outputs tl_log_outputs_t;
+typedef struct {
+    int with_inputs;            /* also the inputs' standard messages */
+} tl_log_outputs_opts_t;
+/* opts may be NULL (outputs only). */
 int tl_log_outputs_open(tl_log_outputs_t **o, const char *path, const tl_config_t *cfg,
-                        const tl_log_meta_t *meta, char *msg, size_t msg_len);
-/* One frame: image is the camera image the step classified. */
-int tl_log_outputs_write(tl_log_outputs_t *o, const tl_image_t *image, const tl_output_t *out,
+                        const tl_log_meta_t *meta, const tl_log_outputs_opts_t *opts, char *msg,
+                        size_t msg_len);
+/* One frame: in is the frame the step consumed (its image, pose and CAN
+ * frames), out and digest what the step produced. */
+int tl_log_outputs_write(tl_log_outputs_t *o, const tl_log_frame_t *in, const tl_output_t *out,
                          const tl_step_digest_t *digest);
 /* Summary, footer, close, put the file in place (output policy of
  * port.h: written to a temporary file beside path, renamed over it here),
@@ -289,6 +315,17 @@ int tl_log_outputs_close(tl_log_outputs_t *o, char *msg, size_t msg_len);
  * untouched (NULL ok). */
 void tl_log_outputs_abandon(tl_log_outputs_t *o);
 const char *tl_log_outputs_error(const tl_log_outputs_t *o);
+
+/* ---- nav2 map_server maps ---- */
+/* The cost grid of out as a map nav2_map_server loads: PREFIX.pgm (P5, 8
+ * bits, TL_MAP_SIZE square, top row northernmost: each pixel the
+ * OccupancyGrid value 0..100 of /travlearn/costmap, 255 for unknown) and
+ * PREFIX.yaml (image, mode: raw, resolution, origin of the south-west
+ * corner, negate, thresholds), so that map_server's OccupancyGrid equals
+ * ours cell for cell. source is named in a YAML comment. TL_OK or
+ * TL_ERR_IO / TL_ERR_NOMEM / TL_ERR_INPUT with msg naming the file. */
+int tl_map_write(const char *prefix, const tl_output_t *out, const char *source, char *msg,
+                 size_t msg_len);
 
 #ifdef __cplusplus
 }

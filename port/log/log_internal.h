@@ -13,6 +13,13 @@
  *                  channels (tl_log_channel_*)
  * log_replay.c     tl_log_replay
  * log_outputs.c    tl_log_outputs_* (replay output logs)
+ * log_tf.c         the frames of reference: the TF tree (map -> base_link ->
+ *                  camera -> camera_optical), TFMessage and CameraInfo
+ * log_classes.c    the class images (mono8 class ids, rgb8 colours)
+ * log_nav2.c       nav2: the cost -> occupancy table, OccupancyGrid, Costmap
+ *                  and the map_server PGM + YAML export
+ * Calls go one way: log_outputs.c -> log_tf.c, log_classes.c, log_nav2.c
+ * -> log_msgs.c.
  */
 #ifndef TRAVLEARN_PORT_LOG_INTERNAL_H
 #define TRAVLEARN_PORT_LOG_INTERNAL_H
@@ -36,11 +43,20 @@
 #define TL_TOPIC_COSTMAP "/travlearn/costmap"
 #define TL_TOPIC_CLASSIFIED "/travlearn/classified"
 #define TL_TOPIC_STATS "/travlearn/stats"
+#define TL_TOPIC_TF "/tf"
+#define TL_TOPIC_TF_STATIC "/tf_static"
+#define TL_TOPIC_CAMERA_INFO "/camera/camera_info"     /* beside /camera/image */
+#define TL_TOPIC_OUT_CAMERA_INFO "/travlearn/camera_info" /* beside the output images */
+#define TL_TOPIC_COSTMAP_RAW "/travlearn/costmap_raw"  /* nav2's name for the Costmap */
+#define TL_TOPIC_CLASS_IDS "/travlearn/class_ids"
+#define TL_TOPIC_CLASS_COLORS "/travlearn/class_colors"
 
-/* Frame ids of the standard messages' headers. */
-#define TL_FRAME_ID_WORLD "map"     /* local ENU: points, pose, cost grid */
-#define TL_FRAME_ID_CAMERA "camera"
-#define TL_FRAME_ID_BUMPER "bumper"
+/* Frame ids (REP-103 axes, REP-105 names): every header names one of these
+ * and the outputs' /tf and /tf_static connect them. */
+#define TL_FRAME_ID_WORLD "map"         /* local ENU: points, pose, cost grids */
+#define TL_FRAME_ID_BASE "base_link"    /* the vehicle: x forward, y left, z up, on the wheel plane */
+#define TL_FRAME_ID_CAMERA "camera"     /* the camera body: x forward, y left, z up */
+#define TL_FRAME_ID_OPTICAL "camera_optical" /* x right, y down, z forward: images, CameraInfo */
 
 #define TL_LOG_PROFILE "ros2"
 #define TL_LOG_LIBRARY "travlearn " TL_VERSION_STRING
@@ -59,6 +75,9 @@ typedef enum {
     TL_SCHEMA_POSE_STAMPED,
     TL_SCHEMA_CAN_FRAME,
     TL_SCHEMA_OCCUPANCY_GRID,
+    TL_SCHEMA_TF_MESSAGE,
+    TL_SCHEMA_CAMERA_INFO,
+    TL_SCHEMA_COSTMAP,
     TL_SCHEMA_COUNT
 } tl_schema_id_t;
 
@@ -72,6 +91,13 @@ int tl_log_add_channel(tl_mcap_writer_t *w, tl_schema_id_t schema, const char *t
                        uint16_t *channel_id);
 
 /* ---- message codecs (log_msgs.c) ------------------------------------------ */
+/* Parts of the standard messages: builtin_interfaces/Time from
+ * nanoseconds, std_msgs/Header, geometry_msgs/Pose. */
+void tl_msg_put_stamp(tl_cdr_writer_t *w, uint64_t t_ns);
+void tl_msg_put_header(tl_cdr_writer_t *w, uint64_t t_ns, const char *frame_id);
+void tl_msg_put_pose(tl_cdr_writer_t *w, double x, double y, double z, const double q[4]);
+double tl_mm_to_m(int32_t mm);
+
 /* Every encoder starts a new message in w (tl_cdr_writer_begin) and returns
  * TL_OK or the writer's error. */
 int tl_msg_encode_frame_input(tl_cdr_writer_t *w, const tl_frame_t *f);
@@ -81,16 +107,13 @@ int tl_msg_encode_step_stats(tl_cdr_writer_t *w, const tl_output_t *out);
 /* rgb8 image from a view (rows repacked to width * 3). */
 int tl_msg_encode_image(tl_cdr_writer_t *w, uint64_t t_ns, const char *frame_id,
                         const tl_image_t *img);
+/* An image of packed rows (step = width * bytes_per_pixel), any encoding. */
+int tl_msg_encode_image_packed(tl_cdr_writer_t *w, uint64_t t_ns, const char *frame_id,
+                               uint32_t width, uint32_t height, const char *encoding,
+                               uint32_t bytes_per_pixel, const uint8_t *data);
 int tl_msg_encode_points(tl_cdr_writer_t *w, uint64_t t_ns, const tl_point_t *pts, uint32_t n);
 int tl_msg_encode_pose(tl_cdr_writer_t *w, uint64_t t_ns, const tl_pose_t *pose);
 int tl_msg_encode_can(tl_cdr_writer_t *w, const tl_can_frame_t *can);
-/* The cost grid of out as an OccupancyGrid (nav2 cost translation). */
-int tl_msg_encode_costmap(tl_cdr_writer_t *w, const tl_output_t *out);
-
-/* nav2_costmap_2d's cost -> occupancy translation: 0 -> 0, 1..252 ->
- * 1..98 (1 + 97 (c - 1) / 251), 253 (inscribed) -> 99, 254 (lethal) ->
- * 100, 255 (unknown) -> -1. */
-int8_t tl_cost_to_occupancy(uint8_t cost);
 
 /* Quaternion (x, y, z, w) of a heading about +z, from the core's integer
  * trigonometry so it is identical on every machine. */
@@ -251,6 +274,42 @@ int tl_reader_preload_summary(tl_log_reader_t *r);
  * pairs, CRC, kind, format version and config. TL_OK (a config problem is
  * kept for tl_log_config_check) or the error, with r->msg set. */
 int tl_reader_take_meta(tl_log_reader_t *r, const tl_mcap_metadata_t *m, uint64_t offset);
+
+/* ---- nav2 (log_nav2.c) ----------------------------------------------------- */
+/* nav2_costmap_2d's cost -> occupancy translation: 0 -> 0, 1..252 ->
+ * 1..98 (1 + 97 (c - 1) / 251), 253 (inscribed) -> 99, 254 (lethal) ->
+ * 100, 255 (unknown) -> -1. */
+int8_t tl_cost_to_occupancy(uint8_t cost);
+/* The cost grid of out as an OccupancyGrid (nav2 cost translation) and as
+ * a nav2_msgs Costmap (the costs themselves, 0..255), both in map. */
+int tl_msg_encode_costmap(tl_cdr_writer_t *w, const tl_output_t *out);
+int tl_msg_encode_costmap_raw(tl_cdr_writer_t *w, const tl_output_t *out);
+
+/* ---- frames of reference (log_tf.c) ----------------------------------------- */
+/* The camera mount as the rotation of the camera body in base_link: pitch
+ * (down positive) about y after roll (right side down positive) about x,
+ * R = Ry(pitch) Rx(roll) as the core's ground projection applies them
+ * (src/classify/tl_ground.c); quaternion (x, y, z, w) from the core's
+ * integer trigonometry. */
+void tl_mount_quaternion(uint16_t pitch, uint16_t roll, double q[4]);
+/* /tf_static: base_link -> camera (the mount) and camera -> camera_optical
+ * (REP-103: x right, y down, z forward). */
+int tl_msg_encode_tf_static(tl_cdr_writer_t *w, uint64_t t_ns, const tl_config_t *cfg);
+/* /tf: map -> base_link from the pose. */
+int tl_msg_encode_tf(tl_cdr_writer_t *w, uint64_t t_ns, const tl_pose_t *pose);
+/* sensor_msgs/CameraInfo of the config's pinhole, in camera_optical (ROS
+ * pixel centres: cx = cx_milli / 1000 - 0.5). */
+int tl_msg_encode_camera_info(tl_cdr_writer_t *w, uint64_t t_ns, const tl_config_t *cfg);
+
+/* ---- class images (log_classes.c) --------------------------------------------- */
+/* Per pixel of an image width x height: the class of the window holding
+ * it (TL_CLASS_UNKNOWN 0, GROUND 1, OBSTACLE 2), TL_CLASS_IMAGE_NONE where
+ * no window is (above the grid, the right and bottom remainders). */
+#define TL_CLASS_IMAGE_NONE 255u
+void tl_class_ids_image(const tl_output_t *out, uint32_t width, uint32_t height, uint8_t *ids);
+/* rgb8 colours of a class-id image: ground yellow, obstacle magenta,
+ * unknown grey, no window black. */
+void tl_class_colors_image(const uint8_t *ids, size_t n, uint8_t *rgb);
 
 /* ---- outputs (log_outputs.c) ---------------------------------------------- */
 /* Classified image: the camera image with windows classified ground tinted

@@ -15,22 +15,22 @@
 
 /* ---- common parts -------------------------------------------------------- */
 
-/* builtin_interfaces/Time from nanoseconds. Seconds beyond int32 (year
- * 2038 on a Unix clock) saturate: the exact time stays in FrameInput. */
-static void put_stamp(tl_cdr_writer_t *w, uint64_t t_ns)
+/* Seconds beyond int32 (year 2038 on a Unix clock) saturate: the exact
+ * time stays in FrameInput. */
+void tl_msg_put_stamp(tl_cdr_writer_t *w, uint64_t t_ns)
 {
     uint64_t sec = t_ns / 1000000000u;
     tl_cdr_put_i32(w, sec > (uint64_t)INT32_MAX ? INT32_MAX : (int32_t)sec);
     tl_cdr_put_u32(w, (uint32_t)(t_ns % 1000000000u));
 }
 
-static void put_header(tl_cdr_writer_t *w, uint64_t t_ns, const char *frame_id)
+void tl_msg_put_header(tl_cdr_writer_t *w, uint64_t t_ns, const char *frame_id)
 {
-    put_stamp(w, t_ns);
+    tl_msg_put_stamp(w, t_ns);
     tl_cdr_put_string(w, frame_id);
 }
 
-static double mm_to_m(int32_t mm) { return (double)mm / 1000.0; }
+double tl_mm_to_m(int32_t mm) { return (double)mm / 1000.0; }
 
 void tl_heading_quaternion(uint16_t heading, double q[4])
 {
@@ -147,13 +147,31 @@ int tl_msg_encode_image(tl_cdr_writer_t *w, uint64_t t_ns, const char *frame_id,
     if (!image_args_ok(img))
         return TL_ERR_NULL;
     tl_cdr_writer_begin(w);
-    put_header(w, t_ns, frame_id);
+    tl_msg_put_header(w, t_ns, frame_id);
     tl_cdr_put_u32(w, img->height);
     tl_cdr_put_u32(w, img->width);
     tl_cdr_put_string(w, "rgb8");
     tl_cdr_put_u8(w, 0);                        /* is_bigendian */
     tl_cdr_put_u32(w, (uint32_t)img->width * 3u); /* step */
     put_image_rows(w, img);
+    return tl_cdr_writer_status(w);
+}
+
+int tl_msg_encode_image_packed(tl_cdr_writer_t *w, uint64_t t_ns, const char *frame_id,
+                               uint32_t width, uint32_t height, const char *encoding,
+                               uint32_t bytes_per_pixel, const uint8_t *data)
+{
+    size_t n = (size_t)width * height * bytes_per_pixel;
+    if (n && !data)
+        return TL_ERR_NULL;
+    tl_cdr_writer_begin(w);
+    tl_msg_put_header(w, t_ns, frame_id);
+    tl_cdr_put_u32(w, height);
+    tl_cdr_put_u32(w, width);
+    tl_cdr_put_string(w, encoding);
+    tl_cdr_put_u8(w, 0);                        /* is_bigendian */
+    tl_cdr_put_u32(w, width * bytes_per_pixel); /* step */
+    tl_cdr_put_bytes(w, data, n);
     return tl_cdr_writer_status(w);
 }
 
@@ -193,7 +211,7 @@ int tl_msg_encode_points(tl_cdr_writer_t *w, uint64_t t_ns, const tl_point_t *pt
     if (n > UINT32_MAX / POINT_STEP)
         return TL_ERR_INPUT;
     tl_cdr_writer_begin(w);
-    put_header(w, t_ns, TL_FRAME_ID_WORLD);
+    tl_msg_put_header(w, t_ns, TL_FRAME_ID_WORLD);
     tl_cdr_put_u32(w, 1);           /* height: unordered cloud */
     tl_cdr_put_u32(w, n);           /* width */
     tl_cdr_put_seq_len(w, 6);
@@ -211,9 +229,9 @@ int tl_msg_encode_points(tl_cdr_writer_t *w, uint64_t t_ns, const tl_point_t *pt
     if (dst) {
         for (i = 0; i < n; i++) {
             uint8_t *p = dst + (size_t)i * POINT_STEP;
-            store_f32(p + 0, mm_to_m(pts[i].x_mm));
-            store_f32(p + 4, mm_to_m(pts[i].y_mm));
-            store_f32(p + 8, mm_to_m(pts[i].z_mm));
+            store_f32(p + 0, tl_mm_to_m(pts[i].x_mm));
+            store_f32(p + 4, tl_mm_to_m(pts[i].y_mm));
+            store_f32(p + 8, tl_mm_to_m(pts[i].z_mm));
             store_le(p + 12, pts[i].u, 2);
             store_le(p + 14, pts[i].v, 2);
             p[16] = pts[i].label;
@@ -224,7 +242,7 @@ int tl_msg_encode_points(tl_cdr_writer_t *w, uint64_t t_ns, const tl_point_t *pt
     return tl_cdr_writer_status(w);
 }
 
-static void put_pose(tl_cdr_writer_t *w, double x, double y, double z, const double q[4])
+void tl_msg_put_pose(tl_cdr_writer_t *w, double x, double y, double z, const double q[4])
 {
     tl_cdr_put_f64(w, x);
     tl_cdr_put_f64(w, y);
@@ -240,56 +258,21 @@ int tl_msg_encode_pose(tl_cdr_writer_t *w, uint64_t t_ns, const tl_pose_t *pose)
     double q[4];
     tl_heading_quaternion(pose->heading, q);
     tl_cdr_writer_begin(w);
-    put_header(w, t_ns, TL_FRAME_ID_WORLD);
-    put_pose(w, mm_to_m(pose->x_mm), mm_to_m(pose->y_mm), mm_to_m(pose->z_mm), q);
+    tl_msg_put_header(w, t_ns, TL_FRAME_ID_WORLD);
+    tl_msg_put_pose(w, tl_mm_to_m(pose->x_mm), tl_mm_to_m(pose->y_mm), tl_mm_to_m(pose->z_mm), q);
     return tl_cdr_writer_status(w);
 }
 
 int tl_msg_encode_can(tl_cdr_writer_t *w, const tl_can_frame_t *can)
 {
     tl_cdr_writer_begin(w);
-    put_header(w, can->t_ns, TL_FRAME_ID_BUMPER);
+    tl_msg_put_header(w, can->t_ns, TL_FRAME_ID_BASE);
     tl_cdr_put_u32(w, can->id);
     tl_cdr_put_bool(w, can->is_rtr);
     tl_cdr_put_bool(w, can->is_extended);
     tl_cdr_put_bool(w, can->is_error);
     tl_cdr_put_u8(w, can->dlc);
     tl_cdr_put_raw(w, can->data, sizeof can->data);
-    return tl_cdr_writer_status(w);
-}
-
-int8_t tl_cost_to_occupancy(uint8_t cost)
-{
-    if (cost == 0)
-        return 0;
-    if (cost <= TL_COST_MAX_NONLETHAL)
-        return (int8_t)(1 + (97 * (cost - 1)) / 251);
-    if (cost == 253)
-        return 99;
-    if (cost == TL_COST_LETHAL)
-        return 100;
-    return -1;
-}
-
-int tl_msg_encode_costmap(tl_cdr_writer_t *w, const tl_output_t *out)
-{
-    static const double identity[4] = {0.0, 0.0, 0.0, 1.0};
-    uint8_t *dst;
-    uint32_t i;
-    tl_cdr_writer_begin(w);
-    put_header(w, out->t_ns, TL_FRAME_ID_WORLD);
-    /* MapMetaData */
-    put_stamp(w, out->t_ns);                            /* map_load_time */
-    tl_cdr_put_f32(w, (float)((double)TL_CELL_MM / 1000.0)); /* resolution, m/cell */
-    tl_cdr_put_u32(w, TL_MAP_SIZE);                     /* width */
-    tl_cdr_put_u32(w, TL_MAP_SIZE);                     /* height */
-    put_pose(w, mm_to_m(out->origin_x_mm), mm_to_m(out->origin_y_mm), 0.0, identity);
-    /* Same layout as tl_output_t.cost: row-major, row 0 southernmost. */
-    tl_cdr_put_seq_len(w, TL_MAP_CELLS);
-    dst = tl_cdr_put_space(w, TL_MAP_CELLS);
-    if (dst)
-        for (i = 0; i < TL_MAP_CELLS; i++)
-            dst[i] = (uint8_t)tl_cost_to_occupancy(out->cost[i]);
     return tl_cdr_writer_status(w);
 }
 

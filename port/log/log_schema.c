@@ -12,7 +12,8 @@
  *
  * The standard definitions are the texts of ros2/common_interfaces,
  * ros2/rcl_interfaces and ros_canopen (Apache-2.0) as kept in
- * ../shared/ros2msg, embedded here so a log never depends on files at run
+ * ../shared/ros2msg (also ros2/geometry2's tf2_msgs and navigation2's
+ * nav2_msgs), embedded here so a log never depends on files at run
  * time. The travlearn_msgs definitions are ours.
  */
 #include "log_internal.h"
@@ -261,39 +262,254 @@ static const char def_nav_msgs_occupancygrid[] =
     "# -1 represents unknown. \n"
     "int8[] data\n";
 
+static const char def_geometry_msgs_vector3[] =
+    "# This represents a vector in free space.\n"
+    "\n"
+    "# This is semantically different than a point.\n"
+    "# A vector is always anchored at the origin.\n"
+    "# When a transform is applied to a vector, only the rotational component is applied.\n"
+    "\n"
+    "float64 x\n"
+    "float64 y\n"
+    "float64 z\n";
+
+static const char def_geometry_msgs_transform[] =
+    "# A rigid transform: translation in metres, rotation as a unit quaternion.\n"
+    "Vector3 translation\n"
+    "Quaternion rotation\n";
+
+static const char def_geometry_msgs_transformstamped[] =
+    "# The pose of frame child_frame_id in frame header.frame_id at header.stamp.\n"
+    "std_msgs/Header header\n"
+    "string child_frame_id\n"
+    "Transform transform\n";
+
+static const char def_tf2_msgs_tfmessage[] =
+    "# All transforms published at one time on /tf or /tf_static.\n"
+    "geometry_msgs/TransformStamped[] transforms\n";
+
+static const char def_sensor_msgs_roi[] =
+    "# This message is used to specify a region of interest within an image.\n"
+    "#\n"
+    "# When used to specify the ROI setting of the camera when the image was\n"
+    "# taken, the height and width fields should either match the height and\n"
+    "# width fields for the associated image; or height = width = 0\n"
+    "# indicates that the full resolution image was captured.\n"
+    "\n"
+    "uint32 x_offset  # Leftmost pixel of the ROI\n"
+    "                 # (0 if the ROI includes the left edge of the image)\n"
+    "uint32 y_offset  # Topmost pixel of the ROI\n"
+    "                 # (0 if the ROI includes the top edge of the image)\n"
+    "uint32 height    # Height of ROI\n"
+    "uint32 width     # Width of ROI\n"
+    "\n"
+    "# True if a distinct rectified ROI should be calculated from the \"raw\"\n"
+    "# ROI in this message. Typically this should be False if the full image\n"
+    "# is captured (ROI not used), and True if a subwindow is captured (ROI\n"
+    "# used).\n"
+    "bool do_rectify\n";
+
+static const char def_sensor_msgs_camerainfo[] =
+    "# This message defines meta information for a camera. It should be in a\n"
+    "# camera namespace on topic \"camera_info\" and accompanied by up to five\n"
+    "# image topics named:\n"
+    "#\n"
+    "#   image_raw - raw data from the camera driver, possibly Bayer encoded\n"
+    "#   image            - monochrome, distorted\n"
+    "#   image_color      - color, distorted\n"
+    "#   image_rect       - monochrome, rectified\n"
+    "#   image_rect_color - color, rectified\n"
+    "#\n"
+    "# The image_pipeline contains packages (image_proc, stereo_image_proc)\n"
+    "# for producing the four processed image topics from image_raw and\n"
+    "# camera_info. The meaning of the camera parameters are described in\n"
+    "# detail at http://www.ros.org/wiki/image_pipeline/CameraInfo.\n"
+    "#\n"
+    "# The image_geometry package provides a user-friendly interface to\n"
+    "# common operations using this meta information. If you want to, e.g.,\n"
+    "# project a 3d point into image coordinates, we strongly recommend\n"
+    "# using image_geometry.\n"
+    "#\n"
+    "# If the camera is uncalibrated, the matrices D, K, R, P should be left\n"
+    "# zeroed out. In particular, clients may assume that K[0] == 0.0\n"
+    "# indicates an uncalibrated camera.\n"
+    "\n"
+    "#######################################################################\n"
+    "#                     Image acquisition info                          #\n"
+    "#######################################################################\n"
+    "\n"
+    "# Time of image acquisition, camera coordinate frame ID\n"
+    "std_msgs/Header header # Header timestamp should be acquisition time of image\n"
+    "                             # Header frame_id should be optical frame of camera\n"
+    "                             # origin of frame should be optical center of camera\n"
+    "                             # +x should point to the right in the image\n"
+    "                             # +y should point down in the image\n"
+    "                             # +z should point into the plane of the image\n"
+    "\n"
+    "\n";
+
+/* (In parts: C99 promises string literals of 4095 characters only.) */
+static const char def_sensor_msgs_camerainfo_2[] =
+    "#######################################################################\n"
+    "#                      Calibration Parameters                         #\n"
+    "#######################################################################\n"
+    "# These are fixed during camera calibration. Their values will be the #\n"
+    "# same in all messages until the camera is recalibrated. Note that    #\n"
+    "# self-calibrating systems may \"recalibrate\" frequently.              #\n"
+    "#                                                                     #\n"
+    "# The internal parameters can be used to warp a raw (distorted) image #\n"
+    "# to:                                                                 #\n"
+    "#   1. An undistorted image (requires D and K)                        #\n"
+    "#   2. A rectified image (requires D, K, R)                           #\n"
+    "# The projection matrix P projects 3D points into the rectified image.#\n"
+    "#######################################################################\n"
+    "\n"
+    "# The image dimensions with which the camera was calibrated.\n"
+    "# Normally this will be the full camera resolution in pixels.\n"
+    "uint32 height\n"
+    "uint32 width\n"
+    "\n"
+    "# The distortion model used. Supported models are listed in\n"
+    "# sensor_msgs/distortion_models.hpp. For most cameras, \"plumb_bob\" - a\n"
+    "# simple model of radial and tangential distortion - is sufficent.\n"
+    "string distortion_model\n"
+    "\n"
+    "# The distortion parameters, size depending on the distortion model.\n"
+    "# For \"plumb_bob\", the 5 parameters are: (k1, k2, t1, t2, k3).\n"
+    "float64[] d\n"
+    "\n"
+    "# Intrinsic camera matrix for the raw (distorted) images.\n"
+    "#     [fx  0 cx]\n"
+    "# K = [ 0 fy cy]\n"
+    "#     [ 0  0  1]\n"
+    "# Projects 3D points in the camera coordinate frame to 2D pixel\n"
+    "# coordinates using the focal lengths (fx, fy) and principal point\n"
+    "# (cx, cy).\n"
+    "float64[9]  k # 3x3 row-major matrix\n"
+    "\n"
+    "# Rectification matrix (stereo cameras only)\n"
+    "# A rotation matrix aligning the camera coordinate system to the ideal\n"
+    "# stereo image plane so that epipolar lines in both stereo images are\n"
+    "# parallel.\n"
+    "float64[9]  r # 3x3 row-major matrix\n"
+    "\n"
+    "# Projection/camera matrix\n"
+    "#     [fx'  0  cx' Tx]\n"
+    "# P = [ 0  fy' cy' Ty]\n"
+    "#     [ 0   0   1   0]\n"
+    "# By convention, this matrix specifies the intrinsic (camera) matrix\n"
+    "#  of the processed (rectified) image. That is, the left 3x3 portion\n"
+    "#  is the normal camera intrinsic matrix for the rectified image.\n"
+    "# It projects 3D points in the camera coordinate frame to 2D pixel\n"
+    "#  coordinates using the focal lengths (fx', fy') and principal point\n"
+    "#  (cx', cy') - these may differ from the values in K.\n"
+    "# For monocular cameras, Tx = Ty = 0. Normally, monocular cameras will\n"
+    "#  also have R = the identity and P[1:3,1:3] = K.\n"
+    "# For a stereo pair, the fourth column [Tx Ty 0]' is related to the\n"
+    "#  position of the optical center of the second camera in the first\n"
+    "#  camera's frame. We assume Tz = 0 so both cameras are in the same\n"
+    "#  stereo image plane. The first camera always has Tx = Ty = 0. For\n"
+    "#  the right (second) camera of a horizontal stereo pair, Ty = 0 and\n"
+    "#  Tx = -fx' * B, where B is the baseline between the cameras.\n"
+    "# Given a 3D point [X Y Z]', the projection (x, y) of the point onto\n"
+    "#  the rectified image is given by:\n"
+    "#  [u v w]' = P * [X Y Z 1]'\n"
+    "#         x = u / w\n"
+    "#         y = v / w\n"
+    "#  This holds for both images of a stereo pair.\n"
+    "float64[12] p # 3x4 row-major matrix\n"
+    "\n";
+
+static const char def_sensor_msgs_camerainfo_3[] =
+    "\n"
+    "\n"
+    "#######################################################################\n"
+    "#                      Operational Parameters                         #\n"
+    "#######################################################################\n"
+    "# These define the image region actually captured by the camera       #\n"
+    "# driver. Although they affect the geometry of the output image, they #\n"
+    "# may be changed freely without recalibrating the camera.             #\n"
+    "#######################################################################\n"
+    "\n"
+    "# Binning refers here to any camera setting which combines rectangular\n"
+    "#  neighborhoods of pixels into larger \"super-pixels.\" It reduces the\n"
+    "#  resolution of the output image to\n"
+    "#  (width / binning_x) x (height / binning_y).\n"
+    "# The default values binning_x = binning_y = 0 is considered the same\n"
+    "#  as binning_x = binning_y = 1 (no subsampling).\n"
+    "uint32 binning_x\n"
+    "uint32 binning_y\n"
+    "\n"
+    "# Region of interest (subwindow of full camera resolution), given in\n"
+    "#  full resolution (unbinned) image coordinates. A particular ROI\n"
+    "#  always denotes the same window of pixels on the camera sensor,\n"
+    "#  regardless of binning settings.\n"
+    "# The default setting of roi (all values 0) is considered the same as\n"
+    "#  full resolution (roi.width = width, roi.height = height).\n"
+    "RegionOfInterest roi\n";
+
+static const char def_nav2_msgs_costmapmetadata[] =
+    "# Size and placement of a nav2 Costmap.\n"
+    "builtin_interfaces/Time map_load_time\n"
+    "builtin_interfaces/Time update_time\n"
+    "string layer\n"
+    "float32 resolution        # metres per cell\n"
+    "uint32 size_x             # cells along x\n"
+    "uint32 size_y             # cells along y\n"
+    "geometry_msgs/Pose origin # pose of the corner of cell (0, 0)\n";
+
+static const char def_nav2_msgs_costmap[] =
+    "# A 2-D cost grid as nav2 uses it: one uint8 cost per cell, row-major from cell (0, 0).\n"
+    "# Values: 0 free, 1..252 graded, 253 inscribed, 254 lethal, 255 unknown.\n"
+    "std_msgs/Header header\n"
+    "CostmapMetaData metadata\n"
+    "uint8[] data\n";
+
 /* ---- assembly ------------------------------------------------------------ */
+
+#define MAX_PARTS 3
 
 typedef struct {
     const char *name;
-    const char *text;
+    const char *text[MAX_PARTS]; /* the text, in parts when long; NULL after the last */
 } msgdef_t;
 
 enum {
     D_TIME, D_HEADER, D_POINT, D_QUATERNION, D_POSE, D_POSE_STAMPED, D_IMAGE,
     D_POINT_FIELD, D_POINT_CLOUD2, D_CAN_FRAME, D_MAP_META, D_OCC_GRID,
     D_FRAME_INPUT, D_FRAME_POINT, D_FRAME_POSE, D_FRAME_BUMP, D_STEP_DIGEST, D_STEP_STATS,
+    D_VECTOR3, D_TRANSFORM, D_TRANSFORM_STAMPED, D_TF_MESSAGE, D_ROI, D_CAMERA_INFO,
+    D_COSTMAP_META, D_COSTMAP,
     D_COUNT
 };
 
 static const msgdef_t defs[D_COUNT] = {
-    {"builtin_interfaces/msg/Time", def_builtin_interfaces_time},
-    {"std_msgs/msg/Header", def_std_msgs_header},
-    {"geometry_msgs/msg/Point", def_geometry_msgs_point},
-    {"geometry_msgs/msg/Quaternion", def_geometry_msgs_quaternion},
-    {"geometry_msgs/msg/Pose", def_geometry_msgs_pose},
-    {"geometry_msgs/msg/PoseStamped", def_geometry_msgs_posestamped},
-    {"sensor_msgs/msg/Image", def_sensor_msgs_image},
-    {"sensor_msgs/msg/PointField", def_sensor_msgs_pointfield},
-    {"sensor_msgs/msg/PointCloud2", def_sensor_msgs_pointcloud2},
-    {"can_msgs/msg/Frame", def_can_msgs_frame},
-    {"nav_msgs/msg/MapMetaData", def_nav_msgs_mapmetadata},
-    {"nav_msgs/msg/OccupancyGrid", def_nav_msgs_occupancygrid},
-    {"travlearn_msgs/msg/FrameInput", def_travlearn_frame_input},
-    {"travlearn_msgs/msg/FramePoint", def_travlearn_frame_point},
-    {"travlearn_msgs/msg/FramePose", def_travlearn_frame_pose},
-    {"travlearn_msgs/msg/FrameBump", def_travlearn_frame_bump},
-    {"travlearn_msgs/msg/StepDigest", def_travlearn_step_digest},
-    {"travlearn_msgs/msg/StepStats", def_travlearn_step_stats},
+    {"builtin_interfaces/msg/Time", {def_builtin_interfaces_time}},
+    {"std_msgs/msg/Header", {def_std_msgs_header}},
+    {"geometry_msgs/msg/Point", {def_geometry_msgs_point}},
+    {"geometry_msgs/msg/Quaternion", {def_geometry_msgs_quaternion}},
+    {"geometry_msgs/msg/Pose", {def_geometry_msgs_pose}},
+    {"geometry_msgs/msg/PoseStamped", {def_geometry_msgs_posestamped}},
+    {"sensor_msgs/msg/Image", {def_sensor_msgs_image}},
+    {"sensor_msgs/msg/PointField", {def_sensor_msgs_pointfield}},
+    {"sensor_msgs/msg/PointCloud2", {def_sensor_msgs_pointcloud2}},
+    {"can_msgs/msg/Frame", {def_can_msgs_frame}},
+    {"nav_msgs/msg/MapMetaData", {def_nav_msgs_mapmetadata}},
+    {"nav_msgs/msg/OccupancyGrid", {def_nav_msgs_occupancygrid}},
+    {"travlearn_msgs/msg/FrameInput", {def_travlearn_frame_input}},
+    {"travlearn_msgs/msg/FramePoint", {def_travlearn_frame_point}},
+    {"travlearn_msgs/msg/FramePose", {def_travlearn_frame_pose}},
+    {"travlearn_msgs/msg/FrameBump", {def_travlearn_frame_bump}},
+    {"travlearn_msgs/msg/StepDigest", {def_travlearn_step_digest}},
+    {"travlearn_msgs/msg/StepStats", {def_travlearn_step_stats}},
+    {"geometry_msgs/msg/Vector3", {def_geometry_msgs_vector3}},
+    {"geometry_msgs/msg/Transform", {def_geometry_msgs_transform}},
+    {"geometry_msgs/msg/TransformStamped", {def_geometry_msgs_transformstamped}},
+    {"tf2_msgs/msg/TFMessage", {def_tf2_msgs_tfmessage}},
+    {"sensor_msgs/msg/RegionOfInterest", {def_sensor_msgs_roi}},
+    {"sensor_msgs/msg/CameraInfo", {def_sensor_msgs_camerainfo, def_sensor_msgs_camerainfo_2, def_sensor_msgs_camerainfo_3}},
+    {"nav2_msgs/msg/CostmapMetaData", {def_nav2_msgs_costmapmetadata}},
+    {"nav2_msgs/msg/Costmap", {def_nav2_msgs_costmap}},
 };
 
 #define MAX_DEPS 6
@@ -311,6 +527,11 @@ static const int schema_defs[TL_SCHEMA_COUNT][MAX_DEPS + 1] = {
     /* TL_SCHEMA_CAN_FRAME */ {D_CAN_FRAME, D_HEADER, D_TIME, END},
     /* TL_SCHEMA_OCCUPANCY_GRID */
     {D_OCC_GRID, D_HEADER, D_TIME, D_MAP_META, D_POSE, D_POINT, D_QUATERNION},
+    /* TL_SCHEMA_TF_MESSAGE */
+    {D_TF_MESSAGE, D_TRANSFORM_STAMPED, D_HEADER, D_TIME, D_TRANSFORM, D_VECTOR3, D_QUATERNION},
+    /* TL_SCHEMA_CAMERA_INFO */ {D_CAMERA_INFO, D_HEADER, D_TIME, D_ROI, END},
+    /* TL_SCHEMA_COSTMAP */
+    {D_COSTMAP, D_HEADER, D_TIME, D_COSTMAP_META, D_POSE, D_POINT, D_QUATERNION},
 };
 
 static const char separator[] =
@@ -343,7 +564,7 @@ const char *tl_schema_name(tl_schema_id_t id)
 
 int tl_schema_text(tl_schema_id_t id, char **text, size_t *len)
 {
-    size_t n = 0, i, at;
+    size_t n = 0, i, at, k;
     const int *list;
     char *buf;
     *text = NULL;
@@ -355,7 +576,8 @@ int tl_schema_text(tl_schema_id_t id, char **text, size_t *len)
         const msgdef_t *d = &defs[list[i]];
         if (i > 0)
             n += sizeof separator - 1 + strlen("MSG: ") + strlen(d->name) + 1;
-        n += strlen(d->text);
+        for (k = 0; k < MAX_PARTS && d->text[k]; k++)
+            n += strlen(d->text[k]);
     }
     buf = (char *)malloc(n + 1);
     if (!buf)
@@ -363,7 +585,6 @@ int tl_schema_text(tl_schema_id_t id, char **text, size_t *len)
     at = 0;
     for (i = 0; i <= MAX_DEPS && list[i] != END; i++) {
         const msgdef_t *d = &defs[list[i]];
-        size_t k;
         if (i > 0) {
             memcpy(buf + at, separator, sizeof separator - 1);
             at += sizeof separator - 1;
@@ -372,9 +593,11 @@ int tl_schema_text(tl_schema_id_t id, char **text, size_t *len)
             at += field_type_name(d->name, buf + at);
             buf[at++] = '\n';
         }
-        k = strlen(d->text);
-        memcpy(buf + at, d->text, k);
-        at += k;
+        for (k = 0; k < MAX_PARTS && d->text[k]; k++) {
+            size_t m = strlen(d->text[k]);
+            memcpy(buf + at, d->text[k], m);
+            at += m;
+        }
     }
     buf[at] = '\0';
     *text = buf;

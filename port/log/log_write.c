@@ -187,7 +187,7 @@ int tl_log_write_frame(tl_log_writer_t *w, const tl_frame_t *frame, const tl_can
                                               w->cdr.len);
     }
     if (rc == TL_OK && w->standard) {
-        rc = tl_msg_encode_image(&w->cdr, t, TL_FRAME_ID_CAMERA, img);
+        rc = tl_msg_encode_image(&w->cdr, t, TL_FRAME_ID_OPTICAL, img);
         if (rc == TL_OK)
             rc = tl_mcap_writer_write_message(w->mcap, w->ch[CH_IMAGE], seq, t, t, w->cdr.buf,
                                               w->cdr.len);

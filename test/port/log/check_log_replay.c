@@ -204,7 +204,7 @@ typedef struct {
 static int write_outputs(void *ctx, const tl_log_replay_step_t *s)
 {
     outputs_ctx_t *c = (outputs_ctx_t *)ctx;
-    return tl_log_outputs_write(c->o, &s->in->frame.image, s->out, &s->digest);
+    return tl_log_outputs_write(c->o, s->in, s->out, &s->digest);
 }
 
 static void replay_to_outputs(const char *log, const char *outpath)
@@ -218,8 +218,8 @@ static void replay_to_outputs(const char *log, const char *outpath)
     char msg[1024];
     ck_assert_int_eq(tl_log_reader_open(&r, log, NULL), TL_OK);
     meta.source = "check_log";
-    ck_assert_int_eq(tl_log_outputs_open(&c.o, outpath, tl_log_config(r), &meta, msg, sizeof msg),
-                     TL_OK);
+    ck_assert_int_eq(
+        tl_log_outputs_open(&c.o, outpath, tl_log_config(r), &meta, NULL, msg, sizeof msg), TL_OK);
     memset(&opts, 0, sizeof opts);
     opts.on_step = write_outputs;
     opts.ctx = &c;
@@ -255,7 +255,7 @@ START_TEST(test_outputs_deterministic)
         ck_assert_int_eq(tl_log_read_frame(r, &lf), 0);
         tl_log_reader_status(r, &s);
         ck_assert(s.complete);
-        ck_assert_uint_eq(tl_log_channel_count(r), 4);
+        ck_assert_uint_eq(tl_log_channel_count(r), 10); /* outputs only: no input channels */
         tl_log_reader_close(r);
     }
     free(a);
@@ -300,22 +300,38 @@ static int write_interop(const char *dir)
     tl_config_t cfg;
     tl_output_t *out = (tl_output_t *)calloc(1, sizeof *out);
     tl_log_outputs_t *o = NULL;
+    tl_log_outputs_opts_t oopts = {1};
     FILE *fp;
     uint32_t k, i;
     char msg[512];
     const uint16_t w = 48, h = 32;
 
     small_config(&cfg, w, h);
+    /* A mount off every axis, so /tf_static's values are checked. */
+    cfg.cam_forward_mm = 300;
+    cfg.cam_left_mm = -100;
+    cfg.cam_height_mm = 1150;
+    cfg.cam_pitch = TL_DEG(12);
+    cfg.cam_roll = TL_DEG(-3);
+    cfg.fx_milli = 52500;
+    cfg.fy_milli = 51000;
     seq_make(&q, 3, w, h, 12);
     snprintf(path, sizeof path, "%s/input.mcap", dir);
     write_seq(path, &q, &cfg, 1);
     snprintf(path, sizeof path, "%s/output.mcap", dir);
-    ck_assert_int_eq(tl_log_outputs_open(&o, path, &cfg, NULL, msg, sizeof msg), TL_OK);
+    /* With the inputs, so that one file holds the run (replay --with-inputs). */
+    ck_assert_int_eq(tl_log_outputs_open(&o, path, &cfg, NULL, &oopts, msg, sizeof msg), TL_OK);
     snprintf(path, sizeof path, "%s/expect.json", dir);
     fp = fopen(path, "w");
     ck_assert_ptr_nonnull(fp);
-    fprintf(fp, "{\"map_size\":%u,\"cell_mm\":%u,\"frames\":[", (unsigned)TL_MAP_SIZE,
-            (unsigned)TL_CELL_MM);
+    fprintf(fp,
+            "{\"map_size\":%u,\"cell_mm\":%u,\"config\":{\"fx_milli\":%ld,\"fy_milli\":%ld,"
+            "\"cx_milli\":%ld,\"cy_milli\":%ld,\"cam_forward_mm\":%ld,\"cam_left_mm\":%ld,"
+            "\"cam_height_mm\":%ld,\"cam_pitch\":%u,\"cam_roll\":%u},\"frames\":[",
+            (unsigned)TL_MAP_SIZE, (unsigned)TL_CELL_MM, (long)cfg.fx_milli, (long)cfg.fy_milli,
+            (long)cfg.cx_milli, (long)cfg.cy_milli, (long)cfg.cam_forward_mm,
+            (long)cfg.cam_left_mm, (long)cfg.cam_height_mm, (unsigned)cfg.cam_pitch,
+            (unsigned)cfg.cam_roll);
     for (k = 0; k < q.n; k++) {
         const synth_t *s = &q.s[k];
         uint8_t *packed = (uint8_t *)malloc((size_t)w * h * 3u);
@@ -370,7 +386,15 @@ static int write_interop(const char *dir)
         out->n_models = (uint16_t)(10 + k);
         out->models_created = (uint16_t)k;
         out->points_used = 100 + k;
-        ck_assert_int_eq(tl_log_outputs_write(o, &s->f.image, out, &d), TL_OK);
+        {
+            tl_log_frame_t lf;
+            memset(&lf, 0, sizeof lf);
+            lf.index = k;
+            lf.frame = s->f;
+            lf.can = s->can;
+            lf.n_can = s->n_can;
+            ck_assert_int_eq(tl_log_outputs_write(o, &lf, out, &d), TL_OK);
+        }
         fprintf(fp, ",\"out\":{\"origin\":[%ld,%ld],\"window\":%u,\"win_cols\":%u,\"win_rows\":%u,"
                     "\"win_top\":%u,\"n_models\":%u,\"points_used\":%lu,\"digest\":[\"%016" PRIx64
                     "\",\"%016" PRIx64 "\",%u],\"classes\":",

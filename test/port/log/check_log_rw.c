@@ -307,7 +307,7 @@ START_TEST(test_writers_replace_whole)
     tl_log_reader_close(r);
     ck_assert_msg(system(cmd) != 0, "close left a temporary file");
     /* the replay outputs: abandon keeps the log there, close replaces it */
-    ck_assert_int_eq(tl_log_outputs_open(&o, tmp_path("a.mcap"), &cfg, NULL, msg, sizeof msg),
+    ck_assert_int_eq(tl_log_outputs_open(&o, tmp_path("a.mcap"), &cfg, NULL, NULL, msg, sizeof msg),
                      TL_OK);
     tl_log_outputs_abandon(o);
     ck_assert_int_eq(tl_log_reader_open(&r, tmp_path("a.mcap"), NULL), TL_OK);
