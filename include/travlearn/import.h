@@ -138,6 +138,63 @@ int tl_depth_to_points(const tl_depth_view_t *d, const tl_config_t *cfg, const t
                        const tl_depth_opts_t *opts, tl_labeler_t *lab, tl_point_t *pts,
                        uint32_t max_pts, uint32_t *n, char *msg, size_t msg_len);
 
+/* A point of the camera's optical frame (millimetres) in the world: through
+ * the config's mount and the pose, as tl_depth_to_points places each pixel
+ * (the sines and cosines set up once per frame). */
+typedef struct {
+    double sp, cp, sr, cr, sh, ch;
+    int32_t fwd, left, height;
+    tl_pose_t pose;
+} tl_cam_world_t;
+void tl_cam_world_init(tl_cam_world_t *xf, const tl_config_t *cfg, const tl_pose_t *pose);
+/* (ox, oy, zmm): x right, y down, z forward. pt gets the world position,
+ * label TL_LABEL_NONE, u = v = 0 (the caller sets the pixel). */
+void tl_cam_world_point(const tl_cam_world_t *xf, double ox, double oy, double zmm,
+                        tl_point_t *pt);
+
+/* ---- point clouds (cloud_points.c) ------------------------------------- */
+
+/* A rigid transform: p' = R p + t (R row-major, t in metres). As the pose
+ * of a source frame in a target frame, it takes the source's points to the
+ * target's (tf2's lookupTransform(target, source)). */
+typedef struct {
+    double r[9];
+    double t[3];
+} tl_rigid_t;
+
+void tl_rigid_identity(tl_rigid_t *x);
+/* From a translation and a quaternion (x, y, z, w), normalised first;
+ * TL_ERR_INPUT when the quaternion is zero or not finite. */
+int tl_rigid_from_quat(tl_rigid_t *x, const double t[3], const double q[4]);
+/* out = a after b (p' = a(b(p))); out may be a or b. */
+void tl_rigid_compose(const tl_rigid_t *a, const tl_rigid_t *b, tl_rigid_t *out);
+void tl_rigid_invert(const tl_rigid_t *a, tl_rigid_t *out);
+/* "x y z qx qy qz qw" (tf2 static_transform_publisher order), or a 3x4 /
+ * 4x4 row-major matrix, as --transform takes; what names the option in
+ * messages. The rotation must be a rotation (orthonormal, det +1). */
+int tl_rigid_parse(const char *spec, const char *what, tl_rigid_t *x, char *msg, size_t msg_len);
+/* The numbers of such a spec (7, 12 or 16 of them; a 4x4 must end 0 0 0 1):
+ * shared by tl_rigid_parse and tl_transform_parse (depth_points.c). */
+int tl_transform_numbers(const char *spec, const char *what, double v[16], int *count,
+                         char *msg, size_t msg_len);
+
+/* Points in the camera's optical frame (x right, y down, z forward; metres;
+ * n triples in xyz), e.g. a lidar or stereo cloud moved into it: each one
+ * in front of the camera (z within opts' min and max depth) whose pinhole
+ * projection (the config's intrinsics, the core's pixel convention) falls
+ * in the image becomes a point with that pixel and its own position in the
+ * world (tl_cam_world_point), in the cloud's order; the others are
+ * dropped. Then, when lab is not NULL, labelled with tl_label_points.
+ * TL_ERR_INPUT when more than max_pts points remain. */
+int tl_cloud_to_points(const double *xyz, uint32_t n, const tl_config_t *cfg,
+                       const tl_pose_t *pose, const tl_depth_opts_t *opts, tl_labeler_t *lab,
+                       tl_point_t *pts, uint32_t max_pts, uint32_t *n_out, char *msg,
+                       size_t msg_len);
+/* The same points as a sparse depth image for tl_ground_fit: each pixel
+ * the z (metres) of its nearest point, 0 where none; depth holds
+ * image_width x image_height floats. */
+void tl_cloud_depth_image(const double *xyz, uint32_t n, const tl_config_t *cfg, float *depth);
+
 /* ---- ground-plane fit (ground_fit.c) ----------------------------------- */
 
 typedef struct {
@@ -258,6 +315,12 @@ typedef struct {
     const char *bag;            /* the ROS 2 bag's .mcap file */
     const char *color_topic, *depth_topic, *info_topic, *pose_topic; /* NULL: by type */
     const char *can_topic;      /* can_msgs/msg/Frame bumper frames; NULL: by type */
+    /* sensor_msgs/msg/PointCloud2 instead of depth images (lidar, stereo):
+     * NULL: by type, when the bag has no depth image topic. */
+    const char *cloud_topic;
+    /* The pose of the cloud's frame in the camera's (the frame of its
+     * CameraInfo, optical): NULL: from the bag's /tf_static. */
+    const tl_rigid_t *cloud_transform;
     double max_dt;              /* depth/colour stamp difference allowed, s (0: 0.05) */
 } tl_import_bag_opts_t;
 
@@ -312,6 +375,13 @@ int tl_import_sink_frame(tl_import_sink_t *s, uint64_t t_ns, const tl_image_t *i
                          const tl_depth_view_t *depth, const tl_pose_t *pose,
                          const tl_bump_t *bumps, uint32_t n_bumps, const tl_can_frame_t *can,
                          uint32_t n_can, char *msg, size_t msg_len);
+/* The same with a cloud instead of depth: n points of the camera's optical
+ * frame (metres) through tl_cloud_to_points. */
+int tl_import_sink_cloud_frame(tl_import_sink_t *s, uint64_t t_ns, const tl_image_t *img,
+                               const double *xyz, uint32_t n, const tl_pose_t *pose,
+                               const tl_bump_t *bumps, uint32_t n_bumps,
+                               const tl_can_frame_t *can, uint32_t n_can, char *msg,
+                               size_t msg_len);
 /* ok: finish the log and put it in place; !ok: abandon it (nothing is
  * left behind, the old file stays whole). */
 int tl_import_sink_close(tl_import_sink_t *s, int ok, char *msg, size_t msg_len);

@@ -1,12 +1,14 @@
 /*
  * CDR decoders of the ROS 2 messages the bag importer reads
- * (sensor_msgs/msg/Image and CameraInfo, nav_msgs/msg/Odometry,
- * geometry_msgs/msg/PoseStamped, can_msgs/msg/Frame), and the kinds of
+ * (sensor_msgs/msg/Image, CameraInfo and PointCloud2, nav_msgs/msg/Odometry,
+ * geometry_msgs/msg/PoseStamped, can_msgs/msg/Frame, tf2_msgs/msg/TFMessage),
+ * and the kinds of
  * schema and image encoding it knows. They only decode and check: what to
  * do with a message is bag_topics.c's and bag_frames.c's.
  */
 #include "import_internal.h"
 
+#include <stdio.h>
 #include <string.h>
 
 /* ---- kinds ------------------------------------------------------------- */
@@ -27,6 +29,12 @@ int tl_bag_kind_of(const char *type)
     }
     if (strcmp(type, "can_msgs/msg/Frame") == 0) {
         return TL_BAG_KIND_CAN;
+    }
+    if (strcmp(type, "sensor_msgs/msg/PointCloud2") == 0) {
+        return TL_BAG_KIND_CLOUD;
+    }
+    if (strcmp(type, "tf2_msgs/msg/TFMessage") == 0) {
+        return TL_BAG_KIND_TF;
     }
     return TL_BAG_KIND_OTHER;
 }
@@ -252,6 +260,150 @@ int tl_bag_decode_can(const uint8_t *data, size_t len, uint64_t log_time, tl_can
     }
     if (f->t_ns == 0) {
         f->t_ns = log_time;
+    }
+    return TL_OK;
+}
+
+int tl_bag_header_frame(const uint8_t *data, size_t len, char *buf, size_t cap)
+{
+    tl_cdr_reader_t r;
+    const char *f;
+    uint32_t flen;
+    buf[0] = '\0';
+    if (tl_cdr_reader_init(&r, data, len) != TL_OK) {
+        return TL_ERR_CORRUPT;
+    }
+    (void)tl_cdr_get_i32(&r);
+    (void)tl_cdr_get_u32(&r);
+    f = tl_cdr_get_string(&r, &flen);
+    if (tl_cdr_reader_status(&r) != TL_OK || f == NULL) {
+        return TL_ERR_CORRUPT;
+    }
+    snprintf(buf, cap, "%.*s", (int)(flen < cap ? flen : cap - 1), f);
+    return TL_OK;
+}
+
+/* PointField datatypes */
+enum { TL_PF_FLOAT32 = 7, TL_PF_FLOAT64 = 8 };
+
+int tl_bag_decode_cloud(const uint8_t *data, size_t len, tl_bag_cloud_t *c, char *why,
+                        size_t why_len)
+{
+    static const char names[3] = {'x', 'y', 'z'};
+    tl_cdr_reader_t r;
+    uint32_t nf, i, k;
+    int found[3] = {0, 0, 0};
+    int rc = tl_cdr_reader_init(&r, data, len);
+    if (rc != TL_OK) {
+        tl_msgf(why, why_len, "not CDR little endian");
+        return rc;
+    }
+    memset(c, 0, sizeof *c);
+    c->stamp = tl_get_header(&r);
+    c->height = tl_cdr_get_u32(&r);
+    c->width = tl_cdr_get_u32(&r);
+    nf = tl_cdr_get_seq_len(&r, 4 + 4 + 1 + 4);
+    for (i = 0; i < nf && tl_cdr_reader_status(&r) == TL_OK; i++) {
+        uint32_t nlen, offset, count;
+        const char *name = tl_cdr_get_string(&r, &nlen);
+        uint8_t type;
+        offset = tl_cdr_get_u32(&r);
+        type = tl_cdr_get_u8(&r);
+        count = tl_cdr_get_u32(&r);
+        /* (nlen counts the string's bytes without its NUL) */
+        if (name == NULL || nlen != 1) {
+            continue;
+        }
+        for (k = 0; k < 3; k++) {
+            if (name[0] == names[k] && !found[k]) {
+                found[k] = 1;
+                c->offset[k] = offset;
+                c->datatype[k] = type;
+                if (count != 1 || (type != TL_PF_FLOAT32 && type != TL_PF_FLOAT64)) {
+                    tl_msgf(why, why_len, "field %c is %u x datatype %u: FLOAT32 (7) or "
+                            "FLOAT64 (8), count 1, expected", names[k], (unsigned)count,
+                            (unsigned)type);
+                    return TL_ERR_UNSUPPORTED;
+                }
+            }
+        }
+    }
+    c->big_endian = tl_cdr_get_bool(&r);
+    c->point_step = tl_cdr_get_u32(&r);
+    c->row_step = tl_cdr_get_u32(&r);
+    c->data = tl_cdr_get_bytes(&r, &c->data_len);
+    (void)tl_cdr_get_bool(&r); /* is_dense: we check every point anyway */
+    if (tl_cdr_reader_status(&r) != TL_OK || c->data == NULL) {
+        tl_msgf(why, why_len, "malformed sensor_msgs/msg/PointCloud2 (CDR error at byte %lu)",
+                (unsigned long)r.err_pos);
+        return TL_ERR_CORRUPT;
+    }
+    if (!found[0] || !found[1] || !found[2]) {
+        tl_msgf(why, why_len, "the cloud has no %s field (x, y and z are needed)",
+                !found[0] ? "x" : !found[1] ? "y" : "z");
+        return TL_ERR_INPUT;
+    }
+    for (k = 0; k < 3; k++) {
+        uint32_t size = c->datatype[k] == TL_PF_FLOAT64 ? 8u : 4u;
+        if ((uint64_t)c->offset[k] + size > c->point_step) {
+            tl_msgf(why, why_len, "field %c at offset %u does not fit point_step %u", names[k],
+                    (unsigned)c->offset[k], (unsigned)c->point_step);
+            return TL_ERR_INPUT;
+        }
+    }
+    if ((uint64_t)c->row_step < (uint64_t)c->width * c->point_step ||
+        (uint64_t)c->data_len < (uint64_t)c->row_step * c->height) {
+        tl_msgf(why, why_len, "%u data bytes for %u x %u points of %u bytes (row_step %u)",
+                (unsigned)c->data_len, (unsigned)c->width, (unsigned)c->height,
+                (unsigned)c->point_step, (unsigned)c->row_step);
+        return TL_ERR_INPUT;
+    }
+    return TL_OK;
+}
+
+int tl_bag_decode_tf(const uint8_t *data, size_t len, tl_bag_tf_cb_t cb, void *ctx, char *why,
+                     size_t why_len)
+{
+    tl_cdr_reader_t r;
+    uint32_t n, i;
+    int rc = tl_cdr_reader_init(&r, data, len);
+    if (rc != TL_OK) {
+        tl_msgf(why, why_len, "not CDR little endian");
+        return rc;
+    }
+    n = tl_cdr_get_seq_len(&r, 4 + 4 + 4 + 4 + 7 * 8);
+    for (i = 0; i < n; i++) {
+        char parent[128], child[128];
+        const char *p, *c;
+        uint32_t plen, clen;
+        double t[3], q[4];
+        int k;
+        (void)tl_cdr_get_i32(&r);
+        (void)tl_cdr_get_u32(&r);
+        p = tl_cdr_get_string(&r, &plen);
+        c = tl_cdr_get_string(&r, &clen);
+        for (k = 0; k < 3; k++) {
+            t[k] = tl_cdr_get_f64(&r);
+        }
+        for (k = 0; k < 4; k++) {
+            q[k] = tl_cdr_get_f64(&r);
+        }
+        if (tl_cdr_reader_status(&r) != TL_OK || p == NULL || c == NULL) {
+            tl_msgf(why, why_len, "malformed tf2_msgs/msg/TFMessage (CDR error at byte %lu)",
+                    (unsigned long)r.err_pos);
+            return TL_ERR_CORRUPT;
+        }
+        snprintf(parent, sizeof parent, "%.*s", (int)(plen < 127 ? plen : 127), p);
+        snprintf(child, sizeof child, "%.*s", (int)(clen < 127 ? clen : 127), c);
+        rc = cb(ctx, parent, child, t, q);
+        if (rc != TL_OK) {
+            return rc;
+        }
+    }
+    if (tl_cdr_reader_status(&r) != TL_OK) {
+        tl_msgf(why, why_len, "malformed tf2_msgs/msg/TFMessage (CDR error at byte %lu)",
+                (unsigned long)r.err_pos);
+        return TL_ERR_CORRUPT;
     }
     return TL_OK;
 }

@@ -1,9 +1,9 @@
 /*
  * The bag importer's image passes: the fit pass holds the first paired
- * depth images for the ground fit; the last pass holds a colour image
- * until its depth image has been read and a depth image until its last
- * colour image has, and writes each frame (pose, bumps, CAN frames) as
- * soon as both are held.
+ * depth images (or clouds, as sparse depth images) for the ground fit; the
+ * last pass holds a colour image until its depth image (or cloud) has been
+ * read and a depth image until its last colour image has, and writes each
+ * frame (pose, bumps, CAN frames) as soon as both are held.
  */
 #include "import_internal.h"
 
@@ -117,7 +117,43 @@ static int tl_copy_depth(tl_bag_t *b, const tl_bag_chan_t *ch, const tl_bag_imag
 void tl_bag_held_free(tl_bag_held_t *h)
 {
     free(h->img.data);
+    free(h->xyz);
     memset(h, 0, sizeof *h);
+}
+
+static uint64_t held_bytes(const tl_bag_held_t *h)
+{
+    return (uint64_t)h->img.stride * h->img.height + (uint64_t)h->n_xyz * 3u * sizeof(double);
+}
+
+/* A cloud for the ground fit: its points as a sparse depth image (each
+ * pixel the nearest point's z), which tl_ground_fit reads like any other. */
+static int cloud_fit_view(tl_bag_t *b, tl_bag_run_t *run, tl_bag_held_t *h)
+{
+    const tl_config_t *cfg = run->cfg;
+    size_t n = (size_t)cfg->image_width * cfg->image_height;
+    float *depth = (float *)malloc((n ? n : 1) * sizeof *depth);
+    if (depth == NULL) {
+        tl_msgf(b->msg, b->msg_len, "out of memory");
+        return TL_ERR_NOMEM;
+    }
+    tl_cloud_depth_image(h->xyz, h->n_xyz, cfg, depth);
+    free(h->xyz);
+    h->xyz = NULL;
+    h->n_xyz = 0;
+    h->img.data = (uint8_t *)depth;
+    h->img.width = cfg->image_width;
+    h->img.height = cfg->image_height;
+    h->img.channels = 1;
+    h->img.depth_bytes = 4;
+    h->img.stride = cfg->image_width * 4u;
+    memset(&h->view, 0, sizeof h->view);
+    h->view.width = cfg->image_width;
+    h->view.height = cfg->image_height;
+    h->view.stride = h->img.stride;
+    h->view.kind = TL_DEPTH_F32;
+    h->view.data = h->img.data;
+    return TL_OK;
 }
 
 /* The fit pass: the depth images of the first paired colour frames. */
@@ -139,6 +175,17 @@ int tl_bag_fit_cb(tl_bag_t *b, tl_bag_chan_t *ch, const tl_mcap_message_t *m, vo
     }
     if (!wanted) {
         return 0;
+    }
+    if (run->cloud) {
+        rc = tl_bag_cloud_hold(b, ch, m, &run->cloud_xf, j, &run->fit[run->n_fit]);
+        if (rc == TL_OK) {
+            rc = cloud_fit_view(b, run, &run->fit[run->n_fit]);
+        }
+        if (rc != TL_OK) {
+            return rc;
+        }
+        run->n_fit++;
+        return run->n_fit == run->n_fit_want ? 1 : 0;
     }
     rc = tl_bag_decode_image(m->data.data, (size_t)m->data.len, &im, why, sizeof why);
     if (rc != TL_OK) {
@@ -181,7 +228,7 @@ int tl_bag_emit_ready(tl_bag_t *b, tl_bag_run_t *run)
         if (!c->held || !d->held) {
             return TL_OK;
         }
-        if (d->view.width != c->img.width || d->view.height != c->img.height) {
+        if (!run->cloud && (d->view.width != c->img.width || d->view.height != c->img.height)) {
             tl_msgf(b->msg, b->msg_len, "size mismatch: %s message %lu is %ux%u but its "
                           "depth image (%s message %lld) is %ux%u", run->color->topic,
                           (unsigned long)run->next + 1, (unsigned)c->img.width,
@@ -236,18 +283,25 @@ int tl_bag_emit_ready(tl_bag_t *b, tl_bag_run_t *run)
         img.height = (uint16_t)c->img.height;
         img.stride = c->img.stride;
         img.data = c->img.data;
-        rc = tl_import_sink_frame(run->sink, f->t_ns, &img, &d->view, &pose, run->bumps, nb,
-                                  run->can != NULL ? run->can->can.f + f->can_lo : NULL,
-                                  (uint32_t)(f->can_hi - f->can_lo), why, sizeof why);
+        if (run->cloud) {
+            rc = tl_import_sink_cloud_frame(run->sink, f->t_ns, &img, d->xyz, d->n_xyz, &pose,
+                                            run->bumps, nb,
+                                            run->can != NULL ? run->can->can.f + f->can_lo : NULL,
+                                            (uint32_t)(f->can_hi - f->can_lo), why, sizeof why);
+        } else {
+            rc = tl_import_sink_frame(run->sink, f->t_ns, &img, &d->view, &pose, run->bumps, nb,
+                                      run->can != NULL ? run->can->can.f + f->can_lo : NULL,
+                                      (uint32_t)(f->can_hi - f->can_lo), why, sizeof why);
+        }
         if (rc != TL_OK) {
             tl_msgf(b->msg, b->msg_len, "%s message %lu: %s", run->color->topic,
                           (unsigned long)run->next + 1, why);
             return rc;
         }
-        run->held_bytes -= (uint64_t)c->img.stride * c->img.height;
+        run->held_bytes -= held_bytes(c);
         tl_bag_held_free(c);
         if (--run->need[f->depth] == 0) {
-            run->held_bytes -= (uint64_t)d->img.stride * d->img.height;
+            run->held_bytes -= held_bytes(d);
             tl_bag_held_free(d);
         }
         run->next++;
@@ -276,21 +330,28 @@ int tl_bag_pass3_cb(tl_bag_t *b, tl_bag_chan_t *ch, const tl_mcap_message_t *m, 
             return 0;
         }
     }
-    rc = tl_bag_decode_image(m->data.data, (size_t)m->data.len, &im, why, sizeof why);
-    if (rc != TL_OK) {
-        tl_msgf(b->msg, b->msg_len, "%s: %s message %lu: %s", b->o->bag, ch->topic,
-                      (unsigned long)idx + 1, why);
-        return rc;
-    }
-    if (ch == run->color) {
-        rc = tl_copy_color(b, ch, &im, &run->cimg[idx], idx);
+    if (ch == run->depth && run->cloud) {
+        rc = tl_bag_cloud_hold(b, ch, m, &run->cloud_xf, idx, &run->dimg[idx]);
         if (rc == TL_OK) {
-            run->held_bytes += (uint64_t)run->cimg[idx].img.stride * run->cimg[idx].img.height;
+            run->held_bytes += held_bytes(&run->dimg[idx]);
         }
     } else {
-        rc = tl_copy_depth(b, ch, &im, &run->dimg[idx], idx);
-        if (rc == TL_OK) {
-            run->held_bytes += (uint64_t)run->dimg[idx].img.stride * run->dimg[idx].img.height;
+        rc = tl_bag_decode_image(m->data.data, (size_t)m->data.len, &im, why, sizeof why);
+        if (rc != TL_OK) {
+            tl_msgf(b->msg, b->msg_len, "%s: %s message %lu: %s", b->o->bag, ch->topic,
+                          (unsigned long)idx + 1, why);
+            return rc;
+        }
+        if (ch == run->color) {
+            rc = tl_copy_color(b, ch, &im, &run->cimg[idx], idx);
+            if (rc == TL_OK) {
+                run->held_bytes += held_bytes(&run->cimg[idx]);
+            }
+        } else {
+            rc = tl_copy_depth(b, ch, &im, &run->dimg[idx], idx);
+            if (rc == TL_OK) {
+                run->held_bytes += held_bytes(&run->dimg[idx]);
+            }
         }
     }
     if (rc != TL_OK) {

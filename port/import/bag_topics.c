@@ -1,7 +1,8 @@
 /*
  * Topic discovery and selection for the bag importer: the read loop over
  * the bag (used by every pass), the first pass, which keeps every
- * channel's schema, image stamps, camera info, poses and CAN frames, and
+ * channel's schema, image and cloud stamps, camera info, poses, CAN frames
+ * and the static transforms, and
  * the choice of a channel for each role (colour, depth, camera info, pose,
  * CAN), by name or by type.
  */
@@ -53,9 +54,11 @@ void tl_bag_free(tl_bag_t *b)
     }
     free(b->chans);
     free(b->schemas);
+    free(b->tf);
     b->chans = NULL;
     b->schemas = NULL;
-    b->n_chans = b->n_schemas = 0;
+    b->tf = NULL;
+    b->n_chans = b->n_schemas = b->n_tf = 0;
 }
 
 static int tl_push_u64(uint64_t **a, size_t *n, size_t *cap, uint64_t v)
@@ -218,6 +221,25 @@ int tl_bag_pass1_cb(tl_bag_t *b, tl_bag_chan_t *ch, const tl_mcap_message_t *m, 
             tl_msgf(b->msg, b->msg_len, "out of memory");
             return TL_ERR_NOMEM;
         }
+    } else if (ch->kind == TL_BAG_KIND_CLOUD) {
+        tl_bag_cloud_t c;
+        rc = tl_bag_decode_cloud(m->data.data, (size_t)m->data.len, &c, why, sizeof why);
+        if (rc != TL_OK) {
+            tl_msgf(b->msg, b->msg_len, "%s: %s message %llu: %s", b->o->bag, ch->topic,
+                          (unsigned long long)ch->n_msgs, why);
+            return rc;
+        }
+        if (ch->n_msgs == 1) {
+            (void)tl_bag_header_frame(m->data.data, (size_t)m->data.len, ch->frame_id,
+                                      sizeof ch->frame_id);
+        }
+        if (tl_push_u64(&ch->stamps, &ch->n_stamps, &ch->cap_stamps,
+                        c.stamp != 0 ? c.stamp : m->log_time) != TL_OK) {
+            tl_msgf(b->msg, b->msg_len, "out of memory");
+            return TL_ERR_NOMEM;
+        }
+    } else if (ch->kind == TL_BAG_KIND_TF) {
+        return tl_bag_tf_take(b, ch, m);
     } else if (ch->kind == TL_BAG_KIND_INFO) {
         tl_camera_info_t ci;
         rc = tl_bag_decode_info(m->data.data, (size_t)m->data.len, &ci, why, sizeof why);
@@ -229,6 +251,8 @@ int tl_bag_pass1_cb(tl_bag_t *b, tl_bag_chan_t *ch, const tl_mcap_message_t *m, 
         if (!ch->have_info) {
             ch->ci = ci;
             ch->have_info = 1;
+            (void)tl_bag_header_frame(m->data.data, (size_t)m->data.len, ch->frame_id,
+                                      sizeof ch->frame_id);
         } else if (ci.width != ch->ci.width || ci.height != ch->ci.height || ci.fx != ch->ci.fx ||
                    ci.fy != ch->ci.fy || ci.cx != ch->ci.cx || ci.cy != ch->ci.cy) {
             ch->info_differs = 1;

@@ -128,19 +128,11 @@ int tl_mount_parse(const char *spec, tl_mount_t *m, char *msg, size_t msg_len)
     return tl_mount_check(m, "--mount", msg, msg_len);
 }
 
-int tl_transform_parse(const char *spec, tl_mount_t *m, char *msg, size_t msg_len)
+int tl_transform_numbers(const char *spec, const char *what, double v[16], int *count,
+                         char *msg, size_t msg_len)
 {
-    double v[16];
-    int n = 0, rc;
     const char *p = spec;
-    uint16_t roll = 0, pitch = 0, yaw = 0;
-    double tx, ty, tz;
-    int16_t syaw;
-    char why[160];
-    if (spec == NULL || m == NULL) {
-        return TL_ERR_NULL;
-    }
-    memset(m, 0, sizeof *m);
+    int n = 0;
     for (;;) {
         const char *end;
         while (*p != '\0' && tl_is_sep(*p)) {
@@ -154,16 +146,45 @@ int tl_transform_parse(const char *spec, tl_mount_t *m, char *msg, size_t msg_le
             end++;
         }
         if (n == 16) {
-            tl_msgf(msg, msg_len, "--transform: more than 16 numbers");
+            tl_msgf(msg, msg_len, "%s: more than 16 numbers", what);
             return TL_ERR_INPUT;
         }
         if (tl_parse_double(p, (size_t)(end - p), &v[n]) != TL_OK) {
-            tl_msgf(msg, msg_len, "--transform: number %d '%.*s' is not a number", n + 1,
+            tl_msgf(msg, msg_len, "%s: number %d '%.*s' is not a number", what, n + 1,
                           (int)(end - p), p);
             return TL_ERR_INPUT;
         }
         n++;
         p = end;
+    }
+    if (n != 7 && n != 12 && n != 16) {
+        tl_msgf(msg, msg_len, "%s: expected 7 numbers (x y z qx qy qz qw), 12 (3x4) "
+                      "or 16 (4x4 row-major), got %d", what, n);
+        return TL_ERR_INPUT;
+    }
+    if (n == 16 && !(v[12] == 0.0 && v[13] == 0.0 && v[14] == 0.0 && v[15] == 1.0)) {
+        tl_msgf(msg, msg_len, "%s: the last row of a 4x4 matrix must be 0 0 0 1", what);
+        return TL_ERR_INPUT;
+    }
+    *count = n;
+    return TL_OK;
+}
+
+int tl_transform_parse(const char *spec, tl_mount_t *m, char *msg, size_t msg_len)
+{
+    double v[16];
+    int n = 0, rc;
+    uint16_t roll = 0, pitch = 0, yaw = 0;
+    double tx, ty, tz;
+    int16_t syaw;
+    char why[160];
+    if (spec == NULL || m == NULL) {
+        return TL_ERR_NULL;
+    }
+    memset(m, 0, sizeof *m);
+    rc = tl_transform_numbers(spec, "--transform", v, &n, msg, msg_len);
+    if (rc != TL_OK) {
+        return rc;
     }
     why[0] = '\0';
     if (n == 7) {
@@ -176,14 +197,9 @@ int tl_transform_parse(const char *spec, tl_mount_t *m, char *msg, size_t msg_le
                           v[3], v[4], v[5], v[6]);
             return rc;
         }
-    } else if (n == 12 || n == 16) {
+    } else {
         double r[9];
         int i;
-        if (n == 16 && !(v[12] == 0.0 && v[13] == 0.0 && v[14] == 0.0 && v[15] == 1.0)) {
-            tl_msgf(msg, msg_len,
-                          "--transform: the last row of a 4x4 matrix must be 0 0 0 1");
-            return TL_ERR_INPUT;
-        }
         for (i = 0; i < 3; i++) {
             r[i * 3 + 0] = v[i * 4 + 0];
             r[i * 3 + 1] = v[i * 4 + 1];
@@ -197,10 +213,6 @@ int tl_transform_parse(const char *spec, tl_mount_t *m, char *msg, size_t msg_le
             tl_msgf(msg, msg_len, "--transform: %s", why);
             return rc;
         }
-    } else {
-        tl_msgf(msg, msg_len, "--transform: expected 7 numbers (x y z qx qy qz qw), 12 (3x4) "
-                      "or 16 (4x4 row-major), got %d", n);
-        return TL_ERR_INPUT;
     }
     m->forward_mm = tl_round_i32(tx * 1000.0);
     m->left_mm = tl_round_i32(ty * 1000.0);
@@ -296,13 +308,52 @@ uint32_t tl_depth_max_points(uint32_t w, uint32_t h, uint32_t step)
     return nu * nv;
 }
 
+void tl_cam_world_init(tl_cam_world_t *xf, const tl_config_t *cfg, const tl_pose_t *pose)
+{
+    xf->sp = (double)tl_sin_q16(cfg->cam_pitch) / 65536.0;
+    xf->cp = (double)tl_cos_q16(cfg->cam_pitch) / 65536.0;
+    xf->sr = (double)tl_sin_q16(cfg->cam_roll) / 65536.0;
+    xf->cr = (double)tl_cos_q16(cfg->cam_roll) / 65536.0;
+    xf->sh = (double)tl_sin_q16(pose->heading) / 65536.0;
+    xf->ch = (double)tl_cos_q16(pose->heading) / 65536.0;
+    xf->fwd = cfg->cam_forward_mm;
+    xf->left = cfg->cam_left_mm;
+    xf->height = cfg->cam_height_mm;
+    xf->pose = *pose;
+}
+
+void tl_cam_world_point(const tl_cam_world_t *xf, double ox, double oy, double zmm,
+                        tl_point_t *pt)
+{
+    double bx, by, bz, rx, ry, rz, px, py, pz;
+    bx = zmm;
+    by = -ox;
+    bz = -oy;
+    /* Roll about x, then pitch about y. */
+    rx = bx;
+    ry = xf->cr * by - xf->sr * bz;
+    rz = xf->sr * by + xf->cr * bz;
+    px = xf->cp * rx + xf->sp * rz;
+    py = ry;
+    pz = -xf->sp * rx + xf->cp * rz;
+    px += (double)xf->fwd;
+    py += (double)xf->left;
+    pz += (double)xf->height;
+    memset(pt, 0, sizeof *pt);
+    pt->x_mm = tl_round_i32((double)xf->pose.x_mm + (xf->ch * px - xf->sh * py));
+    pt->y_mm = tl_round_i32((double)xf->pose.y_mm + (xf->sh * px + xf->ch * py));
+    pt->z_mm = tl_round_i32((double)xf->pose.z_mm + pz);
+    pt->label = TL_LABEL_NONE;
+}
+
 int tl_depth_to_points(const tl_depth_view_t *d, const tl_config_t *cfg, const tl_pose_t *pose,
                        const tl_depth_opts_t *opts, tl_labeler_t *lab, tl_point_t *pts,
                        uint32_t max_pts, uint32_t *n, char *msg, size_t msg_len)
 {
-    double fx, fy, cx, cy, sp, cp, sr, cr, sh, ch;
+    double fx, fy, cx, cy;
     double min_m, max_m;
     uint32_t step, off, u, v, count = 0;
+    tl_cam_world_t xf;
     if (d == NULL || cfg == NULL || pose == NULL || opts == NULL || pts == NULL || n == NULL ||
         d->data == NULL) {
         tl_msgf(msg, msg_len, "depth_to_points: NULL argument");
@@ -330,19 +381,14 @@ int tl_depth_to_points(const tl_depth_view_t *d, const tl_config_t *cfg, const t
     fy = (double)cfg->fy_milli / 1000.0;
     cx = (double)cfg->cx_milli / 1000.0;
     cy = (double)cfg->cy_milli / 1000.0;
-    sp = (double)tl_sin_q16(cfg->cam_pitch) / 65536.0;
-    cp = (double)tl_cos_q16(cfg->cam_pitch) / 65536.0;
-    sr = (double)tl_sin_q16(cfg->cam_roll) / 65536.0;
-    cr = (double)tl_cos_q16(cfg->cam_roll) / 65536.0;
-    sh = (double)tl_sin_q16(pose->heading) / 65536.0;
-    ch = (double)tl_cos_q16(pose->heading) / 65536.0;
+    tl_cam_world_init(&xf, cfg, pose);
     min_m = opts->min_depth_m > 0.0 ? opts->min_depth_m : 0.0;
     max_m = opts->max_depth_m > 0.0 ? opts->max_depth_m : TL_DEPTH_HARD_MAX_M;
 
     for (v = off; v < d->height; v += step) {
         for (u = off; u < d->width; u += step) {
             double z = tl_depth_at(d, u, v);
-            double zmm, ox, oy, bx, by, bz, rx, ry, rz, px, py, pz;
+            double zmm, ox, oy;
             tl_point_t *pt;
             if (z <= 0.0 || z < min_m || z > max_m) {
                 continue;
@@ -352,27 +398,10 @@ int tl_depth_to_points(const tl_depth_view_t *d, const tl_config_t *cfg, const t
              * whole number of millimetres. */
             ox = ((double)u + 0.5 - cx) * zmm / fx;
             oy = ((double)v + 0.5 - cy) * zmm / fy;
-            bx = zmm;
-            by = -ox;
-            bz = -oy;
-            /* Roll about x, then pitch about y. */
-            rx = bx;
-            ry = cr * by - sr * bz;
-            rz = sr * by + cr * bz;
-            px = cp * rx + sp * rz;
-            py = ry;
-            pz = -sp * rx + cp * rz;
-            px += (double)cfg->cam_forward_mm;
-            py += (double)cfg->cam_left_mm;
-            pz += (double)cfg->cam_height_mm;
             pt = &pts[count++];
-            memset(pt, 0, sizeof *pt);
-            pt->x_mm = tl_round_i32((double)pose->x_mm + (ch * px - sh * py));
-            pt->y_mm = tl_round_i32((double)pose->y_mm + (sh * px + ch * py));
-            pt->z_mm = tl_round_i32((double)pose->z_mm + pz);
+            tl_cam_world_point(&xf, ox, oy, zmm, pt);
             pt->u = (uint16_t)u;
             pt->v = (uint16_t)v;
-            pt->label = TL_LABEL_NONE;
         }
     }
     *n = count;

@@ -6,7 +6,10 @@
  * Topics, by type unless named:
  *   colour  sensor_msgs/msg/Image, encoding rgb8 or bgr8
  *   depth   sensor_msgs/msg/Image, 16UC1 or mono16 (millimetres) or 32FC1
- *           (metres), registered to the colour image
+ *           (metres), registered to the colour image; or instead
+ *   points  sensor_msgs/msg/PointCloud2 (lidar, stereo) with x, y, z, moved
+ *           into the camera's frame by the bag's /tf_static or a given
+ *           transform, each point projected to find its pixel
  *   camera  sensor_msgs/msg/CameraInfo (the first message; binning and ROI
  *           are not supported)
  *   pose    nav_msgs/msg/Odometry or geometry_msgs/msg/PoseStamped
@@ -40,6 +43,7 @@ int tl_import_bag(const tl_import_bag_opts_t *o, tl_import_result_t *res, char *
     static const int k_image[1] = {TL_BAG_KIND_IMAGE};
     static const int k_pose[2] = {TL_BAG_KIND_ODOM, TL_BAG_KIND_POSE_STAMPED};
     static const int k_can[1] = {TL_BAG_KIND_CAN};
+    static const int k_cloud[1] = {TL_BAG_KIND_CLOUD};
     tl_import_result_t local_res;
     tl_bag_t b;
     tl_bag_run_t run;
@@ -104,16 +108,59 @@ int tl_import_bag(const tl_import_bag_opts_t *o, tl_import_result_t *res, char *
         rc = TL_ERR_INPUT;
         goto done;
     }
-    run.depth = tl_bag_choose(&b, o->depth_topic, k_image, 1, TL_BAG_IMG_DEPTH,
-                              "depth image (16UC1/mono16/32FC1)", "--depth-topic", 0, &missing);
-    if (run.depth == NULL) {
+    /* Range: depth images, else (or when named) point clouds. */
+    if (o->cloud_topic != NULL && o->depth_topic != NULL) {
+        tl_msgf(msg, msg_len, "import: give --depth-topic or --cloud-topic, not both");
         rc = TL_ERR_INPUT;
         goto done;
+    }
+    if (o->cloud_topic == NULL) {
+        run.depth = tl_bag_choose(&b, o->depth_topic, k_image, 1, TL_BAG_IMG_DEPTH,
+                                  "depth image (16UC1/mono16/32FC1)", "--depth-topic",
+                                  o->depth_topic == NULL, &missing);
+        if (run.depth == NULL && !missing) {
+            rc = TL_ERR_INPUT;
+            goto done;
+        }
+    }
+    if (run.depth == NULL) {
+        run.depth = tl_bag_choose(&b, o->cloud_topic, k_cloud, 1, -1,
+                                  "point cloud (sensor_msgs/msg/PointCloud2)", "--cloud-topic", 1,
+                                  &missing);
+        if (run.depth == NULL) {
+            if (missing) {
+                char list[1024];
+                tl_bag_list_topics(&b, list, sizeof list);
+                tl_msgf(msg, msg_len, "%s: no depth image (16UC1/mono16/32FC1) or point cloud "
+                        "(sensor_msgs/msg/PointCloud2) topic (topics: %s)", o->bag, list);
+            }
+            rc = TL_ERR_INPUT;
+            goto done;
+        }
+        run.cloud = 1;
     }
     info_ch = tl_bag_choose_info(&b, run.color);
     if (info_ch == NULL) {
         rc = TL_ERR_INPUT;
         goto done;
+    }
+    if (run.cloud) {
+        /* The cloud's points into the camera's frame: given, or along the
+         * bag's /tf_static from the cloud's frame to the camera info's. */
+        if (o->cloud_transform != NULL) {
+            run.cloud_xf = *o->cloud_transform;
+        } else if (run.depth->frame_id[0] == '\0' || info_ch->frame_id[0] == '\0') {
+            tl_msgf(msg, msg_len, "%s: %s has no frame_id in its header: give the transform "
+                    "from the cloud to the camera with --cloud-transform", o->bag,
+                    run.depth->frame_id[0] == '\0' ? run.depth->topic : info_ch->topic);
+            rc = TL_ERR_INPUT;
+            goto done;
+        } else {
+            rc = tl_bag_tf_lookup(&b, info_ch->frame_id, run.depth->frame_id, &run.cloud_xf);
+            if (rc != TL_OK) {
+                goto done;
+            }
+        }
     }
     run.pose = tl_bag_choose(&b, o->pose_topic, k_pose, 2, -1,
                              "pose (nav_msgs/msg/Odometry or geometry_msgs/msg/PoseStamped)",
@@ -128,11 +175,22 @@ int tl_import_bag(const tl_import_bag_opts_t *o, tl_import_result_t *res, char *
         rc = TL_ERR_INPUT;
         goto done;
     }
-    if (b.info != NULL) {
+    if (b.info != NULL && !run.cloud) {
         fprintf(b.info, "import: colour %s (%s, %llu), depth %s (%s, %llu), camera %s%s%s\n",
                 run.color->topic, run.color->encoding, (unsigned long long)run.color->n_msgs,
                 run.depth->topic, run.depth->encoding, (unsigned long long)run.depth->n_msgs,
                 info_ch->topic, run.pose ? ", pose " : "", run.pose ? run.pose->topic : "");
+    } else if (b.info != NULL) {
+        fprintf(b.info, "import: colour %s (%s, %llu), points %s (PointCloud2 in %s, %llu), "
+                "camera %s (in %s)%s%s\n",
+                run.color->topic, run.color->encoding, (unsigned long long)run.color->n_msgs,
+                run.depth->topic, run.depth->frame_id[0] ? run.depth->frame_id : "no frame",
+                (unsigned long long)run.depth->n_msgs, info_ch->topic,
+                info_ch->frame_id[0] ? info_ch->frame_id : "no frame",
+                run.pose ? ", pose " : "", run.pose ? run.pose->topic : "");
+        fprintf(b.info, "import: cloud to camera: translation (%.4f, %.4f, %.4f) m (%s)\n",
+                run.cloud_xf.t[0], run.cloud_xf.t[1], run.cloud_xf.t[2],
+                o->cloud_transform != NULL ? "--cloud-transform" : "/tf_static");
     }
     if (run.pose == NULL) {
         tl_import_warn(b.info, res, "%s has no pose topic: the vehicle is taken as stationary at "
@@ -174,9 +232,9 @@ int tl_import_bag(const tl_import_bag_opts_t *o, tl_import_result_t *res, char *
         n_frames += run.fr[i].depth >= 0;
     }
     if (n_frames == 0) {
-        tl_msgf(msg, msg_len, "%s: no colour image on %s has a depth image on %s within "
-                      "%.3f s", o->bag, run.color->topic, run.depth->topic,
-                      (double)max_dt_ns / 1e9);
+        tl_msgf(msg, msg_len, "%s: no colour image on %s has a %s on %s within "
+                      "%.3f s", o->bag, run.color->topic, run.cloud ? "cloud" : "depth image",
+                      run.depth->topic, (double)max_dt_ns / 1e9);
         rc = TL_ERR_INPUT;
         goto done;
     }
@@ -220,7 +278,8 @@ int tl_import_bag(const tl_import_bag_opts_t *o, tl_import_result_t *res, char *
             views[i] = run.fit[i].view;
         }
         if (rc == TL_OK && run.n_fit == 0) {
-            tl_msgf(msg, msg_len, "%s: no depth image for the ground fit", o->bag);
+            tl_msgf(msg, msg_len, "%s: no %s for the ground fit", o->bag,
+                    run.cloud ? "cloud" : "depth image");
             rc = TL_ERR_INPUT;
         }
         if (rc == TL_OK) {
@@ -236,7 +295,8 @@ int tl_import_bag(const tl_import_bag_opts_t *o, tl_import_result_t *res, char *
         mount = res->fit.mount;
         if (b.info != NULL) {
             fprintf(b.info, "import: no --mount: fitting the ground plane to the lower half of "
-                    "the first %u depth image(s)\n", (unsigned)run.n_fit);
+                    "the first %u %s\n", (unsigned)run.n_fit,
+                    run.cloud ? "cloud(s), as depth images" : "depth image(s)");
         }
         tl_import_print_fit(b.info, &res->fit, &o->c.fit);
     }

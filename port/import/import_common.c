@@ -137,14 +137,11 @@ int tl_import_sink_open(tl_import_sink_t *s, const tl_import_common_t *c, const 
     return TL_OK;
 }
 
-int tl_import_sink_frame(tl_import_sink_t *s, uint64_t t_ns, const tl_image_t *img,
-                         const tl_depth_view_t *depth, const tl_pose_t *pose,
-                         const tl_bump_t *bumps, uint32_t n_bumps, const tl_can_frame_t *can,
-                         uint32_t n_can, char *msg, size_t msg_len)
+/* Before the points: the log is open, the image the camera's size, the
+ * time later than the last. */
+static int sink_check(const tl_import_sink_t *s, uint64_t t_ns, const tl_image_t *img, char *msg,
+                      size_t msg_len)
 {
-    tl_frame_t f;
-    uint32_t n = 0, i;
-    int rc;
     if (s->w == NULL) {
         tl_msgf(msg, msg_len, "log not open");
         return TL_ERR_STATE;
@@ -160,11 +157,17 @@ int tl_import_sink_frame(tl_import_sink_t *s, uint64_t t_ns, const tl_image_t *i
                       (unsigned long long)t_ns, (unsigned long long)s->last_t_ns);
         return TL_ERR_INPUT;
     }
-    rc = tl_depth_to_points(depth, &s->cfg, pose, &s->depth, s->lab, s->pts, s->max_pts, &n, msg,
-                            msg_len);
-    if (rc != TL_OK) {
-        return rc;
-    }
+    return TL_OK;
+}
+
+/* Record the frame with the n points in s->pts. */
+static int sink_write(tl_import_sink_t *s, uint64_t t_ns, const tl_image_t *img, uint32_t n,
+                      const tl_pose_t *pose, const tl_bump_t *bumps, uint32_t n_bumps,
+                      const tl_can_frame_t *can, uint32_t n_can, char *msg, size_t msg_len)
+{
+    tl_frame_t f;
+    uint32_t i;
+    int rc;
     memset(&f, 0, sizeof f);
     f.t_ns = t_ns;
     f.image = *img;
@@ -197,6 +200,53 @@ int tl_import_sink_frame(tl_import_sink_t *s, uint64_t t_ns, const tl_image_t *i
         s->res->can_frames += n_can;
     }
     return TL_OK;
+}
+
+int tl_import_sink_frame(tl_import_sink_t *s, uint64_t t_ns, const tl_image_t *img,
+                         const tl_depth_view_t *depth, const tl_pose_t *pose,
+                         const tl_bump_t *bumps, uint32_t n_bumps, const tl_can_frame_t *can,
+                         uint32_t n_can, char *msg, size_t msg_len)
+{
+    uint32_t n = 0;
+    int rc = sink_check(s, t_ns, img, msg, msg_len);
+    if (rc != TL_OK) {
+        return rc;
+    }
+    rc = tl_depth_to_points(depth, &s->cfg, pose, &s->depth, s->lab, s->pts, s->max_pts, &n, msg,
+                            msg_len);
+    if (rc != TL_OK) {
+        return rc;
+    }
+    return sink_write(s, t_ns, img, n, pose, bumps, n_bumps, can, n_can, msg, msg_len);
+}
+
+int tl_import_sink_cloud_frame(tl_import_sink_t *s, uint64_t t_ns, const tl_image_t *img,
+                               const double *xyz, uint32_t n_xyz, const tl_pose_t *pose,
+                               const tl_bump_t *bumps, uint32_t n_bumps,
+                               const tl_can_frame_t *can, uint32_t n_can, char *msg,
+                               size_t msg_len)
+{
+    uint32_t n = 0;
+    int rc = sink_check(s, t_ns, img, msg, msg_len);
+    if (rc != TL_OK) {
+        return rc;
+    }
+    /* Every point of a cloud is a measurement: room for all of them. */
+    if (n_xyz > s->max_pts) {
+        tl_point_t *np = (tl_point_t *)realloc(s->pts, (size_t)n_xyz * sizeof *np);
+        if (np == NULL) {
+            tl_msgf(msg, msg_len, "out of memory for %u points", (unsigned)n_xyz);
+            return TL_ERR_NOMEM;
+        }
+        s->pts = np;
+        s->max_pts = n_xyz;
+    }
+    rc = tl_cloud_to_points(xyz, n_xyz, &s->cfg, pose, &s->depth, s->lab, s->pts, s->max_pts, &n,
+                            msg, msg_len);
+    if (rc != TL_OK) {
+        return rc;
+    }
+    return sink_write(s, t_ns, img, n, pose, bumps, n_bumps, can, n_can, msg, msg_len);
 }
 
 int tl_import_sink_close(tl_import_sink_t *s, int ok, char *msg, size_t msg_len)

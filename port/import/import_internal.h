@@ -11,8 +11,11 @@
  * bag_topics.c  the read loop over the bag, the first pass that records
  *               every channel's stamps, camera info, poses and CAN frames,
  *               and the choice of a topic for each role
- * bag_decode.c  CDR decoders of Image, CameraInfo, Odometry, PoseStamped and
- *               can_msgs Frame
+ * bag_cloud.c   PointCloud2 clouds into the camera's frame: the /tf_static
+ *               tree of the bag, the transform from a cloud's frame to the
+ *               camera's, the points of each cloud
+ * bag_decode.c  CDR decoders of Image, CameraInfo, Odometry, PoseStamped,
+ *               can_msgs Frame, PointCloud2 and TFMessage
  */
 #ifndef TRAVLEARN_PORT_IMPORT_INTERNAL_H
 #define TRAVLEARN_PORT_IMPORT_INTERNAL_H
@@ -38,7 +41,9 @@ enum {
     TL_BAG_KIND_INFO,
     TL_BAG_KIND_ODOM,
     TL_BAG_KIND_POSE_STAMPED,
-    TL_BAG_KIND_CAN
+    TL_BAG_KIND_CAN,
+    TL_BAG_KIND_CLOUD,          /* sensor_msgs/msg/PointCloud2 */
+    TL_BAG_KIND_TF              /* tf2_msgs/msg/TFMessage */
 };
 /* An image encoding's class (tl_bag_img_class_of). */
 enum { TL_BAG_IMG_UNKNOWN = 0, TL_BAG_IMG_COLOR, TL_BAG_IMG_DEPTH, TL_BAG_IMG_OTHER };
@@ -72,6 +77,28 @@ int tl_bag_decode_pose(const uint8_t *data, size_t len, int kind, uint64_t log_t
                        tl_pose_sample_t *s, char *why, size_t why_len);
 int tl_bag_decode_can(const uint8_t *data, size_t len, uint64_t log_time, tl_can_frame_t *f,
                       char *why, size_t why_len);
+/* The header's frame_id of a stamped message (header first) into buf. */
+int tl_bag_header_frame(const uint8_t *data, size_t len, char *buf, size_t cap);
+
+/* A decoded sensor_msgs/msg/PointCloud2: where x, y and z are in each
+ * point (FLOAT32 or FLOAT64); data points into the message. */
+typedef struct {
+    uint64_t stamp;
+    uint32_t width, height, point_step, row_step;
+    uint32_t offset[3];
+    uint8_t datatype[3];        /* 7 FLOAT32, 8 FLOAT64 */
+    uint8_t big_endian;
+    const uint8_t *data;
+    uint32_t data_len;
+} tl_bag_cloud_t;
+int tl_bag_decode_cloud(const uint8_t *data, size_t len, tl_bag_cloud_t *c, char *why,
+                        size_t why_len);
+/* Each transform of a tf2_msgs/msg/TFMessage: the pose of child in parent
+ * (translation, quaternion x y z w). cb returns TL_OK to go on. */
+typedef int (*tl_bag_tf_cb_t)(void *ctx, const char *parent, const char *child,
+                              const double t[3], const double q[4]);
+int tl_bag_decode_tf(const uint8_t *data, size_t len, tl_bag_tf_cb_t cb, void *ctx, char *why,
+                     size_t why_len);
 
 /* ---- the bag and its channels (bag_topics.c) ------------------------------ */
 
@@ -98,7 +125,15 @@ typedef struct {
     /* poses and CAN */
     tl_pose_track_t track;
     tl_can_log_t can;
+    /* CameraInfo, PointCloud2: the first message's header frame_id */
+    char frame_id[128];
 } tl_bag_chan_t;
+
+/* A static transform of the bag: the pose of child in parent. */
+typedef struct {
+    char parent[128], child[128];
+    tl_rigid_t pose;
+} tl_bag_tf_t;
 
 typedef struct {
     const tl_import_bag_opts_t *o;
@@ -108,6 +143,8 @@ typedef struct {
     size_t n_schemas, cap_schemas;
     tl_bag_chan_t *chans;
     size_t n_chans, cap_chans;
+    tl_bag_tf_t *tf;            /* /tf_static, the first pose of each child */
+    size_t n_tf, cap_tf;
     char *msg;
     size_t msg_len;
 } tl_bag_t;
@@ -143,13 +180,18 @@ typedef struct {
 } tl_bag_frame_t;
 
 typedef struct {
-    tl_img_t img;               /* colour (RGB8) or depth copy */
+    tl_img_t img;               /* colour (RGB8) or depth copy (a cloud's for the fit) */
     tl_depth_view_t view;       /* depth */
+    double *xyz;                /* a cloud: its points in the camera's optical frame, m */
+    uint32_t n_xyz;
     int held;
 } tl_bag_held_t;
 
 typedef struct {
-    tl_bag_chan_t *color, *depth, *pose, *can;
+    tl_bag_chan_t *color, *pose, *can;
+    tl_bag_chan_t *depth;       /* depth images, or (cloud) PointCloud2 */
+    int cloud;
+    tl_rigid_t cloud_xf;        /* cloud: its frame to the camera's optical frame */
     tl_bag_frame_t *fr;         /* per colour message */
     size_t n_color;
     uint32_t *need;             /* per depth message: colour frames still to use it */
@@ -188,5 +230,16 @@ int tl_bag_fit_cb(tl_bag_t *b, tl_bag_chan_t *ch, const tl_mcap_message_t *m, vo
 int tl_bag_pass3_cb(tl_bag_t *b, tl_bag_chan_t *ch, const tl_mcap_message_t *m, void *ctx);
 /* Write the frames, in order, whose colour and depth images are held. */
 int tl_bag_emit_ready(tl_bag_t *b, tl_bag_run_t *run);
+
+/* bag_cloud.c. The first pass keeps the transforms of /tf_static. */
+int tl_bag_tf_take(tl_bag_t *b, tl_bag_chan_t *ch, const tl_mcap_message_t *m);
+/* The transform taking the points of frame source to frame target,
+ * composed along /tf_static (each link either way). TL_ERR_INPUT with
+ * b->msg naming both frames when they are not connected. */
+int tl_bag_tf_lookup(tl_bag_t *b, const char *target, const char *source, tl_rigid_t *out);
+/* Decode a cloud message and keep its finite points, moved by xf, in h
+ * (h->xyz, h->n_xyz). */
+int tl_bag_cloud_hold(tl_bag_t *b, const tl_bag_chan_t *ch, const tl_mcap_message_t *m,
+                      const tl_rigid_t *xf, size_t index, tl_bag_held_t *h);
 
 #endif /* TRAVLEARN_PORT_IMPORT_INTERNAL_H */
