@@ -23,6 +23,7 @@ packages=(
     gcc-riscv64-linux-gnu libc6-dev-riscv64-cross
     xvfb xdotool chromium                              # GUI and browser tests
     nodejs npm                                         # interop tests
+    parallel                                           # many logs on many machines (README; test/tools/parallel_eval.sh)
 )
 
 installed() {
