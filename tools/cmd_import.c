@@ -52,6 +52,8 @@ int tl_cmd_import(int argc, char **argv)
     const char *mount_spec = NULL, *transform_spec = NULL;
     const char *color_topic = NULL, *depth_topic = NULL, *info_topic = NULL, *pose_topic = NULL;
     const char *can_topic = NULL, *gt_in = NULL, *gt_out = NULL;
+    const char *cloud_topic = NULL, *cloud_transform = NULL;
+    tl_rigid_t cloud_xf;
     uint32_t resize_w = 0, resize_h = 0;
     double depth_scale = 0.0, fps = 0.0, t0 = 0.0, max_dt = 0.0;
     int quiet = 0, rc;
@@ -89,6 +91,8 @@ int tl_cmd_import(int argc, char **argv)
         c.depth.max_depth_m = a.v[TL_IMPORT_MAX_DEPTH].d;
     color_topic = tl_cli_text(&a, TL_IMPORT_COLOR_TOPIC);
     depth_topic = tl_cli_text(&a, TL_IMPORT_DEPTH_TOPIC);
+    cloud_topic = tl_cli_text(&a, TL_IMPORT_CLOUD_TOPIC);
+    cloud_transform = tl_cli_text(&a, TL_IMPORT_CLOUD_TRANSFORM);
     info_topic = tl_cli_text(&a, TL_IMPORT_INFO_TOPIC);
     pose_topic = tl_cli_text(&a, TL_IMPORT_POSE_TOPIC);
     can_topic = tl_cli_text(&a, TL_IMPORT_CAN_TOPIC);
@@ -138,9 +142,10 @@ int tl_cmd_import(int argc, char **argv)
     c.info = quiet ? NULL : stderr;
 
     if (folder != NULL) {
-        if (color_topic || depth_topic || info_topic || pose_topic || can_topic ||
-            tl_cli_given(&a, TL_IMPORT_MAX_DT)) {
-            tl_cli_usage_error(&tl_cli_import, "topic options and --max-dt are for --bag");
+        if (color_topic || depth_topic || info_topic || pose_topic || can_topic || cloud_topic ||
+            cloud_transform || tl_cli_given(&a, TL_IMPORT_MAX_DT)) {
+            tl_cli_usage_error(&tl_cli_import,
+                               "topic options, --cloud-transform and --max-dt are for --bag");
             return TL_EXIT_USAGE;
         }
         memset(&fo, 0, sizeof fo);
@@ -157,6 +162,16 @@ int tl_cmd_import(int argc, char **argv)
         fo.resize_h = resize_h;
         rc = tl_import_folder(&fo, &res, msg, sizeof msg);
     } else {
+        if (depth_topic != NULL && cloud_topic != NULL) {
+            tl_cli_usage_error(&tl_cli_import, "give --depth-topic or --cloud-topic, not both");
+            return TL_EXIT_USAGE;
+        }
+        if (cloud_transform != NULL &&
+            tl_rigid_parse(cloud_transform, "--cloud-transform", &cloud_xf, msg, sizeof msg) !=
+                TL_OK) {
+            fprintf(stderr, "travlearn import: %s\n", msg);
+            return TL_EXIT_USAGE;
+        }
         if (camera_info || poses || nmea || candump || tl_cli_given(&a, TL_IMPORT_DEPTH_SCALE) ||
             tl_cli_given(&a, TL_IMPORT_FPS) || tl_cli_given(&a, TL_IMPORT_T0) ||
             resize_w != 0 || gt_in != NULL) {
@@ -170,6 +185,8 @@ int tl_cmd_import(int argc, char **argv)
         bo.bag = bag;
         bo.color_topic = color_topic;
         bo.depth_topic = depth_topic;
+        bo.cloud_topic = cloud_topic;
+        bo.cloud_transform = cloud_transform != NULL ? &cloud_xf : NULL;
         bo.info_topic = info_topic;
         bo.pose_topic = pose_topic;
         bo.can_topic = can_topic;

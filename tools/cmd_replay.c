@@ -57,8 +57,8 @@ static void on_damage(void *ctx, const tl_log_damage_t *d)
 
 int tl_cmd_replay(int argc, char **argv)
 {
-    const char *log_path = NULL, *out_path = NULL, *config_path = NULL;
-    int verify = 0, rc, exit_code = TL_EXIT_OK;
+    const char *log_path = NULL, *out_path = NULL, *config_path = NULL, *map_prefix = NULL;
+    int verify = 0, with_inputs = 0, rc, exit_code = TL_EXIT_OK;
     tl_cli_args_t args;
     tl_log_reader_opts_t ropts;
     tl_log_reader_t *r = NULL;
@@ -82,6 +82,12 @@ int tl_cmd_replay(int argc, char **argv)
     log_path = args.operands[0];
     verify = tl_cli_given(&args, TL_REPLAY_VERIFY);
     out_path = tl_cli_text(&args, TL_REPLAY_OUT);
+    with_inputs = tl_cli_given(&args, TL_REPLAY_WITH_INPUTS);
+    map_prefix = tl_cli_text(&args, TL_REPLAY_MAP_OUT);
+    if (with_inputs && !out_path) {
+        tl_cli_usage_error(&tl_cli_replay, "--with-inputs needs --out OUT.mcap");
+        return TL_EXIT_USAGE;
+    }
     config_path = tl_cli_text(&args, TL_REPLAY_CONFIG);
     ropts.on_corrupt = args.v[TL_REPLAY_ON_CORRUPT].choice == TL_ON_CORRUPT_SKIP
                            ? TL_LOG_ON_CORRUPT_SKIP
@@ -152,7 +158,9 @@ int tl_cmd_replay(int argc, char **argv)
             exit_code = TL_EXIT_FAIL;
             goto done;
         }
-        rc = tl_log_outputs_open(&ctx.outputs, out_path, &cfg, &meta, NULL, msg, sizeof msg);
+        tl_log_outputs_opts_t oopts;
+        oopts.with_inputs = with_inputs;
+        rc = tl_log_outputs_open(&ctx.outputs, out_path, &cfg, &meta, &oopts, msg, sizeof msg);
         if (rc != TL_OK) {
             fprintf(stderr, "travlearn replay: %s\n", msg);
             exit_code = TL_EXIT_FAIL;
@@ -210,6 +218,21 @@ int tl_cmd_replay(int argc, char **argv)
     }
     if (exit_code == TL_EXIT_OK && (st.truncated || st.damage_reports || !st.complete))
         exit_code = TL_EXIT_DAMAGED;
+    if (map_prefix && exit_code != TL_EXIT_FAIL) {
+        /* The grid after the last frame replayed: what a planner had then. */
+        const char *base = strrchr(log_path, '/');
+        if (res.frames == 0) {
+            fprintf(stderr, "travlearn replay: --map-out: no frame was replayed, no map to write\n");
+            exit_code = TL_EXIT_FAIL;
+        } else if (tl_map_write(map_prefix, out, base ? base + 1 : log_path, msg, sizeof msg) !=
+                   TL_OK) {
+            fprintf(stderr, "travlearn replay: --map-out: %s\n", msg);
+            exit_code = TL_EXIT_FAIL;
+        } else if (args.verbosity >= 0) {
+            printf("wrote %s.pgm and %s.yaml (nav2 map_server, frame %" PRIu32 ")\n", map_prefix,
+                   map_prefix, out->frame);
+        }
+    }
 
 done:
     tl_progress_end(&ctx.progress);

@@ -45,7 +45,8 @@ const tl_cli_cmd_t tl_cli_demo = {
         "evaluate it against the scene's truth. Writes into DIR:\n"
         "  run.mcap      the simulated log (travlearn info/replay/eval read it)\n"
         "  truth.csv     ground truth, 4 random points per frame\n"
-        "  outputs.mcap  cost grid and classified image per frame, for Foxglove\n"
+        "  outputs.mcap  inputs and outputs per frame, for Foxglove\n"
+        "                (layout: docs/foxglove/travlearn-layout.json) and nav2\n"
         "  points.csv    the evaluation's per-point results\n"
         "  report.html   the evaluation report",
     .opts = demo_opts,
@@ -62,10 +63,21 @@ static const tl_cli_opt_t replay_opts[TL_REPLAY_N_OPTS] = {
                           .help = "compare each frame's digests with the log's; stop at the\n"
                                   "first difference, naming the frame (exit 1)"},
     [TL_REPLAY_OUT] = {.name = "out", .kind = TL_CLI_FILE, .arg = "OUT.mcap",
-                       .help = "write the outputs per frame for Foxglove: cost grid\n"
-                               "(nav_msgs/OccupancyGrid, /travlearn/costmap), classified\n"
-                               "image (sensor_msgs/Image, /travlearn/classified: ground\n"
-                               "yellow, obstacle magenta), counters and digests", .io = TL_CLI_OUT},
+                       .help = "write the outputs per frame for Foxglove and nav2\n"
+                               "(docs/foxglove/travlearn-layout.json shows them): /tf_static\n"
+                               "and /tf (map -> base_link -> camera -> camera_optical),\n"
+                               "CameraInfo, the cost grid as nav_msgs/OccupancyGrid\n"
+                               "(/travlearn/costmap) and nav2_msgs/Costmap\n"
+                               "(/travlearn/costmap_raw), the classified image (tinted,\n"
+                               "class ids mono8, class colours rgb8), counters and digests",
+                       .io = TL_CLI_OUT},
+    [TL_REPLAY_WITH_INPUTS] = {.name = "with-inputs", .kind = TL_CLI_FLAG,
+                               .help = "--out also holds the inputs (camera image and info,\n"
+                                       "points, pose, CAN frames): one file for the whole run"},
+    [TL_REPLAY_MAP_OUT] = {.name = "map-out", .kind = TL_CLI_FILE, .arg = "PREFIX",
+                           .help = "write the last frame's cost grid as a nav2 map_server map:\n"
+                                   "PREFIX.pgm and PREFIX.yaml (mode raw: map_server loads the\n"
+                                   "OccupancyGrid's values; README, \"nav2\")"},
     [TL_REPLAY_CONFIG] = {.name = "config", .kind = TL_CLI_FILE, .arg = "FILE",
                           .help = "replay with the log's config changed by FILE (key = value\n"
                                   "lines in units, docs/config.md); digests then differ",
@@ -79,7 +91,8 @@ static const tl_cli_opt_t replay_opts[TL_REPLAY_N_OPTS] = {
 const tl_cli_cmd_t tl_cli_replay = {
     .name = "replay",
     .summary = "feed a log through a fresh core; print, verify or write its outputs",
-    .synopsis = "LOG [--verify] [--out OUT.mcap] [--config FILE] [--on-corrupt skip|stop]",
+    .synopsis = "LOG [--verify] [--out OUT.mcap [--with-inputs]] [--map-out PREFIX]\n"
+                " [--config FILE] [--on-corrupt skip|stop]",
     .description =
         "Feed every frame of LOG, in order, through a fresh core initialised with the\n"
         "log's config, and print one line per frame:\n"
@@ -334,6 +347,15 @@ static const tl_cli_opt_t import_opts[TL_IMPORT_N_OPTS] = {
                                .help = "bag: the colour image topic (default: found by type)"},
     [TL_IMPORT_DEPTH_TOPIC] = {.name = "depth-topic", .kind = TL_CLI_TEXT, .arg = "T",
                                .help = "bag: the depth image topic"},
+    [TL_IMPORT_CLOUD_TOPIC] = {.name = "cloud-topic", .kind = TL_CLI_TEXT, .arg = "T",
+                               .help = "bag: range from this sensor_msgs/PointCloud2 topic (lidar,\n"
+                                       "stereo) instead of depth images; without it a cloud is\n"
+                                       "used when the bag has no depth image topic"},
+    [TL_IMPORT_CLOUD_TRANSFORM] = {.name = "cloud-transform", .kind = TL_CLI_TEXT,
+                                   .arg = "'x y z qx qy qz qw'",
+                                   .help = "bag: the cloud's frame in the camera's optical frame\n"
+                                           "(tf2_echo CAMERA CLOUD; or a 3x4/4x4 matrix);\n"
+                                           "default: from the bag's /tf_static"},
     [TL_IMPORT_INFO_TOPIC] = {.name = "info-topic", .kind = TL_CLI_TEXT, .arg = "T",
                               .help = "bag: the CameraInfo topic"},
     [TL_IMPORT_POSE_TOPIC] = {.name = "pose-topic", .kind = TL_CLI_TEXT, .arg = "T",
@@ -367,8 +389,9 @@ const tl_cli_cmd_t tl_cli_import = {
                 " [--poses POSES.csv | --nmea GPS.nmea] [--candump BUMPER.log]\n"
                 " [--bumper-layout SPEC] [--fps F] [--t0 S] [--resize WxH]\n"
                 " [--gt NATIVE.csv --gt-out LOG_GT.csv] --out LOG.mcap\n"
-                "--bag BAG.mcap [--color-topic T] [--depth-topic T]\n"
-                " [--info-topic T] [--pose-topic T] [--can-topic T]\n"
+                "--bag BAG.mcap [--color-topic T] [--depth-topic T | --cloud-topic T]\n"
+                " [--cloud-transform 'x y z qx qy qz qw'] [--info-topic T]\n"
+                " [--pose-topic T] [--can-topic T]\n"
                 " [--max-dt S] [--bumper-layout SPEC]\n"
                 " [--mount ... | --transform ...] --out LOG.mcap",
     .description =
@@ -377,10 +400,12 @@ const tl_cli_cmd_t tl_cli_import = {
         "camera_info YAML; --depth-scale is depth units per metre (256 KITTI, 1000 mm).\n"
         "Frame times: NAME when it is seconds like 1436509052.249713, else --t0 + i/--fps.\n"
         "Bag: a ROS 2 bag in MCAP (ros2 bag record -s mcap) with sensor_msgs/Image\n"
-        "colour (rgb8/bgr8) and depth (16UC1 mm or 32FC1 m), sensor_msgs/CameraInfo,\n"
+        "colour (rgb8/bgr8) and depth (16UC1 mm or 32FC1 m) or sensor_msgs/PointCloud2\n"
+        "(lidar, stereo: moved into the camera's frame by the bag's /tf_static or\n"
+        "--cloud-transform, each point projected to its pixel), sensor_msgs/CameraInfo,\n"
         "nav_msgs/Odometry or geometry_msgs/PoseStamped and can_msgs/Frame bumper\n"
-        "frames; topics are found by type unless named; depth is matched to colour by\n"
-        "stamp. Details: docs/import.md in the source tree.",
+        "frames; topics are found by type unless named; depth or clouds are matched to\n"
+        "colour by stamp. Details: docs/import.md in the source tree.",
     .opts = import_opts,
     .n_opts = TL_IMPORT_N_OPTS,
     .quiet_help = "no progress or warnings on stderr",
