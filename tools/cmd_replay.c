@@ -55,6 +55,34 @@ static void on_damage(void *ctx, const tl_log_damage_t *d)
             d->skipped ? " (skipped)" : "");
 }
 
+/* --map-out writes PREFIX.pgm and PREFIX.yaml: the output policy's
+ * same-file check for them (the table's check covers the other paths). */
+static int check_map_files(const char *log, const char *config, const char *out,
+                           const char *prefix)
+{
+    tl_files_t f;
+    char pgm[1024], yaml[1024], msg[1024];
+    int rc;
+    snprintf(pgm, sizeof pgm, "%s.pgm", prefix);
+    snprintf(yaml, sizeof yaml, "%s.yaml", prefix);
+    tl_files_init(&f);
+    rc = tl_files_input(&f, log, "LOG", msg, sizeof msg);
+    if (rc == TL_OK && config)
+        rc = tl_files_input(&f, config, "--config", msg, sizeof msg);
+    if (rc == TL_OK && out)
+        rc = tl_files_output(&f, out, "--out", msg, sizeof msg);
+    if (rc == TL_OK)
+        rc = tl_files_output(&f, pgm, "--map-out (.pgm)", msg, sizeof msg);
+    if (rc == TL_OK)
+        rc = tl_files_output(&f, yaml, "--map-out (.yaml)", msg, sizeof msg);
+    tl_files_free(&f);
+    if (rc != TL_OK) {
+        fprintf(stderr, "travlearn replay: %s\n", msg);
+        return -1;
+    }
+    return 0;
+}
+
 int tl_cmd_replay(int argc, char **argv)
 {
     const char *log_path = NULL, *out_path = NULL, *config_path = NULL, *map_prefix = NULL;
@@ -89,6 +117,8 @@ int tl_cmd_replay(int argc, char **argv)
         return TL_EXIT_USAGE;
     }
     config_path = tl_cli_text(&args, TL_REPLAY_CONFIG);
+    if (map_prefix && check_map_files(log_path, config_path, out_path, map_prefix) != 0)
+        return TL_EXIT_FAIL;
     ropts.on_corrupt = args.v[TL_REPLAY_ON_CORRUPT].choice == TL_ON_CORRUPT_SKIP
                            ? TL_LOG_ON_CORRUPT_SKIP
                            : TL_LOG_ON_CORRUPT_STOP;

@@ -14,7 +14,6 @@
  */
 #include "log_internal.h"
 
-#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -92,23 +91,14 @@ static void metres_text(int32_t mm, char *buf, size_t len)
     snprintf(buf, len, "%s%llu.%s", v < 0 ? "-" : "", (unsigned long long)(a / 1000u), digits);
 }
 
+/* Through the output policy (port.h): the old file or the whole new one. */
 static int write_all(const char *path, const uint8_t *data, size_t n, char *msg, size_t msg_len)
 {
-    FILE *fp = fopen(path, "wb");
-    if (!fp) {
-        tl_msgf(msg, msg_len, "%s: cannot create: %s", path, strerror(errno));
+    tl_out_t out;
+    FILE *fp = tl_out_fopen(&out, path, 0, msg, msg_len);
+    if (!fp)
         return TL_ERR_IO;
-    }
-    if (fwrite(data, 1, n, fp) != n || fflush(fp) != 0) {
-        tl_msgf(msg, msg_len, "%s: write error: %s", path, strerror(errno));
-        fclose(fp);
-        return TL_ERR_IO;
-    }
-    if (fclose(fp) != 0) {
-        tl_msgf(msg, msg_len, "%s: close error: %s", path, strerror(errno));
-        return TL_ERR_IO;
-    }
-    return TL_OK;
+    return tl_out_fclose(&out, fp, fwrite(data, 1, n, fp) == n, msg, msg_len);
 }
 
 int tl_map_write(const char *prefix, const tl_output_t *out, const char *source, char *msg,

@@ -62,6 +62,16 @@ if grep -q "/camera/image" "$tmp/info.txt"; then
     echo "FAIL: without --with-inputs the output log holds /camera/image"
     exit 1
 fi
+# --map-out never writes over an input: here the log itself is map.pgm.
+cp "$log" "$tmp/same.pgm"
+run replay "$tmp/same.pgm" --map-out "$tmp/same" >"$tmp/o.txt" 2>&1
+rc=$?
+if [ $rc -ne 1 ] || ! grep -q "same file" "$tmp/o.txt" || ! cmp -s "$log" "$tmp/same.pgm" ||
+        [ -e "$tmp/same.yaml" ]; then
+    echo "FAIL: --map-out over the input log: exit $rc"
+    cat "$tmp/o.txt"
+    exit 1
+fi
 run replay "$log" --with-inputs >"$tmp/o.txt" 2>&1
 rc=$?
 if [ $rc -ne 2 ] || ! grep -q "with-inputs needs --out" "$tmp/o.txt"; then
