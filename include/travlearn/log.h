@@ -14,6 +14,9 @@
  *                            the frame has any
  *  - /travlearn/digest       travlearn_msgs/msg/StepDigest: output and state
  *                            digests of the step, when the writer knows them
+ * Headers name REP-103/105 frames: the image camera_optical, points and
+ * pose map, CAN frames base_link (replay outputs add the /tf tree that
+ * connects them, below).
  * At the start of the file a Metadata record "travlearn" holds the library
  * version ("library_version"), the log format version
  * ("log_format_version"), "log_kind" ("input", or "replay_output" for
