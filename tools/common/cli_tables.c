@@ -64,12 +64,13 @@ static const tl_cli_opt_t replay_opts[TL_REPLAY_N_OPTS] = {
                                   "first difference, naming the frame (exit 1)"},
     [TL_REPLAY_OUT] = {.name = "out", .kind = TL_CLI_FILE, .arg = "OUT.mcap",
                        .help = "write the outputs per frame for Foxglove and nav2\n"
-                               "(docs/foxglove/travlearn-layout.json shows them): /tf_static\n"
-                               "and /tf (map -> base_link -> camera -> camera_optical),\n"
-                               "CameraInfo, the cost grid as nav_msgs/OccupancyGrid\n"
-                               "(/travlearn/costmap) and nav2_msgs/Costmap\n"
-                               "(/travlearn/costmap_raw), the classified image (tinted,\n"
-                               "class ids mono8, class colours rgb8), counters and digests",
+                               "(docs/foxglove/travlearn-layout.json shows them):\n"
+                               "/tf_static and /tf (map -> base_link -> camera ->\n"
+                               "camera_optical), CameraInfo, the cost grid as\n"
+                               "nav_msgs/OccupancyGrid (/travlearn/costmap) and\n"
+                               "nav2_msgs/Costmap (/travlearn/costmap_raw), the classified\n"
+                               "image (tinted, class ids mono8, class colours rgb8),\n"
+                               "counters and digests",
                        .io = TL_CLI_OUT},
     [TL_REPLAY_WITH_INPUTS] = {.name = "with-inputs", .kind = TL_CLI_FLAG,
                                .help = "--out also holds the inputs (camera image and info,\n"

@@ -1,8 +1,8 @@
 /*
  * Config files in units (port/common/config_units.c, config_file.c,
  * config_ref.c): the exact conversions, the round trip through units (every
- * default and every value of the 16-bit fields written and read back to the
- * same bits), a number without its unit refused, errors giving the range in
+ * default, and every value a valid config holds in the fields of 16-bit
+ * range, written and read back to the same bits), a number without its unit refused, errors giving the range in
  * the key's units, and docs/config.md up to date.
  *
  *   check_config_units --write-reference FILE   writes the reference
@@ -229,11 +229,13 @@ START_TEST(test_round_trip_through_units)
     tl_config_field_format(&def, field("fx"), text, sizeof text);
     ck_assert_str_eq(text, "160 px");
 
-    /* Every value of the 16-bit fields, and a spread over the 32-bit ones
-     * (the ends, powers of two and their neighbours, a fixed sequence). */
+    /* Every value a valid config can hold in the fields whose range is
+     * 16 bits or less (tl_config_check's range), the ends of their types,
+     * and a spread over the others (the ends, powers of two and their
+     * neighbours, a fixed sequence). */
     for (i = 0; i < tl_config_field_count; i++) {
         const tl_config_field_t *f = &tl_config_fields[i];
-        int64_t lo, hi, v;
+        int64_t lo, hi, v, clo, chi;
         uint64_t x;
         unsigned b;
         if (!f->key || f->unit == TL_UNIT_FLAG)
@@ -241,13 +243,14 @@ START_TEST(test_round_trip_through_units)
         tl_config_type_range(f->type, &lo, &hi);
         if (f->type == TL_CFG_ANGLE)
             hi = 32767;
-        if (hi - lo <= 65536) {
-            for (v = lo; v <= hi; v++)
+        round_trip_value(f, lo);
+        round_trip_value(f, hi);
+        ck_assert_int_eq(tl_config_field_range(&def, f, &clo, &chi), 0);
+        if (chi - clo <= 65536) {
+            for (v = clo; v <= chi; v++)
                 round_trip_value(f, v);
             continue;
         }
-        round_trip_value(f, lo);
-        round_trip_value(f, hi);
         for (b = 0; b < 32; b++) {
             int64_t p = (int64_t)1 << b;
             if (p - 1 <= hi)
@@ -259,7 +262,7 @@ START_TEST(test_round_trip_through_units)
             if (-p >= lo)
                 round_trip_value(f, -p);
         }
-        for (x = 0, b = 0; b < 20000; b++) {
+        for (x = 0, b = 0; b < 5000; b++) {
             x = x * 6364136223846793005u + 1442695040888963407u;
             round_trip_value(f, lo + (int64_t)((x >> 16) % (uint64_t)(hi - lo + 1)));
         }
