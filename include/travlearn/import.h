@@ -138,6 +138,10 @@ int tl_depth_to_points(const tl_depth_view_t *d, const tl_config_t *cfg, const t
                        const tl_depth_opts_t *opts, tl_labeler_t *lab, tl_point_t *pts,
                        uint32_t max_pts, uint32_t *n, char *msg, size_t msg_len);
 
+/* Label count points with lab (tl_label_points; nothing when lab is NULL),
+ * msg naming a failure: the last step of both importers' points. */
+int tl_import_label(tl_labeler_t *lab, const tl_config_t *cfg, const tl_pose_t *pose,
+                    tl_point_t *pts, uint32_t count, char *msg, size_t msg_len);
 /* A point of the camera's optical frame (millimetres) in the world: through
  * the config's mount and the pose, as tl_depth_to_points places each pixel
  * (the sines and cosines set up once per frame). */

@@ -197,6 +197,25 @@ int tl_bag_read(tl_bag_t *b, tl_bag_msg_cb_t cb, void *ctx, int first_pass)
     return rc;
 }
 
+/* "bag: topic message N: why", returning rc. */
+static int msg_fail(tl_bag_t *b, const tl_bag_chan_t *ch, const char *why, int rc)
+{
+    tl_msgf(b->msg, b->msg_len, "%s: %s message %llu: %s", b->o->bag, ch->topic,
+            (unsigned long long)ch->n_msgs, why);
+    return rc;
+}
+
+/* An image's or cloud's time: its header stamp, else the log time. */
+static int take_stamp(tl_bag_t *b, tl_bag_chan_t *ch, uint64_t stamp, uint64_t log_time)
+{
+    if (tl_push_u64(&ch->stamps, &ch->n_stamps, &ch->cap_stamps,
+                    stamp != 0 ? stamp : log_time) != TL_OK) {
+        tl_msgf(b->msg, b->msg_len, "out of memory");
+        return TL_ERR_NOMEM;
+    }
+    return 0;
+}
+
 /* Pass 1: stamps of every image, camera info, poses, CAN frames. */
 int tl_bag_pass1_cb(tl_bag_t *b, tl_bag_chan_t *ch, const tl_mcap_message_t *m, void *ctx)
 {
@@ -208,45 +227,31 @@ int tl_bag_pass1_cb(tl_bag_t *b, tl_bag_chan_t *ch, const tl_mcap_message_t *m, 
         tl_bag_image_t im;
         rc = tl_bag_decode_image(m->data.data, (size_t)m->data.len, &im, why, sizeof why);
         if (rc != TL_OK) {
-            tl_msgf(b->msg, b->msg_len, "%s: %s message %llu: %s", b->o->bag, ch->topic,
-                          (unsigned long long)ch->n_msgs, why);
-            return rc;
+            return msg_fail(b, ch, why, rc);
         }
         if (ch->n_msgs == 1) {
             snprintf(ch->encoding, sizeof ch->encoding, "%s", im.encoding);
             ch->img_class = tl_bag_img_class_of(im.encoding);
         }
-        if (tl_push_u64(&ch->stamps, &ch->n_stamps, &ch->cap_stamps,
-                        im.stamp != 0 ? im.stamp : m->log_time) != TL_OK) {
-            tl_msgf(b->msg, b->msg_len, "out of memory");
-            return TL_ERR_NOMEM;
-        }
+        return take_stamp(b, ch, im.stamp, m->log_time);
     } else if (ch->kind == TL_BAG_KIND_CLOUD) {
         tl_bag_cloud_t c;
         rc = tl_bag_decode_cloud(m->data.data, (size_t)m->data.len, &c, why, sizeof why);
         if (rc != TL_OK) {
-            tl_msgf(b->msg, b->msg_len, "%s: %s message %llu: %s", b->o->bag, ch->topic,
-                          (unsigned long long)ch->n_msgs, why);
-            return rc;
+            return msg_fail(b, ch, why, rc);
         }
         if (ch->n_msgs == 1) {
             (void)tl_bag_header_frame(m->data.data, (size_t)m->data.len, ch->frame_id,
                                       sizeof ch->frame_id);
         }
-        if (tl_push_u64(&ch->stamps, &ch->n_stamps, &ch->cap_stamps,
-                        c.stamp != 0 ? c.stamp : m->log_time) != TL_OK) {
-            tl_msgf(b->msg, b->msg_len, "out of memory");
-            return TL_ERR_NOMEM;
-        }
+        return take_stamp(b, ch, c.stamp, m->log_time);
     } else if (ch->kind == TL_BAG_KIND_TF) {
         return tl_bag_tf_take(b, ch, m);
     } else if (ch->kind == TL_BAG_KIND_INFO) {
         tl_camera_info_t ci;
         rc = tl_bag_decode_info(m->data.data, (size_t)m->data.len, &ci, why, sizeof why);
         if (rc != TL_OK) {
-            tl_msgf(b->msg, b->msg_len, "%s: %s message %llu: %s", b->o->bag, ch->topic,
-                          (unsigned long long)ch->n_msgs, why);
-            return rc;
+            return msg_fail(b, ch, why, rc);
         }
         if (!ch->have_info) {
             ch->ci = ci;
@@ -262,9 +267,7 @@ int tl_bag_pass1_cb(tl_bag_t *b, tl_bag_chan_t *ch, const tl_mcap_message_t *m, 
         rc = tl_bag_decode_pose(m->data.data, (size_t)m->data.len, ch->kind, m->log_time, &s, why,
                                 sizeof why);
         if (rc != TL_OK) {
-            tl_msgf(b->msg, b->msg_len, "%s: %s message %llu: %s", b->o->bag, ch->topic,
-                          (unsigned long long)ch->n_msgs, why);
-            return rc;
+            return msg_fail(b, ch, why, rc);
         }
         if (tl_pose_track_add(&ch->track, &s) != TL_OK) {
             tl_msgf(b->msg, b->msg_len, "out of memory");
@@ -275,9 +278,7 @@ int tl_bag_pass1_cb(tl_bag_t *b, tl_bag_chan_t *ch, const tl_mcap_message_t *m, 
         tl_can_log_t *cl = &ch->can;
         rc = tl_bag_decode_can(m->data.data, (size_t)m->data.len, m->log_time, &f, why, sizeof why);
         if (rc != TL_OK) {
-            tl_msgf(b->msg, b->msg_len, "%s: %s message %llu: %s", b->o->bag, ch->topic,
-                          (unsigned long long)ch->n_msgs, why);
-            return rc;
+            return msg_fail(b, ch, why, rc);
         }
         if (cl->n == cl->cap) {
             size_t nc = cl->cap ? cl->cap * 2 : 256;

@@ -191,14 +191,7 @@ int tl_cloud_to_points(const double *xyz, uint32_t n, const tl_config_t *cfg,
         count++;
     }
     *n_out = count;
-    if (lab != NULL && count > 0) {
-        int rc = tl_label_points(lab, cfg, pose, pts, count);
-        if (rc != TL_OK) {
-            tl_msgf(msg, msg_len, "tl_label_points failed: %s", tl_strerror(rc));
-            return rc;
-        }
-    }
-    return TL_OK;
+    return tl_import_label(lab, cfg, pose, pts, count, msg, msg_len);
 }
 
 void tl_cloud_depth_image(const double *xyz, uint32_t n, const tl_config_t *cfg, float *depth)

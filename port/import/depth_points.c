@@ -405,6 +405,12 @@ int tl_depth_to_points(const tl_depth_view_t *d, const tl_config_t *cfg, const t
         }
     }
     *n = count;
+    return tl_import_label(lab, cfg, pose, pts, count, msg, msg_len);
+}
+
+int tl_import_label(tl_labeler_t *lab, const tl_config_t *cfg, const tl_pose_t *pose,
+                    tl_point_t *pts, uint32_t count, char *msg, size_t msg_len)
+{
     if (lab != NULL && count > 0) {
         int rc = tl_label_points(lab, cfg, pose, pts, count);
         if (rc != TL_OK) {
