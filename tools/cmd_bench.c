@@ -127,7 +127,13 @@ static int tl_bench_size(uint16_t w, uint16_t h, uint32_t frames, tl_state_t *st
     cfg.remove_singletons = 1;
     err = tl_init(st, &cfg);
     if (err != TL_OK) {
-        fprintf(stderr, "bench: tl_init: %s\n", tl_strerror(err));
+        const char *field = NULL;
+        (void)tl_config_check(&cfg, &field);
+        fprintf(stderr, "travlearn bench: %ux%u: tl_init: %s%s%s\n", w, h, tl_strerror(err),
+                field ? ": field " : "", field ? field : "");
+        free(rgb);
+        free(pts);
+        free(ms);
         return -1;
     }
     memset(&f, 0, sizeof(f));
@@ -198,7 +204,8 @@ int tl_cmd_bench(int argc, char **argv)
         unsigned w = 0, h = 0;
         char extra;
         const char *size = tl_cli_text(&args, TL_BENCH_SIZE);
-        if (sscanf(size, "%ux%u%c", &w, &h, &extra) != 2 || w < 16 || h < 16 ||
+        /* within the capacity (the buffers); the core's tl_init judges the rest */
+        if (sscanf(size, "%ux%u%c", &w, &h, &extra) != 2 || w < 1 || h < 1 ||
             w > TL_MAX_IMAGE_W || h > TL_MAX_IMAGE_H) {
             tl_cli_usage_error(&tl_cli_bench, "--size needs WxH within 16x16..%ux%u, not '%s'",
                                (unsigned)TL_MAX_IMAGE_W, (unsigned)TL_MAX_IMAGE_H, size);

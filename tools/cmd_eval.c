@@ -18,6 +18,25 @@
 #include "common/cli_tables.h"
 #include "eval/eval.h"
 
+/* The results of a log that run already holds (the same log, ground
+ * truth, frames and counts), among logs [first, n_logs): its index, or -1.
+ * Merging it again would count its points twice. */
+static int duplicate(const tl_eval_run_t *run, uint32_t first, uint32_t *earlier)
+{
+    uint32_t i, j;
+    for (i = first; i < run->n_logs; i++)
+        for (j = 0; j < i; j++) {
+            const tl_eval_log_t *a = &run->logs[i], *b = &run->logs[j];
+            if (strcmp(a->log_path, b->log_path) == 0 && strcmp(a->gt_path, b->gt_path) == 0 &&
+                a->frames == b->frames && a->gt_rows == b->gt_rows &&
+                memcmp(&a->counts, &b->counts, sizeof a->counts) == 0) {
+                *earlier = j;
+                return (int)i;
+            }
+        }
+    return -1;
+}
+
 int tl_cmd_eval(int argc, char **argv)
 {
     const char *const *pos = NULL;
@@ -59,9 +78,21 @@ int tl_cmd_eval(int argc, char **argv)
 
     tl_eval_run_init(&run);
     if (merge) {
-        for (i = 0; i < n_pos && rc == 0; i++)
-            if (tl_eval_read_json(pos[i], &run, msg, sizeof msg) != 0)
+        for (i = 0; i < n_pos && rc == 0; i++) {
+            uint32_t before = run.n_logs, earlier = 0;
+            int dup;
+            if (tl_eval_read_json(pos[i], &run, msg, sizeof msg) != 0) {
+                fprintf(stderr, "travlearn eval: %s\n", msg);
                 rc = TL_EXIT_FAIL;
+            } else if ((dup = duplicate(&run, before, &earlier)) >= 0) {
+                fprintf(stderr, "travlearn eval: --merge: %s holds the results of %s against %s "
+                                "that %s already gave: merging them again would count their "
+                                "points twice\n",
+                        pos[i], run.logs[dup].log_path, run.logs[dup].gt_path,
+                        earlier < before ? "an earlier results file" : "it");
+                rc = TL_EXIT_FAIL;
+            }
+        }
     } else {
         int n_logs = n_pos / 2;
         if (report_path) {
@@ -73,15 +104,20 @@ int tl_cmd_eval(int argc, char **argv)
             if (args.verbosity >= 0)
                 fprintf(stderr, "travlearn eval: %s against %s%s\n", pos[2 * i],
                         pos[2 * i + 1], opts.ablation ? " (with ablation)" : "");
-            if (tl_eval_add_log(&run, pos[2 * i], pos[2 * i + 1], &opts, msg, sizeof msg) != 0)
+            if (tl_eval_add_log(&run, pos[2 * i], pos[2 * i + 1], &opts, msg, sizeof msg) != 0) {
+                fprintf(stderr, "travlearn eval: %s\n", msg);
                 rc = TL_EXIT_FAIL;
+            }
         }
     }
     if (rc == 0) {
+        for (i = 0; i < (int)run.n_logs; i++)
+            if (run.logs[i].recovered)
+                rc = TL_EXIT_DAMAGED; /* done, on the frames recovered */
         tl_eval_print_tables(stdout, &run);
         fflush(stdout);
     }
-    if (rc == 0) {
+    if (rc == 0 || rc == TL_EXIT_DAMAGED) {
         /* all of them or none (the output policy, eval.h) */
         tl_eval_output_t outs[3];
         outs[0].path = out_path;
@@ -92,6 +128,7 @@ int tl_cmd_eval(int argc, char **argv)
         outs[2].write = tl_report_html_write_fp;
         if (tl_eval_write_outputs(outs, 3, &run, msg, sizeof msg) != 0) {
             rc = TL_EXIT_FAIL;
+            fprintf(stderr, "travlearn eval: %s\n", msg);
         } else {
             if (out_path)
                 printf("points: %s (%zu)\n", out_path, run.n_points);
@@ -101,8 +138,6 @@ int tl_cmd_eval(int argc, char **argv)
                 printf("report: %s\n", report_path);
         }
     }
-    if (rc != 0)
-        fprintf(stderr, "travlearn eval: %s\n", msg);
     tl_eval_run_free(&run);
     return rc;
 }

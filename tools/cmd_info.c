@@ -1,8 +1,10 @@
 /* travlearn info: describe a log (reads it all, so damage is found too). */
+#define _POSIX_C_SOURCE 200809L /* gmtime_r */
 #include <inttypes.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "commands.h"
 #include "common/cli_tables.h"
@@ -33,6 +35,23 @@ static void on_damage(void *vctx, const tl_log_damage_t *d)
 static void print_time(uint64_t t_ns)
 {
     printf("%" PRIu64 ".%09" PRIu64, t_ns / 1000000000u, t_ns % 1000000000u);
+}
+
+/* Times from 2000 on are dates (ROS stamps are UTC seconds since 1970);
+ * earlier ones count from some start (e.g. an importer's --t0 0). */
+#define DATE_FROM_S 946684800u
+
+/* "2015-07-09 19:37:32.249" in UTC, or 0 when t is not a date. */
+static int utc_date(uint64_t t_ns, char *buf, size_t len)
+{
+    time_t t = (time_t)(t_ns / 1000000000u);
+    struct tm tm;
+    if (t_ns / 1000000000u < DATE_FROM_S || gmtime_r(&t, &tm) == NULL)
+        return 0;
+    snprintf(buf, len, "%04d-%02d-%02d %02d:%02d:%02d.%03u", tm.tm_year + 1900, tm.tm_mon + 1,
+             tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec,
+             (unsigned)(t_ns % 1000000000u / 1000000u));
+    return 1;
 }
 
 int tl_cmd_info(int argc, char **argv)
@@ -70,6 +89,7 @@ int tl_cmd_info(int argc, char **argv)
     tl_log_reader_progress(r, NULL, &size);
     printf("file:        %s (%" PRIu64 " bytes)\n", path, size);
     tl_progress_begin(&ctx.progress, "reading", size, args.verbosity >= 0);
+    tl_progress_unit(&ctx.progress, "bytes");
     n = 0;
     while ((rc = tl_log_read_frame(r, &f)) == 1) {
         uint64_t pos;
@@ -120,13 +140,26 @@ int tl_cmd_info(int argc, char **argv)
         printf(" s (");
         print_time(span);
         printf(" s)\n");
+        {
+            char a[40], b[40];
+            if (utc_date(st.first_t_ns, a, sizeof a) && utc_date(st.last_t_ns, b, sizeof b))
+                printf("dates:       %s .. %s UTC\n", a, b);
+            else
+                printf("dates:       (frame times are seconds from a start, not dates)\n");
+        }
     }
 
     printf("channels:\n");
     for (i = 0; i < tl_log_channel_count(r); i++) {
         tl_log_channel_info_t c;
-        if (tl_log_channel_get(r, i, &c) == TL_OK)
-            printf("  %-24s %-32s %8" PRIu64 " messages\n", c.topic, c.schema, c.messages);
+        if (tl_log_channel_get(r, i, &c) != TL_OK)
+            continue;
+        printf("  %-24s %-32s %8" PRIu64 " messages", c.topic, c.schema, c.messages);
+        /* the rate between its first and last message */
+        if (c.messages >= 2 && c.last_t_ns > c.first_t_ns)
+            printf("  %8.2f Hz",
+                   (double)(c.messages - 1) * 1e9 / (double)(c.last_t_ns - c.first_t_ns));
+        printf("\n");
     }
 
     rc = tl_log_check_capacities(r, msg, sizeof msg);

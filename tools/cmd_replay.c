@@ -58,7 +58,7 @@ static void on_damage(void *ctx, const tl_log_damage_t *d)
 int tl_cmd_replay(int argc, char **argv)
 {
     const char *log_path = NULL, *out_path = NULL, *config_path = NULL;
-    int verify = 0, rc, exit_code = TL_EXIT_OK;
+    int verify = 0, rc, stopped, exit_code = TL_EXIT_OK;
     tl_cli_args_t args;
     tl_log_reader_opts_t ropts;
     tl_log_reader_t *r = NULL;
@@ -90,9 +90,10 @@ int tl_cmd_replay(int argc, char **argv)
     ctx.quiet = args.verbosity < 0;
     ropts.on_damage = on_damage;
     ropts.on_damage_ctx = &ctx;
-    /* Per-frame lines already show progress on a terminal. */
+    /* (not with per-frame lines on the same terminal) */
     tl_progress_begin(&ctx.progress, "replay", 0,
-                      !tl_progress_isatty_stdout() && args.verbosity >= 0);
+                      args.verbosity == 0 || (args.verbosity > 0 && !tl_progress_isatty_stdout()));
+    tl_progress_unit(&ctx.progress, "bytes");
     rc = tl_log_reader_open(&r, log_path, &ropts);
     if (rc != TL_OK) {
         fprintf(stderr, "travlearn replay: %s\n", tl_log_reader_error(r));
@@ -128,7 +129,9 @@ int tl_cmd_replay(int argc, char **argv)
     opts.verify = verify;
     opts.on_step = on_step;
     opts.ctx = &ctx;
-    ctx.print = 1;
+    /* A line per frame for scripts (stdout a pipe or a file) and with
+     * --verbose; on a terminal the progress bar and the summary. */
+    ctx.print = args.verbosity > 0 || (args.verbosity == 0 && !tl_progress_isatty_stdout());
 
     state = (tl_state_t *)malloc(sizeof *state);
     out = (tl_output_t *)malloc(sizeof *out);
@@ -164,15 +167,26 @@ int tl_cmd_replay(int argc, char **argv)
     tl_progress_end(&ctx.progress);
     tl_log_reader_status(r, &st);
     fflush(stdout);
-    if (rc != TL_OK) {
+    /* Stopped at a damaged chunk (--on-corrupt stop, reported as it was
+     * found): the frames before it were replayed (and verified), so this
+     * is "done, but damaged" (exit 3), not a failure. */
+    stopped = (rc == TL_ERR_CORRUPT || rc == TL_ERR_UNSUPPORTED || rc == TL_ERR_LIMIT) &&
+              ctx.damage_reports && !ctx.out_msg[0];
+    if (rc != TL_OK && !stopped) {
         if (rc == TL_ERR_MISMATCH)
             fprintf(stderr, "travlearn replay: verify failed: %s\n", msg);
         else if (ctx.out_msg[0])
             fprintf(stderr, "travlearn replay: writing %s: %s\n", out_path, ctx.out_msg);
-        else if (!((rc == TL_ERR_CORRUPT || rc == TL_ERR_UNSUPPORTED || rc == TL_ERR_LIMIT) &&
-                   ctx.damage_reports))
-            /* (damage was already reported as it was found) */
+        else
             fprintf(stderr, "travlearn replay: %s\n", msg);
+        exit_code = TL_EXIT_FAIL;
+    }
+    if (res.frames == 0 && exit_code != TL_EXIT_FAIL) {
+        const char *kind = tl_log_meta_get(r, "log_kind");
+        fprintf(stderr, "travlearn replay: %s holds no frames%s\n", log_path,
+                kind && strcmp(kind, "replay_output") == 0
+                    ? ": it is the outputs of a replay (travlearn replay --out), not a log"
+                    : "");
         exit_code = TL_EXIT_FAIL;
     }
 
@@ -180,8 +194,8 @@ int tl_cmd_replay(int argc, char **argv)
     if (res.frames)
         printf("final output 0x%016" PRIx64 " state 0x%016" PRIx64 " models %u\n",
                res.last.output_digest, res.last.state_digest, (unsigned)res.last.n_models);
-    if (verify && rc == TL_OK) {
-        if (res.frames_verified == 0) {
+    if (verify && (rc == TL_OK || stopped) && exit_code != TL_EXIT_FAIL) {
+        if (res.frames_verified == 0 && !res.lost) {
             fprintf(stderr, "travlearn replay: --verify: the log holds no digests to compare\n");
             exit_code = TL_EXIT_FAIL;
         } else {
@@ -191,6 +205,11 @@ int tl_cmd_replay(int argc, char **argv)
                        res.frames_without_digest);
             printf("\n");
         }
+        if (res.lost)
+            printf("not verified: %" PRIu32 " frames after frame %" PRIu32 ", which was lost "
+                   "(a damaged chunk, skipped): the learner never saw it, so its state "
+                   "diverged from the recording's there\n",
+                   res.frames_unverified, res.first_lost);
     }
     if (st.truncated) {
         printf("log truncated: recovered %" PRIu32 " frames; reading stopped at byte %" PRIu64

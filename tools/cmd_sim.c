@@ -176,6 +176,7 @@ int tl_cmd_sim(int argc, char **argv)
     }
 
     tl_progress_begin(&prog, "sim", frames, a.verbosity == 0);
+    tl_progress_unit(&prog, "frames");
     for (k = 0; k < frames; k++) {
         tl_frame_t in;
         tl_can_frame_t can;

@@ -208,6 +208,7 @@ typedef struct {
     const char *topic;
     const char *schema;         /* schema name, "" if none */
     uint64_t messages;          /* read so far by tl_log_read_frame */
+    uint64_t first_t_ns, last_t_ns; /* smallest and largest log time of those (0 if none) */
 } tl_log_channel_info_t;
 uint32_t tl_log_channel_count(const tl_log_reader_t *r);
 /* i < tl_log_channel_count; TL_OK or TL_ERR_INPUT. Pointers stay valid
@@ -229,7 +230,8 @@ typedef struct {
     const tl_state_t *state;    /* the state after the step */
     tl_step_digest_t digest;    /* tl_output_digest, tl_state_digest, n_models */
     int verified;               /* 1 matched the log's digest, -1 differed,
-                                   0 not compared (verify off or none in the log) */
+                                   0 not compared (verify off, none in the log, or a
+                                   frame before it was lost) */
 } tl_log_replay_step_t;
 /* Return 0 to go on; any other value stops the replay and is returned. */
 typedef int (*tl_log_replay_cb_t)(void *ctx, const tl_log_replay_step_t *step);
@@ -249,6 +251,13 @@ typedef struct {
     uint32_t mismatch_frame;    /* its log index */
     tl_step_digest_t expected, actual; /* at the mismatch */
     tl_step_digest_t last;      /* digests of the last step */
+    /* A frame lost to damage (a gap in the indices: the reader skipped a
+     * damaged chunk). The core never saw it, so every later state differs
+     * from the recording's: verification stops there, and the later frames
+     * are stepped but not compared. */
+    int lost;                   /* 1: a frame was lost before the last frame stepped */
+    uint32_t first_lost;        /* the first lost frame's index */
+    uint32_t frames_unverified; /* frames after it that had digests */
 } tl_log_replay_result_t;
 
 /* Check the log's capacities against this build, initialise st with the

@@ -181,6 +181,7 @@ typedef struct {
     tl_reader_chan_kind_t kind;
     int identified;             /* one of the channels our writer makes */
     uint64_t messages;
+    uint64_t first_t_ns, last_t_ns; /* of the messages counted */
 } tl_reader_chan_t;
 
 struct tl_log_reader {

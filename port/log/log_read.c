@@ -40,6 +40,10 @@ static int take_message(tl_log_reader_t *r, const tl_mcap_record_t *rec)
             r->unknown_channel_msgs++;
         return TL_OK;
     }
+    if (c->messages == 0 || m->log_time < c->first_t_ns)
+        c->first_t_ns = m->log_time;
+    if (c->messages == 0 || m->log_time > c->last_t_ns)
+        c->last_t_ns = m->log_time;
     c->messages++;
     /* In an input log every channel is ours: a message on another one means
      * its Channel record (and Schema record) is damaged, and the frame may

@@ -203,5 +203,7 @@ int tl_log_channel_get(const tl_log_reader_t *r, uint32_t i, tl_log_channel_info
     s = find_schema(r, r->chans[i].schema_id);
     out->schema = s ? s->name : "";
     out->messages = r->chans[i].messages;
+    out->first_t_ns = r->chans[i].first_t_ns;
+    out->last_t_ns = r->chans[i].last_t_ns;
     return TL_OK;
 }

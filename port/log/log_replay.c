@@ -13,6 +13,7 @@ int tl_log_replay(tl_log_reader_t *r, tl_state_t *st, tl_output_t *out,
     tl_log_replay_result_t local;
     const tl_config_t *cfg;
     tl_log_frame_t in;
+    uint32_t next = 0;          /* the index the next frame should have */
     int rc;
 
     if (!res)
@@ -48,6 +49,12 @@ int tl_log_replay(tl_log_reader_t *r, tl_state_t *st, tl_output_t *out,
 
     while ((rc = tl_log_read_frame(r, &in)) == 1) {
         tl_log_replay_step_t step;
+        if (in.index != next && !res->lost) {
+            /* frames next .. in.index - 1 were lost (a skipped chunk) */
+            res->lost = 1;
+            res->first_lost = next;
+        }
+        next = in.index + 1;
         rc = tl_step(st, &in.frame, out);
         if (rc != TL_OK) {
             tl_msgf(msg, msg_len, "frame %lu (t_ns %llu): tl_step failed: %s",
@@ -66,6 +73,8 @@ int tl_log_replay(tl_log_reader_t *r, tl_state_t *st, tl_output_t *out,
         res->last = step.digest;
         if (!in.has_digest) {
             res->frames_without_digest++;
+        } else if (res->lost) {
+            res->frames_unverified++;
         } else if (opts->verify) {
             step.verified = (in.digest.output_digest == step.digest.output_digest &&
                              in.digest.state_digest == step.digest.state_digest &&

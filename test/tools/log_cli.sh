@@ -34,8 +34,10 @@ expect 3 $? "$tmp/o" "recovered: truncated, reading stopped at byte"
 # A byte flipped in the middle of the file (inside a frame's chunk).
 cp "$log" "$tmp/flip.mcap"
 printf '\xff' | dd of="$tmp/flip.mcap" bs=1 seek=$((size / 2)) conv=notrunc status=none
+# (stopped at the damage, the frames before it replayed: done but damaged,
+# exit 3: issue 13 defect 7)
 run replay "$tmp/flip.mcap" >"$tmp/o" 2>&1
-expect 1 $? "$tmp/o" "damaged log: frame " "(chunk at byte " "reading stopped at byte"
+expect 3 $? "$tmp/o" "damaged log: frame " "(chunk at byte " "reading stopped at byte"
 run replay "$tmp/flip.mcap" --on-corrupt skip >"$tmp/o" 2>&1
 expect 3 $? "$tmp/o" "(skipped)" "frames lost"
 n=$(grep -c '^frame ' "$tmp/o")

@@ -84,13 +84,20 @@ const tl_cli_cmd_t tl_cli_replay = {
         "Feed every frame of LOG, in order, through a fresh core initialised with the\n"
         "log's config, and print one line per frame:\n"
         "  frame N output 0x<16 hex> state 0x<16 hex> models M\n"
-        "then a summary. A log whose capacities differ from this build is refused.",
+        "(when stdout is a pipe or a file, or with --verbose; on a terminal a progress\n"
+        "bar instead), then a summary. A log whose capacities differ from this build,\n"
+        "or a file with no frames (e.g. replay outputs), is refused. On a damaged log\n"
+        "the frames before the damage are replayed (and verified); with skip, frames\n"
+        "after a lost one are replayed but cannot be verified (the learner never saw\n"
+        "the lost frame).",
     .opts = replay_opts,
     .n_opts = TL_REPLAY_N_OPTS,
     .operand = "LOG",
     .min_operands = 1,
     .max_operands = 1,
     .operands_in = 1,
+    .quiet_help = "no per-frame lines, progress bar, notes or damage reports",
+    .verbose_help = "a line per frame also on a terminal",
     .exits = "0 done, 1 failed or digests differ, 2 usage, 3 done but the log was\n"
              "truncated or damaged (the recovered frames were replayed)",
 };

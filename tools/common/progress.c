@@ -5,10 +5,11 @@
 
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 #include <unistd.h>
 
-#define BAR_WIDTH 30
+#define BAR_WIDTH 24
 #define DELAY_S 1.0      /* quick jobs never show a bar */
 #define REDRAW_S 0.1
 
@@ -31,10 +32,61 @@ void tl_progress_begin(tl_progress_t *p, const char *label, uint64_t total, int 
     p->last_draw_s = 0.0;
     p->total = total;
     p->label = label ? label : "";
+    p->unit = NULL;
+}
+
+void tl_progress_unit(tl_progress_t *p, const char *unit) { p->unit = unit; }
+
+/* "1:05" or "1:02:05". */
+static void clock_text(double s, char *buf, size_t len)
+{
+    unsigned long t = s > 0.0 ? (unsigned long)(s + 0.5) : 0ul;
+    if (t >= 3600ul)
+        snprintf(buf, len, "%lu:%02lu:%02lu", t / 3600ul, t / 60ul % 60ul, t % 60ul);
+    else
+        snprintf(buf, len, "%lu:%02lu", t / 60ul, t % 60ul);
+}
+
+/* A count in its unit: bytes as MB, anything else as it is. */
+static void count_text(uint64_t n, const char *unit, int with_unit, char *buf, size_t len)
+{
+    if (unit != NULL && strcmp(unit, "bytes") == 0)
+        snprintf(buf, len, "%.1f%s", (double)n / 1e6, with_unit ? " MB" : "");
+    else
+        snprintf(buf, len, "%llu%s%s", (unsigned long long)n, with_unit && unit ? " " : "",
+                 with_unit && unit ? unit : "");
+}
+
+void tl_progress_format(char *buf, size_t len, const char *label, uint64_t done, uint64_t total,
+                        const char *unit, double elapsed_s)
+{
+    char el[32], eta[32], a[48], b[48];
+    clock_text(elapsed_s, el, sizeof el);
+    if (total > 0) {
+        char bar[BAR_WIDTH + 1];
+        uint64_t d = done > total ? total : done;
+        unsigned fill = (unsigned)((d * BAR_WIDTH) / total), i;
+        unsigned pct = (unsigned)((d * 100u) / total);
+        for (i = 0; i < BAR_WIDTH; i++)
+            bar[i] = i < fill ? '#' : '.';
+        bar[BAR_WIDTH] = '\0';
+        count_text(d, unit, 0, a, sizeof a);
+        count_text(total, unit, 1, b, sizeof b);
+        /* the rate so far, for what is left */
+        if (d > 0 && d < total)
+            clock_text(elapsed_s * (double)(total - d) / (double)d, eta, sizeof eta);
+        else
+            snprintf(eta, sizeof eta, d >= total ? "0:00" : "?");
+        snprintf(buf, len, "%s [%s] %3u%% %s/%s  %s  ETA %s", label, bar, pct, a, b, el, eta);
+    } else {
+        count_text(done, unit, 1, a, sizeof a);
+        snprintf(buf, len, "%s %s  %s", label, a, el);
+    }
 }
 
 void tl_progress_update(tl_progress_t *p, uint64_t done)
 {
+    char line[200];
     double t;
     if (!p->enabled)
         return;
@@ -43,19 +95,8 @@ void tl_progress_update(tl_progress_t *p, uint64_t done)
         return;
     p->last_draw_s = t;
     p->shown = 1;
-    if (p->total > 0) {
-        char bar[BAR_WIDTH + 1];
-        uint64_t d = done > p->total ? p->total : done;
-        unsigned fill = (unsigned)((d * BAR_WIDTH) / p->total), i;
-        unsigned pct = (unsigned)((d * 100u) / p->total);
-        for (i = 0; i < BAR_WIDTH; i++)
-            bar[i] = i < fill ? '#' : '.';
-        bar[BAR_WIDTH] = '\0';
-        fprintf(stderr, "\r%s [%s] %3u%% %.0fs\033[K", p->label, bar, pct, t - p->start_s);
-    } else {
-        fprintf(stderr, "\r%s %llu %.0fs\033[K", p->label, (unsigned long long)done,
-                t - p->start_s);
-    }
+    tl_progress_format(line, sizeof line, p->label, done, p->total, p->unit, t - p->start_s);
+    fprintf(stderr, "\r%s\033[K", line);
     fflush(stderr);
 }
 

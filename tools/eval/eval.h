@@ -192,6 +192,8 @@ typedef struct {
     char log_path[512];
     char gt_path[512];
     uint32_t frames;            /* frames replayed */
+    int recovered;              /* the log was truncated or damaged: its recovered frames
+                                   were scored, the ground truth of lost ones dropped */
     uint32_t gt_frames;         /* frames that had ground-truth points */
     uint32_t window;            /* window edge of the config (boundary threshold) */
     uint64_t gt_rows;           /* rows in the ground-truth file */

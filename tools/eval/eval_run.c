@@ -128,36 +128,114 @@ static int on_step(void *ctx, const tl_log_replay_step_t *step)
     return 0;
 }
 
-/* Frames in the log (a first pass, so the ground truth can be checked
- * against it before anything is replayed). */
-static int count_frames(const char *path, uint32_t *frames, tl_config_t *cfg, char *msg,
+/* What the first pass found: the frames (so the ground truth can be
+ * checked against the log before anything is replayed). */
+typedef struct {
+    uint32_t frames;            /* last index + 1 */
+    uint32_t *index;            /* the indices read, in order (malloc'd) */
+    uint32_t n;
+    int recovered;              /* truncated or damaged: these are what was recovered */
+} log_frames_t;
+
+/* A damaged chunk is skipped, so a damaged log is scored on the frames
+ * that could be read, as a truncated one is. */
+static void reader_opts(tl_log_reader_opts_t *o)
+{
+    memset(o, 0, sizeof *o);
+    o->on_corrupt = TL_LOG_ON_CORRUPT_SKIP;
+}
+
+static int count_frames(const char *path, log_frames_t *lf, tl_config_t *cfg, char *msg,
                         size_t msg_len)
 {
     tl_log_reader_t *r = NULL;
+    tl_log_reader_opts_t ro;
     tl_log_frame_t f;
-    int rc = tl_log_reader_open(&r, path, NULL);
-    *frames = 0;
+    tl_log_status_t ls;
+    uint32_t cap = 0;
+    int rc;
+    memset(lf, 0, sizeof *lf);
+    reader_opts(&ro);
+    rc = tl_log_reader_open(&r, path, &ro);
     if (rc != TL_OK) {
         snprintf(msg, msg_len, "%s: %s", path, r ? tl_log_reader_error(r) : tl_log_strerror(rc));
         tl_log_reader_close(r);
         return rc;
     }
     *cfg = *tl_log_config(r);
-    while ((rc = tl_log_read_frame(r, &f)) == 1)
-        *frames = f.index + 1;
-    if (rc < 0) {
+    while ((rc = tl_log_read_frame(r, &f)) == 1) {
+        if (lf->n == cap) {
+            uint32_t *ni;
+            cap = cap ? 2 * cap : 256;
+            ni = (uint32_t *)realloc(lf->index, cap * sizeof *ni);
+            if (ni == NULL) {
+                rc = TL_ERR_NOMEM;
+                snprintf(msg, msg_len, "%s: out of memory", path);
+                break;
+            }
+            lf->index = ni;
+        }
+        lf->index[lf->n++] = f.index;
+        lf->frames = f.index + 1;
+    }
+    tl_log_reader_status(r, &ls);
+    if (rc < 0 && rc != TL_ERR_NOMEM) {
         snprintf(msg, msg_len, "%s: %s", path, tl_log_reader_error(r));
-    } else {
-        tl_log_status_t ls;
-        tl_log_reader_status(r, &ls);
-        if (!ls.complete)
-            fprintf(stderr, "travlearn eval: warning: %s is %s: %u frames recovered, reading "
-                            "stopped at byte %llu\n",
-                    path, ls.truncated ? "truncated" : "damaged", ls.frames_read,
-                    (unsigned long long)ls.stop_offset);
+    } else if (rc == 0 && lf->n == 0) {
+        const char *kind = tl_log_meta_get(r, "log_kind");
+        snprintf(msg, msg_len, "%s holds no frames%s", path,
+                 kind && strcmp(kind, "replay_output") == 0
+                     ? ": it is the outputs of a replay (travlearn replay --out), not a log"
+                     : "");
+        rc = TL_ERR_INPUT;
+    } else if (rc == 0 && !ls.complete) {
+        lf->recovered = 1;
+        if (ls.truncated)
+            fprintf(stderr, "travlearn eval: warning: %s is truncated: scoring the %u frames "
+                            "recovered (reading stopped at byte %llu)\n",
+                    path, lf->n, (unsigned long long)ls.stop_offset);
+        else
+            fprintf(stderr, "travlearn eval: warning: %s is damaged: scoring the %u frames "
+                            "recovered (%u lost)\n",
+                    path, lf->n, ls.frames_corrupt);
     }
     tl_log_reader_close(r);
-    return rc < 0 ? rc : TL_OK;
+    if (rc < 0) {
+        free(lf->index);
+        lf->index = NULL;
+        return rc;
+    }
+    return TL_OK;
+}
+
+static int has_frame(const log_frames_t *lf, uint32_t frame)
+{
+    uint32_t lo = 0, hi = lf->n;
+    while (lo < hi) { /* indices increase */
+        uint32_t mid = lo + (hi - lo) / 2;
+        if (lf->index[mid] == frame)
+            return 1;
+        if (lf->index[mid] < frame)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return 0;
+}
+
+/* The ground truth of frames a truncated or damaged log lost cannot be
+ * scored: drop it, and say how much. */
+static void drop_lost(const char *log_path, const log_frames_t *lf, tl_gt_set_t *gt)
+{
+    size_t i, kept = 0;
+    for (i = 0; i < gt->n; i++)
+        if (has_frame(lf, gt->points[i].frame))
+            gt->points[kept++] = gt->points[i];
+    if (kept < gt->n)
+        fprintf(stderr, "travlearn eval: warning: %s: %lu ground-truth rows of frames the log "
+                        "lost are not scored\n",
+                log_path, (unsigned long)(gt->n - kept));
+    gt->n = kept;
 }
 
 static int replay(const char *path, const char *what, const tl_config_t *cfg, eval_ctx_t *c,
@@ -165,9 +243,12 @@ static int replay(const char *path, const char *what, const tl_config_t *cfg, ev
 {
     tl_log_reader_t *r = NULL;
     tl_log_replay_opts_t ro;
+    tl_log_reader_opts_t rdo;
     char why[400];
     uint64_t pos, size;
-    int rc = tl_log_reader_open(&r, path, NULL);
+    int rc;
+    reader_opts(&rdo);
+    rc = tl_log_reader_open(&r, path, &rdo);
     if (rc != TL_OK) {
         snprintf(msg, msg_len, "%s: %s", path, r ? tl_log_reader_error(r) : tl_log_strerror(rc));
         tl_log_reader_close(r);
@@ -181,6 +262,7 @@ static int replay(const char *path, const char *what, const tl_config_t *cfg, ev
     c->reader = r;
     tl_log_reader_progress(r, &pos, &size);
     tl_progress_begin(&c->progress, what, size, 1);
+    tl_progress_unit(&c->progress, "bytes");
     rc = tl_log_replay(r, st, out, &ro, NULL, why, sizeof why);
     tl_progress_end(&c->progress);
     c->reader = NULL;
@@ -238,6 +320,7 @@ int tl_eval_add_log(tl_eval_run_t *run, const char *log_path, const char *gt_pat
     tl_config_t base, cfgs[TL_EVAL_MAX_VARIANTS];
     char names[TL_EVAL_MAX_VARIANTS][TL_EVAL_NAME_LEN];
     uint32_t frames, n_var = 0, v, snap_frames[TL_EVAL_MAX_SNAPSHOTS], n_snap = 0;
+    log_frames_t lf;
     tl_gt_set_t gt;
     tl_gt_limits_t lim;
     gt_ref_t *refs = NULL;
@@ -252,28 +335,37 @@ int tl_eval_add_log(tl_eval_run_t *run, const char *log_path, const char *gt_pat
     uint32_t gt_frames = 0;
 
     memset(&gt, 0, sizeof gt);
-    rc = count_frames(log_path, &frames, &base, msg, msg_len);
+    rc = count_frames(log_path, &lf, &base, msg, msg_len);
     if (rc != TL_OK)
         return rc;
+    frames = lf.frames;
     if (opts && opts->config_path) {
         rc = tl_config_file_read(opts->config_path, &base, msg, msg_len);
-        if (rc != TL_OK)
+        if (rc != TL_OK) {
+            free(lf.index);
             return rc;
+        }
     }
     if (tl_config_check(&base, &field) != TL_OK) {
         snprintf(msg, msg_len, "%s: the config is invalid in field '%s'", log_path,
                  field ? field : "?");
+        free(lf.index);
         return TL_ERR_CONFIG;
     }
     memset(&lim, 0, sizeof lim);
-    lim.n_frames = frames;
+    lim.n_frames = lf.recovered ? 0 : frames; /* a recovered log lost its last frames */
     lim.width = base.image_width;
     lim.height = base.image_height;
     rc = tl_gt_read_file(gt_path, &lim, &gt, msg, msg_len);
     if (rc != TL_OK) {
         tl_gt_set_free(&gt); /* empty, but it may hold its buffer */
+        free(lf.index);
         return rc;
     }
+    if (lf.recovered)
+        drop_lost(log_path, &lf, &gt);
+    free(lf.index);
+    lf.index = NULL;
 
     refs = malloc((gt.n ? gt.n : 1) * sizeof *refs);
     pts = malloc((gt.n ? gt.n : 1) * sizeof *pts);
@@ -285,6 +377,7 @@ int tl_eval_add_log(tl_eval_run_t *run, const char *log_path, const char *gt_pat
         rc = TL_ERR_NOMEM;
         goto fail;
     }
+    lg->recovered = lf.recovered;
     snprintf(lg->log_path, sizeof lg->log_path, "%s", log_path);
     snprintf(lg->gt_path, sizeof lg->gt_path, "%s", gt_path);
     lg->window = base.window;
