@@ -107,6 +107,12 @@ int tl_cmd_eval(int argc, char **argv)
             if (tl_eval_add_log(&run, pos[2 * i], pos[2 * i + 1], &opts, msg, sizeof msg) != 0) {
                 fprintf(stderr, "travlearn eval: %s\n", msg);
                 rc = TL_EXIT_FAIL;
+            } else if (args.verbosity > 0) {
+                const tl_eval_log_t *lg = &run.logs[run.n_logs - 1];
+                fprintf(stderr, "travlearn eval: %s: %u frames replayed, %u with ground truth, "
+                                "%llu ground-truth rows, %u models at the end\n",
+                        lg->log_path, lg->frames, lg->gt_frames, (unsigned long long)lg->gt_rows,
+                        lg->frames && lg->series_models ? lg->series_models[lg->frames - 1] : 0u);
             }
         }
     }

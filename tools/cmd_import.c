@@ -91,6 +91,7 @@ int tl_cmd_import(int argc, char **argv)
         c.mount = &mount;
     }
     c.info = quiet ? NULL : stderr;
+    c.verbose = a.verbosity > 0;
 
     if (folder != NULL) {
         if (color_topic || depth_topic || info_topic || pose_topic || can_topic ||

@@ -174,6 +174,7 @@ typedef struct {
     tl_ground_fit_opts_t fit;
     const char *bumper_layout;  /* NULL: the default (see can.h) */
     FILE *info;                 /* progress and warnings; NULL = silent */
+    int verbose;                /* also a line per frame written, on info */
 } tl_import_common_t;
 
 typedef struct {
@@ -228,6 +229,7 @@ typedef struct {
     tl_depth_opts_t depth;
     tl_import_result_t *res;
     FILE *info;
+    int verbose;                /* a line per frame on info */
     uint64_t last_t_ns;
     int32_t recentre_x, recentre_y; /* the next frame's re-centre (then cleared) */
 } tl_import_sink_t;

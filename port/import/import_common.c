@@ -99,6 +99,7 @@ int tl_import_sink_open(tl_import_sink_t *s, const tl_import_common_t *c, const 
     }
     s->res = res;
     s->info = c->info;
+    s->verbose = c->verbose;
     s->out_path = c->out_path;
     s->max_pts = tl_depth_max_points(cfg->image_width, cfg->image_height, s->depth.step);
     s->pts = (tl_point_t *)malloc((size_t)(s->max_pts ? s->max_pts : 1) * sizeof *s->pts);
@@ -183,6 +184,18 @@ int tl_import_sink_frame(tl_import_sink_t *s, uint64_t t_ns, const tl_image_t *i
     s->last_t_ns = t_ns;
     s->recentre_x = 0;
     s->recentre_y = 0;
+    if (s->verbose && s->info != NULL) {
+        uint32_t g = 0, o = 0;
+        for (i = 0; i < n; i++) {
+            g += s->pts[i].label == TL_LABEL_GROUND;
+            o += s->pts[i].label == TL_LABEL_OBSTACLE;
+        }
+        fprintf(s->info, "import: frame %u at %llu.%09llu s: %u points (%u ground, %u obstacle), "
+                "%u bumps, %u CAN frames\n",
+                (unsigned)tl_log_writer_frames(s->w) - 1u, (unsigned long long)(t_ns / 1000000000u),
+                (unsigned long long)(t_ns % 1000000000u), (unsigned)n, (unsigned)g, (unsigned)o,
+                (unsigned)n_bumps, (unsigned)n_can);
+    }
     if (s->res != NULL) {
         s->res->frames++;
         s->res->points += n;

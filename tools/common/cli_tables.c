@@ -270,7 +270,7 @@ const tl_cli_cmd_t tl_cli_eval = {
     .max_operands = -1,
     .operands_in = 1,
     .quiet_help = "no progress lines or warnings on stderr",
-    .verbose_help = "(nothing more yet than the default output)",
+    .verbose_help = "after each log, what it gave (frames, points scored, models learned)",
     .exits = EXITS_LOG,
 };
 
@@ -376,7 +376,7 @@ const tl_cli_cmd_t tl_cli_import = {
     .opts = import_opts,
     .n_opts = TL_IMPORT_N_OPTS,
     .quiet_help = "no progress or warnings on stderr",
-    .verbose_help = "(nothing more yet than the default output)",
+    .verbose_help = "also a line per frame written (time, points, bumps, CAN frames)",
     .exits = "0 done, 1 bad input or I/O error (the message names the file), 2 usage",
 };
 

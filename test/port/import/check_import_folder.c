@@ -5,7 +5,7 @@
  * points of the scene; the ground-plane fit without a mounting; bad inputs
  * fail with messages that name the file or line.
  */
-#define _POSIX_C_SOURCE 200809L /* mkdtemp, mkdir */
+#define _POSIX_C_SOURCE 200809L /* mkdtemp, mkdir, open_memstream */
 
 #include "import_check.h"
 
@@ -598,9 +598,24 @@ START_TEST(test_folder_output_policy)
     snprintf(cmd, sizeof cmd, "diff -r '%s' '%s/orig'", dir, tmpdir);
     ck_assert_msg(system(cmd) == 0, "an input changed");
 
-    /* an old log, then an import that fails at the third frame */
+    /* an old log (written verbosely: a line per frame), then an import
+     * that fails at the third frame */
     folder_opts(&o, dir, out, &m);
-    ck_assert_msg(tl_import_folder(&o, NULL, emsg, sizeof emsg) == TL_OK, "%s", emsg);
+    {
+        char *text = NULL;
+        size_t len = 0;
+        o.c.info = open_memstream(&text, &len);
+        o.c.verbose = 1;
+        ck_assert_msg(tl_import_folder(&o, NULL, emsg, sizeof emsg) == TL_OK, "%s", emsg);
+        fclose(o.c.info);
+        ck_assert_msg(strstr(text, "import: frame 0 at 0.000000000 s: ") &&
+                          strstr(text, "import: frame 2 at 0.200000000 s: ") &&
+                          strstr(text, " ground, "),
+                      "%s", text);
+        free(text);
+        o.c.info = NULL;
+        o.c.verbose = 0;
+    }
     snprintf(cmd, sizeof cmd, "cp '%s' '%s/old.mcap'", out, tmpdir);
     ck_assert_int_eq(system(cmd), 0);
     write_half_depth(tpath("%s", "s/depth/f002.png"));
