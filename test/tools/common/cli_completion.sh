@@ -1,7 +1,7 @@
 #!/bin/bash
 # The generated bash completion works in bash (commands, options, option
-# values, --opt=value) and the generated man page renders without a troff
-# warning.
+# values, --opt=value), the generated man page renders without a troff
+# warning, and both are installed.
 set -u
 . "$(dirname "$0")/../../lib/tool.sh"
 fails=0
@@ -62,6 +62,18 @@ run help --man | cmp -s - "$bld/travlearn.1" || fail "help --man differs from tr
 run help --completion bash | cmp -s - "$bld/travlearn.bash" || fail "completion differs"
 run help --completion zsh >"$tmp/o" 2>&1
 [ $? -eq 2 ] && grep -q "completion takes bash" "$tmp/o" || fail "--completion zsh: $(cat "$tmp/o")"
+
+# Installed where man(1) and bash-completion look.
+if command -v cmake >/dev/null; then
+    if cmake --install "$bld" --prefix "$tmp/prefix" >"$tmp/install.log" 2>&1; then
+        cmp -s "$tmp/prefix/share/man/man1/travlearn.1" "$bld/travlearn.1" ||
+            fail "the man page is not installed in share/man/man1"
+        cmp -s "$tmp/prefix/share/bash-completion/completions/travlearn" "$bld/travlearn.bash" ||
+            fail "the completion is not installed in share/bash-completion/completions"
+    else
+        fail "cmake --install failed: $(tail -3 "$tmp/install.log")"
+    fi
+fi
 
 if [ $fails -ne 0 ]; then
     echo "FAIL: $fails checks failed"
