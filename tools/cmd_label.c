@@ -190,13 +190,23 @@ static int sync_file(FILE *fp)
 static int open_append(session_t *s, char *msg, size_t msg_len)
 {
     struct stat sb;
-    int fresh = stat(s->out_path, &sb) != 0 || sb.st_size == 0;
-    s->fp = fopen(s->out_path, "a");
+    int fresh = stat(s->out_path, &sb) != 0 || sb.st_size == 0, last = '\n';
+    /* "a+": appends always go to the end, and the last byte can be read */
+    s->fp = fopen(s->out_path, "a+");
     if (!s->fp) {
         snprintf(msg, msg_len, "%s: cannot open for appending: %s", s->out_path, strerror(errno));
         return TL_ERR_IO;
     }
+    if (!fresh && fseek(s->fp, -1L, SEEK_END) == 0)
+        last = fgetc(s->fp);
     if (fresh && (tl_gt_write_header(s->fp) != TL_OK || sync_file(s->fp) != 0)) {
+        snprintf(msg, msg_len, "%s: cannot write: %s", s->out_path, strerror(errno));
+        return TL_ERR_IO;
+    }
+    /* A file whose last line has no newline (saved so by an editor or
+     * another tool): end that line, or the next record would join it. */
+    if (!fresh && last != '\n' &&
+        (fseek(s->fp, 0L, SEEK_END) != 0 || fputc('\n', s->fp) == EOF || sync_file(s->fp) != 0)) {
         snprintf(msg, msg_len, "%s: cannot write: %s", s->out_path, strerror(errno));
         return TL_ERR_IO;
     }

@@ -107,9 +107,22 @@ grep -q 'resuming gui after 5 labels, at frame 3 point 1' "$T/label_three.out" \
 key q; wait_exit 0
 cmp -s "$T/lab.csv" "$T/after_crash.csv" || fail "quitting changed the file"
 
+# ---- session 4 (issue 13, defect 3): a file whose last line has no newline ----
+# (an editor or another tool saved it so): the next record starts a line of its own
+printf '%s' "$(cat "$T/lab.csv")" >"$T/lab_nonl.csv"
+mv "$T/lab_nonl.csv" "$T/lab.csv"
+[ "$(tail -c 1 "$T/lab.csv" | od -An -c | tr -d ' ')" != '\n' ] || fail "the test file still ends in a newline"
+start_label four
+grep -q 'resuming gui after 5 labels, at frame 3 point 1' "$T/label_four.out" \
+    || fail "did not resume the file without a final newline"
+key g; wait_rows 6
+key q; wait_exit 0
+tail -1 "$T/lab.csv" | grep -q '^3,[0-9]*,[0-9]*,G,gui$' || fail "the record after a line without newline is not a row of its own"
+head -6 "$T/lab.csv" | cmp -s - "$T/after_crash.csv" || fail "the rows before the resumed record changed"
+
 # the labelled file is ground truth the evaluation reads
 "$TOOL" eval "$T/small.mcap" "$T/lab.csv" >"$T/eval.out" 2>&1 || { cat "$T/eval.out"; fail "eval of the labels"; }
-grep -Eq '^small\.mcap +5 +4 ' "$T/eval.out" || { cat "$T/eval.out"; fail "eval does not count 5 points, 4 usable"; }
+grep -Eq '^small\.mcap +6 +5 ' "$T/eval.out" || { cat "$T/eval.out"; fail "eval does not count 6 points, 5 usable"; }
 
-echo "PASS: labelled 5 points with undo, next frame, resume and a crash; eval read them"
+echo "PASS: labelled 6 points with undo, next frame, resume, a crash and a file without a final newline; eval read them"
 exit 0
