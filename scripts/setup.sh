@@ -16,6 +16,7 @@ packages=(
     ca-certificates                                    # npm registry over https
     check libsubunit-dev                               # unit tests (Check)
     libopencv-dev                                      # image I/O in the port layer
+    libxcb1-dev                                        # the label window notices being destroyed
     libzstd-dev liblz4-dev                             # compressed MCAP chunks (ROS 2 bags)
     qemu-user                                          # running cross builds
     gcc-aarch64-linux-gnu libc6-dev-arm64-cross

@@ -1,113 +1,140 @@
 /*
  * `travlearn label LOG --out GT.csv [--points-per-frame N] [--seed S]
- *                    [--labeler NAME]`
+ *                    [--points FILE] [--labeler NAME]`
  *
  * A person labels ground truth by the paper's protocol: for each frame a
- * few random pixels, one at a time, each Ground, Obstacle or Unknown. The
- * points of frame k are a pure function of (seed, k, point index), so a
- * resumed session, a second labeller with the same seed, and the simulator's
- * ground truth can all name the same pixels.
+ * few random pixels, one at a time, each Ground, Obstacle or Unknown; or
+ * the pixels of a given file (--points, e.g. the simulator's ground truth,
+ * so that eval can compare the person with it). The points and the file
+ * are tools/label/ (label.h); this file is the window and its keys.
  *
- * Crash safety: every record is appended, flushed and fsync'ed as it is
- * made. Undo removes the labeller's last record by rewriting the file under
- * a temporary name and renaming it over the old one, so the file is always
- * either the old or the new content. An existing file is resumed after the
- * labeller's last record (rows of other labellers are kept as they are).
+ * The window (port/opencv/cv_gui.cpp) never covers the judged pixel: a
+ * crosshair with a gap points at it, and a zoom inset shows its
+ * neighbourhood pixel by pixel. Closing the window ends the session as q
+ * does: every record is on disk as soon as it is made. The options and the
+ * keys' help are in the command's table (tools/common/cli_tables.c).
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include "commands.h"
 #include "common/cli_tables.h"
-#include "common/gt_csv.h"
-#include "travlearn/log.h"
+#include "label/label.h"
 #include "travlearn/image.h"
+#include "travlearn/log.h"
 
-#define LABEL_MAX_POINTS 64u /* --points-per-frame's bound in tools/common/cli_tables.c */
+#define LABEL_TITLE "travlearn label"
 #define LABEL_VIEW_W 1024u
 #define LABEL_VIEW_H 720u
-#define KEY_BACKSPACE 8
-#define KEY_DELETE 127
-
-/* ---- the points of a frame ----------------------------------------------- */
-
-static uint64_t mix64(uint64_t z)
-{
-    z += 0x9E3779B97F4A7C15ull;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-}
-
-/* n distinct pixels of frame k (distinct while the image has n pixels). */
-static void frame_points(uint64_t seed, uint32_t frame, uint32_t n, uint32_t w, uint32_t h,
-                         uint32_t *xs, uint32_t *ys)
-{
-    uint32_t i, j, attempt;
-    for (i = 0; i < n; i++) {
-        for (attempt = 0;; attempt++) {
-            uint64_t r =
-                mix64(seed ^ mix64(((uint64_t)frame << 32) ^ ((uint64_t)i << 16) ^ attempt));
-            int clash = 0;
-            xs[i] = (uint32_t)((r & 0xFFFFFFFFu) % w);
-            ys[i] = (uint32_t)((r >> 32) % h);
-            for (j = 0; j < i; j++)
-                clash |= xs[j] == xs[i] && ys[j] == ys[i];
-            if (!clash || attempt >= 64 || (uint64_t)w * h <= i)
-                break;
-        }
-    }
-}
+#define LABEL_GOTO_DIGITS 10u
 
 /* ---- the session ---------------------------------------------------------- */
 
 typedef struct {
-    const char *log_path, *out_path, *labeler;
+    const char *log_path, *out_path, *points_path, *labeler;
     uint64_t seed;
     uint32_t per_frame;
     uint32_t frames, width, height;
-    tl_gt_set_t rows;           /* the whole file, in file order */
-    FILE *fp;                   /* appending to out_path */
-    uint32_t frame, point;      /* what is being labelled now */
-    uint32_t xs[LABEL_MAX_POINTS], ys[LABEL_MAX_POINTS];
+    tl_label_points_t pts;
+    tl_label_file_t file;
+    uint32_t frame, point;      /* what is being labelled; frame == frames: all done */
     tl_log_reader_t *reader;
     tl_log_frame_t cur;
     int have_cur;
     int verbosity;              /* -1 --quiet, 0, 1 --verbose */
+    int entering;               /* typing a frame number for "go to frame" */
+    char typed[LABEL_GOTO_DIGITS + 1];
     char status[160];
 } session_t;
 
-static int is_mine(const session_t *s, size_t i)
+static void point_xy(const session_t *s, uint32_t *x, uint32_t *y)
 {
-    return strcmp(s->rows.points[i].labeler, s->labeler) == 0;
+    tl_label_points_get(&s->pts, s->frame, s->point, x, y);
 }
 
-static int point_index(const session_t *s, const tl_gt_point_t *p)
+/* Enter frame k (the first with points at or after it) at its first point
+ * this labeller has not labelled (its first point when all are). */
+static void enter_frame(session_t *s, uint32_t k)
 {
-    uint32_t xs[LABEL_MAX_POINTS], ys[LABEL_MAX_POINTS], i;
-    frame_points(s->seed, p->frame, s->per_frame, s->width, s->height, xs, ys);
-    for (i = 0; i < s->per_frame; i++)
-        if (xs[i] == p->x && ys[i] == p->y)
-            return (int)i;
-    return -1;
+    uint32_t i, n, x, y;
+    k = tl_label_points_next_frame(&s->pts, k);
+    s->frame = k;
+    s->point = 0;
+    n = tl_label_points_count(&s->pts, k);
+    for (i = 0; i < n; i++) {
+        tl_label_points_get(&s->pts, k, i, &x, &y);
+        if (!tl_label_file_find_mine(&s->file, k, x, y)) {
+            s->point = i;
+            return;
+        }
+    }
 }
 
-/* Move to point `point` of frame `frame`, carrying over to the next frame. */
+/* Point `point` of frame `frame`, carrying over to the next frame. */
 static void go_to(session_t *s, uint32_t frame, uint32_t point)
 {
-    if (point >= s->per_frame) {
-        frame++;
-        point = 0;
+    if (point >= tl_label_points_count(&s->pts, frame)) {
+        enter_frame(s, frame + 1u);
+        return;
     }
     s->frame = frame;
     s->point = point;
-    if (frame < s->frames)
-        frame_points(s->seed, frame, s->per_frame, s->width, s->height, s->xs, s->ys);
+}
+
+static void prev_point(session_t *s)
+{
+    int64_t f;
+    if (s->frame < s->frames && s->point > 0) {
+        s->point--;
+        return;
+    }
+    f = tl_label_points_prev_frame(&s->pts, s->frame < s->frames ? s->frame - 1u : s->frames);
+    if (s->frame < s->frames && s->frame == 0)
+        f = -1;
+    if (f < 0) {
+        snprintf(s->status, sizeof s->status, "this is the first point");
+        return;
+    }
+    s->frame = (uint32_t)f;
+    s->point = tl_label_points_count(&s->pts, (uint32_t)f) - 1u;
+}
+
+static void prev_frame(session_t *s)
+{
+    int64_t f = -1;
+    if (s->frame >= s->frames)
+        f = tl_label_points_prev_frame(&s->pts, s->frames);
+    else if (s->frame > 0)
+        f = tl_label_points_prev_frame(&s->pts, s->frame - 1u);
+    if (f < 0) {
+        snprintf(s->status, sizeof s->status, "this is the first frame with points");
+        return;
+    }
+    enter_frame(s, (uint32_t)f);
+}
+
+static void go_to_typed(session_t *s)
+{
+    char *end;
+    unsigned long long k;
+    s->entering = 0;
+    if (s->typed[0] == '\0')
+        return;
+    errno = 0;
+    k = strtoull(s->typed, &end, 10);
+    if (errno || *end || k >= s->frames) {
+        snprintf(s->status, sizeof s->status, "no frame %s: the log has frames 0..%u", s->typed,
+                 s->frames - 1u);
+        return;
+    }
+    if (tl_label_points_count(&s->pts, (uint32_t)k) == 0) {
+        snprintf(s->status, sizeof s->status, "frame %llu has no points to label", k);
+        return;
+    }
+    enter_frame(s, (uint32_t)k);
 }
 
 static int open_reader(session_t *s, char *msg, size_t msg_len)
@@ -180,208 +207,139 @@ static int count_frames(session_t *s, char *msg, size_t msg_len)
     return open_reader(s, msg, msg_len);
 }
 
-static int sync_file(FILE *fp)
-{
-    if (fflush(fp) != 0)
-        return -1;
-    return fsync(fileno(fp));
-}
-
-static int open_append(session_t *s, char *msg, size_t msg_len)
-{
-    struct stat sb;
-    int fresh = stat(s->out_path, &sb) != 0 || sb.st_size == 0, last = '\n';
-    /* "a+": appends always go to the end, and the last byte can be read */
-    s->fp = fopen(s->out_path, "a+");
-    if (!s->fp) {
-        snprintf(msg, msg_len, "%s: cannot open for appending: %s", s->out_path, strerror(errno));
-        return TL_ERR_IO;
-    }
-    if (!fresh && fseek(s->fp, -1L, SEEK_END) == 0)
-        last = fgetc(s->fp);
-    if (fresh && (tl_gt_write_header(s->fp) != TL_OK || sync_file(s->fp) != 0)) {
-        snprintf(msg, msg_len, "%s: cannot write: %s", s->out_path, strerror(errno));
-        return TL_ERR_IO;
-    }
-    /* A file whose last line has no newline (saved so by an editor or
-     * another tool): end that line, or the next record would join it. */
-    if (!fresh && last != '\n' &&
-        (fseek(s->fp, 0L, SEEK_END) != 0 || fputc('\n', s->fp) == EOF || sync_file(s->fp) != 0)) {
-        snprintf(msg, msg_len, "%s: cannot write: %s", s->out_path, strerror(errno));
-        return TL_ERR_IO;
-    }
-    return TL_OK;
-}
-
-/* Read an existing file and find where this labeller stopped. */
-static int resume(session_t *s, char *msg, size_t msg_len)
+/* The points, the file, and where this labeller stopped. */
+static int start(session_t *s, char *msg, size_t msg_len)
 {
     tl_gt_limits_t lim;
-    struct stat sb;
-    size_t i, last = (size_t)-1, mine = 0;
+    const tl_gt_point_t *last;
     int rc, idx;
-    go_to(s, 0, 0);
-    if (stat(s->out_path, &sb) != 0 || sb.st_size == 0)
-        return TL_OK;
+    if (s->points_path) {
+        rc = tl_label_points_read(&s->pts, s->points_path, s->frames, s->width, s->height, msg,
+                                  msg_len);
+        if (rc != TL_OK)
+            return rc;
+    } else {
+        tl_label_points_seeded(&s->pts, s->seed, s->per_frame, s->frames, s->width, s->height);
+    }
     memset(&lim, 0, sizeof lim);
     lim.n_frames = s->frames;
     lim.width = s->width;
     lim.height = s->height;
-    rc = tl_gt_read_file(s->out_path, &lim, &s->rows, msg, msg_len);
+    rc = tl_label_file_open(&s->file, s->out_path, s->labeler, &lim, msg, msg_len);
     if (rc != TL_OK)
         return rc;
-    for (i = 0; i < s->rows.n; i++)
-        if (is_mine(s, i)) {
-            last = i;
-            mine++;
-        }
-    if (mine == 0) {
-        if (s->verbosity >= 0)
-            printf("%s: %zu rows of other labellers kept; %s starts at frame 0\n",
-                   s->out_path, s->rows.n, s->labeler);
+    last = tl_label_file_last_mine(&s->file);
+    if (!last) {
+        enter_frame(s, 0);
+        if (s->file.rows.n && s->verbosity >= 0)
+            printf("%s: %zu rows of other labellers kept; %s starts at frame %u\n", s->out_path,
+                   s->file.rows.n, s->labeler, s->frame);
         return TL_OK;
     }
-    idx = point_index(s, &s->rows.points[last]);
+    idx = tl_label_points_index(&s->pts, last->frame, last->x, last->y);
     if (idx < 0) {
-        snprintf(msg, msg_len,
-                 "%s: row %zu (frame %u, x %u, y %u), the last of labeler %s, is not one of the "
-                 "points --seed %llu --points-per-frame %u gives for that frame: resume with the "
-                 "options used before, or use another --labeler",
-                 s->out_path, last + 1, s->rows.points[last].frame, s->rows.points[last].x,
-                 s->rows.points[last].y, s->labeler, (unsigned long long)s->seed, s->per_frame);
+        if (s->points_path)
+            snprintf(msg, msg_len,
+                     "%s: the last row of labeler %s (frame %u, x %u, y %u) is not one of the "
+                     "points of %s: resume with the same --points, or use another --labeler",
+                     s->out_path, s->labeler, last->frame, last->x, last->y, s->points_path);
+        else
+            snprintf(msg, msg_len,
+                     "%s: the last row of labeler %s (frame %u, x %u, y %u) is not one of the "
+                     "points --seed %llu --points-per-frame %u gives for that frame: resume "
+                     "with the options used before, or use another --labeler",
+                     s->out_path, s->labeler, last->frame, last->x, last->y,
+                     (unsigned long long)s->seed, s->per_frame);
         return TL_ERR_INPUT;
     }
-    go_to(s, s->rows.points[last].frame, (uint32_t)idx + 1u);
-    if (s->verbosity >= 0)
+    go_to(s, last->frame, (uint32_t)idx + 1u);
+    if (s->verbosity < 0)
+        return TL_OK;
+    if (s->frame < s->frames)
         printf("%s: resuming %s after %zu labels, at frame %u point %u\n", s->out_path,
-               s->labeler, mine, s->frame, s->point + 1);
-    return TL_OK;
-}
-
-static int add_row(session_t *s, const tl_gt_point_t *p)
-{
-    if (s->rows.n == s->rows.cap) {
-        size_t cap = s->rows.cap ? s->rows.cap * 2 : 64;
-        tl_gt_point_t *np = realloc(s->rows.points, cap * sizeof *np);
-        if (!np)
-            return TL_ERR_NOMEM;
-        s->rows.points = np;
-        s->rows.cap = cap;
-    }
-    s->rows.points[s->rows.n++] = *p;
+               s->labeler, tl_label_file_mine(&s->file), s->frame, s->point + 1);
+    else
+        printf("%s: resuming %s after %zu labels: every point is labelled (p or j to go "
+               "back)\n",
+               s->out_path, s->labeler, tl_label_file_mine(&s->file));
     return TL_OK;
 }
 
 static int record(session_t *s, char label, char *msg, size_t msg_len)
 {
     tl_gt_point_t p;
+    const tl_gt_point_t *was;
+    char before = 0;
     int rc;
     memset(&p, 0, sizeof p);
     p.frame = s->frame;
-    p.x = s->xs[s->point];
-    p.y = s->ys[s->point];
+    point_xy(s, &p.x, &p.y);
     p.label = label;
-    snprintf(p.labeler, sizeof p.labeler, "%s", s->labeler);
-    rc = tl_gt_write_point(s->fp, &p);
-    if (rc == TL_OK && sync_file(s->fp) != 0)
-        rc = TL_ERR_IO;
-    if (rc != TL_OK) {
-        snprintf(msg, msg_len, "%s: cannot write a record: %s", s->out_path, strerror(errno));
+    was = tl_label_file_find_mine(&s->file, p.frame, p.x, p.y);
+    if (was)
+        before = was->label;
+    rc = tl_label_file_record(&s->file, &p, msg, msg_len);
+    if (rc != TL_OK)
         return rc;
-    }
-    rc = add_row(s, &p);
-    if (rc != TL_OK) {
-        snprintf(msg, msg_len, "out of memory");
-        return rc;
-    }
-    snprintf(s->status, sizeof s->status, "%u:%u,%u=%c", p.frame, p.x, p.y, label);
+    if (before)
+        snprintf(s->status, sizeof s->status, "%u:%u,%u %c -> %c", p.frame, p.x, p.y, before,
+                 label);
+    else
+        snprintf(s->status, sizeof s->status, "%u:%u,%u=%c", p.frame, p.x, p.y, label);
     if (s->verbosity > 0)
         printf("label: frame %u x %u y %u %c\n", p.frame, p.x, p.y, label);
-    go_to(s, s->frame, s->point + 1);
+    go_to(s, s->frame, s->point + 1u);
     return TL_OK;
 }
 
 static int undo(session_t *s, char *msg, size_t msg_len)
 {
-    size_t i, last = (size_t)-1;
     tl_gt_point_t gone;
-    int rc, idx;
-    for (i = 0; i < s->rows.n; i++)
-        if (is_mine(s, i))
-            last = i;
-    if (last == (size_t)-1) {
+    int idx, rc = tl_label_file_undo(&s->file, &gone, msg, msg_len);
+    if (rc == 1) {
         snprintf(s->status, sizeof s->status, "nothing to undo");
         return TL_OK;
     }
-    gone = s->rows.points[last];
-    memmove(&s->rows.points[last], &s->rows.points[last + 1],
-            (s->rows.n - last - 1) * sizeof s->rows.points[0]);
-    s->rows.n--;
-    /* rewrite under a temporary name and rename: old or new, never half */
-    if (fclose(s->fp) != 0) {
-        s->fp = NULL;
-        snprintf(msg, msg_len, "%s: close failed: %s", s->out_path, strerror(errno));
-        return TL_ERR_IO;
+    if (rc != TL_OK)
+        return rc;
+    idx = tl_label_points_index(&s->pts, gone.frame, gone.x, gone.y);
+    if (idx >= 0) {
+        s->frame = gone.frame;
+        s->point = (uint32_t)idx;
     }
-    s->fp = NULL;
-    rc = tl_gt_write_file(s->out_path, s->rows.points, s->rows.n, msg, msg_len);
-    if (rc != TL_OK)
-        return rc;
-    rc = open_append(s, msg, msg_len);
-    if (rc != TL_OK)
-        return rc;
-    idx = point_index(s, &gone);
-    go_to(s, gone.frame, idx < 0 ? 0u : (uint32_t)idx);
     snprintf(s->status, sizeof s->status, "undone %u:%u,%u=%c", gone.frame, gone.x, gone.y,
              gone.label);
     return TL_OK;
 }
 
-/* ---- drawing -------------------------------------------------------------- */
+/* ---- the window ------------------------------------------------------------ */
 
-static void put_px(tl_img_t *img, int64_t x, int64_t y, uint8_t r, uint8_t g, uint8_t b)
+static void label_rgb(char label, uint8_t *rgb)
 {
-    uint8_t *p;
-    if (x < 0 || y < 0 || x >= (int64_t)img->width || y >= (int64_t)img->height)
-        return;
-    p = img->data + (size_t)y * img->stride + (size_t)x * 3u;
-    p[0] = r;
-    p[1] = g;
-    p[2] = b;
+    rgb[0] = 170; /* U: light grey */
+    rgb[1] = 170;
+    rgb[2] = 170;
+    if (label == 'G') {
+        rgb[0] = 0;
+        rgb[1] = 230;
+        rgb[2] = 0;
+    } else if (label == 'O') {
+        rgb[0] = 255;
+        rgb[1] = 40;
+        rgb[2] = 40;
+    }
 }
 
-/* A ring of radii (r0, r1] around the pixel (cx, cy): the pixel itself
- * stays visible. */
-static void ring(tl_img_t *img, int64_t cx, int64_t cy, int64_t r0, int64_t r1, uint8_t r,
-                 uint8_t g, uint8_t b)
+static int show(session_t *s, char *msg, size_t msg_len)
 {
-    int64_t x, y;
-    for (y = -r1; y <= r1; y++)
-        for (x = -r1; x <= r1; x++) {
-            int64_t d2 = x * x + y * y;
-            if (d2 > r0 * r0 && d2 <= r1 * r1)
-                put_px(img, cx + x, cy + y, r, g, b);
-        }
-}
-
-static void dot(tl_img_t *img, int64_t cx, int64_t cy, int64_t half, char label)
-{
-    int64_t x, y;
-    uint8_t r = 160, g = 160, b = 160;          /* U: grey */
-    if (label == 'G') { r = 0; g = 220; b = 0; }
-    if (label == 'O') { r = 230; g = 0; b = 0; }
-    for (y = -half; y <= half; y++)
-        for (x = -half; x <= half; x++)
-            put_px(img, cx + x, cy + y, r, g, b);
-}
-
-static int show(session_t *s, tl_img_t *canvas, char *msg, size_t msg_len)
-{
-    const char *title = "travlearn label";
-    char text[320];
-    uint32_t y, unit;
-    size_t i, mine = 0;
-    uint32_t k = s->frame < s->frames ? s->frame : s->frames - 1;
+    tl_gui_view_t v;
+    tl_gui_mark_t *marks;
+    tl_img_t img;
+    char info[400], help[240];
+    size_t i, n_marks = 0, mine = tl_label_file_mine(&s->file);
+    int64_t shown = s->frame < s->frames ? (int64_t)s->frame
+                                         : tl_label_points_prev_frame(&s->pts, s->frames);
+    uint32_t k = shown < 0 ? 0u : (uint32_t)shown, x = 0, y = 0;
     const tl_image_t *im;
     int rc = load_frame(s, k, msg, msg_len);
     if (rc != TL_OK)
@@ -396,52 +354,147 @@ static int show(session_t *s, tl_img_t *canvas, char *msg, size_t msg_len)
                  k, im->width, im->height, s->width, s->height);
         return TL_ERR_FORMAT;
     }
-    if (canvas->width != im->width || canvas->height != im->height) {
-        free(canvas->data);
-        canvas->width = im->width;
-        canvas->height = im->height;
-        canvas->channels = 3;
-        canvas->depth_bytes = 1;
-        canvas->stride = (uint32_t)im->width * 3u;
-        canvas->data = malloc((size_t)canvas->stride * im->height);
-        if (!canvas->data) {
-            canvas->width = canvas->height = 0;
-            snprintf(msg, msg_len, "out of memory");
-            return TL_ERR_NOMEM;
+    marks = malloc((s->file.rows.n ? s->file.rows.n : 1) * sizeof *marks);
+    if (!marks) {
+        snprintf(msg, msg_len, "out of memory");
+        return TL_ERR_NOMEM;
+    }
+    for (i = 0; i < s->file.rows.n; i++) {
+        const tl_gt_point_t *p = &s->file.rows.points[i];
+        if (p->frame == k && strcmp(p->labeler, s->labeler) == 0) {
+            marks[n_marks].x = p->x;
+            marks[n_marks].y = p->y;
+            label_rgb(p->label, marks[n_marks].rgb);
+            n_marks++;
         }
     }
-    for (y = 0; y < im->height; y++)
-        memcpy(canvas->data + (size_t)y * canvas->stride, im->data + (size_t)y * im->stride,
-               canvas->stride);
-    unit = (im->width > im->height ? im->width : im->height) / 160u;
-    if (unit < 1)
-        unit = 1;
-    for (i = 0; i < s->rows.n; i++) {
-        const tl_gt_point_t *p = &s->rows.points[i];
-        if (is_mine(s, i)) {
-            mine++;
-            if (p->frame == k)
-                dot(canvas, p->x, p->y, unit, p->label);
-        }
-    }
+    memset(&v, 0, sizeof v);
+    v.max_w = LABEL_VIEW_W;
+    v.max_h = LABEL_VIEW_H;
+    v.focus_x = v.focus_y = -1;
+    v.marks = marks;
+    v.n_marks = n_marks;
     if (s->frame < s->frames) {
-        int64_t cx = s->xs[s->point], cy = s->ys[s->point];
-        ring(canvas, cx, cy, 2 * unit, 4 * unit, 0, 0, 0);
-        ring(canvas, cx, cy, 4 * unit, 5 * unit, 0, 255, 255);
-        ring(canvas, cx, cy, 5 * unit, 6 * unit, 0, 0, 0);
-        snprintf(text, sizeof text,
-                 "frame %u/%u pt %u/%u | g=ground o=obstacle u=unknown n=next frame "
-                 "bksp=undo q=save+quit | %s %zu%s%s",
-                 s->frame, s->frames - 1, s->point + 1, s->per_frame, s->labeler, mine,
-                 s->status[0] ? " | " : "", s->status);
+        const tl_gt_point_t *was;
+        point_xy(s, &x, &y);
+        was = tl_label_file_find_mine(&s->file, s->frame, x, y);
+        v.focus_x = (int32_t)x;
+        v.focus_y = (int32_t)y;
+        snprintf(info, sizeof info,
+                 "frame %u (of 0..%u)\npoint %u of %u: x %u, y %u\n%s%c\n%s: %zu labels\n%s",
+                 s->frame, s->frames - 1u, s->point + 1u,
+                 tl_label_points_count(&s->pts, s->frame), x, y,
+                 was ? "labelled before: " : "not labelled yet", was ? was->label : ' ',
+                 s->labeler, mine, s->status);
     } else {
-        snprintf(text, sizeof text, "all %u frames done | bksp=undo q=save+quit | %s %zu%s%s",
-                 s->frames, s->labeler, mine, s->status[0] ? " | " : "", s->status);
+        snprintf(info, sizeof info, "all frames done\n(frame %u shown)\n%s: %zu labels\n%s", k,
+                 s->labeler, mine, s->status);
     }
-    rc = tl_gui_show(title, canvas, LABEL_VIEW_W, LABEL_VIEW_H, text, NULL);
+    v.info = info;
+    if (s->entering)
+        snprintf(help, sizeof help,
+                 "go to frame: %s_   (0..%u; Enter goes there, Esc cancels)\n"
+                 "g ground   o obstacle   u unknown   backspace undo   q save and quit",
+                 s->typed, s->frames - 1u);
+    else
+        snprintf(help, sizeof help,
+                 "g ground   o obstacle   u unknown   backspace undo   q save and quit\n"
+                 "right/left next/previous point   n/p next/previous frame   j go to frame");
+    v.help = help;
+    /* the frame as the port layer's image (read only: the window copies it) */
+    memset(&img, 0, sizeof img);
+    img.width = im->width;
+    img.height = im->height;
+    img.channels = 3;
+    img.depth_bytes = 1;
+    img.stride = im->stride;
+    img.data = (uint8_t *)(uintptr_t)im->data;
+    rc = tl_gui_show(LABEL_TITLE, &img, &v, NULL);
+    free(marks);
     if (rc != TL_OK)
         snprintf(msg, msg_len, "cannot show the frame: %s", tl_log_strerror(rc));
     return rc;
+}
+
+/* Keys while a frame number is typed; 1 when the key was taken. */
+static int typed_key(session_t *s, int key)
+{
+    size_t n = strlen(s->typed);
+    if (!s->entering)
+        return 0;
+    if (key >= '0' && key <= '9') {
+        if (n < LABEL_GOTO_DIGITS) {
+            s->typed[n] = (char)key;
+            s->typed[n + 1] = '\0';
+        }
+    } else if (key == TL_KEY_BACKSPACE || key == TL_KEY_DELETE) {
+        if (n > 0)
+            s->typed[n - 1] = '\0';
+    } else if (key == TL_KEY_ENTER || key == '\n') {
+        go_to_typed(s);
+    } else if (key == TL_KEY_ESCAPE) {
+        s->entering = 0;
+    } else {
+        snprintf(s->status, sizeof s->status, "type the frame number, then Enter (Esc cancels)");
+    }
+    return 1;
+}
+
+/* One key; *quit set by q. */
+static int on_key(session_t *s, int key, int *quit, char *msg, size_t msg_len)
+{
+    if (typed_key(s, key))
+        return TL_OK;
+    switch (key) {
+    case 'g': case 'G':
+    case 'o': case 'O':
+    case 'u': case 'U':
+        if (s->frame < s->frames)
+            return record(s, (char)(key & ~0x20), msg, msg_len);
+        snprintf(s->status, sizeof s->status, "all frames are done: p or j to go back");
+        return TL_OK;
+    case 'n': case 'N': case TL_KEY_PAGE_DOWN:
+        if (s->frame < s->frames)
+            enter_frame(s, s->frame + 1u);
+        return TL_OK;
+    case 'p': case 'P': case TL_KEY_PAGE_UP:
+        prev_frame(s);
+        return TL_OK;
+    case TL_KEY_RIGHT:
+        if (s->frame < s->frames)
+            go_to(s, s->frame, s->point + 1u);
+        return TL_OK;
+    case TL_KEY_LEFT:
+        prev_point(s);
+        return TL_OK;
+    case 'j': case 'J':
+        s->entering = 1;
+        s->typed[0] = '\0';
+        return TL_OK;
+    case TL_KEY_BACKSPACE:
+    case TL_KEY_DELETE:
+        return undo(s, msg, msg_len);
+    case 'q': case 'Q':
+        *quit = 1;
+        return TL_OK;
+    default:
+        snprintf(s->status, sizeof s->status, "key %d does nothing", key);
+        return TL_OK;
+    }
+}
+
+/* --verbose: where each key left the session, one line (scripts driving the
+ * window wait for it before the next key: highgui keeps one pending key). */
+static void say_where(const session_t *s, int key)
+{
+    if (s->entering)
+        printf("key %d: go to frame %s_\n", key, s->typed);
+    else if (s->frame < s->frames)
+        printf("key %d: frame %u point %u of %u%s%s\n", key, s->frame, s->point + 1u,
+               tl_label_points_count(&s->pts, s->frame), s->status[0] ? ": " : "", s->status);
+    else
+        printf("key %d: all frames done%s%s\n", key, s->status[0] ? ": " : "", s->status);
+    fflush(stdout);
 }
 
 /* ---- the command ---------------------------------------------------------- */
@@ -449,20 +502,19 @@ static int show(session_t *s, tl_img_t *canvas, char *msg, size_t msg_len)
 int tl_cmd_label(int argc, char **argv)
 {
     session_t s;
-    tl_img_t canvas;
     char msg[512];
     const char *user = getenv("USER");
-    int rc, quit = 0;
+    int rc, quit = 0, closed = 0, opened = 0, shown = 0;
     tl_cli_args_t args;
 
     memset(&s, 0, sizeof s);
-    memset(&canvas, 0, sizeof canvas);
     rc = tl_cli_start(&tl_cli_label, argc, argv, &args, NULL);
     if (rc != TL_CLI_GO)
         return TL_CLI_EXIT(rc);
     rc = TL_OK;
     s.log_path = args.operands[0];
     s.out_path = tl_cli_text(&args, TL_LABEL_OUT);
+    s.points_path = tl_cli_text(&args, TL_LABEL_POINTS);
     s.seed = args.v[TL_LABEL_SEED].u;
     s.per_frame = (uint32_t)args.v[TL_LABEL_POINTS_PER_FRAME].u;
     s.labeler = tl_cli_given(&args, TL_LABEL_LABELER) ? tl_cli_text(&args, TL_LABEL_LABELER)
@@ -475,8 +527,14 @@ int tl_cmd_label(int argc, char **argv)
     }
     if (tl_cli_check_files(&args) != 0) /* --out is not LOG */
         return TL_EXIT_FAIL;
-    if (s.per_frame > LABEL_MAX_POINTS) {
-        tl_cli_usage_error(&tl_cli_label, "--points-per-frame: at most %u", LABEL_MAX_POINTS);
+    if (s.per_frame > TL_LABEL_MAX_POINTS) {
+        tl_cli_usage_error(&tl_cli_label, "--points-per-frame: at most %u", TL_LABEL_MAX_POINTS);
+        return TL_EXIT_USAGE;
+    }
+    if (s.points_path && (tl_cli_given(&args, TL_LABEL_SEED) ||
+                          tl_cli_given(&args, TL_LABEL_POINTS_PER_FRAME))) {
+        tl_cli_usage_error(&tl_cli_label, "--points FILE gives the pixels: --seed and "
+                                          "--points-per-frame pick random ones instead");
         return TL_EXIT_USAGE;
     }
     if (!tl_gt_labeler_valid(s.labeler)) {
@@ -485,66 +543,54 @@ int tl_cmd_label(int argc, char **argv)
         return TL_EXIT_USAGE;
     }
 
+    /* Nothing is written before the first label: a start that fails here
+     * leaves no file behind. */
     rc = count_frames(&s, msg, sizeof msg);
     if (rc == TL_OK && s.frames == 0) {
         snprintf(msg, sizeof msg, "%s: the log has no frames", s.log_path);
         rc = TL_ERR_FORMAT;
     }
     if (rc == TL_OK)
-        rc = resume(&s, msg, sizeof msg);
-    if (rc == TL_OK)
-        rc = open_append(&s, msg, sizeof msg);
-    if (rc == TL_OK)
-        rc = tl_gui_open("travlearn label", msg, sizeof msg);
+        rc = start(&s, msg, sizeof msg);
+    if (rc == TL_OK && (rc = tl_gui_open(LABEL_TITLE, msg, sizeof msg)) == TL_OK)
+        opened = 1;
     while (rc == TL_OK && !quit) {
         int key;
-        rc = show(&s, &canvas, msg, sizeof msg);
+        rc = show(&s, msg, sizeof msg);
         if (rc != TL_OK)
             break;
+        if (s.verbosity > 0 && !shown++) {
+            printf("window: showing the first frame, waiting for keys\n");
+            fflush(stdout);
+        }
         do {
             key = tl_gui_wait_key(100);
-        } while (key < 0);
+            if (key < 0 && !tl_gui_is_open(LABEL_TITLE))
+                closed = quit = 1;
+        } while (key < 0 && !closed);
+        if (closed)
+            break;
         s.status[0] = '\0';
-        switch (key) {
-        case 'g': case 'G':
-        case 'o': case 'O':
-        case 'u': case 'U':
-            if (s.frame < s.frames)
-                rc = record(&s, (char)(key & ~0x20), msg, sizeof msg);
-            break;
-        case 'n': case 'N':
-            if (s.frame < s.frames)
-                go_to(&s, s.frame + 1, 0);
-            break;
-        case KEY_BACKSPACE:
-        case KEY_DELETE:
-            rc = undo(&s, msg, sizeof msg);
-            break;
-        case 'q': case 'Q':
-            quit = 1;
-            break;
-        default:
-            snprintf(s.status, sizeof s.status, "key %d does nothing", key);
-            break;
-        }
+        rc = on_key(&s, key, &quit, msg, sizeof msg);
+        if (rc == TL_OK && s.verbosity > 0)
+            say_where(&s, key);
     }
-    if (s.fp) {
-        /* every record is on disk already; this is the last check */
-        if ((sync_file(s.fp) != 0 || fclose(s.fp) != 0) && rc == TL_OK) {
-            snprintf(msg, sizeof msg, "%s: close failed: %s", s.out_path, strerror(errno));
-            rc = TL_ERR_IO;
+    {
+        char cmsg[512];
+        size_t mine = tl_label_file_mine(&s.file);
+        int crc = tl_label_file_close(&s.file, cmsg, sizeof cmsg);
+        if (crc != TL_OK && rc == TL_OK) {
+            rc = crc;
+            snprintf(msg, sizeof msg, "%s", cmsg);
         }
+        if (rc == TL_OK)
+            printf("%s: %zu labels by %s saved%s\n", s.out_path, mine, s.labeler,
+                   closed ? " (the window was closed)" : "");
     }
-    tl_gui_close("travlearn label");
+    if (opened)
+        tl_gui_close(LABEL_TITLE);
     tl_log_reader_close(s.reader);
-    free(canvas.data);
-    if (rc == TL_OK) {
-        size_t n = 0, k;
-        for (k = 0; k < s.rows.n; k++)
-            n += (size_t)is_mine(&s, k);
-        printf("%s: %zu labels by %s saved\n", s.out_path, n, s.labeler);
-    }
-    tl_gt_set_free(&s.rows);
+    tl_label_points_free(&s.pts);
     if (rc != TL_OK) {
         fprintf(stderr, "travlearn label: %s\n", msg);
         return TL_EXIT_FAIL;

@@ -3,10 +3,11 @@
  * labelling window.
  *
  * OpenCV 4 has no C API (its C headers need C++11 and the imgcodecs C API
- * is gone), so port/opencv/cv_image.cpp is the only C++ file of the
- * project: it exports the plain C functions below and catches every
- * exception. A build without OpenCV (TL_WITH_OPENCV=OFF) links
- * port/opencv/cv_none.c instead, whose functions fail with a message.
+ * is gone), so port/opencv/cv_image.cpp (image files) and cv_gui.cpp (the
+ * window) are the only C++ files of the project: they export the plain C
+ * functions below and catch every exception. A build without OpenCV
+ * (TL_WITH_OPENCV=OFF) links port/opencv/cv_none.c instead, whose functions
+ * fail with a message.
  */
 #ifndef TRAVLEARN_IMAGE_H
 #define TRAVLEARN_IMAGE_H
@@ -38,18 +39,95 @@ int tl_img_read(const char *path, uint32_t want_channels, uint32_t want_depth_by
                 uint32_t max_w, uint32_t max_h, tl_img_t *out, char *msg, size_t msg_len);
 /* Write a PNG (RGB8, gray8 or gray16). */
 int tl_img_write_png(const char *path, const tl_img_t *img, char *msg, size_t msg_len);
+/* Encode in memory: format "png" (RGB8, gray8 or gray16, lossless) or
+ * "jpg" (RGB8 or gray8; quality 1..100, clamped). *buf is malloc'd (free
+ * it with free()). The same pixels and parameters give the same bytes with
+ * the same codec library. */
+int tl_img_encode(const tl_img_t *img, const char *format, int quality, uint8_t **buf,
+                  size_t *len, char *msg, size_t msg_len);
 void tl_img_free(tl_img_t *img);
 
-/* A window for the labelling GUI (OpenCV highgui). */
+/* ---- the labelling window (OpenCV highgui) ------------------------------- */
+
+/* A labelled pixel drawn as a small ring in its label's colour (the pixel
+ * itself stays visible in the ring's hole). */
+typedef struct {
+    uint32_t x, y;              /* image pixel */
+    uint8_t rgb[3];
+} tl_gui_mark_t;
+
+/* What a window shows: the frame scaled to fit max_w x max_h (keeping its
+ * aspect; 0 leaves that side free), and beside it a side panel with a zoom
+ * inset of the focus pixel's neighbourhood and `info`.
+ *
+ * The focus pixel (the one being judged) is never covered: in the frame a
+ * crosshair whose four arms stop TL_GUI_GAP window pixels from the pixel's
+ * edge points at it; in the inset each image pixel is a square of `zoom`
+ * window pixels, nearest neighbour (exact colours), the focus pixel in the
+ * centre with a crosshair of its own whose arms stop outside its square.
+ * The inset shows the frame's own pixels: marks are not drawn in it. */
+typedef struct {
+    uint32_t max_w, max_h;
+    int32_t focus_x, focus_y;   /* the pixel being judged; -1, -1: none */
+    uint32_t inset_radius;      /* the inset shows (2r+1)^2 image pixels; 0: default 8 */
+    uint32_t inset_zoom;        /* window pixels per image pixel, odd; 0: default 13 */
+    const tl_gui_mark_t *marks;
+    size_t n_marks;
+    const char *help;           /* a line along the bottom (may be NULL) */
+    const char *info;           /* panel text under the inset, '\n' between lines (may be NULL) */
+} tl_gui_view_t;
+
+/* Where things are in the window image, for tests and for mapping window
+ * pixels back to image pixels. The scaled frame is at (0, 0). */
+typedef struct {
+    uint32_t width, height;     /* the whole window image */
+    uint32_t view_w, view_h;    /* the scaled frame */
+    uint32_t scale_q16;         /* view / image, 65536 = 1.0 */
+    int32_t focus_wx, focus_wy; /* window pixel at the centre of the focus pixel; -1 without */
+    uint32_t inset_x, inset_y;  /* the inset's top-left corner */
+    uint32_t inset_size;        /* its side, (2r+1) * zoom; 0 without a focus */
+    uint32_t inset_zoom;
+    int32_t inset_cx, inset_cy; /* window pixel at the centre of the focus pixel's square */
+} tl_gui_layout_t;
+
+/* The crosshairs' colours (RGB), each arm a 1-pixel line of this colour on
+ * a 3-pixel black one; the gap between the arms and the pixel, in window
+ * pixels. */
+#define TL_GUI_CROSS_RGB 0x00FFFFu      /* cyan, in the frame */
+#define TL_GUI_INSET_CROSS_RGB 0xFFFF00u /* yellow, in the inset */
+#define TL_GUI_GAP 5u
+
+/* Draw the window image of `view` over `rgb` (RGB8) into *out (allocated
+ * here, RGB8; free with tl_img_free) without showing it. lay may be NULL.
+ * Returns TL_OK or a negative code with msg filled. */
+int tl_gui_render(const tl_img_t *rgb, const tl_gui_view_t *view, tl_img_t *out,
+                  tl_gui_layout_t *lay, char *msg, size_t msg_len);
+
+/* Open the window (TL_ERR_UNSUPPORTED with msg when no display can be
+ * reached: Qt would abort otherwise). */
 int tl_gui_open(const char *title, char *msg, size_t msg_len);
-/* Show an RGB8 image scaled (up or down, keeping its aspect) to fit
- * max_w x max_h, with `text` (may be NULL) drawn as a help line along the
- * bottom of the window. *scale_q16 (may be NULL) receives the scale used
- * (65536 = 1.0) so callers can map window pixels back to image pixels. */
-int tl_gui_show(const char *title, const tl_img_t *rgb, uint32_t max_w, uint32_t max_h,
-                const char *text, uint32_t *scale_q16);
-/* Wait up to ms milliseconds for a key; returns the key code or -1. */
+/* Render `view` over `rgb` and show it in the window; lay may be NULL. */
+int tl_gui_show(const char *title, const tl_img_t *rgb, const tl_gui_view_t *view,
+                tl_gui_layout_t *lay);
+/* Wait up to ms milliseconds for a key; returns -1 (none), the character
+ * of an ordinary key (1..255), or one of the codes below. */
+#define TL_KEY_BACKSPACE 8
+#define TL_KEY_ENTER 13
+#define TL_KEY_ESCAPE 27
+#define TL_KEY_DELETE 127
+#define TL_KEY_LEFT 0x101
+#define TL_KEY_RIGHT 0x102
+#define TL_KEY_UP 0x103
+#define TL_KEY_DOWN 0x104
+#define TL_KEY_PAGE_UP 0x105
+#define TL_KEY_PAGE_DOWN 0x106
+#define TL_KEY_HOME 0x107
+#define TL_KEY_END 0x108
+#define TL_KEY_OTHER 0x1FF          /* any other special key */
 int tl_gui_wait_key(int ms);
+/* 1 while the window is open, 0 once it is closed (by the user or the
+ * window manager): a caller waiting for keys should stop then. */
+int tl_gui_is_open(const char *title);
 void tl_gui_close(const char *title);
 
 #ifdef __cplusplus

@@ -1,9 +1,10 @@
 /*
- * Image I/O and the labelling window, behind the plain C functions of
- * travlearn/port.h. OpenCV 4 has no C API, so this is the project's only
- * C++ file. Every exported function catches every exception (cv::Exception,
- * std::bad_alloc, anything else) and turns it into a negative code plus a
- * message: no exception ever crosses into C.
+ * Image files and in-memory encoding, behind the plain C functions of
+ * travlearn/image.h (the labelling window is cv_gui.cpp). OpenCV 4 has no C
+ * API, so these two are the project's only C++ files. Every exported
+ * function catches every exception (cv::Exception, std::bad_alloc, anything
+ * else) and turns it into a negative code plus a message: no exception ever
+ * crosses into C.
  *
  * Size limits are enforced BEFORE decoding: the file's header is parsed here
  * in plain code (PNG: the IHDR chunk; JPEG: the first SOFn marker), so an
@@ -16,6 +17,7 @@
  * pure byte shuffle (cv::cvtColor with COLOR_BGR2RGB), so it is exact.
  */
 #include "travlearn/image.h"
+#include "cv_internal.hpp"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -32,12 +34,6 @@
 #include <string>
 #include <vector>
 
-#if defined(__unix__) || defined(__APPLE__)
-#include <sys/socket.h>
-#include <sys/un.h>
-#include <unistd.h>
-#define TL_HAVE_UNIX_SOCKETS 1
-#endif
 
 namespace {
 
@@ -309,6 +305,79 @@ int read_impl(const char *path, uint32_t want_channels, uint32_t want_depth_byte
     return TL_OK;
 }
 
+int encode_impl(const tl_img_t *img, const char *format, int quality,
+                std::vector<unsigned char> *enc, char *msg, size_t msg_len)
+{
+    const bool png = std::strcmp(format, "png") == 0;
+    if (!png && std::strcmp(format, "jpg") != 0) {
+        tl_msgf(msg, msg_len, "cannot encode images as \"%s\" (png or jpg)", format);
+        return TL_ERR_UNSUPPORTED;
+    }
+    cv::Mat m;
+    int rc = tl_cv::img_to_mat(img, &m, msg, msg_len);
+    if (rc != TL_OK) {
+        return rc;
+    }
+    if (!png && img->depth_bytes != 1) {
+        tl_msgf(msg, msg_len, "JPEG holds 8 bits per channel, not %u",
+                (unsigned)(8 * img->depth_bytes));
+        return TL_ERR_UNSUPPORTED;
+    }
+    cv::Mat bgr;
+    const cv::Mat *src = &m;
+    if (img->channels == 3) {
+        cv::cvtColor(m, bgr, cv::COLOR_RGB2BGR);
+        src = &bgr;
+    }
+    /* Fixed parameters, so the same pixels give the same bytes with the
+     * same codec library. */
+    std::vector<int> params;
+    if (png) {
+        params.push_back(cv::IMWRITE_PNG_COMPRESSION);
+        params.push_back(6);
+    } else {
+        params.push_back(cv::IMWRITE_JPEG_QUALITY);
+        params.push_back(quality < 1 ? 1 : (quality > 100 ? 100 : quality));
+    }
+    if (!cv::imencode(png ? ".png" : ".jpg", *src, *enc, params) || enc->empty()) {
+        tl_msgf(msg, msg_len, "%s encoding failed", png ? "PNG" : "JPEG");
+        return TL_ERR_IO;
+    }
+    return TL_OK;
+}
+
+int write_png_impl(const char *path, const tl_img_t *img, char *msg, size_t msg_len)
+{
+    std::vector<unsigned char> enc;
+    char why[256];
+    int rc = encode_impl(img, "png", 0, &enc, why, sizeof why);
+    if (rc != TL_OK) {
+        tl_msgf(msg, msg_len, "%s: %s", path, why);
+        return rc;
+    }
+    FILE *f = std::fopen(path, "wb");
+    if (f == NULL) {
+        tl_msgf(msg, msg_len, "%s: cannot create: %s", path, std::strerror(errno));
+        return TL_ERR_IO;
+    }
+    size_t wrote = std::fwrite(enc.data(), 1, enc.size(), f);
+    int werr = errno;
+    if (wrote != enc.size()) {
+        std::fclose(f);
+        tl_msgf(msg, msg_len, "%s: write failed: %s", path, std::strerror(werr));
+        return TL_ERR_IO;
+    }
+    if (std::fclose(f) != 0) {
+        tl_msgf(msg, msg_len, "%s: close failed: %s", path, std::strerror(errno));
+        return TL_ERR_IO;
+    }
+    return TL_OK;
+}
+
+} /* namespace */
+
+namespace tl_cv {
+
 /* A cv::Mat header over a tl_img_t (no copy). */
 int img_to_mat(const tl_img_t *img, cv::Mat *m, char *msg, size_t msg_len)
 {
@@ -338,191 +407,7 @@ int img_to_mat(const tl_img_t *img, cv::Mat *m, char *msg, size_t msg_len)
     return TL_OK;
 }
 
-int write_png_impl(const char *path, const tl_img_t *img, char *msg, size_t msg_len)
-{
-    cv::Mat m;
-    int rc = img_to_mat(img, &m, msg, msg_len);
-    if (rc != TL_OK) {
-        return rc;
-    }
-    cv::Mat bgr;
-    const cv::Mat *src = &m;
-    if (img->channels == 3) {
-        cv::cvtColor(m, bgr, cv::COLOR_RGB2BGR);
-        src = &bgr;
-    }
-    std::vector<unsigned char> enc;
-    /* A fixed compression level so the same pixels give the same bytes with
-     * the same zlib. */
-    std::vector<int> params;
-    params.push_back(cv::IMWRITE_PNG_COMPRESSION);
-    params.push_back(6);
-    if (!cv::imencode(".png", *src, enc, params)) {
-        tl_msgf(msg, msg_len, "%s: PNG encoding failed", path);
-        return TL_ERR_IO;
-    }
-    FILE *f = std::fopen(path, "wb");
-    if (f == NULL) {
-        tl_msgf(msg, msg_len, "%s: cannot create: %s", path, std::strerror(errno));
-        return TL_ERR_IO;
-    }
-    size_t wrote = std::fwrite(enc.data(), 1, enc.size(), f);
-    int werr = errno;
-    if (wrote != enc.size()) {
-        std::fclose(f);
-        tl_msgf(msg, msg_len, "%s: write failed: %s", path, std::strerror(werr));
-        return TL_ERR_IO;
-    }
-    if (std::fclose(f) != 0) {
-        tl_msgf(msg, msg_len, "%s: close failed: %s", path, std::strerror(errno));
-        return TL_ERR_IO;
-    }
-    return TL_OK;
-}
-
-#ifdef TL_HAVE_UNIX_SOCKETS
-/* Qt (OpenCV's GUI backend here) calls abort() when it cannot reach the X
- * server, which no catch block can stop. So before the first window we
- * check that a display is there: Wayland, an explicit Qt platform (e.g.
- * QT_QPA_PLATFORM=offscreen), or an X display we can connect to. Only local
- * X displays (":N") are probed; a remote "host:N" is trusted as given. */
-bool display_reachable(std::string *why)
-{
-    const char *qpa = std::getenv("QT_QPA_PLATFORM");
-    if (qpa != NULL && qpa[0] != '\0') {
-        return true;
-    }
-    const char *wl = std::getenv("WAYLAND_DISPLAY");
-    if (wl != NULL && wl[0] != '\0') {
-        return true;
-    }
-    const char *disp = std::getenv("DISPLAY");
-    if (disp == NULL || disp[0] == '\0') {
-        *why = "no display: DISPLAY is not set (run under X, or xvfb-run)";
-        return false;
-    }
-    const char *colon = std::strrchr(disp, ':');
-    if (colon == NULL) {
-        *why = std::string("DISPLAY=") + disp + " is not of the form [host]:N";
-        return false;
-    }
-    std::string host(disp, (size_t)(colon - disp));
-    if (!(host.empty() || host == "unix")) {
-        return true;
-    }
-    char *end = NULL;
-    long n = std::strtol(colon + 1, &end, 10);
-    if (end == colon + 1 || n < 0 || n > 65535) {
-        *why = std::string("DISPLAY=") + disp + " has no display number";
-        return false;
-    }
-    int fd = socket(AF_UNIX, SOCK_STREAM, 0);
-    if (fd < 0) {
-        return true; /* cannot probe: let Qt try */
-    }
-    struct sockaddr_un sa;
-    std::memset(&sa, 0, sizeof sa);
-    sa.sun_family = AF_UNIX;
-    std::snprintf(sa.sun_path, sizeof sa.sun_path, "/tmp/.X11-unix/X%ld", n);
-    bool ok = connect(fd, (struct sockaddr *)&sa, (socklen_t)sizeof sa) == 0;
-#ifdef __linux__
-    if (!ok) { /* the abstract-namespace socket Xorg also listens on */
-        std::memset(&sa, 0, sizeof sa);
-        sa.sun_family = AF_UNIX;
-        int len = std::snprintf(sa.sun_path + 1, sizeof sa.sun_path - 1, "/tmp/.X11-unix/X%ld", n);
-        close(fd);
-        fd = socket(AF_UNIX, SOCK_STREAM, 0);
-        if (fd >= 0) {
-            socklen_t alen = (socklen_t)(offsetof(struct sockaddr_un, sun_path) + 1 + (size_t)len);
-            ok = connect(fd, (struct sockaddr *)&sa, alen) == 0;
-        }
-    }
-#endif
-    if (fd >= 0) {
-        close(fd);
-    }
-    if (!ok) {
-        *why = std::string("cannot connect to the X display ") + disp;
-    }
-    return ok;
-}
-#else
-bool display_reachable(std::string *) { return true; }
-#endif
-
-/* Scale (Q16) that fits w x h into max_w x max_h keeping the aspect; a zero
- * limit leaves that side free; with both free the scale is 1.0. */
-uint32_t fit_scale_q16(uint32_t w, uint32_t h, uint32_t max_w, uint32_t max_h)
-{
-    uint64_t s = UINT64_MAX;
-    if (max_w != 0) {
-        s = ((uint64_t)max_w << 16) / w;
-    }
-    if (max_h != 0) {
-        uint64_t sh = ((uint64_t)max_h << 16) / h;
-        if (sh < s) {
-            s = sh;
-        }
-    }
-    if (s == UINT64_MAX) {
-        s = 65536u;
-    }
-    if (s > 64u * 65536u) { /* a 1-pixel image need not fill the screen */
-        s = 64u * 65536u;
-    }
-    if (s == 0) {
-        s = 1;
-    }
-    return (uint32_t)s;
-}
-
-int gui_show_impl(const char *title, const tl_img_t *rgb, uint32_t max_w, uint32_t max_h,
-                  const char *text, uint32_t *scale_q16)
-{
-    if (rgb->channels != 3 || rgb->depth_bytes != 1) {
-        return TL_ERR_UNSUPPORTED;
-    }
-    cv::Mat m;
-    int rc = img_to_mat(rgb, &m, NULL, 0);
-    if (rc != TL_OK) {
-        return rc;
-    }
-    const uint32_t s = fit_scale_q16(rgb->width, rgb->height, max_w, max_h);
-    uint64_t dw = ((uint64_t)rgb->width * s) >> 16;
-    uint64_t dh = ((uint64_t)rgb->height * s) >> 16;
-    if (dw < 1) dw = 1;
-    if (dh < 1) dh = 1;
-    if (dw > 16384u || dh > 16384u) {
-        return TL_ERR_INPUT;
-    }
-
-    /* The help text goes in a band under the image so it never hides the
-     * pixels being labelled; window row y < dh maps to image row y / scale. */
-    const int band = (text != NULL && text[0] != '\0') ? 22 : 0;
-    cv::Mat canvas((int)dh + band, (int)dw, CV_8UC3, cv::Scalar(0, 0, 0));
-    cv::Mat view = canvas(cv::Rect(0, 0, (int)dw, (int)dh));
-    cv::Mat bgr;
-    cv::cvtColor(m, bgr, cv::COLOR_RGB2BGR);
-    if (dw == rgb->width && dh == rgb->height) {
-        bgr.copyTo(view);
-    } else {
-        /* Nearest neighbour when enlarging keeps pixel edges crisp for
-         * labelling; area averaging when shrinking avoids aliasing. */
-        int interp = s >= 65536u ? cv::INTER_NEAREST : cv::INTER_AREA;
-        cv::resize(bgr, view, cv::Size((int)dw, (int)dh), 0, 0, interp);
-    }
-    if (band > 0) {
-        cv::putText(canvas, text, cv::Point(4, (int)dh + band - 6), cv::FONT_HERSHEY_SIMPLEX, 0.45,
-                    cv::Scalar(255, 255, 255), 1, cv::LINE_8);
-    }
-    cv::imshow(title, canvas);
-    if (scale_q16 != NULL) {
-        *scale_q16 = s;
-    }
-    return TL_OK;
-}
-
-} /* namespace */
+} /* namespace tl_cv */
 
 extern "C" {
 
@@ -580,6 +465,49 @@ int tl_img_write_png(const char *path, const tl_img_t *img, char *msg, size_t ms
     }
 }
 
+int tl_img_encode(const tl_img_t *img, const char *format, int quality, uint8_t **buf,
+                  size_t *len, char *msg, size_t msg_len)
+{
+    if (msg != NULL && msg_len > 0) {
+        msg[0] = '\0';
+    }
+    if (buf == NULL || len == NULL) {
+        tl_msgf(msg, msg_len, "tl_img_encode: NULL output");
+        return TL_ERR_NULL;
+    }
+    *buf = NULL;
+    *len = 0;
+    if (img == NULL || format == NULL) {
+        tl_msgf(msg, msg_len, "tl_img_encode: NULL %s", img == NULL ? "image" : "format");
+        return TL_ERR_NULL;
+    }
+    try {
+        std::vector<unsigned char> enc;
+        int rc = encode_impl(img, format, quality, &enc, msg, msg_len);
+        if (rc != TL_OK) {
+            return rc;
+        }
+        uint8_t *b = static_cast<uint8_t *>(std::malloc(enc.size()));
+        if (b == NULL) {
+            tl_msgf(msg, msg_len, "out of memory for %lu encoded bytes", (unsigned long)enc.size());
+            return TL_ERR_NOMEM;
+        }
+        std::memcpy(b, enc.data(), enc.size());
+        *buf = b;
+        *len = enc.size();
+        return TL_OK;
+    } catch (const cv::Exception &e) {
+        tl_msgf(msg, msg_len, "OpenCV error: %s", e.what());
+        return TL_ERR_IO;
+    } catch (const std::bad_alloc &) {
+        tl_msgf(msg, msg_len, "out of memory");
+        return TL_ERR_NOMEM;
+    } catch (...) {
+        tl_msgf(msg, msg_len, "unknown error while encoding");
+        return TL_ERR_IO;
+    }
+}
+
 void tl_img_free(tl_img_t *img)
 {
     if (img == NULL) {
@@ -587,75 +515,6 @@ void tl_img_free(tl_img_t *img)
     }
     std::free(img->data);
     std::memset(img, 0, sizeof *img);
-}
-
-int tl_gui_open(const char *title, char *msg, size_t msg_len)
-{
-    if (msg != NULL && msg_len > 0) {
-        msg[0] = '\0';
-    }
-    if (title == NULL) {
-        tl_msgf(msg, msg_len, "tl_gui_open: NULL title");
-        return TL_ERR_NULL;
-    }
-    try {
-        std::string why;
-        if (!display_reachable(&why)) {
-            tl_msgf(msg, msg_len, "%s", why.c_str());
-            return TL_ERR_UNSUPPORTED;
-        }
-        cv::namedWindow(title, cv::WINDOW_AUTOSIZE);
-        return TL_OK;
-    } catch (const cv::Exception &e) {
-        tl_msgf(msg, msg_len, "cannot open a window: %s", e.what());
-        return TL_ERR_UNSUPPORTED;
-    } catch (const std::exception &e) {
-        tl_msgf(msg, msg_len, "cannot open a window: %s", e.what());
-        return TL_ERR_UNSUPPORTED;
-    } catch (...) {
-        tl_msgf(msg, msg_len, "cannot open a window: unknown error");
-        return TL_ERR_UNSUPPORTED;
-    }
-}
-
-int tl_gui_show(const char *title, const tl_img_t *rgb, uint32_t max_w, uint32_t max_h,
-                const char *text, uint32_t *scale_q16)
-{
-    if (title == NULL || rgb == NULL) {
-        return TL_ERR_NULL;
-    }
-    try {
-        return gui_show_impl(title, rgb, max_w, max_h, text, scale_q16);
-    } catch (const std::bad_alloc &) {
-        return TL_ERR_NOMEM;
-    } catch (...) {
-        return TL_ERR_UNSUPPORTED;
-    }
-}
-
-int tl_gui_wait_key(int ms)
-{
-    try {
-        /* waitKey treats ms <= 0 as "forever"; keep that. The low byte is
-         * the ASCII code for ordinary keys on every backend. */
-        int k = cv::waitKey(ms);
-        return k < 0 ? -1 : (k & 0xFF);
-    } catch (...) {
-        return -1;
-    }
-}
-
-void tl_gui_close(const char *title)
-{
-    if (title == NULL) {
-        return;
-    }
-    try {
-        cv::destroyWindow(title);
-        cv::waitKey(1); /* let the backend process the close */
-    } catch (...) {
-        /* nothing to report: the window is gone or never was */
-    }
 }
 
 } /* extern "C" */

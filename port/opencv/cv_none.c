@@ -1,5 +1,5 @@
 /*
- * The image and GUI functions of port.h for builds without OpenCV
+ * The image and GUI functions of image.h for builds without OpenCV
  * (TL_WITH_OPENCV=OFF: cross builds for vehicle computers, which replay and
  * certify logs but do not decode PNGs or open windows). Each one fails with
  * a message saying so, never silently.
@@ -44,22 +44,49 @@ void tl_img_free(tl_img_t *img)
     }
 }
 
+int tl_img_encode(const tl_img_t *img, const char *format, int quality, uint8_t **buf,
+                  size_t *len, char *msg, size_t msg_len)
+{
+    (void)img;
+    (void)format;
+    (void)quality;
+    if (buf != NULL) {
+        *buf = NULL;
+    }
+    if (len != NULL) {
+        *len = 0;
+    }
+    return tl_no_opencv(msg, msg_len, "image encoding");
+}
+
+int tl_gui_render(const tl_img_t *rgb, const tl_gui_view_t *view, tl_img_t *out,
+                  tl_gui_layout_t *lay, char *msg, size_t msg_len)
+{
+    (void)rgb;
+    (void)view;
+    if (out != NULL) {
+        memset(out, 0, sizeof(*out));
+    }
+    if (lay != NULL) {
+        memset(lay, 0, sizeof(*lay));
+    }
+    return tl_no_opencv(msg, msg_len, "window");
+}
+
 int tl_gui_open(const char *title, char *msg, size_t msg_len)
 {
     (void)title;
     return tl_no_opencv(msg, msg_len, "window");
 }
 
-int tl_gui_show(const char *title, const tl_img_t *rgb, uint32_t max_w, uint32_t max_h,
-                const char *text, uint32_t *scale_q16)
+int tl_gui_show(const char *title, const tl_img_t *rgb, const tl_gui_view_t *view,
+                tl_gui_layout_t *lay)
 {
     (void)title;
     (void)rgb;
-    (void)max_w;
-    (void)max_h;
-    (void)text;
-    if (scale_q16 != NULL) {
-        *scale_q16 = 0;
+    (void)view;
+    if (lay != NULL) {
+        memset(lay, 0, sizeof(*lay));
     }
     return TL_ERR_UNSUPPORTED;
 }
@@ -68,6 +95,12 @@ int tl_gui_wait_key(int ms)
 {
     (void)ms;
     return -1;
+}
+
+int tl_gui_is_open(const char *title)
+{
+    (void)title;
+    return 0;
 }
 
 void tl_gui_close(const char *title)

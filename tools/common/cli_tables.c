@@ -199,18 +199,36 @@ static const tl_cli_opt_t label_opts[TL_LABEL_N_OPTS] = {
                        .help = "picks the points of each frame", .dflt = "1"},
     [TL_LABEL_LABELER] = {.name = "labeler", .kind = TL_CLI_TEXT, .arg = "NAME",
                           .help = "who labels (default: $USER, else person)"},
+    [TL_LABEL_POINTS] = {.name = "points", .kind = TL_CLI_FILE, .arg = "FILE",
+                         .help = "label the pixels of this ground-truth CSV (e.g. the\n"
+                                 "simulator's) instead of random ones; its labels are not\n"
+                                 "shown. It may be GT.csv itself"},
+    /* not marked TL_CLI_IN: --points may name --out on purpose (label the
+     * pixels already in GT.csv); label reads it before appending */
 };
 
 const tl_cli_cmd_t tl_cli_label = {
     .name = "label",
     .summary = "label ground-truth points of a log by hand, in a window",
-    .synopsis = "LOG --out GT.csv [--points-per-frame N] [--seed S] [--labeler NAME]",
+    .synopsis = "LOG --out GT.csv [--points-per-frame N] [--seed S] [--labeler NAME]\n"
+                "LOG --out GT.csv --points FILE [--labeler NAME]",
     .description =
-        "Shows each frame of LOG with one highlighted pixel at a time; keys:\n"
-        "  g ground   o obstacle   u unknown   n next frame   backspace undo\n"
-        "  q save and quit\n"
-        "Each label is written to GT.csv as it is made. The points of a frame depend\n"
-        "only on --seed, the frame and --points-per-frame.",
+        "Shows each frame of LOG with one pixel at a time to judge: a crosshair points\n"
+        "at it (its arms stop short of the pixel) and the panel beside the frame shows\n"
+        "its neighbourhood magnified, pixel by pixel. Keys:\n"
+        "  g ground   o obstacle   u unknown   backspace undo   q save and quit\n"
+        "  right/left next/previous point   n/p (page down/up) next/previous frame\n"
+        "  j go to frame: type its number, then Enter (Esc cancels)\n"
+        "Closing the window saves and quits too.\n"
+        "\n"
+        "Each label is written to GT.csv as it is made; the file is created by the\n"
+        "first label. An existing GT.csv is resumed after NAME's last label, and a\n"
+        "pixel labelled again keeps the new label. The points of a frame depend only\n"
+        "on --seed, the frame and --points-per-frame; --points FILE labels the pixels\n"
+        "of a ground-truth CSV instead. To compare a person with the simulator:\n"
+        "  cp sim.csv both.csv\n"
+        "  travlearn label sim.mcap --points both.csv --out both.csv\n"
+        "  travlearn eval sim.mcap both.csv    (their agreement and Cohen's kappa)",
     .opts = label_opts,
     .n_opts = TL_LABEL_N_OPTS,
     .operand = "LOG",
@@ -218,7 +236,8 @@ const tl_cli_cmd_t tl_cli_label = {
     .max_operands = 1,
     .operands_in = 1,
     .quiet_help = "no notes on stdout about resuming",
-    .verbose_help = "each label on stdout as it is saved",
+    .verbose_help = "each label on stdout as it is saved, and where each key\n"
+                    "leaves the session (\"key K: frame F point P of N\")",
     .exits = EXITS_WRITE,
 };
 

@@ -1,6 +1,6 @@
 /*
- * Image I/O of the port layer (port/cv_image.cpp): PNG round trips in
- * every supported layout, JPEG decoding with the RGB channel order, the
+ * Image I/O of the port layer (port/opencv/cv_image.cpp): PNG round trips in
+ * every supported layout, in-memory PNG/JPEG encoding, JPEG decoding with the RGB channel order, the
  * size limit enforced from the header before any pixel is decoded, and
  * corrupt, truncated, missing and wrong-kind files named clearly. The
  * labelling window must fail cleanly without a display.
@@ -185,6 +185,52 @@ START_TEST(test_png_write_is_deterministic)
     ck_assert_uint_gt(nx, 8);
     ck_assert_uint_eq(nx, ny);
     ck_assert_int_eq(memcmp(x, y, nx), 0);
+    tl_img_free(&a);
+}
+END_TEST
+
+/* In-memory encoding: PNG gives the bytes tl_img_write_png writes (so it
+ * decodes to the same pixels); JPEG decodes close to the pixels. */
+START_TEST(test_encode_in_memory)
+{
+    tl_img_t a = make_img(33, 17, 3, 1), b, flat;
+    unsigned char file[65536];
+    uint8_t *buf = NULL;
+    size_t len = 0, n, i;
+    char msg[256];
+    ck_assert_int_eq(tl_img_encode(&a, "png", 0, &buf, &len, msg, sizeof msg), TL_OK);
+    ck_assert_int_eq(tl_img_write_png(tmp_path("e.png"), &a, msg, sizeof msg), TL_OK);
+    n = read_bytes(tmp_path("e.png"), file, sizeof file);
+    ck_assert_uint_eq(len, n);
+    ck_assert_int_eq(memcmp(buf, file, n), 0);
+    free(buf);
+    /* JPEG of a smooth image: each channel within a few levels */
+    flat = make_img(32, 16, 3, 1);
+    for (i = 0; i < (size_t)flat.stride * flat.height; i += 3) {
+        flat.data[i] = 200;
+        flat.data[i + 1] = (uint8_t)(i / flat.stride * 8u);
+        flat.data[i + 2] = 40;
+    }
+    ck_assert_int_eq(tl_img_encode(&flat, "jpg", 90, &buf, &len, msg, sizeof msg), TL_OK);
+    ck_assert(len > 3 && buf[0] == 0xFF && buf[1] == 0xD8);
+    write_bytes(tmp_path("e.jpg"), buf, len);
+    free(buf);
+    ck_assert_int_eq(tl_img_read(tmp_path("e.jpg"), 3, 1, 0, 0, &b, msg, sizeof msg), TL_OK);
+    for (i = 0; i < (size_t)flat.stride * flat.height; i++)
+        ck_assert_int_le(abs((int)b.data[i] - (int)flat.data[i]), 12);
+    tl_img_free(&b);
+    /* refused: another format, 16-bit JPEG, NULLs */
+    ck_assert_int_eq(tl_img_encode(&a, "bmp", 0, &buf, &len, msg, sizeof msg), TL_ERR_UNSUPPORTED);
+    ck_assert_ptr_nonnull(strstr(msg, "bmp"));
+    ck_assert_ptr_null(buf);
+    ck_assert_uint_eq(len, 0);
+    tl_img_free(&flat);
+    flat = make_img(8, 8, 1, 2);
+    ck_assert_int_eq(tl_img_encode(&flat, "jpg", 90, &buf, &len, msg, sizeof msg),
+                     TL_ERR_UNSUPPORTED);
+    ck_assert_int_eq(tl_img_encode(NULL, "png", 0, &buf, &len, msg, sizeof msg), TL_ERR_NULL);
+    ck_assert_int_eq(tl_img_encode(&a, "png", 0, NULL, &len, msg, sizeof msg), TL_ERR_NULL);
+    tl_img_free(&flat);
     tl_img_free(&a);
 }
 END_TEST
@@ -405,7 +451,9 @@ START_TEST(test_gui_without_display)
     /* Qt would abort() without a display: the port layer must refuse
      * first, with a message. */
     tl_img_t a = make_img(8, 8, 3, 1);
+    tl_gui_view_t view;
     char msg[256];
+    memset(&view, 0, sizeof view);
     unsetenv("DISPLAY");
     unsetenv("WAYLAND_DISPLAY");
     unsetenv("QT_QPA_PLATFORM");
@@ -415,7 +463,8 @@ START_TEST(test_gui_without_display)
     ck_assert_int_eq(tl_gui_open("travlearn test", msg, sizeof msg), TL_ERR_UNSUPPORTED);
     ck_assert_ptr_nonnull(strstr(msg, ":987"));
     ck_assert_int_eq(tl_gui_open(NULL, msg, sizeof msg), TL_ERR_NULL);
-    ck_assert_int_eq(tl_gui_show(NULL, &a, 100, 100, NULL, NULL), TL_ERR_NULL);
+    ck_assert_int_eq(tl_gui_show(NULL, &a, &view, NULL), TL_ERR_NULL);
+    ck_assert_int_eq(tl_gui_show("travlearn test", &a, NULL, NULL), TL_ERR_NULL);
     tl_gui_close(NULL);
     tl_img_free(&a);
 }
@@ -434,6 +483,7 @@ int main(void)
     tcase_add_test(tc, test_png_depth16_roundtrip);
     tcase_add_test(tc, test_png_write_is_deterministic);
     tcase_add_test(tc, test_png_write_with_stride);
+    tcase_add_test(tc, test_encode_in_memory);
     tcase_add_test(tc, test_jpeg_rgb_order);
     tcase_add_test(tc, test_too_large_refused);
     tcase_add_test(tc, test_size_from_header_without_decoding);

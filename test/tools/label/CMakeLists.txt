@@ -1,0 +1,1 @@
+tl_add_checks(LIBS travlearn_label)
