@@ -1,20 +1,21 @@
 # The `travlearn` command: tools/main.c dispatches to tools/cmd_<name>.c.
 # The commands' building blocks are subsystems of their own (see
 # tools/README.md): common/ (progress bar, ground-truth CSV), sim/ (the
-# simulator), eval/ (the evaluator and its report) and label/ (the
-# labelling session). Their internal headers are included from tools/
+# simulator), eval/ (the evaluator), report/ (its HTML report) and label/
+# (the labelling session). Their internal headers are included from tools/
 # ("sim/sim_world.h").
 set(TL_TOOLS_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 add_subdirectory(common)
 add_subdirectory(sim)
 add_subdirectory(eval)
+add_subdirectory(report)
 add_subdirectory(label)
 
 # Everything but main.c is a library, so that tests link the same code the
 # command runs (the subcommands themselves).
 file(GLOB TL_CMD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.c)
 tl_add_subsystem(cmds SOURCES ${TL_CMD_SOURCES} INCLUDE_ROOT ${TL_TOOLS_DIR}
-  USES sim eval label tools_common import vehicle log mcap opencv common)
+  USES sim eval report label tools_common import vehicle log mcap opencv common)
 
 add_executable(travlearn ${CMAKE_CURRENT_SOURCE_DIR}/main.c)
 target_compile_options(travlearn PRIVATE ${TL_WARNINGS})

@@ -1,7 +1,7 @@
 /*
  * `travlearn eval LOG GT.csv [LOG2 GT2.csv ...] [--out points.csv]
- *                 [--report report.html] [--ablation] [--config FILE]
- *                 [--json results.json]`
+ *                 [--report report.html] [--report-frames N] [--ablation]
+ *                 [--config FILE] [--json results.json]`
  * `travlearn eval --merge a.json b.json ... [--json merged.json]
  *                 [--report report.html]`
  *
@@ -17,6 +17,45 @@
 #include "commands.h"
 #include "common/cli_tables.h"
 #include "eval/eval.h"
+#include "report/report.h"
+
+/* The command line as typed, for the report's provenance: arguments with
+ * anything but [A-Za-z0-9_./:=+,@%-] in single quotes. malloc'd; NULL when
+ * out of memory. */
+static char *command_line(int argc, char **argv)
+{
+    size_t n = sizeof "travlearn", k;
+    int i;
+    char *s, *p;
+    for (i = 0; i < argc; i++)
+        n += 3 + 4 * strlen(argv[i]);
+    s = p = malloc(n);
+    if (!s)
+        return NULL;
+    p += sprintf(p, "travlearn");
+    for (i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        int plain = *a != '\0';
+        for (k = 0; a[k]; k++)
+            plain &= strchr("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789"
+                            "_./:=+,@%-", a[k]) != NULL;
+        *p++ = ' ';
+        if (plain) {
+            p += sprintf(p, "%s", a);
+            continue;
+        }
+        *p++ = '\'';
+        for (k = 0; a[k]; k++) {
+            if (a[k] == '\'')
+                p += sprintf(p, "'\\''");
+            else
+                *p++ = a[k];
+        }
+        *p++ = '\'';
+        *p = '\0';
+    }
+    return s;
+}
 
 int tl_cmd_eval(int argc, char **argv)
 {
@@ -25,15 +64,20 @@ int tl_cmd_eval(int argc, char **argv)
     tl_cli_args_t args;
     tl_eval_opts_t opts;
     tl_eval_run_t run;
-    char msg[1024];
+    char msg[1024], *cmdline;
     int i, n_pos = 0, merge = 0, rc;
 
     memset(&opts, 0, sizeof opts);
+    cmdline = command_line(argc, argv); /* before the parser reorders argv */
     rc = tl_cli_start(&tl_cli_eval, argc, argv, &args, NULL);
-    if (rc != TL_CLI_GO)
+    if (rc != TL_CLI_GO) {
+        free(cmdline);
         return TL_CLI_EXIT(rc);
-    if (tl_cli_check_files(&args) != 0) /* no output over a log, a GT or a results file */
+    }
+    if (tl_cli_check_files(&args) != 0) { /* no output over a log, a GT or a results file */
+        free(cmdline);
         return TL_EXIT_FAIL;
+    }
     rc = 0;
     pos = (const char **)args.operands;
     n_pos = args.n_operands;
@@ -49,26 +93,25 @@ int tl_cmd_eval(int argc, char **argv)
         else
             tl_cli_usage_error(&tl_cli_eval, "give LOG GT.csv pairs (%d argument%s given)",
                                n_pos, n_pos == 1 ? "" : "s");
+        free(cmdline);
         return TL_EXIT_USAGE;
     }
     if (merge && (out_path || opts.ablation || opts.config_path)) {
         tl_cli_usage_error(&tl_cli_eval, "--merge reads results only: --out, --ablation and "
                                          "--config need the logs");
+        free(cmdline);
         return TL_EXIT_USAGE;
     }
 
     tl_eval_run_init(&run);
+    if (report_path)
+        run.max_snapshots = (uint32_t)args.v[TL_EVAL_REPORT_FRAMES].u;
     if (merge) {
         for (i = 0; i < n_pos && rc == 0; i++)
             if (tl_eval_read_json(pos[i], &run, msg, sizeof msg) != 0)
                 rc = TL_EXIT_FAIL;
     } else {
         int n_logs = n_pos / 2;
-        if (report_path) {
-            opts.snapshots = TL_EVAL_MAX_SNAPSHOTS / (uint32_t)n_logs;
-            if (opts.snapshots == 0)
-                opts.snapshots = 1;
-        }
         for (i = 0; i < n_logs && rc == 0; i++) {
             if (args.verbosity >= 0)
                 fprintf(stderr, "travlearn eval: %s against %s%s\n", pos[2 * i],
@@ -80,6 +123,15 @@ int tl_cmd_eval(int argc, char **argv)
     if (rc == 0) {
         tl_eval_print_tables(stdout, &run);
         fflush(stdout);
+    }
+    if (rc == 0) {
+        /* what the report says produced it */
+        run.command_line = cmdline;
+        run.config_path = opts.config_path;
+        if (merge) {
+            run.merged_from = pos;
+            run.n_merged_from = (size_t)n_pos;
+        }
     }
     if (rc == 0) {
         /* all of them or none (the output policy, eval.h) */
@@ -104,5 +156,6 @@ int tl_cmd_eval(int argc, char **argv)
     if (rc != 0)
         fprintf(stderr, "travlearn eval: %s\n", msg);
     tl_eval_run_free(&run);
+    free(cmdline);
     return rc;
 }

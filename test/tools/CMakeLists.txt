@@ -1,10 +1,11 @@
 # The tools' tests: scripts that drive the travlearn command (here), and the
-# simulator's, the evaluator's and the labelling session's suites (sim/,
-# eval/, label/), the command line's (common/) and the development-data
-# set's (devdata/).
+# simulator's, the evaluator's, the report's and the labelling session's
+# suites (sim/, eval/, report/, label/), the command line's (common/) and
+# the development-data set's (devdata/).
 tl_add_scripts()
 add_subdirectory(sim)
 add_subdirectory(eval)
+add_subdirectory(report)
 add_subdirectory(label)
 add_subdirectory(common)
 add_subdirectory(devdata)

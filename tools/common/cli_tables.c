@@ -249,7 +249,14 @@ static const tl_cli_opt_t eval_opts[TL_EVAL_N_OPTS] = {
                              "model id, match distance, outcome, boundary distance",
                      .io = TL_CLI_OUT},
     [TL_EVAL_REPORT] = {.name = "report", .kind = TL_CLI_FILE, .arg = "FILE",
-                        .help = "a self-contained HTML report", .io = TL_CLI_OUT},
+                        .help = "a self-contained HTML report: the tables, the confusion\n"
+                                "matrix, the ablation per log, charts over time, the worst\n"
+                                "frames with every point marked, and what produced it",
+                        .io = TL_CLI_OUT},
+    [TL_EVAL_REPORT_FRAMES] = {.name = "report-frames", .kind = TL_CLI_UINT, .arg = "N",
+                               .umax = 5000, .dflt = "48",
+                               .help = "frames with ground truth the report shows, the worst\n"
+                                       "(most wrong points) first; 0 for none"},
     [TL_EVAL_JSON] = {.name = "json", .kind = TL_CLI_FILE, .arg = "FILE",
                       .help = "machine-readable results, for --merge", .io = TL_CLI_OUT},
     [TL_EVAL_ABLATION] = {.name = "ablation", .kind = TL_CLI_FLAG,
@@ -266,7 +273,8 @@ const tl_cli_cmd_t tl_cli_eval = {
     .name = "eval",
     .summary = "score a log's classification against ground truth (the paper's tables)",
     .synopsis = "LOG GT.csv [LOG2 GT2.csv ...] [--out points.csv]\n"
-                " [--report report.html] [--ablation] [--config FILE] [--json results.json]\n"
+                " [--report report.html] [--report-frames N] [--ablation] [--config FILE]\n"
+                " [--json results.json]\n"
                 "--merge a.json b.json ... [--json merged.json] [--report report.html]",
     .description =
         "Replays each LOG from an empty model set and, at every frame with ground truth,\n"

@@ -42,8 +42,10 @@ extern "C" {
 /* A ground-truth point "has range" when a labelled range point lies within
  * this many pixels (Euclidean) of it; the nearest one is used. */
 #define TL_EVAL_RANGE_RADIUS_PX 2
-/* Frames shown in the report, over all logs. */
-#define TL_EVAL_MAX_SNAPSHOTS 4
+/* The frames the report shows (the worst, up to the run's max_snapshots:
+ * eval --report-frames) are kept at most this wide (box-averaged by a
+ * whole factor). */
+#define TL_EVAL_SNAPSHOT_MAX_W 640u
 
 /* ------------------------------------------------------------------------ */
 /* Outcomes and counts                                                      */
@@ -226,19 +228,30 @@ typedef struct {
     uint32_t n_variants;        /* 0 without --ablation */
     tl_eval_variant_t variants[TL_EVAL_MAX_VARIANTS];
     /* Per replayed frame (arrays of `frames`, malloc'd): the model count
-     * after the step and the usable/correct points of that frame. */
+     * after the step and the usable/correct points of that frame; the
+     * frame's time when have_times (a replay sets it, --merge does not). */
     uint16_t *series_models;
     uint32_t *series_usable;
     uint32_t *series_correct;
+    uint64_t *series_t_ns;
+    int have_times;
+    /* The config the log was evaluated with (its own, plus --config), for
+     * the report; have_config is 0 after --merge. */
+    tl_config_t config;
+    int have_config;
 } tl_eval_log_t;
 
-/* A frame kept for the report: the image and the window classes. */
+/* A frame kept for the report: the image (shrunk), the window classes, and
+ * how bad the frame was (its usable points and those not correct). */
 typedef struct {
     uint32_t log, frame;
-    uint32_t width, height;     /* native image size */
-    uint8_t *rgb;               /* width * height * 3, packed */
+    uint64_t t_ns;
+    uint32_t width, height;     /* native image size: the points' coordinates */
+    uint32_t img_w, img_h;      /* the kept image: native / a whole factor */
+    uint8_t *rgb;               /* img_w * img_h * 3, packed */
     uint16_t window, win_cols, win_rows, win_top;
     uint8_t *cls;               /* win_cols * win_rows tl_class_t values */
+    uint32_t usable, wrong;
 } tl_eval_snapshot_t;
 
 /* A whole run: several logs, their points, and frames for the report. */
@@ -247,10 +260,19 @@ typedef struct {
     tl_eval_log_t *logs;
     size_t n_points, cap_points;
     tl_eval_point_t *points;
-    uint32_t n_snapshots;
-    tl_eval_snapshot_t snapshots[TL_EVAL_MAX_SNAPSHOTS];
+    /* The report's frames: at most max_snapshots (0: none kept), the worst
+     * of the frames_offered frames with ground truth (eval_frames.c). */
+    uint32_t max_snapshots, n_snapshots, frames_offered;
+    tl_eval_snapshot_t *snapshots;
     int ablation;               /* variants were run */
     int merged;                 /* built by --merge from results files (no points, no frames) */
+    /* What the run was made from, for the report's provenance block (the
+     * caller sets them; each may be NULL): the command line as typed, the
+     * --config file, and with --merge the results files read. */
+    const char *command_line;
+    const char *config_path;
+    const char *const *merged_from;
+    size_t n_merged_from;
 } tl_eval_run_t;
 
 void tl_eval_run_init(tl_eval_run_t *run);
@@ -262,10 +284,22 @@ tl_eval_log_t *tl_eval_run_add_log(tl_eval_run_t *run, uint32_t frames);
 int tl_eval_log_resize_series(tl_eval_log_t *lg, uint32_t frames);
 /* Append a point (copied). 0 or -1 (memory). */
 int tl_eval_run_add_point(tl_eval_run_t *run, const tl_eval_point_t *p);
-/* Keep a snapshot (copies the image and the classes). 0, 1 when the run
- * has no room left (nothing kept), -1 when out of memory. */
-int tl_eval_run_add_snapshot(tl_eval_run_t *run, uint32_t log, uint32_t frame,
-                             const tl_image_t *img, const tl_output_t *out);
+/* Offer a frame with ground truth to the report (eval_frames.c): its
+ * points scored, `usable` of them usable and `wrong` of those not correct.
+ * It is kept (the image shrunk, the classes copied) while the run has
+ * room, and after that only if it is worse than the least bad frame kept,
+ * which it replaces: the frames kept are always the max_snapshots worst of
+ * those offered. Worse: more wrong points; then a larger share wrong; then
+ * the earlier log and frame. 0 kept, 1 not kept, -1 out of memory (the
+ * run's frames as they were). */
+int tl_eval_run_offer_snapshot(tl_eval_run_t *run, uint32_t log, uint32_t frame, uint64_t t_ns,
+                               const tl_image_t *img, const tl_output_t *out, uint32_t usable,
+                               uint32_t wrong);
+/* Whether snapshot a goes before b in the report (a is worse). */
+int tl_eval_snapshot_worse(const tl_eval_snapshot_t *a, const tl_eval_snapshot_t *b);
+/* Drop the frames kept of log `log` (a log whose evaluation failed; the
+ * frames it displaced are not brought back). */
+void tl_eval_run_drop_snapshots(tl_eval_run_t *run, uint32_t log);
 
 /* Add one evaluated point's outcome into lg's counts, boundary split,
  * stereo matrix and series. */
@@ -311,7 +345,6 @@ typedef struct {
      * config, or NULL for the log's config as recorded. */
     const char *config_path;
     int ablation;               /* also replay the ablation variants */
-    uint32_t snapshots;         /* frames of this log to keep for the report */
 } tl_eval_opts_t;
 
 /* Evaluate one log against its ground truth and append the result (a log,
@@ -356,11 +389,6 @@ int tl_eval_write_json_fp(FILE *fp, const tl_eval_run_t *run);
  * figures are recomputed. Returns 0, or -1 with run as it was and msg
  * naming the file, line and what is wrong. */
 int tl_eval_read_json(const char *path, tl_eval_run_t *run, char *msg, size_t msg_len);
-
-/* One self-contained HTML file (inline SVG, images as data: URIs, no
- * network). Returns 0 or -1 with msg filled. */
-int tl_report_html_write(const char *path, const tl_eval_run_t *run, char *msg, size_t msg_len);
-int tl_report_html_write_fp(FILE *fp, const tl_eval_run_t *run);
 
 /* ---- writing results files (eval_output.c) ----
  * By the output policy (include/travlearn/port.h): each file is written to

@@ -1,6 +1,7 @@
 /*
- * Evaluation results: the run (logs, points, report frames), adding points
- * to a log's figures, and the cumulative figures over logs.
+ * Evaluation results: the run (logs, points; the report's frames are kept
+ * by report_frames.c), adding points to a log's figures, and the
+ * cumulative figures over logs.
  */
 #include <stdlib.h>
 #include <string.h>
@@ -17,9 +18,11 @@ static void log_free(tl_eval_log_t *lg)
     free(lg->series_models);
     free(lg->series_usable);
     free(lg->series_correct);
+    free(lg->series_t_ns);
     lg->series_models = NULL;
     lg->series_usable = NULL;
     lg->series_correct = NULL;
+    lg->series_t_ns = NULL;
 }
 
 void tl_eval_run_free(tl_eval_run_t *run)
@@ -33,6 +36,7 @@ void tl_eval_run_free(tl_eval_run_t *run)
         free(run->snapshots[i].rgb);
         free(run->snapshots[i].cls);
     }
+    free(run->snapshots);
     memset(run, 0, sizeof *run);
 }
 
@@ -41,6 +45,7 @@ int tl_eval_log_resize_series(tl_eval_log_t *lg, uint32_t frames)
     size_t n = frames ? frames : 1, old = lg->frames;
     uint16_t *m = realloc(lg->series_models, n * sizeof *m);
     uint32_t *u, *c;
+    uint64_t *t;
     if (!m)
         return -1;
     lg->series_models = m;
@@ -52,10 +57,15 @@ int tl_eval_log_resize_series(tl_eval_log_t *lg, uint32_t frames)
     if (!c)
         return -1;
     lg->series_correct = c;
+    t = realloc(lg->series_t_ns, n * sizeof *t);
+    if (!t)
+        return -1;
+    lg->series_t_ns = t;
     if (frames > old) {
         memset(m + old, 0, (frames - old) * sizeof *m);
         memset(u + old, 0, (frames - old) * sizeof *u);
         memset(c + old, 0, (frames - old) * sizeof *c);
+        memset(t + old, 0, (frames - old) * sizeof *t);
     }
     lg->frames = frames;
     return 0;
@@ -93,48 +103,6 @@ int tl_eval_run_add_point(tl_eval_run_t *run, const tl_eval_point_t *p)
         run->cap_points = cap;
     }
     run->points[run->n_points++] = *p;
-    return 0;
-}
-
-int tl_eval_run_add_snapshot(tl_eval_run_t *run, uint32_t log, uint32_t frame,
-                             const tl_image_t *img, const tl_output_t *out)
-{
-    tl_eval_snapshot_t *s;
-    size_t row, n_win;
-    uint32_t y, i;
-    if (run->n_snapshots >= TL_EVAL_MAX_SNAPSHOTS)
-        return 1;
-    if (!img->data || img->width == 0 || img->height == 0 ||
-        img->stride < (uint32_t)img->width * 3u)
-        return -1;
-    s = &run->snapshots[run->n_snapshots];
-    memset(s, 0, sizeof *s);
-    row = (size_t)img->width * 3u;
-    n_win = (size_t)out->win_cols * out->win_rows;
-    if (n_win > TL_MAX_WINDOWS)
-        n_win = 0;
-    s->rgb = malloc(row * img->height);
-    s->cls = malloc(n_win ? n_win : 1);
-    if (!s->rgb || !s->cls) {
-        free(s->rgb);
-        free(s->cls);
-        s->rgb = NULL;
-        s->cls = NULL;
-        return -1;
-    }
-    for (y = 0; y < img->height; y++)
-        memcpy(s->rgb + row * y, img->data + (size_t)img->stride * y, row);
-    for (i = 0; i < n_win; i++)
-        s->cls[i] = out->windows[i].cls;
-    s->log = log;
-    s->frame = frame;
-    s->width = img->width;
-    s->height = img->height;
-    s->window = out->window;
-    s->win_cols = n_win ? out->win_cols : 0;
-    s->win_rows = n_win ? out->win_rows : 0;
-    s->win_top = out->win_top;
-    run->n_snapshots++;
     return 0;
 }
 

@@ -63,8 +63,6 @@ typedef struct {
     tl_eval_point_t *pts;       /* scored points, ordered by frame */
     size_t n_pts, next;
     tl_eval_counts_t *counts;   /* variant pass: where the counts go */
-    const uint32_t *snap_frames;
-    uint32_t n_snap;
     int failed;                 /* out of memory */
     tl_log_reader_t *reader;    /* for the progress bar */
     tl_progress_t progress;
@@ -100,30 +98,34 @@ static int score(eval_ctx_t *c, tl_eval_point_t *p, const tl_output_t *out, cons
 static int on_step(void *ctx, const tl_log_replay_step_t *step)
 {
     eval_ctx_t *c = ctx;
-    uint32_t frame = step->in->index, i;
+    uint32_t frame = step->in->index, usable = 0, wrong = 0;
     uint64_t pos, size;
-    int rc, have = 0;
+    size_t first;
+    int rc;
     tl_log_reader_progress(c->reader, &pos, &size);
     (void)size;
     tl_progress_update(&c->progress, pos);
-    if (c->lg && frame < c->lg->frames)
+    if (c->lg && frame < c->lg->frames) {
         c->lg->series_models[frame] = step->digest.n_models;
+        c->lg->series_t_ns[frame] = step->in->frame.t_ns;
+    }
     while (c->next < c->n_pts && c->pts[c->next].frame < frame)
         if ((rc = score(c, &c->pts[c->next++], NULL, NULL)) != 0)
             return rc;
+    first = c->next;
     while (c->next < c->n_pts && c->pts[c->next].frame == frame) {
+        const tl_eval_point_t *p = &c->pts[c->next];
         if ((rc = score(c, &c->pts[c->next++], step->out, &step->in->frame)) != 0)
             return rc;
-        have = 1;
+        usable += p->outcome != TL_OUTCOME_UNUSABLE;
+        wrong += p->outcome != TL_OUTCOME_UNUSABLE && p->outcome != TL_OUTCOME_CORRECT;
     }
-    if (have && c->lg) {
-        for (i = 0; i < c->n_snap; i++)
-            if (c->snap_frames[i] == frame &&
-                tl_eval_run_add_snapshot(c->run, c->log_index, frame, &step->in->frame.image,
-                                         step->out) < 0) {
-                c->failed = 1;
-                return TL_ERR_NOMEM;
-            }
+    /* the frame's points are scored: the report may keep it */
+    if (c->next > first && c->lg && c->run->max_snapshots &&
+        tl_eval_run_offer_snapshot(c->run, c->log_index, frame, step->in->frame.t_ns,
+                                   &step->in->frame.image, step->out, usable, wrong) < 0) {
+        c->failed = 1;
+        return TL_ERR_NOMEM;
     }
     return 0;
 }
@@ -201,28 +203,6 @@ static int replay(const char *path, const char *what, const tl_config_t *cfg, ev
     return TL_OK;
 }
 
-/* Pick up to k frames with ground truth, spread over the log and ending at
- * its last such frame (where the most has been learned). pts is ordered by
- * frame. */
-static uint32_t pick_snapshots(const tl_eval_point_t *pts, size_t n, uint32_t k, uint32_t *out)
-{
-    size_t i, distinct = 0, idx = 0;
-    uint32_t got = 0;
-    for (i = 0; i < n; i++)
-        if (i == 0 || pts[i].frame != pts[i - 1].frame)
-            distinct++;
-    if (k > distinct)
-        k = (uint32_t)distinct;
-    for (i = 0; i < n && got < k; i++) {
-        if (i == 0 || pts[i].frame != pts[i - 1].frame) {
-            if (idx == (size_t)(got + 1) * distinct / k - 1)
-                out[got++] = pts[i].frame;
-            idx++;
-        }
-    }
-    return got;
-}
-
 /* Does a variant change nothing the evaluation depends on? (Fields are
  * compared, not bytes: struct copies need not copy padding.) */
 static int same_weights(const tl_config_t *a, const tl_config_t *b)
@@ -237,7 +217,7 @@ int tl_eval_add_log(tl_eval_run_t *run, const char *log_path, const char *gt_pat
 {
     tl_config_t base, cfgs[TL_EVAL_MAX_VARIANTS];
     char names[TL_EVAL_MAX_VARIANTS][TL_EVAL_NAME_LEN];
-    uint32_t frames, n_var = 0, v, snap_frames[TL_EVAL_MAX_SNAPSHOTS], n_snap = 0;
+    uint32_t frames, n_var = 0, v;
     tl_gt_set_t gt;
     tl_gt_limits_t lim;
     gt_ref_t *refs = NULL;
@@ -341,24 +321,18 @@ int tl_eval_add_log(tl_eval_run_t *run, const char *log_path, const char *gt_pat
     free(refs);
     refs = NULL;
 
-    if (opts && opts->snapshots) {
-        uint32_t k = opts->snapshots;
-        if (k > TL_EVAL_MAX_SNAPSHOTS - run->n_snapshots)
-            k = TL_EVAL_MAX_SNAPSHOTS - run->n_snapshots;
-        n_snap = pick_snapshots(pts, n_pts, k, snap_frames);
-    }
-
     memset(&c, 0, sizeof c);
     c.run = run;
     c.lg = lg;
     c.log_index = run->n_logs - 1;
     c.pts = pts;
     c.n_pts = n_pts;
-    c.snap_frames = snap_frames;
-    c.n_snap = n_snap;
     rc = replay(log_path, "eval", &base, &c, st, out, msg, msg_len);
     if (rc != TL_OK)
         goto fail;
+    lg->have_times = 1;
+    lg->config = base;
+    lg->have_config = 1;
 
     if (opts && opts->ablation) {
         n_var = tl_eval_ablation_variants(&base, cfgs, names, TL_EVAL_MAX_VARIANTS);
@@ -400,20 +374,12 @@ int tl_eval_add_log(tl_eval_run_t *run, const char *log_path, const char *gt_pat
 
 fail:
     if (lg) {
-        uint32_t k, kept = 0;
-        for (k = 0; k < run->n_snapshots; k++) {
-            if (run->snapshots[k].log == run->n_logs - 1) {
-                free(run->snapshots[k].rgb);
-                free(run->snapshots[k].cls);
-            } else {
-                run->snapshots[kept++] = run->snapshots[k];
-            }
-        }
-        run->n_snapshots = kept;
+        tl_eval_run_drop_snapshots(run, run->n_logs - 1);
         run->n_logs--;
         free(lg->series_models);
         free(lg->series_usable);
         free(lg->series_correct);
+        free(lg->series_t_ns);
     }
     run->n_points = n_points_before;
     free(refs);

@@ -8,6 +8,7 @@
 #include <stdint.h>
 
 #include "eval_fixtures.h"
+#include "report/report.h"
 #include "tl_scenario.h"
 #include "travlearn/log.h"
 
@@ -156,7 +157,7 @@ START_TEST(test_log_end_to_end)
 
     tl_eval_run_init(&run);
     memset(&opts, 0, sizeof opts);
-    opts.snapshots = 2;
+    run.max_snapshots = 2;
     opts.ablation = 1;
     ck_assert_msg(tl_eval_add_log(&run, log, gt, &opts, msg, sizeof msg) == 0, "%s", msg);
     ck_assert_uint_eq(run.n_logs, 1);
@@ -216,10 +217,43 @@ START_TEST(test_log_end_to_end)
     run_oracle(log, &cfg, &o);
     ck_assert_mem_eq(lg->variants[2].counts.m, o.m, sizeof o.m);
 
-    /* two frames kept for the report, the last one the last GT frame */
+    /* the report keeps the two worst of the 8 frames with ground truth:
+     * the most wrong points, then the larger share wrong, then the earlier */
+    ck_assert_uint_eq(run.frames_offered, 8);
     ck_assert_uint_eq(run.n_snapshots, 2);
-    ck_assert_uint_eq(run.snapshots[1].frame, 21);
-    ck_assert_uint_eq(run.snapshots[0].frame, 9);
+    {
+        uint32_t wrong[E2E_FRAMES], use[E2E_FRAMES], best[2] = {0, 0}, b, f;
+        memset(wrong, 0, sizeof wrong);
+        memset(use, 0, sizeof use);
+        for (i = 0; i < run.n_points; i++) {
+            const tl_eval_point_t *p = &run.points[i];
+            use[p->frame] += p->outcome != TL_OUTCOME_UNUSABLE;
+            wrong[p->frame] += p->outcome != TL_OUTCOME_UNUSABLE && p->outcome != TL_OUTCOME_CORRECT;
+        }
+        for (b = 0; b < 2; b++) {
+            int have = 0;
+            for (f = 0; f < E2E_FRAMES; f++) {
+                uint32_t w = best[b];
+                if (f % E2E_GT_STEP || (b == 1 && f == best[0]))
+                    continue;
+                if (!have || wrong[f] > wrong[w] ||
+                    (wrong[f] == wrong[w] &&
+                     (uint64_t)wrong[f] * use[w] > (uint64_t)wrong[w] * use[f])) {
+                    best[b] = f;
+                    have = 1;
+                }
+            }
+        }
+        for (b = 0; b < 2; b++) {
+            int found = 0;
+            for (f = 0; f < 2; f++)
+                found |= run.snapshots[f].frame == best[b] &&
+                         run.snapshots[f].wrong == wrong[best[b]] &&
+                         run.snapshots[f].usable == use[best[b]];
+            ck_assert_msg(found, "frame %u (%u wrong of %u) is not kept", best[b], wrong[best[b]],
+                          use[best[b]]);
+        }
+    }
     ck_assert_msg(tl_report_html_write(html, &run, msg, sizeof msg) == 0, "%s", msg);
     tl_eval_run_free(&run);
 
@@ -230,7 +264,6 @@ START_TEST(test_log_end_to_end)
     fclose(fp);
     tl_eval_run_init(&run);
     opts.ablation = 0;
-    opts.snapshots = 0;
     opts.config_path = cfgp;
     ck_assert_msg(tl_eval_add_log(&run, log, gt, &opts, msg, sizeof msg) == 0, "%s", msg);
     ck_assert_uint_eq(run.logs[0].window, 16);

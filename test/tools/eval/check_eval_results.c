@@ -1,12 +1,13 @@
 /*
  * What the evaluation writes (tools/eval/eval_json_*.c, eval_points.c,
- * eval_tables.c, report_html.c): the results file round trip and merge,
+ * eval_tables.c, tools/report/): the results file round trip and merge,
  * the per-point file, the tables and the HTML report.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <stdint.h>
 
 #include "eval_fixtures.h"
+#include "report/report.h"
 
 /* ------------------------------------------------------------------------ */
 /* Results files, points, tables, report                                   */
@@ -223,7 +224,8 @@ START_TEST(test_report_html)
     set_grid(o, 16, 8, crafted_rows, 2);
     tl_eval_run_init(&run);
     fill_extras(crafted_log(&run, "crafted<1>.mcap"));
-    ck_assert_int_eq(tl_eval_run_add_snapshot(&run, 0, 1, &img, o), 0);
+    run.max_snapshots = 4;
+    ck_assert_int_eq(tl_eval_run_offer_snapshot(&run, 0, 1, 0, &img, o, 3, 1), 0);
     tmp_path(path, sizeof path, "report.html");
     ck_assert_msg(tl_report_html_write(path, &run, msg, sizeof msg) == 0, "%s", msg);
     text = slurp(path);
@@ -241,7 +243,13 @@ START_TEST(test_report_html)
     ck_assert(strstr(text, "<script") == NULL);
     ck_assert(strstr(text, "src=") == NULL);
     ck_assert(strstr(text, "href=\"http") == NULL);
-    ck_assert(strstr(text, "url(") == NULL);
+    {
+        const char *u = text; /* only local references */
+        while ((u = strstr(u, "url(")) != NULL) {
+            ck_assert(strncmp(u, "url(#", 5) == 0);
+            u += 4;
+        }
+    }
     ck_assert_uint_lt(len, 100000);
     free(text);
     unlink(path);
