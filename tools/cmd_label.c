@@ -91,9 +91,12 @@ static void prev_point(session_t *s)
         s->point--;
         return;
     }
-    f = tl_label_points_prev_frame(&s->pts, s->frame < s->frames ? s->frame - 1u : s->frames);
-    if (s->frame < s->frames && s->frame == 0)
+    if (s->frame >= s->frames)
+        f = tl_label_points_prev_frame(&s->pts, s->frames);
+    else if (s->frame == 0)
         f = -1;
+    else
+        f = tl_label_points_prev_frame(&s->pts, s->frame - 1u);
     if (f < 0) {
         snprintf(s->status, sizeof s->status, "this is the first point");
         return;
