@@ -10,11 +10,16 @@ option(TL_BUILD_PORT "Build the port layer and tools" ON)
 option(TL_WITH_OPENCV "Image I/O and the labelling window through OpenCV (OFF: those fail with a message; logs, replay, sim and eval still work)" ON)
 option(TL_DETERMINISM_ONLY
   "Build only the core, the test scenario and tl_determinism (the determinism matrix sub-builds)" OFF)
+option(TL_MATRIX_TOOL
+  "With TL_DETERMINISM_ONLY: also the port layer and the travlearn tool, without OpenCV (a matrix cell's golden replay and cross checks)" OFF)
 set(TL_CAPACITY_DEFINITIONS "" CACHE STRING
   "Capacity overrides for the core, e.g. TL_MAP_SIZE=400;TL_MAX_MODELS=512 (exported to consumers)")
 include(CTest)   # provides BUILD_TESTING
 
-if(TL_DETERMINISM_ONLY)
+if(TL_DETERMINISM_ONLY AND TL_MATRIX_TOOL)
+  set(TL_BUILD_PORT ON)
+  set(TL_WITH_OPENCV OFF)
+elseif(TL_DETERMINISM_ONLY)
   set(TL_BUILD_PORT OFF)
 endif()
 if(TL_BUILD_PORT AND TL_WITH_OPENCV)

@@ -1,15 +1,27 @@
-# One cell of the determinism matrix, run by ctest as
+# One target of the certification matrix, run by ctest as
 #   cmake -DTL_SOURCE_DIR=<repo> -DTL_SUB_DIR=<build tree>
 #         (-DTL_CC=gcc|clang | -DTL_TOOLCHAIN=<cmake/toolchain-*.cmake>)
-#         -DTL_OPT=-O3 [-DTL_GENERATOR=..] [-DTL_WERROR=ON] [-DTL_CAPACITIES=A=1|B=2]
+#         -DTL_OPT=-O3 [-DTL_HOST_TOOL=<x86_64 travlearn>] [-DTL_GENERATOR=..]
+#         [-DTL_WERROR=ON] [-DTL_CAPACITIES=A=1|B=2]
 #         -P tl_determinism_build.cmake
-# It configures a build of only the core, test/lib/tl_scenario.c and
-# test/core/determinism_main.c (TL_DETERMINISM_ONLY=ON, TL_BUILD_PORT=OFF) with
-# that compiler and optimisation level, builds it and runs its ctest: the
-# golden-digest scenario (under qemu-user for a cross toolchain, through
-# CMAKE_CROSSCOMPILING_EMULATOR) and the object checks of that archive.
-# A missing compiler, emulator or input prints "TL_MATRIX_SKIP: <why>"; the
-# calling test's SKIP_REGULAR_EXPRESSION turns that into a skip.
+# It configures ONE build tree for that compiler and optimisation level: the
+# core, test/lib/tl_scenario.c, test/core/determinism_main.c and the port
+# layer with the travlearn tool, without OpenCV (TL_DETERMINISM_ONLY=ON,
+# TL_MATRIX_TOOL=ON), builds it once and runs every check of the target from
+# it (under qemu-user for a cross toolchain: CMAKE_CROSSCOMPILING_EMULATOR
+# for ctest, TL_EMULATOR for the scripts):
+#  1. the golden-digest scenario (ctest `determinism`) and the object checks
+#     of that core archive (ctest `freestanding_*`);
+#  2. the golden log replay: test/tools/golden_replay.sh, i.e.
+#     `travlearn replay test/golden/scenario8.mcap --verify` and the printed
+#     digests equal to test/golden/scenario8.digests;
+#  3. the cross check (cmake/tl_matrix_cross_check.sh, needs TL_HOST_TOOL):
+#     a log and ground truth simulated by the x86_64 tool verify here, and
+#     the same simulation run here gives byte-identical files.
+# The core is compiled with TL_OPT alone (build type "Matrix": the -O3 that
+# Release adds to the core would override an -O0).
+# A missing compiler, C library or emulator prints "TL_MATRIX_SKIP: <why>";
+# the calling test's SKIP_REGULAR_EXPRESSION turns that into a skip.
 cmake_minimum_required(VERSION 3.18)
 
 function(tl_skip why)
@@ -34,24 +46,19 @@ endforeach()
 
 # A missing input is an error, not a skip: a moved file must not turn the
 # matrix off without a word.
-foreach(input test/core/determinism_main.c test/lib/tl_scenario.c src/tl_step.c)
+foreach(input test/core/determinism_main.c test/lib/tl_scenario.c src/tl_step.c
+    test/tools/golden_replay.sh cmake/tl_matrix_cross_check.sh)
   if(NOT EXISTS ${TL_SOURCE_DIR}/${input})
     message(FATAL_ERROR "tl_determinism_build.cmake: ${TL_SOURCE_DIR}/${input} does not exist")
   endif()
 endforeach()
-
-if(TL_REPLAY)
-  # The golden replay instead: the real `travlearn` tool, built for the
-  # target without OpenCV (it needs none to replay), runs
-  # test/tools/golden_replay.sh under the emulator.
-  set(args
-    -DTL_DETERMINISM_ONLY=OFF -DTL_BUILD_PORT=ON -DTL_WITH_OPENCV=OFF -DBUILD_TESTING=OFF
-    -DCMAKE_BUILD_TYPE=Release "-DCMAKE_C_FLAGS_RELEASE=${TL_OPT}")
-else()
-  set(args
-    -DTL_DETERMINISM_ONLY=ON -DTL_BUILD_PORT=OFF -DBUILD_TESTING=ON
-    -DCMAKE_BUILD_TYPE=Release "-DCMAKE_C_FLAGS_RELEASE=${TL_OPT}")
+if(TL_HOST_TOOL AND NOT EXISTS ${TL_HOST_TOOL})
+  message(FATAL_ERROR "tl_determinism_build.cmake: the host tool ${TL_HOST_TOOL} is not built")
 endif()
+
+set(args
+  -DTL_DETERMINISM_ONLY=ON -DTL_MATRIX_TOOL=ON -DBUILD_TESTING=ON
+  -DCMAKE_BUILD_TYPE=Matrix "-DCMAKE_C_FLAGS_MATRIX=${TL_OPT}")
 if(TL_WERROR)
   list(APPEND args -DTL_WERROR=ON)
 else()
@@ -68,6 +75,7 @@ if(TL_GENERATOR)
   list(APPEND args -G "${TL_GENERATOR}")
 endif()
 
+set(emulator "")
 if(TL_TOOLCHAIN)
   # What the toolchain needs, read from the toolchain file itself.
   file(STRINGS ${TL_TOOLCHAIN} triple_line REGEX "^set\\(TL_CROSS_TRIPLE ")
@@ -79,16 +87,17 @@ if(TL_TOOLCHAIN)
   endif()
   find_program(cross_cc NAMES ${triple}-gcc)
   if(NOT cross_cc)
-    tl_skip("${triple}-gcc is not installed (apt-get install gcc-${triple})")
+    tl_skip("${triple}-gcc is not installed (apt-get install gcc-${triple}; scripts/setup.sh does)")
   endif()
   if(NOT EXISTS /usr/${triple}/include/stdint.h)
-    tl_skip("no C library for ${triple} in /usr/${triple}")
+    tl_skip("no C library for ${triple} in /usr/${triple} (its libc6-dev-*-cross package)")
   endif()
   find_program(qemu_path NAMES ${qemu})
   if(NOT qemu_path)
     tl_skip("${qemu} is not installed (apt-get install qemu-user)")
   endif()
   list(APPEND args "-DCMAKE_TOOLCHAIN_FILE=${TL_TOOLCHAIN}")
+  set(emulator "${qemu_path} -L /usr/${triple}")
 elseif(TL_CC)
   find_program(cc_path NAMES ${TL_CC})
   if(NOT cc_path)
@@ -99,30 +108,40 @@ else()
   message(FATAL_ERROR "tl_determinism_build.cmake: set TL_CC or TL_TOOLCHAIN")
 endif()
 
-if(TL_REPLAY)
-  if(NOT TL_TOOLCHAIN)
-    message(FATAL_ERROR "TL_REPLAY needs TL_TOOLCHAIN")
-  endif()
-  tl_run("configure" ${CMAKE_COMMAND} -S ${TL_SOURCE_DIR} -B ${TL_SUB_DIR} ${args})
-  tl_run("build" ${CMAKE_COMMAND} --build ${TL_SUB_DIR} --parallel 2 --target travlearn)
-  execute_process(COMMAND ${CMAKE_COMMAND} -E env "TL_TOOL=${TL_SUB_DIR}/travlearn"
-      "TL_EMULATOR=${qemu_path} -L /usr/${triple}" "TL_SOURCE_DIR=${TL_SOURCE_DIR}"
-      bash ${TL_SOURCE_DIR}/test/tools/golden_replay.sh
-    RESULT_VARIABLE rc)
-  if(rc EQUAL 77)
-    tl_skip("golden_replay.sh skipped (see above)")
-  elseif(NOT rc EQUAL 0)
-    message(FATAL_ERROR "golden replay under ${qemu} failed (${rc})")
-  endif()
-  return()
-endif()
 tl_run("configure" ${CMAKE_COMMAND} -S ${TL_SOURCE_DIR} -B ${TL_SUB_DIR} ${args})
 tl_run("build" ${CMAKE_COMMAND} --build ${TL_SUB_DIR} --parallel 2)
 if(NOT EXISTS ${TL_SUB_DIR}/CTestTestfile.cmake)
   message(FATAL_ERROR "the sub-build registered no tests")
 endif()
-# The scenario must be there and pass; then the object checks of this archive.
+if(NOT EXISTS ${TL_SUB_DIR}/travlearn)
+  message(FATAL_ERROR "the sub-build has no travlearn tool")
+endif()
+
+# 1. The scenario must be there and pass; then the object checks of this archive.
 tl_run("determinism test" ${CMAKE_CTEST_COMMAND} --test-dir ${TL_SUB_DIR}
   --output-on-failure --no-tests=error -R "^determinism$")
 tl_run("freestanding tests" ${CMAKE_CTEST_COMMAND} --test-dir ${TL_SUB_DIR}
   --output-on-failure -E "^determinism$")
+
+# 2 and 3: the scripts run the target's tool (under TL_EMULATOR). A script
+# that skips (77: this build's capacities differ from the golden log's) is
+# said in the output; the others still run.
+set(script_env "TL_TOOL=${TL_SUB_DIR}/travlearn" "TL_EMULATOR=${emulator}"
+  "TL_SOURCE_DIR=${TL_SOURCE_DIR}")
+function(tl_script what)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env ${script_env} ${ARGN} RESULT_VARIABLE rc)
+  if(rc EQUAL 77)
+    message("note: ${what} skipped (see above)")
+  elseif(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${what} failed (${rc})")
+  endif()
+endfunction()
+tl_script("golden log replay" bash ${TL_SOURCE_DIR}/test/tools/golden_replay.sh)
+if(TL_HOST_TOOL)
+  list(APPEND script_env "TL_HOST_TOOL=${TL_HOST_TOOL}")
+  tl_script("cross check against x86_64"
+    bash ${TL_SOURCE_DIR}/cmake/tl_matrix_cross_check.sh ${TL_SUB_DIR}/cross-check)
+else()
+  message(FATAL_ERROR "tl_determinism_build.cmake: TL_HOST_TOOL is not set (the cross check needs the x86_64 tool)")
+endif()
+message("matrix target done: scenario, golden replay and cross check passed")

@@ -8,8 +8,9 @@
 #   layering      the include check of the layers (cmake/tl_layering.cmake)
 #   determinism   the golden-digest scenario in this build
 #   freestanding  object checks of the core archive (no float, no libc but mem*, no mutable data)
-#   matrix        determinism sub-builds with gcc/clang at -O0/-O3
-#   cross         determinism sub-builds for aarch64/armhf/riscv64, run under qemu-user
+#   matrix        certification matrix targets built with gcc/clang at -O0/-O3 (x86_64)
+#   cross         certification matrix targets i686, aarch64, armhf, riscv64, s390x and
+#                 powerpc (cross compilers), run under qemu-user
 #   install       install + outside consumer project
 # A test that cannot run prints why and exits 77 (a skip). The matrix drivers
 # are cmake -P scripts, which cannot pick an exit code: they print
@@ -98,7 +99,7 @@ set_tests_properties(freestanding_symbols freestanding_data PROPERTIES
   LABELS freestanding TIMEOUT 120 ${TL_SKIP_PROPERTIES})
 
 if(TL_DETERMINISM_ONLY)
-  return()   # a matrix sub-build: nothing else (no Check, no port, no install)
+  return()   # a matrix sub-build: nothing else (no Check, no install)
 endif()
 
 # Check suites and script tests, folder by folder -----------------------------
@@ -217,14 +218,21 @@ add_test(NAME install_consumer
 set_tests_properties(install_consumer PROPERTIES
   LABELS install TIMEOUT 300 ${TL_SKIP_PROPERTIES})
 
-# Determinism matrix: sub-builds of only the core + scenario -------------------
+# The certification matrix: one sub-build per target -----------------------
+# Each target tree is built once (the core, the scenario and the travlearn
+# tool without OpenCV) and runs all of that target's checks
+# (cmake/tl_determinism_build.cmake): the golden-digest scenario, the golden
+# log replay, and the cross check against this build's x86_64 tool (a log
+# it simulated verifies there; the same simulation gives the same bytes).
 # ';' would split a test argument: the list travels '|'-separated.
 string(REPLACE ";" "|" TL_CAPACITY_ARG "${TL_CAPACITY_DEFINITIONS}")
 set(TL_MATRIX_ARGS
   -DTL_SOURCE_DIR=${PROJECT_SOURCE_DIR}
   -DTL_GENERATOR=${CMAKE_GENERATOR}
   -DTL_WERROR=${TL_WERROR}
-  -DTL_CAPACITIES=${TL_CAPACITY_ARG})
+  -DTL_CAPACITIES=${TL_CAPACITY_ARG}
+  -DTL_HOST_TOOL=$<TARGET_FILE:travlearn>)
+# x86_64 (this machine) with both compilers, unoptimised and fully optimised.
 foreach(cc IN ITEMS gcc clang)
   foreach(opt IN ITEMS O0 O3)
     add_test(NAME determinism_${cc}_${opt}
@@ -233,10 +241,13 @@ foreach(cc IN ITEMS gcc clang)
         -DTL_CC=${cc} -DTL_OPT=-${opt}
         -P ${PROJECT_SOURCE_DIR}/cmake/tl_determinism_build.cmake)
     set_tests_properties(determinism_${cc}_${opt} PROPERTIES
-      LABELS matrix TIMEOUT 900 SKIP_REGULAR_EXPRESSION "TL_MATRIX_SKIP:")
+      LABELS matrix TIMEOUT 1500 SKIP_REGULAR_EXPRESSION "TL_MATRIX_SKIP:")
   endforeach()
 endforeach()
-foreach(arch IN ITEMS aarch64 armhf riscv64)
+# Other architectures (Debian cross compilers, cmake/toolchain-<arch>.cmake)
+# under qemu-user: 32-bit x86 (x87), 64- and 32-bit Arm, RISC-V, and the
+# big-endian s390x and 32-bit PowerPC.
+foreach(arch IN ITEMS i686 aarch64 armhf riscv64 s390x powerpc)
   add_test(NAME determinism_${arch}
     COMMAND ${CMAKE_COMMAND} ${TL_MATRIX_ARGS}
       -DTL_SUB_DIR=${PROJECT_BINARY_DIR}/determinism/${arch}
@@ -244,15 +255,5 @@ foreach(arch IN ITEMS aarch64 armhf riscv64)
       -DTL_OPT=-O2
       -P ${PROJECT_SOURCE_DIR}/cmake/tl_determinism_build.cmake)
   set_tests_properties(determinism_${arch} PROPERTIES
-    LABELS cross TIMEOUT 900 SKIP_REGULAR_EXPRESSION "TL_MATRIX_SKIP:")
+    LABELS cross TIMEOUT 1500 SKIP_REGULAR_EXPRESSION "TL_MATRIX_SKIP:")
 endforeach()
-# The golden log replayed and verified by `travlearn replay --verify` built
-# for aarch64, under qemu-user.
-add_test(NAME golden_replay_aarch64
-  COMMAND ${CMAKE_COMMAND} ${TL_MATRIX_ARGS} -DTL_REPLAY=ON
-    -DTL_SUB_DIR=${PROJECT_BINARY_DIR}/determinism/replay-aarch64
-    -DTL_TOOLCHAIN=${PROJECT_SOURCE_DIR}/cmake/toolchain-aarch64.cmake
-    -DTL_OPT=-O2
-    -P ${PROJECT_SOURCE_DIR}/cmake/tl_determinism_build.cmake)
-set_tests_properties(golden_replay_aarch64 PROPERTIES
-  LABELS cross TIMEOUT 900 SKIP_REGULAR_EXPRESSION "TL_MATRIX_SKIP:")
