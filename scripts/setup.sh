@@ -21,6 +21,11 @@ packages=(
     gcc-aarch64-linux-gnu libc6-dev-arm64-cross
     gcc-arm-linux-gnueabihf libc6-dev-armhf-cross
     gcc-riscv64-linux-gnu libc6-dev-riscv64-cross
+    gcc-i686-linux-gnu libc6-dev-i386-cross            # 32-bit x86 (x87) matrix target
+    gcc-s390x-linux-gnu libc6-dev-s390x-cross          # big-endian matrix targets
+    gcc-powerpc-linux-gnu libc6-dev-powerpc-cross
+    gcc-arm-none-eabi                                  # the core on bare metal (Cortex-M7)
+    cppcheck clang-tidy                                # static analysis (ctest)
     xvfb xdotool chromium                              # GUI and browser tests
     nodejs npm                                         # interop tests
 )
