@@ -49,6 +49,12 @@ if(TL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# scripts/fuzz.sh: libFuzzer binaries of test/fuzz/ (clang, with TL_SANITIZE).
+# Every library gets the coverage instrumentation libFuzzer steers by.
+option(TL_FUZZ "Also build libFuzzer binaries of the fuzz targets (clang; see scripts/fuzz.sh)" OFF)
+if(TL_FUZZ AND CMAKE_C_COMPILER_ID STREQUAL "Clang")
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 # Determinism: never fuse multiply-adds (only matters for the port layer's floats).
 add_compile_options(-ffp-contract=off)
 

@@ -7,6 +7,9 @@
 # 2. build-asan/ (AddressSanitizer + UndefinedBehaviorSanitizer, warnings as
 #    errors): build, then ctest without the labels matrix|cross|install
 #    (those build their own trees without sanitizers).
+# 3. scripts/fuzz.sh: every fuzz target under libFuzzer (clang, ASan, UBSan)
+#    for TL_FUZZ_SECONDS each (default 10; TL_TEST_FUZZ=0 skips it); each
+#    target counts as one test, a finding as a failure.
 # Exits non-zero if any build or test fails; the last line reads
 #   tests: N passed, M failed
 set -uo pipefail
@@ -94,6 +97,25 @@ if [ "${TL_TEST_ASAN:-1}" != 0 ]; then
         -- --label-exclude 'matrix|cross|install'
 else
     echo "== ASan+UBSan run skipped (TL_TEST_ASAN=0)"
+fi
+
+if [ "${TL_TEST_FUZZ:-1}" != 0 ]; then
+    echo "== fuzzing every target for ${TL_FUZZ_SECONDS:-10} s"
+    fuzz_out=$(mktemp)
+    "$root/scripts/fuzz.sh" "${TL_FUZZ_SECONDS:-10}" 2>&1 | tee "$fuzz_out"
+    fuzz_line=$(grep -E '^fuzz: [0-9]+ passed, [0-9]+ failed$' "$fuzz_out" | tail -n 1)
+    if [ -n "$fuzz_line" ]; then
+        fp=$(printf '%s\n' "$fuzz_line" | sed 's/^fuzz: \([0-9]*\) passed.*/\1/')
+        ff=$(printf '%s\n' "$fuzz_line" | sed 's/.* \([0-9]*\) failed$/\1/')
+        passed=$((passed + fp))
+        failed=$((failed + ff))
+    else
+        echo "test.sh: scripts/fuzz.sh did not run its targets" >&2
+        failed=$((failed + 1))
+    fi
+    rm -f "$fuzz_out"
+else
+    echo "== fuzzing skipped (TL_TEST_FUZZ=0)"
 fi
 
 if [ $skipped -gt 0 ]; then

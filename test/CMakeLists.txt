@@ -172,20 +172,27 @@ set_tests_properties(layering layering_selftest file_cycles PROPERTIES
 # In ordinary CI each target runs as a regression test over its committed
 # corpus (test/fuzz/corpus_<name>/) plus deterministic random inputs, via
 # fuzz_main.c. With TL_FUZZ=ON and clang, real libFuzzer binaries are built
-# too (<target>_libfuzzer) for fuzzing by hand.
-option(TL_FUZZ "Also build libFuzzer binaries (clang)" OFF)
+# too (<target>_libfuzzer, with ASan and UBSan) for scripts/fuzz.sh.
+# Every target links the port layer and the tools' readers (ground truth,
+# eval results), and may include the internal headers of the import and
+# log layers (their decoders are fuzzed directly).
 file(GLOB TL_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_*.c)
 list(FILTER TL_FUZZ_SOURCES EXCLUDE REGEX "fuzz_main\\.c$")
+set(TL_FUZZ_INCLUDES ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/port/import
+  ${PROJECT_SOURCE_DIR}/port/log ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+set(TL_FUZZ_LIBS travlearn_port travlearn_eval travlearn_tools_common travlearn_core)
+if(TL_LIBM)
+  list(APPEND TL_FUZZ_LIBS ${TL_LIBM})
+endif()
+set(TL_FUZZ_NAMES "")
 foreach(src IN LISTS TL_FUZZ_SOURCES)
   get_filename_component(name ${src} NAME_WE)
   string(REGEX REPLACE "^fuzz_" "" corpus ${name})
+  list(APPEND TL_FUZZ_NAMES ${corpus})
   add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_main.c)
   target_compile_options(${name} PRIVATE ${TL_WARNINGS})
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
-  if(TARGET travlearn_port)
-    target_link_libraries(${name} PRIVATE travlearn_port)
-  endif()
-  target_link_libraries(${name} PRIVATE travlearn_core)
+  target_include_directories(${name} PRIVATE ${TL_FUZZ_INCLUDES})
+  target_link_libraries(${name} PRIVATE ${TL_FUZZ_LIBS})
   set(corpus_dir ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus_${corpus})
   if(EXISTS ${corpus_dir})
     add_test(NAME ${name} COMMAND ${name} ${corpus_dir})
@@ -196,13 +203,19 @@ foreach(src IN LISTS TL_FUZZ_SOURCES)
     ENVIRONMENT "${TL_TEST_ENV}" LABELS fuzz TIMEOUT 600 ${TL_SKIP_PROPERTIES})
   if(TL_FUZZ AND CMAKE_C_COMPILER_ID STREQUAL "Clang")
     add_executable(${name}_libfuzzer ${src})
-    target_compile_options(${name}_libfuzzer PRIVATE -fsanitize=fuzzer)
-    target_link_options(${name}_libfuzzer PRIVATE -fsanitize=fuzzer)
-    target_include_directories(${name}_libfuzzer PRIVATE ${PROJECT_SOURCE_DIR}/src)
-    if(TARGET travlearn_port)
-      target_link_libraries(${name}_libfuzzer PRIVATE travlearn_port)
-    endif()
-    target_link_libraries(${name}_libfuzzer PRIVATE travlearn_core)
+    target_compile_options(${name}_libfuzzer PRIVATE -fsanitize=fuzzer,address,undefined
+      -fno-sanitize-recover=all)
+    target_link_options(${name}_libfuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_include_directories(${name}_libfuzzer PRIVATE ${TL_FUZZ_INCLUDES})
+    target_link_libraries(${name}_libfuzzer PRIVATE ${TL_FUZZ_LIBS})
+  endif()
+endforeach()
+# Every parser and decoder has a target (scripts/fuzz.sh fuzzes each one):
+# a missing one fails here rather than going unfuzzed.
+foreach(required IN ITEMS core mcap_read nmea candump config camera_info gt_csv pose_csv
+    options bag_decode eval_json log_read bag_import)
+  if(NOT required IN_LIST TL_FUZZ_NAMES)
+    message(FATAL_ERROR "test/fuzz/fuzz_${required}.c is missing")
   endif()
 endforeach()
 

@@ -35,6 +35,12 @@ extern "C" {
 /* Results files larger than this are refused on reading (256 MiB: the per-frame
  * series of millions of frames). */
 #define TL_EVAL_JSON_MAX_BYTES ((size_t)256u * 1024u * 1024u)
+/* Reading one needs at most this many times its size plus 1 MiB for the
+ * parsed tree (numbers packed, 8 bytes each), never more than
+ * TL_EVAL_JSON_MAX_TREE_BYTES: a file that would need more is refused. A
+ * results file of our writer needs about 4 x its size. */
+#define TL_EVAL_JSON_TREE_FACTOR 8u
+#define TL_EVAL_JSON_MAX_TREE_BYTES ((size_t)1024u * 1024u * 1024u)
 #define TL_EVAL_NAME_LEN 64         /* labeller and variant names, with the NUL */
 #define TL_EVAL_MAX_LABELERS 8      /* distinct labeller names tracked per log */
 #define TL_EVAL_MAX_PAIRS (TL_EVAL_MAX_LABELERS * (TL_EVAL_MAX_LABELERS - 1) / 2)
@@ -323,6 +329,9 @@ int tl_eval_write_json_fp(FILE *fp, const tl_eval_run_t *run);
  * figures are recomputed. Returns 0, or -1 with run as it was and msg
  * naming the file, line and what is wrong. */
 int tl_eval_read_json(const char *path, tl_eval_run_t *run, char *msg, size_t msg_len);
+/* The same over text in memory (len bytes; origin names it in messages). */
+int tl_eval_parse_json(const char *text, size_t len, const char *origin, tl_eval_run_t *run,
+                       char *msg, size_t msg_len);
 
 /* One self-contained HTML file (inline SVG, images as data: URIs, no
  * network). Returns 0 or -1 with msg filled. */

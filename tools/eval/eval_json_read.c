@@ -5,6 +5,14 @@
  * counts are read; percentages, intervals and kappa are recomputed from
  * them, so a merge computes exactly what one run over all the logs would
  * have.
+ *
+ * Memory is bounded by the input, whatever it holds: an array of numbers
+ * (the per-frame series, the bulk of a results file) is stored packed, 8
+ * bytes a number, not as a node each; everything the tree allocates is
+ * charged against a budget of TL_EVAL_JSON_TREE_FACTOR x the text plus
+ * 1 MiB (at most TL_EVAL_JSON_MAX_TREE_BYTES), and a file that needs more
+ * is refused saying so; sizes in the file ("frames") are checked against
+ * what the file holds before anything is allocated for them.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -22,6 +30,8 @@ typedef enum { J_NULL, J_BOOL, J_NUM, J_STR, J_ARR, J_OBJ } jtype_t;
 typedef struct jnode {
     jtype_t type;
     double num;
+    double *nums;               /* J_ARR of numbers only: the values, packed */
+    size_t n_nums;
     char *str;                  /* J_STR value */
     char *key;                  /* member name inside an object */
     struct jnode *kid, *next;   /* first child; next sibling */
@@ -33,14 +43,37 @@ typedef struct {
     const char *s, *end;
     unsigned line;
     jnode_t *all;
+    size_t used, budget;        /* bytes the tree holds, and may hold */
     char err[160];
 } jparser_t;
 
 #define J_MAX_DEPTH 32
+/* What malloc keeps per block besides the bytes asked for, roughly: charged
+ * too, so that the budget bounds what the process really uses. */
+#define J_MALLOC_OVERHEAD 16u
+
+/* Charge bytes about to be allocated against the budget: 0, or -1 with
+ * p->err saying the file needs more memory than its size allows. */
+static int jcharge(jparser_t *p, size_t bytes)
+{
+    if (bytes > p->budget - p->used) {
+        snprintf(p->err, sizeof p->err,
+                 "line %u: needs more than %lu bytes of memory to read (%u x its size + 1 MiB, "
+                 "at most %lu), not a results file",
+                 p->line, (unsigned long)p->budget, (unsigned)TL_EVAL_JSON_TREE_FACTOR,
+                 (unsigned long)TL_EVAL_JSON_MAX_TREE_BYTES);
+        return -1;
+    }
+    p->used += bytes;
+    return 0;
+}
 
 static jnode_t *jnew(jparser_t *p, jtype_t t)
 {
-    jnode_t *n = calloc(1, sizeof *n);
+    jnode_t *n;
+    if (jcharge(p, sizeof *n + J_MALLOC_OVERHEAD) != 0)
+        return NULL;
+    n = calloc(1, sizeof *n);
     if (!n) {
         snprintf(p->err, sizeof p->err, "line %u: out of memory", p->line);
         return NULL;
@@ -58,6 +91,7 @@ static void jfree(jnode_t *all)
         jnode_t *nx = all->all;
         free(all->str);
         free(all->key);
+        free(all->nums);
         free(all);
         all = nx;
     }
@@ -84,7 +118,10 @@ static int hexval(char c)
 static char *jstring(jparser_t *p)
 {
     size_t cap = 32, n = 0;
-    char *buf = malloc(cap);
+    char *buf;
+    if (jcharge(p, cap + J_MALLOC_OVERHEAD) != 0)
+        return NULL;
+    buf = malloc(cap);
     if (!buf) {
         snprintf(p->err, sizeof p->err, "line %u: out of memory", p->line);
         return NULL;
@@ -151,7 +188,12 @@ static char *jstring(jparser_t *p)
             }
         }
         if (n + 4 >= cap) {
-            char *nb = realloc(buf, cap * 2);
+            char *nb;
+            if (jcharge(p, cap) != 0) {
+                free(buf);
+                return NULL;
+            }
+            nb = realloc(buf, cap * 2);
             if (!nb) {
                 free(buf);
                 snprintf(p->err, sizeof p->err, "line %u: out of memory", p->line);
@@ -177,10 +219,71 @@ static char *jstring(jparser_t *p)
 
 static jnode_t *jvalue(jparser_t *p, int depth);
 
+static int jis_number(const jparser_t *p)
+{
+    return p->s < p->end && (*p->s == '-' || (*p->s >= '0' && *p->s <= '9'));
+}
+
+/* A number at p->s (jis_number): 0, or -1 with p->err set. */
+static int jnumber(jparser_t *p, double *out)
+{
+    char tmp[64];
+    size_t len = 0;
+    char *endp;
+    while (p->s + len < p->end && len < sizeof tmp - 1 &&
+           strchr("+-0123456789.eE", p->s[len]) != NULL) {
+        tmp[len] = p->s[len];
+        len++;
+    }
+    tmp[len] = '\0';
+    *out = strtod(tmp, &endp);
+    if (endp != tmp + len || len == 0) {
+        snprintf(p->err, sizeof p->err, "line %u: bad number \"%s\"", p->line, tmp);
+        return -1;
+    }
+    p->s += len;
+    return 0;
+}
+
+/* Append the number at p->s to an array of numbers (n->nums, packed). */
+static int jpush_number(jparser_t *p, jnode_t *n, size_t *cap)
+{
+    double v;
+    if (jnumber(p, &v) != 0)
+        return -1;
+    if (n->n_nums == *cap) {
+        size_t ncap = *cap * 2;
+        if (*cap == 0) {
+            /* First number: size the array exactly, from the commas up to
+             * the closing bracket (numbers hold neither; a nested value
+             * ends the count, the array is then refused as mixed). */
+            const char *q = p->s;
+            ncap = 1;
+            while (q < p->end && *q != ']' && *q != '[' && *q != '{' && *q != '"') {
+                ncap += *q == ',';
+                q++;
+            }
+        }
+        double *nn;
+        if (jcharge(p, (ncap - *cap) * sizeof *nn + (*cap ? 0u : J_MALLOC_OVERHEAD)) != 0)
+            return -1;
+        nn = realloc(n->nums, ncap * sizeof *nn);
+        if (!nn) {
+            snprintf(p->err, sizeof p->err, "line %u: out of memory", p->line);
+            return -1;
+        }
+        n->nums = nn;
+        *cap = ncap;
+    }
+    n->nums[n->n_nums++] = v;
+    return 0;
+}
+
 static jnode_t *jcontainer(jparser_t *p, int depth, int is_obj)
 {
     jnode_t *n = jnew(p, is_obj ? J_OBJ : J_ARR), *last = NULL;
     char close = is_obj ? '}' : ']';
+    size_t nums_cap = 0;
     if (!n)
         return NULL;
     p->s++;
@@ -209,6 +312,27 @@ static jnode_t *jcontainer(jparser_t *p, int depth, int is_obj)
                 return NULL;
             }
             p->s++;
+        }
+        if (!is_obj && (jis_number(p) ? n->kid != NULL : n->n_nums > 0)) {
+            snprintf(p->err, sizeof p->err, "line %u: an array mixes numbers and other values",
+                     p->line);
+            return NULL;
+        }
+        if (!is_obj && jis_number(p)) {
+            /* Numbers in an array are stored packed, not as nodes. */
+            if (jpush_number(p, n, &nums_cap) != 0)
+                return NULL;
+            jskip(p);
+            if (p->s < p->end && *p->s == ',') {
+                p->s++;
+                continue;
+            }
+            if (p->s < p->end && *p->s == close) {
+                p->s++;
+                return n;
+            }
+            snprintf(p->err, sizeof p->err, "line %u: expected ',' or '%c'", p->line, close);
+            return NULL;
         }
         v = jvalue(p, depth + 1);
         if (!v) {
@@ -279,25 +403,10 @@ static jnode_t *jvalue(jparser_t *p, int depth)
         p->s += 5;
         return jnew(p, J_BOOL);
     }
-    if (*p->s == '-' || (*p->s >= '0' && *p->s <= '9')) {
-        char tmp[64];
-        size_t len = 0;
-        char *endp;
-        while (p->s + len < p->end && len < sizeof tmp - 1 &&
-               strchr("+-0123456789.eE", p->s[len]) != NULL) {
-            tmp[len] = p->s[len];
-            len++;
-        }
-        tmp[len] = '\0';
+    if (jis_number(p)) {
         n = jnew(p, J_NUM);
-        if (!n)
+        if (!n || jnumber(p, &n->num) != 0)
             return NULL;
-        n->num = strtod(tmp, &endp);
-        if (endp != tmp + len || len == 0) {
-            snprintf(p->err, sizeof p->err, "line %u: bad number \"%s\"", p->line, tmp);
-            return NULL;
-        }
-        p->s += len;
         return n;
     }
     snprintf(p->err, sizeof p->err, "line %u: unexpected character '%c'", p->line, *p->s);
@@ -331,13 +440,32 @@ static int jfail(jctx_t *c, const jnode_t *at, const char *what, const char *key
     return -1;
 }
 
-/* A count: a non-negative integer that a double holds exactly. */
+/* A count: a non-negative integer that a double holds exactly. at names
+ * the line (the array, for an element of a packed one). */
+static int jcount_num(jctx_t *c, const jnode_t *at, double num, const char *key, uint64_t *out)
+{
+    if (num < 0.0 || num > 9007199254740992.0 || floor(num) != num)
+        return jfail(c, at, "expected a non-negative integer for", key);
+    *out = (uint64_t)num;
+    return 0;
+}
+
 static int jcount(jctx_t *c, const jnode_t *v, const char *key, uint64_t *out)
 {
-    if (!v || v->type != J_NUM || v->num < 0.0 || v->num > 9007199254740992.0 ||
-        floor(v->num) != v->num)
+    if (!v || v->type != J_NUM)
         return jfail(c, v, "expected a non-negative integer for", key);
-    *out = (uint64_t)v->num;
+    return jcount_num(c, v, v->num, key, out);
+}
+
+/* An array of n counts (packed numbers; an empty array has none). */
+static int jcount_array(jctx_t *c, const jnode_t *a, const char *key, uint64_t *out, size_t n)
+{
+    size_t i;
+    if (!a || a->type != J_ARR || a->kid != NULL || a->n_nums != n)
+        return -1;
+    for (i = 0; i < n; i++)
+        if (jcount_num(c, a, a->nums[i], key, &out[i]) != 0)
+            return -2;
     return 0;
 }
 
@@ -366,20 +494,16 @@ static int jmatrix(jctx_t *c, const jnode_t *obj, const char *key, uint64_t m[3]
     unsigned i = 0;
     if (!v)
         return jfail(c, obj, "missing", key);
-    if (v->type != J_ARR)
+    if (v->type != J_ARR || v->n_nums > 0)
         return jfail(c, v, "expected a 3 x 3 array for", key);
     for (row = v->kid; row; row = row->next, i++) {
-        const jnode_t *e;
-        unsigned j = 0;
-        if (i >= 3 || row->type != J_ARR)
+        int rc;
+        if (i >= 3)
             return jfail(c, row, "expected a 3 x 3 array for", key);
-        for (e = row->kid; e; e = e->next, j++) {
-            if (j >= 3)
-                return jfail(c, e, "expected a 3 x 3 array for", key);
-            if (jcount(c, e, key, &m[i][j]) != 0)
-                return -1;
-        }
-        if (j != 3)
+        rc = jcount_array(c, row, key, m[i], 3);
+        if (rc == -2)
+            return -1;
+        if (rc != 0)
             return jfail(c, row, "expected a 3 x 3 array for", key);
     }
     if (i != 3)
@@ -408,31 +532,39 @@ static int jcounts(jctx_t *c, const jnode_t *obj, tl_eval_counts_t *out)
     return jcount_member(c, obj, "outside", &out->outside);
 }
 
+/* A series array of `frames` numbers: checked (jseries_check) before the
+ * log's arrays are allocated, then copied. */
+static int jseries_check(jctx_t *c, const jnode_t *series, const char *key, uint32_t frames)
+{
+    const jnode_t *a = jget(series, key);
+    if (!a || a->type != J_ARR || a->kid != NULL)
+        return jfail(c, a ? a : series, "expected an array of numbers for series", key);
+    if (a->n_nums > frames)
+        return jfail(c, a, "more entries than frames in series", key);
+    if (a->n_nums < frames)
+        return jfail(c, a, "fewer entries than frames in series", key);
+    return 0;
+}
+
 static int jseries(jctx_t *c, const jnode_t *series, const char *key, uint32_t frames,
                    uint32_t *out32, uint16_t *out16)
 {
-    const jnode_t *a = jget(series, key), *e;
-    uint32_t i = 0;
-    if (!a || a->type != J_ARR)
-        return jfail(c, a ? a : series, "expected an array for series", key);
-    for (e = a->kid; e; e = e->next, i++) {
+    const jnode_t *a = jget(series, key);
+    uint32_t i;
+    for (i = 0; i < frames; i++) {
         uint64_t v;
-        if (i >= frames)
-            return jfail(c, e, "more entries than frames in series", key);
-        if (jcount(c, e, key, &v) != 0)
+        if (jcount_num(c, a, a->nums[i], key, &v) != 0)
             return -1;
         if (out16) {
             if (v > UINT16_MAX)
-                return jfail(c, e, "value too large in series", key);
+                return jfail(c, a, "value too large in series", key);
             out16[i] = (uint16_t)v;
         } else {
             if (v > UINT32_MAX)
-                return jfail(c, e, "value too large in series", key);
+                return jfail(c, a, "value too large in series", key);
             out32[i] = (uint32_t)v;
         }
     }
-    if (i != frames)
-        return jfail(c, a, "fewer entries than frames in series", key);
     return 0;
 }
 
@@ -441,10 +573,19 @@ static int jlog(jctx_t *c, const jnode_t *o, tl_eval_run_t *run)
     const jnode_t *b, *arr, *e, *series;
     tl_eval_log_t *lg;
     uint32_t frames;
-    unsigned i;
     if (o->type != J_OBJ)
         return jfail(c, o, "expected an object in", "logs");
     if (jcount32(c, o, "frames", &frames) != 0)
+        return -1;
+    /* The series hold one entry per frame: check them before allocating
+     * anything of `frames` entries, so the count cannot be larger than the
+     * file. */
+    series = jget(o, "series");
+    if (!series || series->type != J_OBJ)
+        return jfail(c, series ? series : o, "expected an object for", "series");
+    if (jseries_check(c, series, "models", frames) != 0 ||
+        jseries_check(c, series, "usable", frames) != 0 ||
+        jseries_check(c, series, "correct", frames) != 0)
         return -1;
     lg = tl_eval_run_add_log(run, frames);
     if (!lg) {
@@ -470,16 +611,14 @@ static int jlog(jctx_t *c, const jnode_t *o, tl_eval_run_t *run)
         jcount_member(c, b, "all_outside", &lg->boundary.all_outside) != 0)
         return -1;
     arr = jget(b, "err_hist");
-    if (!arr || arr->type != J_ARR)
-        return jfail(c, arr ? arr : b, "expected an array for", "err_hist");
-    for (e = arr->kid, i = 0; e; e = e->next, i++) {
-        if (i >= TL_BD_BINS)
-            return jfail(c, e, "too many bins in", "err_hist");
-        if (jcount(c, e, "err_hist", &lg->boundary.err_hist[i]) != 0)
-            return -1;
-    }
-    if (i != TL_BD_BINS)
+    if (!arr || arr->type != J_ARR || arr->kid != NULL)
+        return jfail(c, arr ? arr : b, "expected an array of numbers for", "err_hist");
+    if (arr->n_nums > TL_BD_BINS)
+        return jfail(c, arr, "too many bins in", "err_hist");
+    if (arr->n_nums < TL_BD_BINS)
         return jfail(c, arr, "too few bins in", "err_hist");
+    if (jcount_array(c, arr, "err_hist", lg->boundary.err_hist, TL_BD_BINS) != 0)
+        return -1;
 
     arr = jget(o, "labeler_pairs");
     if (arr) {
@@ -516,26 +655,17 @@ static int jlog(jctx_t *c, const jnode_t *o, tl_eval_run_t *run)
         if (lg->n_variants)
             run->ablation = 1;
     }
-    series = jget(o, "series");
-    if (series) {
-        if (series->type != J_OBJ)
-            return jfail(c, series, "expected an object for", "series");
-        if (jseries(c, series, "models", frames, NULL, lg->series_models) != 0 ||
-            jseries(c, series, "usable", frames, lg->series_usable, NULL) != 0 ||
-            jseries(c, series, "correct", frames, lg->series_correct, NULL) != 0)
-            return -1;
-    }
+    if (jseries(c, series, "models", frames, NULL, lg->series_models) != 0 ||
+        jseries(c, series, "usable", frames, lg->series_usable, NULL) != 0 ||
+        jseries(c, series, "correct", frames, lg->series_correct, NULL) != 0)
+        return -1;
     return 0;
 }
 
-int tl_eval_read_json(const char *path, tl_eval_run_t *run, char *msg, size_t msg_len)
+int tl_eval_parse_json(const char *text, size_t len, const char *origin, tl_eval_run_t *run,
+                       char *msg, size_t msg_len)
 {
-    /* JSON never holds a raw NUL byte: refusing them says "binary file"
-     * rather than "unexpected character" somewhere in it. */
-    static const tl_read_opts_t opt = {
-        .max_bytes = TL_EVAL_JSON_MAX_BYTES, .allow_nul = 0, .what = "eval results file"};
-    char *text = NULL;
-    size_t len = 0;
+    const char *path = origin ? origin : "eval results";
     jparser_t p;
     jnode_t *root;
     const jnode_t *fmt, *logs, *e;
@@ -543,13 +673,13 @@ int tl_eval_read_json(const char *path, tl_eval_run_t *run, char *msg, size_t ms
     int rc = -1;
     uint32_t first = run->n_logs;
 
-    if (tl_read_file(path, &opt, &text, &len, msg, msg_len) != TL_OK)
-        return -1;
-
     memset(&p, 0, sizeof p);
     p.s = text;
     p.end = text + len;
     p.line = 1;
+    p.budget = TL_EVAL_JSON_MAX_TREE_BYTES;
+    if (len < (p.budget - (1u << 20)) / TL_EVAL_JSON_TREE_FACTOR)
+        p.budget = len * TL_EVAL_JSON_TREE_FACTOR + (1u << 20);
     root = jvalue(&p, 0);
     if (root) {
         jskip(&p);
@@ -577,7 +707,7 @@ int tl_eval_read_json(const char *path, tl_eval_run_t *run, char *msg, size_t ms
         goto out;
     }
     logs = jget(root, "logs");
-    if (!logs || logs->type != J_ARR) {
+    if (!logs || logs->type != J_ARR || logs->n_nums > 0) {
         jfail(&c, logs ? logs : root, "expected an array for", "logs");
         goto out;
     }
@@ -597,6 +727,21 @@ out:
         }
     }
     jfree(p.all);
+    return rc;
+}
+
+int tl_eval_read_json(const char *path, tl_eval_run_t *run, char *msg, size_t msg_len)
+{
+    /* JSON never holds a raw NUL byte: refusing them says "binary file"
+     * rather than "unexpected character" somewhere in it. */
+    static const tl_read_opts_t opt = {
+        .max_bytes = TL_EVAL_JSON_MAX_BYTES, .allow_nul = 0, .what = "eval results file"};
+    char *text = NULL;
+    size_t len = 0;
+    int rc;
+    if (tl_read_file(path, &opt, &text, &len, msg, msg_len) != TL_OK)
+        return -1;
+    rc = tl_eval_parse_json(text, len, path, run, msg, msg_len);
     free(text);
     return rc;
 }
