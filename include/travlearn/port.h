@@ -54,11 +54,15 @@ void tl_msgf(char *msg, size_t msg_len, const char *fmt, ...);
 
 /* What a caller of tl_read_file accepts. */
 typedef struct {
-    /* Larger files are refused (TL_ERR_INPUT) after reading at most 4 KiB
-     * past the cap: size it for the largest file the parser should see. */
+    /* Larger files are refused (TL_ERR_INPUT): a regular file by its size,
+     * before reading; a pipe or device after reading at most 4 KiB past
+     * the cap. Size it for the largest file the parser should see: it
+     * bounds the reader's memory (at most 1.5 x the cap while the buffer
+     * grows) and so, with the parser's own bound, the caller's. */
     size_t max_bytes;
     /* 0: a NUL byte anywhere refuses the file (TL_ERR_FORMAT), for text
-     * that is then handled as C strings. 1: NUL bytes are kept, for binary
+     * that is then handled as C strings; reading stops at the first block
+     * that holds one (/dev/zero is refused after 8 KiB). 1: NUL bytes are kept, for binary
      * files and for parsers that report them with a line number. */
     int allow_nul;
     /* What the file should be, for messages ("config file": "x.cfg:

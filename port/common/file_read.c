@@ -7,16 +7,23 @@
  * tl_read_opts_t: the size cap, whether NUL bytes are allowed, and what the
  * file should be.
  */
+#define _POSIX_C_SOURCE 200809L /* fileno, fstat */
 #include <errno.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "travlearn/port.h"
 
 /* Read in steps of at least this much, so a file of max_bytes + 1 bytes is
- * known to be too large after reading at most max_bytes + TL_READ_STEP. */
+ * known to be too large after reading at most max_bytes + TL_READ_STEP.
+ * Memory: a regular file larger than the cap is refused by its size before
+ * anything is read; text (NUL bytes refused) stops at the first block that
+ * holds one (so /dev/zero costs 8 KiB); anything else (a pipe, a device)
+ * costs at most max_bytes + TL_READ_STEP + 1 bytes, and while the buffer
+ * doubles, the old and the new one together (1.5 x that) at worst. */
 #define TL_READ_STEP 4096u
 
 int tl_read_file(const char *path, const tl_read_opts_t *opt, char **data, size_t *len,
@@ -46,6 +53,16 @@ int tl_read_file(const char *path, const tl_read_opts_t *opt, char **data, size_
         tl_msgf(msg, msg_len, "%s: cannot open: %s", path, strerror(errno));
         return TL_ERR_IO;
     }
+    {
+        struct stat sb;
+        if (fstat(fileno(f), &sb) == 0 && S_ISREG(sb.st_mode) && sb.st_size > 0 &&
+            (uint64_t)sb.st_size > (uint64_t)max) {
+            tl_msgf(msg, msg_len, "%s: larger than %lu bytes, not the %s expected", path,
+                    (unsigned long)max, what);
+            fclose(f);
+            return TL_ERR_INPUT;
+        }
+    }
     for (;;) {
         size_t got;
         if (n + TL_READ_STEP + 1u > cap) {
@@ -66,6 +83,10 @@ int tl_read_file(const char *path, const tl_read_opts_t *opt, char **data, size_
             cap = ncap;
         }
         got = fread(buf + n, 1, cap - n - 1u, f);
+        if (!opt->allow_nul && got > 0u && memchr(buf + n, '\0', got) != NULL) {
+            n += got;
+            break; /* refused below, without reading the rest */
+        }
         n += got;
         if (n > max) {
             tl_msgf(msg, msg_len, "%s: larger than %lu bytes, not the %s expected", path,
