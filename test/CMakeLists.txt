@@ -146,6 +146,7 @@ if(TL_BUILD_PORT)
   add_subdirectory(port)
   add_subdirectory(tools)
   add_subdirectory(interop)
+  add_subdirectory(reliability)
 endif()
 
 # The layering check, on the sources as they are now (the configure-time

@@ -94,6 +94,15 @@ typedef struct {
  * never the temporary file. */
 int tl_log_writer_open(tl_log_writer_t **w, const char *path, const tl_config_t *cfg,
                        const tl_log_meta_t *meta, const tl_log_writer_opts_t *opts);
+/* The same over an I/O port (travlearn/mcap.h: write, flush, sync and
+ * close functions with a context that outlives the writer), e.g. a test
+ * device that fails or stops after N writes, or a vehicle's own storage.
+ * name says what the output is in messages. A frame is on the port, flushed
+ * (and synced with fsync_each_frame) when tl_log_write_frame returns TL_OK. */
+struct tl_mcap_io_s;
+int tl_log_writer_open_io(tl_log_writer_t **w, const struct tl_mcap_io_s *io, const char *name,
+                          const tl_config_t *cfg, const tl_log_meta_t *meta,
+                          const tl_log_writer_opts_t *opts);
 /* Append one frame as one chunk, flushed to the OS before returning.
  * can and digest may be NULL / 0. The frame is recorded as given (even
  * one tl_step would refuse, so that replay fails the same way), but an

@@ -361,6 +361,28 @@ typedef struct {
 /* Defaults: profile "", library "", no fsync, compression "". */
 void tl_mcap_writer_options_default(tl_mcap_writer_options_t *opts);
 
+/* Where a writer's bytes go: a small table of functions and a context
+ * (littlefs-style), so a test can make the output fail or stop after N
+ * writes and check what a power cut leaves. tl_mcap_writer_open uses a file
+ * descriptor behind the same table. Every function returns TL_MCAP_OK or a
+ * negative code (TL_MCAP_ERR_IO) with msg filled (the writer makes that its
+ * sticky error). The writer calls:
+ *   write  with all of one record's bytes, or all of a chunk's header,
+ *          body or message indexes; it must take all n bytes or fail;
+ *   flush  (may be NULL) when a chunk, or the summary and footer, is
+ *          complete: what the port buffers must reach the OS before the
+ *          writer reports the chunk written;
+ *   sync   (may be NULL: nothing more durable to get) after flush, when the
+ *          options ask for fsync_each_chunk;
+ *   close  (may be NULL) once, from finish or free. */
+typedef struct tl_mcap_io_s {
+    int (*write)(void *ctx, const void *data, size_t n, char *msg, size_t msg_len);
+    int (*flush)(void *ctx, char *msg, size_t msg_len);
+    int (*sync)(void *ctx, char *msg, size_t msg_len);
+    int (*close)(void *ctx, char *msg, size_t msg_len);
+    void *ctx;
+} tl_mcap_io_t;
+
 /* Create or truncate `path`, write the magic and the Header. On success
  * *out is the writer; on failure *out = NULL and, if err != NULL, a
  * NUL-terminated description goes to err[0..errcap). opts may be NULL.
@@ -368,6 +390,11 @@ void tl_mcap_writer_options_default(tl_mcap_writer_options_t *opts);
  * without the library TL_MCAP_ERR_UNSUPPORTED (nothing is created). */
 int tl_mcap_writer_open(tl_mcap_writer_t **out, const char *path,
                         const tl_mcap_writer_options_t *opts, char *err, size_t errcap);
+/* The same over an I/O port (copied; its context must outlive the writer).
+ * name says what the output is in messages. Nothing is created: the
+ * header is the port's first write. */
+int tl_mcap_writer_open_io(tl_mcap_writer_t **out, const tl_mcap_io_t *io, const char *name,
+                           const tl_mcap_writer_options_t *opts, char *err, size_t errcap);
 
 /* Add a schema; *id gets its id (1, 2, ...). `data` may be NULL if len 0. */
 int tl_mcap_writer_add_schema(tl_mcap_writer_t *w, const char *name, const char *encoding,

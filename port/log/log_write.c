@@ -14,6 +14,7 @@ enum { CH_FRAME_INPUT, CH_DIGEST, CH_IMAGE, CH_POINTS, CH_POSE, CH_CAN, CH_COUNT
 struct tl_log_writer {
     tl_mcap_writer_t *mcap;
     tl_out_t out;               /* the output policy: temporary file + rename */
+    int on_port;                /* opened over the caller's I/O port (no file) */
     tl_cdr_writer_t cdr;
     uint16_t ch[CH_COUNT];
     int standard;               /* write the standard messages too */
@@ -58,8 +59,10 @@ int tl_log_add_channel(tl_mcap_writer_t *w, tl_schema_id_t schema, const char *t
     return tl_mcap_writer_add_channel(w, sid, topic, "cdr", &qos, 1, channel_id);
 }
 
-int tl_log_writer_open(tl_log_writer_t **out, const char *path, const tl_config_t *cfg,
-                       const tl_log_meta_t *meta, const tl_log_writer_opts_t *opts)
+/* Open over io, or (io NULL) the file at path. */
+static int writer_open(tl_log_writer_t **out, const tl_mcap_io_t *io, const char *path,
+                       const tl_config_t *cfg, const tl_log_meta_t *meta,
+                       const tl_log_writer_opts_t *opts)
 {
     static const struct {
         tl_schema_id_t schema;
@@ -94,10 +97,16 @@ int tl_log_writer_open(tl_log_writer_t **out, const char *path, const tl_config_
     mo.library = TL_LOG_LIBRARY;
     mo.fsync_each_chunk = opts ? opts->fsync_each_frame != 0 : 0;
     err[0] = '\0';
-    rc = tl_out_begin(&w->out, path, opts && opts->in_place ? TL_OUT_IN_PLACE : 0, err,
-                      sizeof err);
-    if (rc == TL_OK)
-        rc = tl_mcap_writer_open(&w->mcap, w->out.path, &mo, err, sizeof err);
+    if (io != NULL) {
+        /* The caller's port: no file, so no output policy to apply. */
+        w->on_port = 1;
+        rc = tl_mcap_writer_open_io(&w->mcap, io, path, &mo, err, sizeof err);
+    } else {
+        rc = tl_out_begin(&w->out, path, opts && opts->in_place ? TL_OUT_IN_PLACE : 0, err,
+                          sizeof err);
+        if (rc == TL_OK)
+            rc = tl_mcap_writer_open(&w->mcap, w->out.path, &mo, err, sizeof err);
+    }
     if (rc != TL_MCAP_OK) {
         /* Keep the object so tl_log_writer_error can say why. */
         fail(w, rc, "%s", err);
@@ -123,6 +132,23 @@ int tl_log_writer_open(tl_log_writer_t **out, const char *path, const tl_config_
     }
     *out = w;
     return w->err;
+}
+
+int tl_log_writer_open(tl_log_writer_t **out, const char *path, const tl_config_t *cfg,
+                       const tl_log_meta_t *meta, const tl_log_writer_opts_t *opts)
+{
+    return writer_open(out, NULL, path, cfg, meta, opts);
+}
+
+int tl_log_writer_open_io(tl_log_writer_t **out, const tl_mcap_io_t *io, const char *name,
+                          const tl_config_t *cfg, const tl_log_meta_t *meta,
+                          const tl_log_writer_opts_t *opts)
+{
+    if (out != NULL)
+        *out = NULL;
+    if (io == NULL)
+        return TL_ERR_NULL;
+    return writer_open(out, io, name != NULL ? name : "log output", cfg, meta, opts);
 }
 
 int tl_log_write_frame(tl_log_writer_t *w, const tl_frame_t *frame, const tl_can_frame_t *can,
@@ -233,7 +259,7 @@ int tl_log_writer_finish(tl_log_writer_t *w)
         rc = tl_mcap_writer_finish(w->mcap);
         if (rc != TL_MCAP_OK) {
             mcap_fail(w, rc);
-        } else {
+        } else if (!w->on_port) {
             char why[512];
             rc = tl_out_commit(&w->out, why, sizeof why);
             if (rc != TL_OK)

@@ -283,7 +283,9 @@ typedef struct {
 } tl_mi_entry_t;
 
 struct tl_mcap_writer {
-    int fd;
+    tl_mcap_io_t io;             /* where bytes go (the file port: ctx = this writer) */
+    int io_open;                 /* io.close not yet called */
+    int fd;                      /* the file port's descriptor (-1: none) */
     int err;                     /* first error (sticky), 0 if none */
     int finished;
     int fsync_each_chunk;
@@ -348,5 +350,12 @@ int tl_mcap_wr_write(tl_mcap_writer_t *w, const void *data, size_t n);
 int tl_mcap_wr_write_buf(tl_mcap_writer_t *w, tl_wbuf_t *b);
 /* fdatasync (files that cannot be synced pass). */
 int tl_mcap_wr_sync(tl_mcap_writer_t *w);
+/* The end of a chunk (or of the file): the port's flush, then its sync when
+ * asked (fsync_each_chunk). */
+int tl_mcap_wr_flush(tl_mcap_writer_t *w);
+/* The port's close, once (also for a writer that failed). */
+int tl_mcap_wr_close(tl_mcap_writer_t *w);
+/* The file port over w->fd (tl_mcap_writer_open). */
+void tl_mcap_file_io(tl_mcap_writer_t *w, tl_mcap_io_t *io);
 
 #endif /* TRAVLEARN_PORT_MCAP_INTERNAL_H */

@@ -62,8 +62,9 @@ void tl_mcap_writer_options_default(tl_mcap_writer_options_t *opts)
     opts->compression = "";
 }
 
-int tl_mcap_writer_open(tl_mcap_writer_t **out, const char *path,
-                        const tl_mcap_writer_options_t *opts, char *err, size_t errcap)
+/* Open over io (NULL: the file at path, created or truncated). */
+static int writer_open(tl_mcap_writer_t **out, const tl_mcap_io_t *io, const char *path,
+                       const tl_mcap_writer_options_t *opts, char *err, size_t errcap)
 {
     tl_mcap_writer_options_t def;
     tl_mcap_writer_t *w;
@@ -72,7 +73,7 @@ int tl_mcap_writer_open(tl_mcap_writer_t **out, const char *path,
 
     if (out != NULL)
         *out = NULL;
-    if (out == NULL || path == NULL) {
+    if (out == NULL || path == NULL || (io != NULL && io->write == NULL)) {
         tl_msgf(err, errcap, "tl_mcap_writer_open: NULL argument");
         return TL_MCAP_ERR_NULL;
     }
@@ -112,13 +113,20 @@ int tl_mcap_writer_open(tl_mcap_writer_t **out, const char *path,
     w->fsync_each_chunk = opts->fsync_each_chunk != 0;
     w->codec = codec;
     w->codec_name = codec == TL_MCAP_CODEC_ZSTD ? "zstd" : codec == TL_MCAP_CODEC_LZ4 ? "lz4" : "";
-    w->fd = open(path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (w->fd < 0) {
-        tl_msgf(err, errcap, "%s: cannot create: %s", path, strerror(errno));
-        free(w->channel_counts);
-        free(w);
-        return TL_MCAP_ERR_IO;
+    if (io != NULL) {
+        w->io = *io;
+        w->fd = -1;
+    } else {
+        w->fd = open(path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+        if (w->fd < 0) {
+            tl_msgf(err, errcap, "%s: cannot create: %s", path, strerror(errno));
+            free(w->channel_counts);
+            free(w);
+            return TL_MCAP_ERR_IO;
+        }
+        tl_mcap_file_io(w, &w->io);
     }
+    w->io_open = 1;
 
     tl_wb_bytes(&w->rec, TL_MCAP_MAGIC, TL_MCAP_MAGIC_SIZE);
     at = tl_wb_begin_record(&w->rec, TL_MCAP_OP_HEADER);
@@ -134,6 +142,24 @@ int tl_mcap_writer_open(tl_mcap_writer_t **out, const char *path,
     }
     *out = w;
     return TL_MCAP_OK;
+}
+
+int tl_mcap_writer_open(tl_mcap_writer_t **out, const char *path,
+                        const tl_mcap_writer_options_t *opts, char *err, size_t errcap)
+{
+    return writer_open(out, NULL, path, opts, err, errcap);
+}
+
+int tl_mcap_writer_open_io(tl_mcap_writer_t **out, const tl_mcap_io_t *io, const char *name,
+                           const tl_mcap_writer_options_t *opts, char *err, size_t errcap)
+{
+    if (io == NULL) {
+        tl_msgf(err, errcap, "tl_mcap_writer_open_io: NULL I/O port");
+        if (out != NULL)
+            *out = NULL;
+        return TL_MCAP_ERR_NULL;
+    }
+    return writer_open(out, io, name != NULL ? name : "MCAP output", opts, err, errcap);
 }
 
 /* ------------------------------------------------------------------------ */
@@ -443,8 +469,8 @@ int tl_mcap_writer_flush_chunk(tl_mcap_writer_t *w)
     free(packed);
     if (rc == TL_MCAP_OK)
         rc = tl_mcap_wr_write(w, w->mi_out.p, w->mi_out.len);
-    if (rc == TL_MCAP_OK && w->fsync_each_chunk)
-        rc = tl_mcap_wr_sync(w);
+    if (rc == TL_MCAP_OK)
+        rc = tl_mcap_wr_flush(w);
     if (rc != TL_MCAP_OK)
         return rc;
 
@@ -593,25 +619,19 @@ int tl_mcap_writer_finish(tl_mcap_writer_t *w)
     tl_wb_u32(&fb, tl_crc32(w->crc, footer, fb.len));
     tl_wb_bytes(&fb, TL_MCAP_MAGIC, TL_MCAP_MAGIC_SIZE);
     rc = tl_mcap_wr_write(w, footer, fb.len);
-    if (rc == TL_MCAP_OK && w->fsync_each_chunk)
-        rc = tl_mcap_wr_sync(w);
+    if (rc == TL_MCAP_OK)
+        rc = tl_mcap_wr_flush(w);
     if (rc != TL_MCAP_OK)
         return rc;
     w->finished = 1;
-    if (close(w->fd) != 0) {
-        w->fd = -1;
-        return tl_mcap_wr_fail(w, TL_MCAP_ERR_IO, "%s: close failed: %s", w->path, strerror(errno));
-    }
-    w->fd = -1;
-    return TL_MCAP_OK;
+    return tl_mcap_wr_close(w);
 }
 
 void tl_mcap_writer_free(tl_mcap_writer_t *w)
 {
     if (w == NULL)
         return;
-    if (w->fd >= 0)
-        (void)close(w->fd);
+    (void)tl_mcap_wr_close(w);
     tl_wb_free(&w->rec);
     tl_wb_free(&w->chunk);
     tl_wb_free(&w->mi_out);

@@ -1,6 +1,7 @@
 /*
  * MCAP writer: the growable buffer records are encoded in (little-endian
- * appenders), and the output path: every write is a checked write() loop,
+ * appenders), and the output path: every write goes through the writer's
+ * I/O port (tl_mcap_io_t: the file port here is a checked write() loop),
  * the first failure is sticky (see mcap_write.c for why).
  */
 #define _POSIX_C_SOURCE 200809L
@@ -14,6 +15,7 @@
 #include <unistd.h>
 
 #include "mcap_internal.h"
+#include "travlearn/port.h" /* tl_msgf */
 
 /* ------------------------------------------------------------------------ */
 /* Growable byte buffer with little-endian appenders                         */
@@ -146,28 +148,95 @@ int tl_mcap_wr_fail(tl_mcap_writer_t *w, int code, const char *fmt, ...)
     return code;
 }
 
-int tl_mcap_wr_write(tl_mcap_writer_t *w, const void *data, size_t n)
+/* The file port: a checked write() loop over w->fd. */
+static int file_write(void *ctx, const void *data, size_t n, char *msg, size_t msg_len)
 {
+    tl_mcap_writer_t *w = (tl_mcap_writer_t *)ctx;
     const uint8_t *p = (const uint8_t *)data;
-    if (w->err)
-        return w->err;
-    w->crc = tl_crc32(w->crc, p, n);
+    uint64_t at = w->offset;
     while (n > 0) {
         size_t part = n > ((size_t)1 << 30) ? ((size_t)1 << 30) : n;
         ssize_t k = write(w->fd, p, part);
         if (k < 0) {
             if (errno == EINTR)
                 continue;
-            return tl_mcap_wr_fail(w, TL_MCAP_ERR_IO, "%s: write at byte %llu failed: %s", w->path,
-                                   (unsigned long long)w->offset, strerror(errno));
+            tl_msgf(msg, msg_len, "%s: write at byte %llu failed: %s", w->path,
+                    (unsigned long long)at, strerror(errno));
+            return TL_MCAP_ERR_IO;
         }
-        if (k == 0)
-            return tl_mcap_wr_fail(w, TL_MCAP_ERR_IO, "%s: write at byte %llu wrote nothing",
-                                   w->path, (unsigned long long)w->offset);
+        if (k == 0) {
+            tl_msgf(msg, msg_len, "%s: write at byte %llu wrote nothing", w->path,
+                    (unsigned long long)at);
+            return TL_MCAP_ERR_IO;
+        }
         p += k;
         n -= (size_t)k;
-        w->offset += (uint64_t)k;
+        at += (uint64_t)k;
     }
+    return TL_MCAP_OK;
+}
+
+static int file_sync(void *ctx, char *msg, size_t msg_len)
+{
+    tl_mcap_writer_t *w = (tl_mcap_writer_t *)ctx;
+    while (fdatasync(w->fd) != 0) {
+        if (errno == EINTR)
+            continue;
+        /* Not syncable (a pipe, /dev/full...): nothing more durable to get. */
+        if (errno == EINVAL || errno == EROFS)
+            return TL_MCAP_OK;
+        tl_msgf(msg, msg_len, "%s: fdatasync failed: %s", w->path, strerror(errno));
+        return TL_MCAP_ERR_IO;
+    }
+    return TL_MCAP_OK;
+}
+
+static int file_close(void *ctx, char *msg, size_t msg_len)
+{
+    tl_mcap_writer_t *w = (tl_mcap_writer_t *)ctx;
+    int rc = w->fd >= 0 ? close(w->fd) : 0;
+    w->fd = -1;
+    if (rc != 0) {
+        tl_msgf(msg, msg_len, "%s: close failed: %s", w->path, strerror(errno));
+        return TL_MCAP_ERR_IO;
+    }
+    return TL_MCAP_OK;
+}
+
+void tl_mcap_file_io(tl_mcap_writer_t *w, tl_mcap_io_t *io)
+{
+    io->write = file_write;
+    io->flush = NULL; /* write() hands every byte to the OS at once */
+    io->sync = file_sync;
+    io->close = file_close;
+    io->ctx = w;
+}
+
+/* A port's error: its message (or a generic one) becomes the sticky error. */
+static int io_fail(tl_mcap_writer_t *w, int rc, const char *msg, const char *what)
+{
+    if (rc >= 0)
+        rc = TL_MCAP_ERR_IO;
+    if (msg[0])
+        return tl_mcap_wr_fail(w, rc, "%s", msg);
+    return tl_mcap_wr_fail(w, rc, "%s: %s at byte %llu failed", w->path, what,
+                           (unsigned long long)w->offset);
+}
+
+int tl_mcap_wr_write(tl_mcap_writer_t *w, const void *data, size_t n)
+{
+    char msg[sizeof w->errmsg];
+    int rc;
+    if (w->err)
+        return w->err;
+    w->crc = tl_crc32(w->crc, data, n);
+    if (n == 0)
+        return TL_MCAP_OK;
+    msg[0] = '\0';
+    rc = w->io.write(w->io.ctx, data, n, msg, sizeof msg);
+    if (rc != TL_MCAP_OK)
+        return io_fail(w, rc, msg, "write");
+    w->offset += (uint64_t)n;
     return TL_MCAP_OK;
 }
 
@@ -181,16 +250,44 @@ int tl_mcap_wr_write_buf(tl_mcap_writer_t *w, tl_wbuf_t *b)
 
 int tl_mcap_wr_sync(tl_mcap_writer_t *w)
 {
-    while (fdatasync(w->fd) != 0) {
-        if (errno == EINTR)
-            continue;
-        /* Not syncable (a pipe, /dev/full...): nothing more durable to get. */
-        if (errno == EINVAL || errno == EROFS)
-            return TL_MCAP_OK;
-        return tl_mcap_wr_fail(w, TL_MCAP_ERR_IO, "%s: fdatasync failed: %s", w->path,
-                               strerror(errno));
+    char msg[sizeof w->errmsg];
+    int rc;
+    if (w->err)
+        return w->err;
+    if (w->io.sync == NULL)
+        return TL_MCAP_OK;
+    msg[0] = '\0';
+    rc = w->io.sync(w->io.ctx, msg, sizeof msg);
+    return rc == TL_MCAP_OK ? TL_MCAP_OK : io_fail(w, rc, msg, "sync");
+}
+
+int tl_mcap_wr_flush(tl_mcap_writer_t *w)
+{
+    char msg[sizeof w->errmsg];
+    int rc;
+    if (w->err)
+        return w->err;
+    if (w->io.flush != NULL) {
+        msg[0] = '\0';
+        rc = w->io.flush(w->io.ctx, msg, sizeof msg);
+        if (rc != TL_MCAP_OK)
+            return io_fail(w, rc, msg, "flush");
     }
-    return TL_MCAP_OK;
+    return w->fsync_each_chunk ? tl_mcap_wr_sync(w) : TL_MCAP_OK;
+}
+
+int tl_mcap_wr_close(tl_mcap_writer_t *w)
+{
+    char msg[sizeof w->errmsg];
+    int rc;
+    if (!w->io_open)
+        return TL_MCAP_OK;
+    w->io_open = 0;
+    if (w->io.close == NULL)
+        return TL_MCAP_OK;
+    msg[0] = '\0';
+    rc = w->io.close(w->io.ctx, msg, sizeof msg);
+    return rc == TL_MCAP_OK ? TL_MCAP_OK : io_fail(w, rc, msg, "close");
 }
 
 /* Strings must fit a uint32 length. */
