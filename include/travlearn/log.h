@@ -44,6 +44,28 @@ extern "C" {
  * logs (no re-centre) are still read. */
 #define TL_LOG_FORMAT_VERSION 2
 
+/* Limits of one frame in a log, tied to the compiled capacities, so that a
+ * log this build writes is always one it reads, and a crafted file cannot
+ * make the reader allocate more than one legitimate frame needs:
+ *  - TL_LOG_MAX_POINTS range points a frame: one per pixel of the largest
+ *    image (what depth back-projection at step 1 gives);
+ *  - TL_LOG_MAX_CAN raw CAN frames a frame;
+ *  - TL_LOG_MAX_CHUNK_BYTES the largest record the reader accepts, and so
+ *    the most a chunk may decompress to: room for eight RGB images of the
+ *    largest size (the input's two copies and the outputs' images), four
+ *    map grids, every point twice (FrameInput and PointCloud2, 20 bytes
+ *    each), the CAN frames and 1 MiB for headers, metadata and schemas.
+ *    With the default capacities that is about 61 MB. A larger record, or
+ *    a chunk whose uncompressed_size says more, is damage of kind
+ *    TL_ERR_LIMIT, reported before anything is allocated for it. The
+ *    writer refuses a frame beyond TL_LOG_MAX_POINTS or TL_LOG_MAX_CAN
+ *    (TL_ERR_INPUT), which keeps every frame it writes within the limit. */
+#define TL_LOG_MAX_POINTS ((uint32_t)TL_MAX_IMAGE_W * (uint32_t)TL_MAX_IMAGE_H)
+#define TL_LOG_MAX_CAN 4096u
+#define TL_LOG_MAX_CHUNK_BYTES                                                          \
+    (8ull * TL_MAX_IMAGE_W * TL_MAX_IMAGE_H * 3u + 4ull * TL_MAP_CELLS +                \
+     40ull * TL_LOG_MAX_POINTS + 128ull * TL_LOG_MAX_CAN + 1048576ull)
+
 
 
 
@@ -107,8 +129,9 @@ int tl_log_writer_open_io(tl_log_writer_t **w, const struct tl_mcap_io_s *io, co
  * can and digest may be NULL / 0. The frame is recorded as given (even
  * one tl_step would refuse, so that replay fails the same way), but an
  * image beyond TL_MAX_IMAGE_W x TL_MAX_IMAGE_H (TL_ERR_IMAGE_CAPACITY),
- * a stride below width * 3 (TL_ERR_STRIDE), missing arrays (TL_ERR_NULL)
- * or a CAN dlc above 15 (TL_ERR_INPUT) is refused. After a write error
+ * a stride below width * 3 (TL_ERR_STRIDE), missing arrays (TL_ERR_NULL),
+ * more than TL_LOG_MAX_POINTS points or TL_LOG_MAX_CAN CAN frames, or a
+ * CAN dlc above 15 (TL_ERR_INPUT) is refused. After a write error
  * every later call fails with the same code; what was flushed before stays
  * readable as a truncated log. */
 int tl_log_write_frame(tl_log_writer_t *w, const tl_frame_t *frame, const tl_can_frame_t *can,

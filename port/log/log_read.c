@@ -340,6 +340,9 @@ static int open_common(tl_log_reader_t **out, const char *path, const void *data
     tl_mcap_reader_options_default(&mo);
     mo.on_damage = r->opts.on_corrupt == TL_LOG_ON_CORRUPT_SKIP ? TL_MCAP_ON_DAMAGE_SKIP
                                                                  : TL_MCAP_ON_DAMAGE_STOP;
+    /* No record of a log, and so no chunk decompressed, beyond what one
+     * frame of this build can need (log.h). */
+    mo.max_record_bytes = TL_LOG_MAX_CHUNK_BYTES;
     err[0] = '\0';
     if (path)
         rc = tl_mcap_reader_open(&r->mcap, path, &mo, err, sizeof err);

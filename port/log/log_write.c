@@ -191,6 +191,14 @@ int tl_log_write_frame(tl_log_writer_t *w, const tl_frame_t *frame, const tl_can
                  (unsigned long)w->frames);
         return TL_ERR_NULL;
     }
+    if (frame->n_points > TL_LOG_MAX_POINTS || n_can > TL_LOG_MAX_CAN) {
+        snprintf(w->msg, sizeof w->msg,
+                 "frame %lu: %lu points and %lu CAN frames, a log frame holds at most %lu "
+                 "(TL_LOG_MAX_POINTS) and %lu (TL_LOG_MAX_CAN)",
+                 (unsigned long)w->frames, (unsigned long)frame->n_points, (unsigned long)n_can,
+                 (unsigned long)TL_LOG_MAX_POINTS, (unsigned long)TL_LOG_MAX_CAN);
+        return TL_ERR_INPUT;
+    }
     for (i = 0; i < n_can; i++) {
         if (can[i].dlc > 15) {
             snprintf(w->msg, sizeof w->msg, "frame %lu: CAN frame %lu has dlc %u > 15",

@@ -29,9 +29,11 @@ extern "C" {
 
 #define TL_GT_HEADER "frame,x,y,label,labeler"
 #define TL_GT_LABELER_MAX 31u
-/* Larger files are refused (TL_ERR_INPUT) after reading at most 4 KiB past
- * this (2^28 bytes: about ten million points). */
-#define TL_GT_MAX_FILE_BYTES (256u * 1024u * 1024u)
+/* Larger files are refused (TL_ERR_INPUT; tl_read_file: a regular file by
+ * its size, a pipe or device after reading at most 4 KiB past this). 2^26
+ * bytes are about three million points; reading one takes at most about
+ * 5 x its size (the text, and 48 bytes a point of at least 10 bytes). */
+#define TL_GT_MAX_FILE_BYTES (64u * 1024u * 1024u)
 
 typedef struct {
     uint32_t frame;
