@@ -559,7 +559,7 @@ static int jseries(jctx_t *c, const jnode_t *series, const char *key, uint32_t f
             if (v > UINT16_MAX)
                 return jfail(c, a, "value too large in series", key);
             out16[i] = (uint16_t)v;
-        } else {
+        } else if (out32) {
             if (v > UINT32_MAX)
                 return jfail(c, a, "value too large in series", key);
             out32[i] = (uint32_t)v;
@@ -577,17 +577,8 @@ static int jlog(jctx_t *c, const jnode_t *o, tl_eval_run_t *run)
         return jfail(c, o, "expected an object in", "logs");
     if (jcount32(c, o, "frames", &frames) != 0)
         return -1;
-    /* The series hold one entry per frame: check them before allocating
-     * anything of `frames` entries, so the count cannot be larger than the
-     * file. */
-    series = jget(o, "series");
-    if (!series || series->type != J_OBJ)
-        return jfail(c, series ? series : o, "expected an object for", "series");
-    if (jseries_check(c, series, "models", frames) != 0 ||
-        jseries_check(c, series, "usable", frames) != 0 ||
-        jseries_check(c, series, "correct", frames) != 0)
-        return -1;
-    lg = tl_eval_run_add_log(run, frames);
+    /* No series yet: they are sized once checked against the file (below). */
+    lg = tl_eval_run_add_log(run, 0);
     if (!lg) {
         snprintf(c->msg, c->msg_len, "%s: out of memory", c->path);
         return -1;
@@ -654,6 +645,20 @@ static int jlog(jctx_t *c, const jnode_t *o, tl_eval_run_t *run)
         }
         if (lg->n_variants)
             run->ablation = 1;
+    }
+    /* The series hold one entry per frame: check them before allocating
+     * anything of `frames` entries, so the count cannot be larger than the
+     * file. */
+    series = jget(o, "series");
+    if (!series || series->type != J_OBJ)
+        return jfail(c, series ? series : o, "expected an object for", "series");
+    if (jseries_check(c, series, "models", frames) != 0 ||
+        jseries_check(c, series, "usable", frames) != 0 ||
+        jseries_check(c, series, "correct", frames) != 0)
+        return -1;
+    if (tl_eval_log_resize_series(lg, frames) != 0) {
+        snprintf(c->msg, c->msg_len, "%s: out of memory", c->path);
+        return -1;
     }
     if (jseries(c, series, "models", frames, NULL, lg->series_models) != 0 ||
         jseries(c, series, "usable", frames, lg->series_usable, NULL) != 0 ||
