@@ -17,9 +17,10 @@
  *    by no more than 64 KiB (the core allocates nothing: its state is the
  *    caller's, fixed at compile time);
  *  - time: for each frame the minimum over the R repeats of its tl_step
- *    time (so a frame's figure is what it costs, not what the machine's
- *    other work added), then the median and the worst of those over all
- *    frames and their ratio, "within 1.5 x" or not;
+ *    time (the thread's CPU time, CLOCK_THREAD_CPUTIME_ID: so a frame's
+ *    figure is what it costs, not what the machine's other work added),
+ *    then the median, p99 and the worst of those over all frames, their
+ *    ratio, "within 1.5 x" or not, and the five slowest frames;
  *  - that every repeat ended with the same state digest (bit-exact).
  * The last lines read "soak: memory flat|GREW ..." and "soak: worst step
  * ... x the median". Exit 1 when memory grew, the digests differ or a step
@@ -90,7 +91,9 @@ static long rss_kib(void)
 static uint64_t now_ns(void)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    /* The thread's CPU time: on a shared machine the time the scheduler
+     * gives to other processes in the middle of a step does not count. */
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
     return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
 }
 
@@ -254,6 +257,25 @@ int main(int argc, char **argv)
                (unsigned long)repeats, (double)med / 1e6,
                (double)sorted[(uint64_t)frames * 99u / 100u] / 1e6, (double)worst / 1e6,
                (unsigned long)worst_k);
+        {
+            /* The slowest frames, to find what makes them slow. */
+            uint32_t j, shown = 0;
+            printf("soak: slowest frames (index: ms):");
+            for (j = frames; j-- > 0 && shown < 5u;) {
+                uint64_t t = sorted[j];
+                for (k = 0; k < frames; k++) {
+                    if (best[k] == t) {
+                        printf(" %lu: %.3f", (unsigned long)k, (double)t / 1e6);
+                        shown++;
+                        break;
+                    }
+                }
+                while (j > 0 && sorted[j - 1u] == t) {
+                    j--;
+                }
+            }
+            printf("\n");
+        }
         printf("soak: worst step %.2f x the median: %s\n",
                med ? (double)worst / (double)med : 0.0,
                worst * 2u <= med * 3u ? "within 1.5 x" : "ABOVE 1.5 x");
