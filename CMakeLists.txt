@@ -15,6 +15,8 @@ option(TL_MATRIX_TOOL
 set(TL_CAPACITY_DEFINITIONS "" CACHE STRING
   "Capacity overrides for the core, e.g. TL_MAP_SIZE=400;TL_MAX_MODELS=512 (exported to consumers)")
 include(CTest)   # provides BUILD_TESTING
+# compile_commands.json: what clang-tidy reads (ctest clang_tidy).
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 if(TL_DETERMINISM_ONLY AND TL_MATRIX_TOOL)
   set(TL_BUILD_PORT ON)

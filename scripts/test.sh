@@ -5,8 +5,8 @@
 #    then every ctest test (unit, scripts, determinism matrix, cross under
 #    qemu, freestanding object checks, install consumer).
 # 2. build-asan/ (AddressSanitizer + UndefinedBehaviorSanitizer, warnings as
-#    errors): build, then ctest without the labels matrix|cross|install
-#    (those build their own trees without sanitizers).
+#    errors): build, then ctest without the labels matrix|cross|install|static
+#    (those build their own trees without sanitizers, or analyse the same code).
 # 3. scripts/fuzz.sh: every fuzz target under libFuzzer (clang, ASan, UBSan)
 #    for TL_FUZZ_SECONDS each (default 10; TL_TEST_FUZZ=0 skips it); each
 #    target counts as one test, a finding as a failure.
@@ -94,7 +94,7 @@ fi
 if [ "${TL_TEST_ASAN:-1}" != 0 ]; then
     run_tree "$root/build-asan" "tests under ASan+UBSan" \
         -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTL_SANITIZE=ON -DTL_WERROR=ON -DBUILD_TESTING=ON \
-        -- --label-exclude 'matrix|cross|install'
+        -- --label-exclude 'matrix|cross|install|static'
 else
     echo "== ASan+UBSan run skipped (TL_TEST_ASAN=0)"
 fi

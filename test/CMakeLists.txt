@@ -11,7 +11,8 @@
 #   matrix        certification matrix targets built with gcc/clang at -O0/-O3 (x86_64)
 #   cross         certification matrix targets i686, aarch64, armhf, riscv64, s390x and
 #                 powerpc (cross compilers), run under qemu-user
-#   install       install + outside consumer project
+#   install       install + outside consumer
+#   static        cppcheck and clang-tidy over src/, port/ and tools/ project
 # A test that cannot run prints why and exits 77 (a skip). The matrix drivers
 # are cmake -P scripts, which cannot pick an exit code: they print
 # "TL_MATRIX_SKIP: <why>" instead.
@@ -147,6 +148,7 @@ if(TL_BUILD_PORT)
   add_subdirectory(tools)
   add_subdirectory(interop)
   add_subdirectory(reliability)
+  add_subdirectory(static)
 endif()
 
 # The layering check, on the sources as they are now (the configure-time

@@ -68,7 +68,7 @@ int tl_read_file(const char *path, const tl_read_opts_t *opt, char **data, size_
         if (n + TL_READ_STEP + 1u > cap) {
             /* Grow by doubling up to what a file of max + 1 bytes needs
              * (one byte stays free for the terminating NUL). */
-            size_t ncap = cap == 0u ? 2u * TL_READ_STEP : cap * 2u;
+            size_t ncap = cap == 0u ? (size_t)2u * TL_READ_STEP : cap * 2u;
             char *nb;
             if (ncap > max + TL_READ_STEP + 1u) {
                 ncap = max + TL_READ_STEP + 1u;

@@ -103,7 +103,7 @@ int tl_bag_image_layout_ok(const tl_bag_image_t *im, uint32_t bpp, char *why, si
         tl_msgf(why, why_len, "%u data bytes, %ux%u with step %u needs %llu",
                       (unsigned)im->data_len, (unsigned)im->width, (unsigned)im->height,
                       (unsigned)im->step,
-                      (unsigned long long)((uint64_t)im->step * im->height));
+                      (unsigned long long)im->step * im->height);
         return TL_ERR_INPUT;
     }
     return TL_OK;

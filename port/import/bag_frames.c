@@ -211,7 +211,8 @@ int tl_bag_emit_ready(tl_bag_t *b, tl_bag_run_t *run)
                 run->pose_far++;
             }
         }
-        for (k = f->can_lo; k < f->can_hi && rc == TL_OK; k++) {
+        /* run->can is set whenever a frame has CAN frames (can_lo < can_hi). */
+        for (k = f->can_lo; run->can != NULL && k < f->can_hi && rc == TL_OK; k++) {
             uint32_t got = 0;
             int mr = tl_bumper_can_map(&run->layout, &run->bstate, &run->can->can.f[k],
                                        run->bumps + nb, &got, why, sizeof why);

@@ -721,7 +721,9 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
                 rc = tl_folder_nmea_pose(&ntrk, &norigin, fr[i].t_ns, &pose, &sink, res, path,
                                          msg, msg_len);
             }
-            for (k = fr[i].can_lo; k < fr[i].can_hi && rc == TL_OK; k++) {
+            /* can.line is allocated with can.f, so it is set whenever a frame has
+             * CAN frames (can_lo < can_hi). */
+            for (k = fr[i].can_lo; can.line != NULL && k < fr[i].can_hi && rc == TL_OK; k++) {
                 char why[256];
                 uint32_t got = 0;
                 int mr = tl_bumper_can_map(&layout, &bstate, &can.f[k], bumps + nb, &got, why,

@@ -143,7 +143,8 @@ static int tl_sim_add(tl_sim_world_t *w, tl_sim_obstacle_t *ob, tl_sim_rng_t *rn
 {
     tl_sim_tint(rng, ob, tint);
     if (tl_sim_add_obstacle(w, ob) < 0) {
-        (void)snprintf(msg, msg_len, "scenario needs more than %u obstacles", TL_SIM_MAX_OBSTACLES);
+        (void)snprintf(msg, msg_len, "scenario needs more than %u obstacles",
+                       (unsigned)TL_SIM_MAX_OBSTACLES);
         return TL_ERR_NOMEM;
     }
     return TL_OK;
@@ -169,7 +170,7 @@ static int tl_sim_add_bush(tl_sim_world_t *w, tl_sim_rng_t *rng, double x, doubl
         part.tint[2] = ob.tint[2];
         if (tl_sim_add_obstacle(w, &part) < 0) {
             (void)snprintf(msg, msg_len, "scenario needs more than %u obstacles",
-                           TL_SIM_MAX_OBSTACLES);
+                           (unsigned)TL_SIM_MAX_OBSTACLES);
             rc = TL_ERR_NOMEM;
         }
     }
@@ -682,7 +683,8 @@ int tl_sim_scenario_build(tl_sim_world_t *w, char *msg, size_t msg_len)
     default: rc = tl_sim_build_posts(w, &rng, msg, msg_len); break;
     }
     if (rc == TL_OK && w->route.overflow) {
-        (void)snprintf(msg, msg_len, "scenario route needs more than %u legs", TL_SIM_MAX_LEGS);
+        (void)snprintf(msg, msg_len, "scenario route needs more than %u legs",
+                       (unsigned)TL_SIM_MAX_LEGS);
         rc = TL_ERR_CONFIG;
     }
     return rc;
