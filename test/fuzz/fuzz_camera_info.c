@@ -24,16 +24,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     tl_camera_info_t ci;
     tl_config_t cfg, before;
     char msg[512];
-    size_t i;
     int rc;
-    char *text = tl_fz_text(data, size);
+    char *text = tl_fz_text_nonul(data, size);
     if (text == NULL) {
         return 0;
-    }
-    for (i = 0; i < size; i++) {
-        if (text[i] == '\0') {
-            text[i] = ' ';
-        }
     }
     memset(&ci, 0xA5, sizeof ci);
     tl_fz_msg_prime(msg, sizeof msg);

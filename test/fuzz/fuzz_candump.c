@@ -26,15 +26,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     tl_can_log_t log;
     char msg[256], spec[256];
     size_t i, nl = 0;
-    char *text = tl_fz_text(data, size);
+    char *text = tl_fz_text_nonul(data, size);
     int rc;
     if (text == NULL) {
         return 0;
-    }
-    for (i = 0; i < size; i++) {
-        if (text[i] == '\0') {
-            text[i] = ' ';
-        }
     }
     while (nl < size && text[nl] != '\n') {
         nl++;

@@ -48,14 +48,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     size_t blen = 0, i;
     FILE *f;
     int rc;
-    char *text = tl_fz_text(data, size);
+    char *text = tl_fz_text_nonul(data, size);
     if (text == NULL) {
         return 0;
-    }
-    for (i = 0; i < size; i++) {
-        if (text[i] == '\0') {
-            text[i] = ' ';
-        }
     }
     tl_eval_run_init(&run);
     if (tl_eval_run_add_log(&run, 2) == NULL) {

@@ -38,14 +38,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     int32_t lo[3] = {INT32_MAX, INT32_MAX, INT32_MAX}, hi[3] = {INT32_MIN, INT32_MIN, INT32_MIN};
     size_t i;
     int rc;
-    char *text = tl_fz_text(data, size);
+    char *text = tl_fz_text_nonul(data, size);
     if (text == NULL) {
         return 0;
-    }
-    for (i = 0; i < size; i++) {
-        if (text[i] == '\0') {
-            text[i] = ' ';
-        }
     }
     memset(&trk, 0, sizeof trk);
     tl_fz_msg_prime(msg, sizeof msg);

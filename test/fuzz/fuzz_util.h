@@ -34,6 +34,20 @@ static inline char *tl_fz_text(const uint8_t *data, size_t size)
     return t;
 }
 
+/* The same with every NUL byte made a space, for parsers of text whose file
+ * reader refuses NUL bytes before the parser sees them. */
+static inline char *tl_fz_text_nonul(const uint8_t *data, size_t size)
+{
+    char *t = tl_fz_text(data, size);
+    size_t i;
+    for (i = 0; t != NULL && i < size; i++) {
+        if (t[i] == '\0') {
+            t[i] = ' ';
+        }
+    }
+    return t;
+}
+
 /* A malloc'd copy of exactly size bytes (so ASan sees a read past the end). */
 static inline uint8_t *tl_fz_copy(const uint8_t *data, size_t size)
 {

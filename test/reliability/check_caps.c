@@ -147,6 +147,7 @@ static long craft_zstd_log(const char *file, uint64_t usize)
 {
     static uint8_t zeros[1 << 20];
     tl_log_writer_t *w = NULL;
+    tl_log_writer_opts_t wo;
     tl_config_t cfg;
     ZSTD_CCtx *cc = ZSTD_createCCtx();
     size_t cap = ZSTD_compressBound(sizeof zeros) + 4096, clen = 0;
@@ -155,7 +156,9 @@ static long craft_zstd_log(const char *file, uint64_t usize)
     FILE *f;
     long size;
     tl_config_default(&cfg);
-    ck_assert_int_eq(tl_log_writer_open(&w, file, &cfg, NULL, NULL), TL_OK);
+    memset(&wo, 0, sizeof wo);
+    wo.in_place = 1; /* abandoned in place: what a crash leaves */
+    ck_assert_int_eq(tl_log_writer_open(&w, file, &cfg, NULL, &wo), TL_OK);
     tl_log_writer_abandon(w);
     ck_assert_ptr_nonnull(cc);
     ck_assert_ptr_nonnull(comp);

@@ -322,29 +322,19 @@ static jnode_t *jcontainer(jparser_t *p, int depth, int is_obj)
             /* Numbers in an array are stored packed, not as nodes. */
             if (jpush_number(p, n, &nums_cap) != 0)
                 return NULL;
-            jskip(p);
-            if (p->s < p->end && *p->s == ',') {
-                p->s++;
-                continue;
+        } else {
+            v = jvalue(p, depth + 1);
+            if (!v) {
+                free(key);
+                return NULL;
             }
-            if (p->s < p->end && *p->s == close) {
-                p->s++;
-                return n;
-            }
-            snprintf(p->err, sizeof p->err, "line %u: expected ',' or '%c'", p->line, close);
-            return NULL;
+            v->key = key;
+            if (last)
+                last->next = v;
+            else
+                n->kid = v;
+            last = v;
         }
-        v = jvalue(p, depth + 1);
-        if (!v) {
-            free(key);
-            return NULL;
-        }
-        v->key = key;
-        if (last)
-            last->next = v;
-        else
-            n->kid = v;
-        last = v;
         jskip(p);
         if (p->s < p->end && *p->s == ',') {
             p->s++;
