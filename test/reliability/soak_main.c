@@ -7,8 +7,9 @@
  *
  * The simulator (tools/sim) renders the scenario's route once (at most
  * TL_SOAK_POOL frames of it, at WxH, default 160x120, kept as the core's
- * inputs); the soak then steps frame k = route[k mod route length] (its
- * time advanced, so the run never ends) N times
+ * inputs); the soak then steps the route forwards and backwards, again
+ * and again (the vehicle never jumps: a jump back to the start would clear
+ * the whole map at every lap), its time advancing, N times
  * (default 100000) through a fresh core, R times (default 3). It reports:
  *  - memory: the process's resident set (/proc/self/statm) after the
  *    warm-up (the first pass over the route, or the first tenth of the
@@ -95,6 +96,13 @@ static uint64_t now_ns(void)
      * gives to other processes in the middle of a step does not count. */
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
     return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+}
+
+/* Frame k of the soak: the route forwards, then backwards, and so on. */
+static uint32_t lap_index(uint32_t k, uint32_t route)
+{
+    uint32_t lap = route > 1u ? 2u * route - 2u : 1u, i = k % lap;
+    return i < route ? i : lap - i;
 }
 
 static int cmp_u64(const void *a, const void *b)
@@ -194,7 +202,7 @@ int main(int argc, char **argv)
             return 1;
         }
         for (k = 0; k < frames; k++) {
-            tl_frame_t f = pool[k % route].f;
+            tl_frame_t f = pool[lap_index(k, route)].f;
             uint64_t t0, t1;
             int rc;
             f.t_ns = (uint64_t)k * 100000000u; /* time goes on past the route */
