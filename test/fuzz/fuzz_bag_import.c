@@ -22,6 +22,11 @@
 
 static char tl_fz_dir[64];
 
+static void tl_fz_remove_dir(void)
+{
+    (void)rmdir(tl_fz_dir);
+}
+
 static int tl_fz_write(const char *path, const uint8_t *data, size_t size)
 {
     FILE *f = fopen(path, "wb");
@@ -45,6 +50,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (mkdtemp(tl_fz_dir) == NULL) {
             tl_fz_fail("cannot create a scratch directory");
         }
+        atexit(tl_fz_remove_dir);
     }
     snprintf(bag, sizeof bag, "%s/in.mcap", tl_fz_dir);
     snprintf(out, sizeof out, "%s/out.mcap", tl_fz_dir);
