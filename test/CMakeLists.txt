@@ -8,9 +8,11 @@
 #   layering      the include check of the layers (cmake/tl_layering.cmake)
 #   determinism   the golden-digest scenario in this build
 #   freestanding  object checks of the core archive (no float, no libc but mem*, no mutable data)
-#   matrix        determinism sub-builds with gcc/clang at -O0/-O3
-#   cross         determinism sub-builds for aarch64/armhf/riscv64, run under qemu-user
-#   install       install + outside consumer project
+#   matrix        certification matrix targets built with gcc/clang at -O0/-O3 (x86_64)
+#   cross         certification matrix targets i686, aarch64, armhf, riscv64, s390x and
+#                 powerpc (cross compilers), run under qemu-user
+#   install       install + outside consumer
+#   static        cppcheck and clang-tidy over src/, port/ and tools/ project
 # A test that cannot run prints why and exits 77 (a skip). The matrix drivers
 # are cmake -P scripts, which cannot pick an exit code: they print
 # "TL_MATRIX_SKIP: <why>" instead.
@@ -98,7 +100,7 @@ set_tests_properties(freestanding_symbols freestanding_data PROPERTIES
   LABELS freestanding TIMEOUT 120 ${TL_SKIP_PROPERTIES})
 
 if(TL_DETERMINISM_ONLY)
-  return()   # a matrix sub-build: nothing else (no Check, no port, no install)
+  return()   # a matrix sub-build: nothing else (no Check, no install)
 endif()
 
 # Check suites and script tests, folder by folder -----------------------------
@@ -145,6 +147,8 @@ if(TL_BUILD_PORT)
   add_subdirectory(port)
   add_subdirectory(tools)
   add_subdirectory(interop)
+  add_subdirectory(reliability)
+  add_subdirectory(static)
 endif()
 
 # The layering check, on the sources as they are now (the configure-time
@@ -171,20 +175,27 @@ set_tests_properties(layering layering_selftest file_cycles PROPERTIES
 # In ordinary CI each target runs as a regression test over its committed
 # corpus (test/fuzz/corpus_<name>/) plus deterministic random inputs, via
 # fuzz_main.c. With TL_FUZZ=ON and clang, real libFuzzer binaries are built
-# too (<target>_libfuzzer) for fuzzing by hand.
-option(TL_FUZZ "Also build libFuzzer binaries (clang)" OFF)
+# too (<target>_libfuzzer, with ASan and UBSan) for scripts/fuzz.sh.
+# Every target links the port layer and the tools' readers (ground truth,
+# eval results), and may include the internal headers of the import and
+# log layers (their decoders are fuzzed directly).
 file(GLOB TL_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_*.c)
 list(FILTER TL_FUZZ_SOURCES EXCLUDE REGEX "fuzz_main\\.c$")
+set(TL_FUZZ_INCLUDES ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/port/import
+  ${PROJECT_SOURCE_DIR}/port/log ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+set(TL_FUZZ_LIBS travlearn_port travlearn_eval travlearn_tools_common travlearn_core)
+if(TL_LIBM)
+  list(APPEND TL_FUZZ_LIBS ${TL_LIBM})
+endif()
+set(TL_FUZZ_NAMES "")
 foreach(src IN LISTS TL_FUZZ_SOURCES)
   get_filename_component(name ${src} NAME_WE)
   string(REGEX REPLACE "^fuzz_" "" corpus ${name})
+  list(APPEND TL_FUZZ_NAMES ${corpus})
   add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_main.c)
   target_compile_options(${name} PRIVATE ${TL_WARNINGS})
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
-  if(TARGET travlearn_port)
-    target_link_libraries(${name} PRIVATE travlearn_port)
-  endif()
-  target_link_libraries(${name} PRIVATE travlearn_core)
+  target_include_directories(${name} PRIVATE ${TL_FUZZ_INCLUDES})
+  target_link_libraries(${name} PRIVATE ${TL_FUZZ_LIBS})
   set(corpus_dir ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus_${corpus})
   if(EXISTS ${corpus_dir})
     add_test(NAME ${name} COMMAND ${name} ${corpus_dir})
@@ -195,13 +206,19 @@ foreach(src IN LISTS TL_FUZZ_SOURCES)
     ENVIRONMENT "${TL_TEST_ENV}" LABELS fuzz TIMEOUT 600 ${TL_SKIP_PROPERTIES})
   if(TL_FUZZ AND CMAKE_C_COMPILER_ID STREQUAL "Clang")
     add_executable(${name}_libfuzzer ${src})
-    target_compile_options(${name}_libfuzzer PRIVATE -fsanitize=fuzzer)
-    target_link_options(${name}_libfuzzer PRIVATE -fsanitize=fuzzer)
-    target_include_directories(${name}_libfuzzer PRIVATE ${PROJECT_SOURCE_DIR}/src)
-    if(TARGET travlearn_port)
-      target_link_libraries(${name}_libfuzzer PRIVATE travlearn_port)
-    endif()
-    target_link_libraries(${name}_libfuzzer PRIVATE travlearn_core)
+    target_compile_options(${name}_libfuzzer PRIVATE -fsanitize=fuzzer,address,undefined
+      -fno-sanitize-recover=all)
+    target_link_options(${name}_libfuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_include_directories(${name}_libfuzzer PRIVATE ${TL_FUZZ_INCLUDES})
+    target_link_libraries(${name}_libfuzzer PRIVATE ${TL_FUZZ_LIBS})
+  endif()
+endforeach()
+# Every parser and decoder has a target (scripts/fuzz.sh fuzzes each one):
+# a missing one fails here rather than going unfuzzed.
+foreach(required IN ITEMS core mcap_read nmea candump config camera_info gt_csv pose_csv
+    options bag_decode eval_json log_read bag_import)
+  if(NOT required IN_LIST TL_FUZZ_NAMES)
+    message(FATAL_ERROR "test/fuzz/fuzz_${required}.c is missing")
   endif()
 endforeach()
 
@@ -217,14 +234,21 @@ add_test(NAME install_consumer
 set_tests_properties(install_consumer PROPERTIES
   LABELS install TIMEOUT 300 ${TL_SKIP_PROPERTIES})
 
-# Determinism matrix: sub-builds of only the core + scenario -------------------
+# The certification matrix: one sub-build per target -----------------------
+# Each target tree is built once (the core, the scenario and the travlearn
+# tool without OpenCV) and runs all of that target's checks
+# (cmake/tl_determinism_build.cmake): the golden-digest scenario, the golden
+# log replay, and the cross check against this build's x86_64 tool (a log
+# it simulated verifies there; the same simulation gives the same bytes).
 # ';' would split a test argument: the list travels '|'-separated.
 string(REPLACE ";" "|" TL_CAPACITY_ARG "${TL_CAPACITY_DEFINITIONS}")
 set(TL_MATRIX_ARGS
   -DTL_SOURCE_DIR=${PROJECT_SOURCE_DIR}
   -DTL_GENERATOR=${CMAKE_GENERATOR}
   -DTL_WERROR=${TL_WERROR}
-  -DTL_CAPACITIES=${TL_CAPACITY_ARG})
+  -DTL_CAPACITIES=${TL_CAPACITY_ARG}
+  -DTL_HOST_TOOL=$<TARGET_FILE:travlearn>)
+# x86_64 (this machine) with both compilers, unoptimised and fully optimised.
 foreach(cc IN ITEMS gcc clang)
   foreach(opt IN ITEMS O0 O3)
     add_test(NAME determinism_${cc}_${opt}
@@ -233,10 +257,13 @@ foreach(cc IN ITEMS gcc clang)
         -DTL_CC=${cc} -DTL_OPT=-${opt}
         -P ${PROJECT_SOURCE_DIR}/cmake/tl_determinism_build.cmake)
     set_tests_properties(determinism_${cc}_${opt} PROPERTIES
-      LABELS matrix TIMEOUT 900 SKIP_REGULAR_EXPRESSION "TL_MATRIX_SKIP:")
+      LABELS matrix TIMEOUT 1500 SKIP_REGULAR_EXPRESSION "TL_MATRIX_SKIP:")
   endforeach()
 endforeach()
-foreach(arch IN ITEMS aarch64 armhf riscv64)
+# Other architectures (Debian cross compilers, cmake/toolchain-<arch>.cmake)
+# under qemu-user: 32-bit x86 (x87), 64- and 32-bit Arm, RISC-V, and the
+# big-endian s390x and 32-bit PowerPC.
+foreach(arch IN ITEMS i686 aarch64 armhf riscv64 s390x powerpc)
   add_test(NAME determinism_${arch}
     COMMAND ${CMAKE_COMMAND} ${TL_MATRIX_ARGS}
       -DTL_SUB_DIR=${PROJECT_BINARY_DIR}/determinism/${arch}
@@ -244,15 +271,5 @@ foreach(arch IN ITEMS aarch64 armhf riscv64)
       -DTL_OPT=-O2
       -P ${PROJECT_SOURCE_DIR}/cmake/tl_determinism_build.cmake)
   set_tests_properties(determinism_${arch} PROPERTIES
-    LABELS cross TIMEOUT 900 SKIP_REGULAR_EXPRESSION "TL_MATRIX_SKIP:")
+    LABELS cross TIMEOUT 1500 SKIP_REGULAR_EXPRESSION "TL_MATRIX_SKIP:")
 endforeach()
-# The golden log replayed and verified by `travlearn replay --verify` built
-# for aarch64, under qemu-user.
-add_test(NAME golden_replay_aarch64
-  COMMAND ${CMAKE_COMMAND} ${TL_MATRIX_ARGS} -DTL_REPLAY=ON
-    -DTL_SUB_DIR=${PROJECT_BINARY_DIR}/determinism/replay-aarch64
-    -DTL_TOOLCHAIN=${PROJECT_SOURCE_DIR}/cmake/toolchain-aarch64.cmake
-    -DTL_OPT=-O2
-    -P ${PROJECT_SOURCE_DIR}/cmake/tl_determinism_build.cmake)
-set_tests_properties(golden_replay_aarch64 PROPERTIES
-  LABELS cross TIMEOUT 900 SKIP_REGULAR_EXPRESSION "TL_MATRIX_SKIP:")
