@@ -17,3 +17,18 @@ set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE ONLY)
 set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE ONLY)
 
 set(CMAKE_CROSSCOMPILING_EMULATOR "${TL_CROSS_QEMU};-L;/usr/${TL_CROSS_TRIPLE}")
+
+# find_package/find_library look only under the target's root (ONLY above),
+# which re-roots a user's install prefix (-DCMAKE_PREFIX_PATH=/opt/x becomes
+# /usr/<triple>/opt/x) and hides a package installed there. A path inside a
+# root is not re-rooted, so every prefix the user names (CMAKE_PREFIX_PATH,
+# from the command line or the environment, and CMAKE_STAGING_PREFIX) is a
+# root too: a cross-built travlearn installed into /opt/x is found there.
+foreach(tl_prefix IN LISTS CMAKE_PREFIX_PATH CMAKE_STAGING_PREFIX)
+  list(APPEND CMAKE_FIND_ROOT_PATH ${tl_prefix})
+endforeach()
+if(DEFINED ENV{CMAKE_PREFIX_PATH})
+  string(REPLACE ":" ";" tl_env_prefixes "$ENV{CMAKE_PREFIX_PATH}")
+  list(APPEND CMAKE_FIND_ROOT_PATH ${tl_env_prefixes})
+endif()
+list(REMOVE_DUPLICATES CMAKE_FIND_ROOT_PATH)

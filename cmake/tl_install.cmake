@@ -1,12 +1,39 @@
-# Install rules: the core archive (libtravlearn.a) as travlearn::core, its
-# headers, a CMake package (config + SameMajorVersion version file) and a
-# pkg-config file. Included from the top-level CMakeLists.txt.
+# Install rules: the core archive (libtravlearn.a) as travlearn::core and,
+# when the port layer is built, its archives as travlearn::port (one
+# imported target per subsystem, travlearn::port_<name>, and the INTERFACE
+# target travlearn::port over all of them); the headers; a CMake package
+# (config with components core and port + SameMajorVersion version file)
+# and two pkg-config files, travlearn.pc (core) and travlearn-port.pc.
+# Included from the top-level CMakeLists.txt, after port/ and tools/.
+#
+# The port layer's outside dependencies travel by name, never as this
+# machine's paths: libm as -lm, zstd and lz4 (when port/mcap found them)
+# as travlearn::zstd / travlearn::lz4, which the installed config recreates
+# with find_library, OpenCV (TL_WITH_OPENCV) through find_dependency(OpenCV).
 include(CMakePackageConfigHelpers)
 
 set(TL_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/travlearn)
 set(TL_PKGCONFIG_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
-install(TARGETS travlearn_core EXPORT travlearnTargets
+set(TL_PORT_SUBSYSTEMS "")
+if(TL_BUILD_PORT)
+  # Lowest layer last, so that a linker reading the archives once in this
+  # order (pkg-config's Libs) resolves every reference.
+  set(TL_PORT_SUBSYSTEMS import vehicle opencv log mcap common)
+  foreach(sub IN LISTS TL_PORT_SUBSYSTEMS)
+    set_target_properties(travlearn_${sub} PROPERTIES EXPORT_NAME port_${sub})
+  endforeach()
+  set_target_properties(travlearn_port PROPERTIES EXPORT_NAME port)
+endif()
+set(tl_install_targets travlearn_core)
+foreach(sub IN LISTS TL_PORT_SUBSYSTEMS)
+  list(APPEND tl_install_targets travlearn_${sub})
+endforeach()
+if(TL_BUILD_PORT)
+  list(APPEND tl_install_targets travlearn_port)
+endif()
+
+install(TARGETS ${tl_install_targets} EXPORT travlearnTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/travlearn
@@ -16,6 +43,15 @@ install(EXPORT travlearnTargets
   NAMESPACE travlearn::
   DESTINATION ${TL_CMAKE_INSTALL_DIR})
 
+# What the config must find again for travlearn::port.
+get_property(TL_PORT_CODECS GLOBAL PROPERTY TL_PORT_CODECS)
+set(TL_CONFIG_HAS_PORT ${TL_BUILD_PORT})
+set(TL_CONFIG_OPENCV_COMPONENTS "")
+set(TL_CONFIG_PORT_CXX FALSE)
+if(TL_BUILD_PORT AND TL_WITH_OPENCV)
+  set(TL_CONFIG_OPENCV_COMPONENTS "${TL_OPENCV_COMPONENTS}")
+  set(TL_CONFIG_PORT_CXX TRUE)
+endif()
 configure_package_config_file(
   ${PROJECT_SOURCE_DIR}/cmake/travlearnConfig.cmake.in
   ${PROJECT_BINARY_DIR}/travlearnConfig.cmake
@@ -29,8 +65,8 @@ install(FILES
   ${PROJECT_BINARY_DIR}/travlearnConfigVersion.cmake
   DESTINATION ${TL_CMAKE_INSTALL_DIR})
 
-# The .pc file finds its prefix from its own location (${pcfiledir}), so it
-# stays right when the install prefix is chosen at install time
+# The .pc files find their prefix from their own location (${pcfiledir}),
+# so they stay right when the install prefix is chosen at install time
 # (cmake --install --prefix) rather than at configure time.
 if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}" OR IS_ABSOLUTE "${CMAKE_INSTALL_INCLUDEDIR}")
   set(TL_PC_PREFIX "${CMAKE_INSTALL_PREFIX}")
@@ -47,5 +83,40 @@ set(TL_PC_CFLAGS "")
 foreach(def IN LISTS TL_CAPACITY_DEFINITIONS)
   string(APPEND TL_PC_CFLAGS " -D${def}")
 endforeach()
+set(TL_PC_NAME travlearn)
+set(TL_PC_DESCRIPTION
+  "Fixed-memory, deterministic terrain traversability learner (freestanding C99 core)")
+set(TL_PC_REQUIRES "")
+set(TL_PC_LIBS "-ltravlearn")
 configure_file(${PROJECT_SOURCE_DIR}/travlearn.pc.in ${PROJECT_BINARY_DIR}/travlearn.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/travlearn.pc DESTINATION ${TL_PKGCONFIG_INSTALL_DIR})
+
+if(TL_BUILD_PORT)
+  # Static archives only, so every dependency is in Libs (a plain
+  # `pkg-config --libs travlearn-port` links), highest layer first.
+  set(TL_PC_NAME travlearn-port)
+  set(TL_PC_DESCRIPTION
+    "travlearn's port layer: logs, MCAP, NMEA, CAN, camera capture, the vehicle loop")
+  set(TL_PC_REQUIRES "travlearn = ${PROJECT_VERSION}")
+  set(TL_PC_LIBS "")
+  foreach(sub IN LISTS TL_PORT_SUBSYSTEMS)
+    string(APPEND TL_PC_LIBS " -ltravlearn_${sub}")
+  endforeach()
+  if(TL_WITH_OPENCV)
+    string(APPEND TL_PC_REQUIRES ", opencv4")
+  endif()
+  foreach(codec IN LISTS TL_PORT_CODECS)
+    string(APPEND TL_PC_LIBS " -l${codec}")
+  endforeach()
+  string(APPEND TL_PC_LIBS " -ltravlearn")   # the core again, after what uses it
+  if(TL_WITH_OPENCV)
+    string(APPEND TL_PC_LIBS " -lstdc++")    # cv_image.cpp, for C programs
+  endif()
+  if(TL_LIBM)
+    string(APPEND TL_PC_LIBS " -lm")
+  endif()
+  string(STRIP "${TL_PC_LIBS}" TL_PC_LIBS)
+  configure_file(${PROJECT_SOURCE_DIR}/travlearn.pc.in ${PROJECT_BINARY_DIR}/travlearn-port.pc
+    @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/travlearn-port.pc DESTINATION ${TL_PKGCONFIG_INSTALL_DIR})
+endif()

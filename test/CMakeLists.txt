@@ -215,7 +215,16 @@ add_test(NAME install_consumer
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh
     ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR} ${CMAKE_C_COMPILER} "$<CONFIG>" "${TL_CONSUMER_FLAGS}")
 set_tests_properties(install_consumer PROPERTIES
-  LABELS install TIMEOUT 300 ${TL_SKIP_PROPERTIES})
+  LABELS install TIMEOUT 600 ${TL_SKIP_PROPERTIES})
+# The same for aarch64: travlearn with its port layer cross-built and
+# installed, the consumers built with the toolchain file and run under qemu.
+if(TL_BUILD_PORT AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME install_consumer_aarch64
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/cross.sh
+      ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(install_consumer_aarch64 PROPERTIES
+    LABELS "install;cross" TIMEOUT 1500 ${TL_SKIP_PROPERTIES})
+endif()
 
 # Determinism matrix: sub-builds of only the core + scenario -------------------
 # ';' would split a test argument: the list travels '|'-separated.

@@ -36,5 +36,6 @@ int tl_cmd_demo(int argc, char **argv);
 int tl_cmd_label(int argc, char **argv);
 int tl_cmd_eval(int argc, char **argv);
 int tl_cmd_import(int argc, char **argv);
+int tl_cmd_run(int argc, char **argv);
 
 #endif /* TRAVLEARN_TOOLS_COMMANDS_H */

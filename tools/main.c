@@ -17,7 +17,7 @@ typedef struct {
 static const tl_command_t commands[] = {
     {&tl_cli_demo, tl_cmd_demo},   {&tl_cli_replay, tl_cmd_replay}, {&tl_cli_info, tl_cmd_info},
     {&tl_cli_sim, tl_cmd_sim},     {&tl_cli_bench, tl_cmd_bench},   {&tl_cli_label, tl_cmd_label},
-    {&tl_cli_eval, tl_cmd_eval},   {&tl_cli_import, tl_cmd_import},
+    {&tl_cli_eval, tl_cmd_eval},   {&tl_cli_import, tl_cmd_import}, {&tl_cli_run, tl_cmd_run},
 };
 
 #define N_COMMANDS (sizeof commands / sizeof commands[0])

@@ -112,6 +112,32 @@ int tl_socketcan_read(tl_socketcan_t *s, tl_can_frame_t *f, int timeout_ms, char
                       size_t msg_len);
 void tl_socketcan_close(tl_socketcan_t *s);
 
+/* A receive filter (CAN_RAW_FILTER): a frame passes when
+ * (frame id & mask) == (id & mask); is_extended selects 29-bit ids. */
+typedef struct {
+    uint32_t id, mask;
+    uint8_t is_extended;
+} tl_can_filter_t;
+
+typedef struct {
+    const tl_can_filter_t *filters;     /* NULL / 0: every frame */
+    uint32_t n_filters;
+    int error_frames;                   /* 1: receive error frames (all classes) */
+    int rcvbuf_bytes;                   /* > 0: SO_RCVBUF (tests: provoke overflows) */
+} tl_socketcan_opts_t;
+
+/* What the socket saw. drops is the kernel's count of frames lost because
+ * the receive queue was full (SO_RXQ_OVFL), as of the last frame read. */
+typedef struct {
+    uint64_t frames, error_frames, drops;
+} tl_socketcan_stats_t;
+
+/* tl_socketcan_open with filters, error frames, overflow counting. */
+int tl_socketcan_open_ex(tl_socketcan_t **s, const char *ifname, const tl_socketcan_opts_t *o,
+                         char *msg, size_t msg_len);
+void tl_socketcan_stats(const tl_socketcan_t *s, tl_socketcan_stats_t *st);
+int tl_socketcan_fd(const tl_socketcan_t *s);   /* for poll(); -1 if none */
+
 /* The parsing parts, exposed for tests. A classic struct can_frame as the
  * kernel lays it out (16 bytes: can_id u32 native endian, len, 3 pad/res
  * bytes, data[8]) to tl_can_frame_t. TL_ERR_INPUT if len > 8 or n < 16. */

@@ -28,8 +28,15 @@ foreach(tl_codec IN ITEMS zstd lz4)
   if(TL_PC_${tl_codec_up}_FOUND AND TL_${tl_codec_up}_LIBRARY AND TL_${tl_codec_up}_INCLUDE_DIR)
     message(STATUS "MCAP: ${tl_codec} chunks supported (${TL_${tl_codec_up}_LIBRARY})")
     target_compile_definitions(travlearn_mcap PRIVATE TL_HAVE_${tl_codec_up}=1)
-    target_include_directories(travlearn_mcap SYSTEM PRIVATE ${TL_${tl_codec_up}_INCLUDE_DIR})
-    target_link_libraries(travlearn_mcap PRIVATE ${TL_${tl_codec_up}_LIBRARY})
+    # Through an imported target of the same name as the installed package
+    # recreates (cmake/travlearnConfig.cmake.in), so that the exported
+    # travlearn::port_mcap names the library, not this machine's path to it.
+    add_library(travlearn::${tl_codec} UNKNOWN IMPORTED GLOBAL)
+    set_target_properties(travlearn::${tl_codec} PROPERTIES
+      IMPORTED_LOCATION ${TL_${tl_codec_up}_LIBRARY}
+      INTERFACE_INCLUDE_DIRECTORIES ${TL_${tl_codec_up}_INCLUDE_DIR})
+    target_link_libraries(travlearn_mcap PRIVATE travlearn::${tl_codec})
+    set_property(GLOBAL APPEND PROPERTY TL_PORT_CODECS ${tl_codec})
   else()
     message(STATUS "MCAP: lib${tl_codec} not found for the target: ${tl_codec} chunks are "
                    "read as unsupported")

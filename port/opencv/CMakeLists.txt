@@ -1,11 +1,15 @@
-# port/opencv: image files and the labelling window (see README.md). The one
-# C++ file of the project, or its no-OpenCV twin.
+# port/opencv: image files, camera capture and video files, and the
+# labelling window (see README.md). The one C++ file of the project, or its
+# no-OpenCV twin.
 if(TL_WITH_OPENCV)
-  find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs highgui)
+  set(TL_OPENCV_COMPONENTS core imgproc imgcodecs highgui videoio)
+  find_package(OpenCV REQUIRED COMPONENTS ${TL_OPENCV_COMPONENTS})
   tl_add_subsystem(opencv HEADERS image.h USES common
     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cv_image.cpp)
-  target_link_libraries(travlearn_opencv
-    PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_highgui)
+  list(TRANSFORM TL_OPENCV_COMPONENTS PREPEND opencv_ OUTPUT_VARIABLE tl_opencv_libs)
+  target_link_libraries(travlearn_opencv PRIVATE ${tl_opencv_libs})
+  # For the installed package's config (cmake/tl_install.cmake).
+  set(TL_OPENCV_COMPONENTS ${TL_OPENCV_COMPONENTS} PARENT_SCOPE)
 else()
   tl_add_subsystem(opencv HEADERS image.h USES common
     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cv_none.c)

@@ -1,6 +1,6 @@
 /*
- * Image I/O and the labelling window, behind the plain C functions of
- * travlearn/port.h. OpenCV 4 has no C API, so this is the project's only
+ * Image I/O, camera capture and video files, and the labelling window,
+ * behind the plain C functions of travlearn/image.h. OpenCV 4 has no C API, so this is the project's only
  * C++ file. Every exported function catches every exception (cv::Exception,
  * std::bad_alloc, anything else) and turns it into a negative code plus a
  * message: no exception ever crosses into C.
@@ -21,6 +21,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/highgui.hpp>
+#include <opencv2/videoio.hpp>
 
 #include <cerrno>
 #include <cstddef>
@@ -655,6 +656,252 @@ void tl_gui_close(const char *title)
         cv::waitKey(1); /* let the backend process the close */
     } catch (...) {
         /* nothing to report: the window is gone or never was */
+    }
+}
+
+} /* extern "C" */
+
+/* ---- capture and video files ------------------------------------------ */
+
+struct tl_capture {
+    cv::VideoCapture cap;
+    tl_capture_opts_t o;
+    std::string source;
+    cv::Mat raw, conv, out;
+    tl_img_t img;
+};
+
+struct tl_video_writer {
+    cv::VideoWriter vw;
+    uint32_t width, height;
+    cv::Mat bgr;
+};
+
+namespace {
+
+/* A frame from the backend to the caller's layout: colour to RGB8 (grey
+ * and BGRA too), 16-bit depth kept as it is, then resized. */
+int capture_convert(tl_capture_t *c, char *msg, size_t msg_len)
+{
+    const cv::Mat &m = c->raw;
+    if (c->o.channels == 3) {
+        if (m.depth() != CV_8U) {
+            tl_msgf(msg, msg_len, "%s: frames are not 8-bit colour", c->source.c_str());
+            return TL_ERR_FORMAT;
+        }
+        int code = m.channels() == 1 ? cv::COLOR_GRAY2RGB
+                   : m.channels() == 4 ? cv::COLOR_BGRA2RGB : cv::COLOR_BGR2RGB;
+        cv::cvtColor(m, c->conv, code);
+    } else {
+        if (m.depth() != CV_16U || m.channels() != 1) {
+            tl_msgf(msg, msg_len, "%s: depth frames must be 16-bit single channel",
+                    c->source.c_str());
+            return TL_ERR_FORMAT;
+        }
+        c->conv = m;
+    }
+    const cv::Mat *src = &c->conv;
+    if (c->o.width && c->o.height &&
+        ((uint32_t)src->cols != c->o.width || (uint32_t)src->rows != c->o.height)) {
+        /* Area averaging for colour; nearest for depth, which must never mix
+         * the two sides of a depth edge. */
+        cv::resize(*src, c->out, cv::Size((int)c->o.width, (int)c->o.height), 0, 0,
+                   c->o.channels == 3 ? cv::INTER_AREA : cv::INTER_NEAREST);
+        src = &c->out;
+    } else if (!src->isContinuous()) {
+        c->out = src->clone();
+        src = &c->out;
+    }
+    c->img.width = (uint32_t)src->cols;
+    c->img.height = (uint32_t)src->rows;
+    c->img.channels = c->o.channels;
+    c->img.depth_bytes = c->o.depth_bytes;
+    c->img.stride = (uint32_t)src->step[0];
+    c->img.data = const_cast<uint8_t *>(src->ptr<uint8_t>(0));
+    return TL_OK;
+}
+
+int capture_open_impl(tl_capture_t *c, char *msg, size_t msg_len)
+{
+    bool ok = false;
+    const char *src = c->source.c_str();
+    const char *what = "device";
+    switch (c->o.kind) {
+    case TL_CAPTURE_DEVICE: {
+        char *end = NULL;
+        long idx = std::strtol(src, &end, 10);
+        if (end != src && *end == '\0')
+            ok = c->cap.open((int)idx, cv::CAP_V4L2);
+        else
+            ok = c->cap.open(c->source, cv::CAP_V4L2);
+        if (ok && c->o.fps > 0)
+            c->cap.set(cv::CAP_PROP_FPS, c->o.fps);
+        break;
+    }
+    case TL_CAPTURE_FILE:
+        what = "video file";
+        ok = c->cap.open(c->source, cv::CAP_ANY);
+        break;
+    case TL_CAPTURE_GSTREAMER:
+        what = "GStreamer pipeline";
+        ok = c->cap.open(c->source, cv::CAP_GSTREAMER);
+        break;
+    case TL_CAPTURE_SEQUENCE:
+        what = "image sequence";
+        ok = c->cap.open(c->source, cv::CAP_IMAGES);
+        break;
+    }
+    if (!ok || !c->cap.isOpened()) {
+        tl_msgf(msg, msg_len, "%s: cannot open this %s (OpenCV %s)", src, what,
+                c->o.kind == TL_CAPTURE_GSTREAMER ? "needs its GStreamer backend"
+                                                  : "found no backend that reads it");
+        return TL_ERR_IO;
+    }
+    if (c->o.channels == 1)
+        c->cap.set(cv::CAP_PROP_CONVERT_RGB, 0);   /* keep 16-bit depth as it is */
+    return TL_OK;
+}
+
+} /* namespace */
+
+extern "C" {
+
+int tl_capture_open(tl_capture_t **out, const tl_capture_opts_t *o, char *msg, size_t msg_len)
+{
+    if (out == NULL || o == NULL || o->source == NULL)
+        return TL_ERR_NULL;
+    *out = NULL;
+    if (!((o->channels == 3 && o->depth_bytes == 1) || (o->channels == 1 && o->depth_bytes == 2))) {
+        tl_msgf(msg, msg_len, "%s: capture as RGB8 or 16-bit depth only", o->source);
+        return TL_ERR_UNSUPPORTED;
+    }
+    tl_capture_t *c = NULL;
+    try {
+        c = new tl_capture_t();
+        c->o = *o;
+        c->source = o->source;
+        c->o.source = c->source.c_str();
+        int rc = capture_open_impl(c, msg, msg_len);
+        if (rc != TL_OK) {
+            delete c;
+            return rc;
+        }
+        *out = c;
+        return TL_OK;
+    } catch (const std::exception &e) {
+        delete c;
+        tl_msgf(msg, msg_len, "%s: cannot open: %s", o->source, e.what());
+        return TL_ERR_IO;
+    } catch (...) {
+        delete c;
+        tl_msgf(msg, msg_len, "%s: cannot open: unknown error", o->source);
+        return TL_ERR_IO;
+    }
+}
+
+int tl_capture_read(tl_capture_t *c, tl_img_t *img, double *pos_ms, char *msg, size_t msg_len)
+{
+    if (c == NULL || img == NULL)
+        return TL_ERR_NULL;
+    try {
+        if (!c->cap.read(c->raw) || c->raw.empty()) {
+            if (c->o.kind == TL_CAPTURE_FILE || c->o.kind == TL_CAPTURE_SEQUENCE)
+                return 0;
+            tl_msgf(msg, msg_len, "%s: no frame from the camera (unplugged or stopped)",
+                    c->source.c_str());
+            return TL_ERR_IO;
+        }
+        if (pos_ms != NULL) {
+            double p = c->cap.get(cv::CAP_PROP_POS_MSEC);
+            *pos_ms = p >= 0 ? p : -1.0;
+        }
+        int rc = capture_convert(c, msg, msg_len);
+        if (rc != TL_OK)
+            return rc;
+        *img = c->img;
+        return 1;
+    } catch (const std::exception &e) {
+        tl_msgf(msg, msg_len, "%s: capture failed: %s", c->source.c_str(), e.what());
+        return TL_ERR_IO;
+    } catch (...) {
+        tl_msgf(msg, msg_len, "%s: capture failed", c->source.c_str());
+        return TL_ERR_IO;
+    }
+}
+
+double tl_capture_fps(const tl_capture_t *c)
+{
+    try {
+        double f = c != NULL ? c->cap.get(cv::CAP_PROP_FPS) : 0.0;
+        return f > 0 && f < 1000 ? f : 0.0;
+    } catch (...) {
+        return 0.0;
+    }
+}
+
+void tl_capture_close(tl_capture_t *c)
+{
+    try {
+        delete c;
+    } catch (...) {
+    }
+}
+
+int tl_video_writer_open(tl_video_writer_t **out, const char *path, const char *fourcc, double fps,
+                         uint32_t width, uint32_t height, char *msg, size_t msg_len)
+{
+    if (out == NULL || path == NULL || fourcc == NULL || std::strlen(fourcc) != 4)
+        return TL_ERR_NULL;
+    *out = NULL;
+    tl_video_writer_t *v = NULL;
+    try {
+        v = new tl_video_writer_t();
+        v->width = width;
+        v->height = height;
+        int cc = cv::VideoWriter::fourcc(fourcc[0], fourcc[1], fourcc[2], fourcc[3]);
+        if (!v->vw.open(path, cc, fps, cv::Size((int)width, (int)height), true)) {
+            delete v;
+            tl_msgf(msg, msg_len, "%s: cannot write a %s video", path, fourcc);
+            return TL_ERR_IO;
+        }
+        *out = v;
+        return TL_OK;
+    } catch (const std::exception &e) {
+        delete v;
+        tl_msgf(msg, msg_len, "%s: %s", path, e.what());
+        return TL_ERR_IO;
+    }
+}
+
+int tl_video_writer_write(tl_video_writer_t *v, const tl_img_t *rgb, char *msg, size_t msg_len)
+{
+    if (v == NULL || rgb == NULL)
+        return TL_ERR_NULL;
+    if (rgb->channels != 3 || rgb->depth_bytes != 1 || rgb->width != v->width ||
+        rgb->height != v->height) {
+        tl_msgf(msg, msg_len, "video frames must be RGB8 of %ux%u", (unsigned)v->width,
+                (unsigned)v->height);
+        return TL_ERR_IMAGE_SIZE;
+    }
+    try {
+        cv::Mat m;
+        int rc = img_to_mat(rgb, &m, msg, msg_len);
+        if (rc != TL_OK)
+            return rc;
+        cv::cvtColor(m, v->bgr, cv::COLOR_RGB2BGR);
+        v->vw.write(v->bgr);
+        return TL_OK;
+    } catch (const std::exception &e) {
+        tl_msgf(msg, msg_len, "writing a video frame: %s", e.what());
+        return TL_ERR_IO;
+    }
+}
+
+void tl_video_writer_close(tl_video_writer_t *v)
+{
+    try {
+        delete v;
+    } catch (...) {
     }
 }
 

@@ -1,5 +1,5 @@
 /*
- * The image and GUI functions of port.h for builds without OpenCV
+ * The image, capture, video and GUI functions of image.h for builds without OpenCV
  * (TL_WITH_OPENCV=OFF: cross builds for vehicle computers, which replay and
  * certify logs but do not decode PNGs or open windows). Each one fails with
  * a message saying so, never silently.
@@ -73,4 +73,63 @@ int tl_gui_wait_key(int ms)
 void tl_gui_close(const char *title)
 {
     (void)title;
+}
+
+struct tl_capture {
+    int unused;
+};
+struct tl_video_writer {
+    int unused;
+};
+
+int tl_capture_open(tl_capture_t **c, const tl_capture_opts_t *o, char *msg, size_t msg_len)
+{
+    if (c != NULL) {
+        *c = NULL;
+    }
+    return tl_no_opencv(msg, msg_len, o != NULL && o->source != NULL ? o->source : "capture");
+}
+
+int tl_capture_read(tl_capture_t *c, tl_img_t *img, double *pos_ms, char *msg, size_t msg_len)
+{
+    (void)c;
+    (void)img;
+    (void)pos_ms;
+    return tl_no_opencv(msg, msg_len, "capture");
+}
+
+double tl_capture_fps(const tl_capture_t *c)
+{
+    (void)c;
+    return 0.0;
+}
+
+void tl_capture_close(tl_capture_t *c)
+{
+    (void)c;
+}
+
+int tl_video_writer_open(tl_video_writer_t **v, const char *path, const char *fourcc, double fps,
+                         uint32_t width, uint32_t height, char *msg, size_t msg_len)
+{
+    (void)fourcc;
+    (void)fps;
+    (void)width;
+    (void)height;
+    if (v != NULL) {
+        *v = NULL;
+    }
+    return tl_no_opencv(msg, msg_len, path != NULL ? path : "video");
+}
+
+int tl_video_writer_write(tl_video_writer_t *v, const tl_img_t *rgb, char *msg, size_t msg_len)
+{
+    (void)v;
+    (void)rgb;
+    return tl_no_opencv(msg, msg_len, "video");
+}
+
+void tl_video_writer_close(tl_video_writer_t *v)
+{
+    (void)v;
 }

@@ -96,12 +96,65 @@ void tl_socketcan_encode(const tl_can_frame_t *f, uint8_t raw[16])
 struct tl_socketcan {
     int fd;
     char ifname[IFNAMSIZ];
+    tl_socketcan_stats_t st;
 };
 
 /* The compile-time layout check the decoder relies on. */
 typedef char tl_can_frame_is_16_bytes[sizeof(struct can_frame) == 16 ? 1 : -1];
 
 int tl_socketcan_open(tl_socketcan_t **out, const char *ifname, char *msg, size_t msg_len)
+{
+    return tl_socketcan_open_ex(out, ifname, NULL, msg, msg_len);
+}
+
+/* Filters, error frames, overflow counting and the buffer size, before bind
+ * so that no unfiltered frame is queued. */
+static int socketcan_options(int fd, const tl_socketcan_opts_t *o, const char *ifname, char *msg,
+                             size_t msg_len)
+{
+    struct can_filter f[64];
+    uint32_t i, n;
+    int on = 1;
+    (void)setsockopt(fd, SOL_SOCKET, SO_RXQ_OVFL, &on, (socklen_t)sizeof on);
+    if (o == NULL) {
+        return TL_OK;
+    }
+    n = o->n_filters;
+    if (n > 64) {
+        tl_msgf(msg, msg_len, "%s: %u CAN filters, at most 64", ifname, (unsigned)n);
+        return TL_ERR_INPUT;
+    }
+    if (o->filters != NULL && n > 0) {
+        for (i = 0; i < n; i++) {
+            const tl_can_filter_t *t = &o->filters[i];
+            f[i].can_id = t->is_extended ? ((t->id & CAN_EFF_MASK) | CAN_EFF_FLAG)
+                                         : (t->id & CAN_SFF_MASK);
+            /* The EFF flag is part of the match, so a standard id never
+             * passes an extended filter; RTR frames are left to the mask. */
+            f[i].can_mask = (t->is_extended ? (t->mask & CAN_EFF_MASK) : (t->mask & CAN_SFF_MASK)) |
+                            CAN_EFF_FLAG;
+        }
+        if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, f, (socklen_t)(n * sizeof f[0])) != 0) {
+            tl_msgf(msg, msg_len, "%s: cannot set the CAN filters: %s", ifname, strerror(errno));
+            return TL_ERR_IO;
+        }
+    }
+    if (o->error_frames) {
+        can_err_mask_t m = CAN_ERR_MASK;
+        if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &m, (socklen_t)sizeof m) != 0) {
+            tl_msgf(msg, msg_len, "%s: cannot receive error frames: %s", ifname, strerror(errno));
+            return TL_ERR_IO;
+        }
+    }
+    if (o->rcvbuf_bytes > 0) {
+        (void)setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &o->rcvbuf_bytes,
+                         (socklen_t)sizeof o->rcvbuf_bytes);
+    }
+    return TL_OK;
+}
+
+int tl_socketcan_open_ex(tl_socketcan_t **out, const char *ifname, const tl_socketcan_opts_t *o,
+                         char *msg, size_t msg_len)
 {
     tl_socketcan_t *s;
     struct sockaddr_can addr;
@@ -137,6 +190,13 @@ int tl_socketcan_open(tl_socketcan_t **out, const char *ifname, char *msg, size_
     }
     /* Kernel timestamps; failure is not fatal (we fall back to the clock). */
     (void)setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &on, (socklen_t)sizeof on);
+    {
+        int rc = socketcan_options(fd, o, ifname, msg, msg_len);
+        if (rc != TL_OK) {
+            close(fd);
+            return rc;
+        }
+    }
     memset(&addr, 0, sizeof addr);
     addr.can_family = AF_CAN;
     addr.can_ifindex = (int)idx;
@@ -164,7 +224,7 @@ int tl_socketcan_read(tl_socketcan_t *s, tl_can_frame_t *f, int timeout_ms, char
     struct pollfd pfd;
     uint8_t raw[sizeof(struct can_frame)];
     union {
-        char buf[CMSG_SPACE(sizeof(struct timespec))];
+        char buf[CMSG_SPACE(sizeof(struct timespec)) + CMSG_SPACE(sizeof(uint32_t))];
         struct cmsghdr align;
     } ctrl;
     struct iovec iov;
@@ -214,6 +274,11 @@ int tl_socketcan_read(tl_socketcan_t *s, tl_can_frame_t *f, int timeout_ms, char
             struct timespec ts;
             memcpy(&ts, CMSG_DATA(c), sizeof ts);
             t_ns = (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+        } else if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL &&
+                   c->cmsg_len >= CMSG_LEN(sizeof(uint32_t))) {
+            uint32_t dropped;
+            memcpy(&dropped, CMSG_DATA(c), sizeof dropped);
+            s->st.drops = dropped; /* the kernel's running count */
         }
     }
     if (t_ns == 0) {
@@ -227,8 +292,24 @@ int tl_socketcan_read(tl_socketcan_t *s, tl_can_frame_t *f, int timeout_ms, char
                       (unsigned)raw[4]);
         return TL_ERR_INPUT;
     }
+    s->st.frames++;
+    if (f->is_error) {
+        s->st.error_frames++;
+    }
     return 1;
 }
+
+void tl_socketcan_stats(const tl_socketcan_t *s, tl_socketcan_stats_t *st)
+{
+    if (st != NULL) {
+        memset(st, 0, sizeof *st);
+        if (s != NULL) {
+            *st = s->st;
+        }
+    }
+}
+
+int tl_socketcan_fd(const tl_socketcan_t *s) { return s != NULL ? s->fd : -1; }
 
 void tl_socketcan_close(tl_socketcan_t *s)
 {
@@ -247,12 +328,33 @@ struct tl_socketcan {
 
 int tl_socketcan_open(tl_socketcan_t **out, const char *ifname, char *msg, size_t msg_len)
 {
+    return tl_socketcan_open_ex(out, ifname, NULL, msg, msg_len);
+}
+
+int tl_socketcan_open_ex(tl_socketcan_t **out, const char *ifname, const tl_socketcan_opts_t *o,
+                         char *msg, size_t msg_len)
+{
     (void)ifname;
+    (void)o;
     if (out != NULL) {
         *out = NULL;
     }
     tl_msgf(msg, msg_len, "SocketCAN is Linux only: this build has no CAN support");
     return TL_ERR_UNSUPPORTED;
+}
+
+void tl_socketcan_stats(const tl_socketcan_t *s, tl_socketcan_stats_t *st)
+{
+    (void)s;
+    if (st != NULL) {
+        memset(st, 0, sizeof *st);
+    }
+}
+
+int tl_socketcan_fd(const tl_socketcan_t *s)
+{
+    (void)s;
+    return -1;
 }
 
 int tl_socketcan_read(tl_socketcan_t *s, tl_can_frame_t *f, int timeout_ms, char *msg,

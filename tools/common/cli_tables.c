@@ -373,6 +373,48 @@ const tl_cli_cmd_t tl_cli_import = {
     .exits = "0 done, 1 bad input or I/O error (the message names the file), 2 usage",
 };
 
+/* ---- run ------------------------------------------------------------------- */
+
+static const tl_cli_opt_t run_opts[TL_RUN_N_OPTS] = {
+    [TL_RUN_CONFIG] = {.name = "config", .short_name = 'c', .kind = TL_CLI_FILE,
+                       .arg = "VEHICLE.cfg",
+                       .help = "the vehicle config (required): camera, range, GPS/INS,\n"
+                               "bumpers, sink, log and the core's settings (docs/vehicle.md)",
+                       .io = TL_CLI_IN},
+    [TL_RUN_LOG] = {.name = "log", .kind = TL_CLI_FILE, .arg = "OUT.mcap",
+                    .help = "record to OUT.mcap (overrides [log] path); written in place,\n"
+                            "so a cut run leaves a log the reader recovers",
+                    .io = TL_CLI_OUT},
+    [TL_RUN_FRAMES] = {.name = "frames", .kind = TL_CLI_UINT, .arg = "N", .umin = 1,
+                       .umax = 4000000000u, .help = "stop after N frames"},
+    [TL_RUN_DURATION] = {.name = "duration", .kind = TL_CLI_NUMBER, .arg = "S", .dmin = 0.0,
+                         .dmax = 1e7, .min_open = 1, .help = "stop after S seconds"},
+    [TL_RUN_STATS] = {.name = "stats", .kind = TL_CLI_FLAG,
+                      .help = "print the loop's per-frame latency (capture to published and\n"
+                              "logged, and to published: median, max), tl_step's time and\n"
+                              "the share of the frame period spent outside it"},
+};
+
+const tl_cli_cmd_t tl_cli_run = {
+    .name = "run",
+    .summary = "the vehicle loop: live camera, range, GPS/INS, bumpers -> core -> controller, log",
+    .synopsis = "--config VEHICLE.cfg [--log OUT.mcap] [--frames N] [--duration S] [--stats]",
+    .description =
+        "The vehicle loop: per camera frame gather the range, pose and bumper events\n"
+        "up to the frame's time, step the core, hand the cost grid to the controller\n"
+        "([sink] costmap) and record what the core consumed ([log] path). A sensor\n"
+        "that stops is named: no pose -> frames are classified but not learned from;\n"
+        "no camera -> nothing more is published and the run ends. SIGINT/SIGTERM end\n"
+        "it after the frame in flight, closing the log with its summary. The config\n"
+        "and the wire formats: docs/vehicle.md in the source tree.",
+    .opts = run_opts,
+    .n_opts = TL_RUN_N_OPTS,
+    .quiet_help = "errors only (no sensor events, no summary)",
+    .verbose_help = "a line per frame (points, bumps, models, latency)",
+    .exits = "0 done, 1 failed (a source could not be opened or failed, the log failed), "
+             "2 usage",
+};
+
 /* ---- help ------------------------------------------------------------------ */
 
 static const tl_cli_opt_t help_opts[TL_HELP_N_OPTS] = {
@@ -399,7 +441,7 @@ const tl_cli_cmd_t tl_cli_help_cmd = {
 
 const tl_cli_cmd_t *const tl_cli_commands[] = {
     &tl_cli_demo, &tl_cli_replay, &tl_cli_info,   &tl_cli_sim,      &tl_cli_bench,
-    &tl_cli_label, &tl_cli_eval,  &tl_cli_import, &tl_cli_help_cmd,
+    &tl_cli_label, &tl_cli_eval,  &tl_cli_import, &tl_cli_run,      &tl_cli_help_cmd,
 };
 const size_t tl_cli_n_commands = sizeof tl_cli_commands / sizeof tl_cli_commands[0];
 

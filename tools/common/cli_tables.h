@@ -75,11 +75,13 @@ enum {
 };
 enum { TL_POSE_INTERP_LINEAR, TL_POSE_INTERP_NEAREST }; /* --pose-interp's choices */
 
+enum { TL_RUN_CONFIG, TL_RUN_LOG, TL_RUN_FRAMES, TL_RUN_DURATION, TL_RUN_STATS, TL_RUN_N_OPTS };
+
 /* The `travlearn help` command's own options (--man, --completion). */
 enum { TL_HELP_MAN, TL_HELP_COMPLETION, TL_HELP_N_OPTS };
 
 extern const tl_cli_cmd_t tl_cli_demo, tl_cli_replay, tl_cli_info, tl_cli_sim, tl_cli_bench,
-    tl_cli_label, tl_cli_eval, tl_cli_import, tl_cli_help_cmd;
+    tl_cli_label, tl_cli_eval, tl_cli_import, tl_cli_run, tl_cli_help_cmd;
 
 /* Every command, in the order `travlearn help` lists them (help last). */
 extern const tl_cli_cmd_t *const tl_cli_commands[];
