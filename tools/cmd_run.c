@@ -135,6 +135,8 @@ static int on_frame(void *ctx, const tl_run_frame_t *f)
                (unsigned)f->in->n_bumps, (unsigned)tl_model_count(f->state),
                (double)f->latency_ns / 1e6,
                (f->flags & TL_RUN_POSE_STALE) ? " no-pose" : "");
+    if (c->a->verbose)
+        fflush(stdout); /* a line per frame, also into a pipe */
     return 0;
 }
 

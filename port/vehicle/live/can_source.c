@@ -82,6 +82,8 @@ static void enqueue(tl_bumpers_t *b, const tl_can_frame_t *f)
     char why[160];
     int rc;
     b->st.frames++;
+    if (f->is_error && !b->can)
+        b->st.can.error_frames++; /* SocketCAN counts its own */
     if (b->n == QUEUE) {           /* the loop is not taking them: drop the oldest */
         b->head = (b->head + 1u) % QUEUE;
         b->n--;
@@ -159,7 +161,10 @@ void tl_bumpers_stats(const tl_bumpers_t *b, tl_bumpers_stats_t *st)
     if (!b)
         return;
     *st = b->st;
-    tl_socketcan_stats(b->can, &st->can);
+    if (b->can)
+        tl_socketcan_stats(b->can, &st->can);
+    else
+        st->can.frames = b->st.frames;
 }
 
 void tl_bumpers_close(tl_bumpers_t *b)

@@ -366,10 +366,11 @@ int tl_gps_poll(tl_gps_t *g, uint64_t now_ns, char *msg, size_t msg_len)
             p.fd = g->fd;
             p.events = POLLIN;
             p.revents = 0;
-            if (poll(&p, 1, 0) > 0 && (p.revents & (POLLHUP | POLLERR | POLLNVAL)) &&
-                !(p.revents & POLLIN))
-                goto unplug;
+            int hup = poll(&p, 1, 0) > 0 && (p.revents & (POLLHUP | POLLERR | POLLNVAL));
             n = read(g->fd, buf, sizeof buf);
+            /* A hang-up reads as end of file (a pty) or EIO (USB serial). */
+            if (hup && n <= 0)
+                goto unplug;
         } else {
             n = recv(g->fd, buf, sizeof buf, 0);
         }

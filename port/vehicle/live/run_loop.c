@@ -293,8 +293,8 @@ static int one_frame(loop_t *L, tl_state_t *state, tl_output_t *out, const tl_im
         uint64_t set_t;
         if (tl_range_rx_take(L->range, t, (uint64_t)c->points_lead_ms * 1000000u,
                              (uint64_t)c->points_max_age_ms * 1000000u, &vp, &n, &set_t) == 1) {
+            f.n_points = place_points(L, vp, n, &f.pose); /* may move L->pts */
             f.points = L->pts;
-            f.n_points = place_points(L, vp, n, &f.pose);
             st->points_sets++;
         }
     }

@@ -1,0 +1,320 @@
+/*
+ * `travlearn run` on real parts (issue 10): the camera from a video file
+ * written here (MJPG in AVI, OpenCV's writer), the GPS/INS from a
+ * pseudo-terminal pair streaming NMEA at 10 Hz with a bad checksum and an
+ * unplug in the middle, the stereo points from a process sending datagrams,
+ * the bumpers from a candump log; the cost grids read from the sink; the
+ * log verified by `travlearn replay --verify`. Then SIGINT (the log closes
+ * with its summary) and kill -9 (at most the frame in flight is lost).
+ * SocketCAN on a real kernel is socketcan_qemu.sh's. Skips without the
+ * tool or without OpenCV's video support.
+ */
+#define _DEFAULT_SOURCE 1
+
+#include "live_check.h"
+#include "tl_check.h"
+
+static char dir[256];
+
+static void setup(void) { tl_tmpdir_make(dir, sizeof dir, "tl_run_live"); }
+static void teardown(void) { tl_tmpdir_remove(dir); }
+
+/* The tool and OpenCV's video writer, or a reason to skip. */
+static const char *missing(void)
+{
+    static char why[300];
+    char path[300], msg[256];
+    tl_video_writer_t *v = NULL;
+    int ok;
+    if (!live_tool())
+        return "the travlearn tool is not built (TL_TOOL unset)";
+    snprintf(path, sizeof path, "%s/tl_run_live_probe_%d.avi",
+             getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp", (int)getpid());
+    ok = tl_video_writer_open(&v, path, "MJPG", 10.0, 16, 16, msg, sizeof msg) == TL_OK;
+    tl_video_writer_close(v);
+    unlink(path);
+    if (ok)
+        return NULL;
+    snprintf(why, sizeof why, "no video writer in this build: %s", msg);
+    return why;
+}
+
+/* Read every cost-grid datagram waiting on fd: frames complete, status
+ * datagrams saying the camera stopped, frames flagged without a pose. */
+static void drain_sink(int fd, int *grids, int *no_camera, int *stale)
+{
+    static uint8_t buf[TL_COSTGRID_HEADER_BYTES + TL_COSTGRID_PART_BYTES];
+    tl_costgrid_part_t p;
+    char msg[200];
+    ssize_t n;
+    while ((n = recv(fd, buf, sizeof buf, MSG_DONTWAIT)) > 0) {
+        ck_assert_msg(tl_costgrid_decode(buf, (size_t)n, &p, msg, sizeof msg) == TL_OK, "%s", msg);
+        if (p.flags & TL_RUN_NO_CAMERA) {
+            ck_assert_uint_eq(p.n, 0);
+            (*no_camera)++;
+            continue;
+        }
+        ck_assert_uint_eq(p.size, TL_MAP_SIZE);
+        ck_assert_uint_eq(p.cell_mm, TL_CELL_MM);
+        if (p.part + 1u == p.parts)
+            (*grids)++;
+        if (p.flags & TL_RUN_POSE_STALE)
+            (*stale)++;
+    }
+}
+
+START_TEST(run_on_every_live_source)
+{
+    char video[400], gps[400], points[400], sink[400], can[400], cfg[400], log[400];
+    char out[400], err[400], text[4096], vout[400], verr[400];
+    char *args[8], *o, *e;
+    struct sockaddr_un sa;
+    pid_t streamer, sender, run;
+    int fd, rc, grids = 0, no_camera = 0, stale = 0;
+    snprintf(video, sizeof video, "%s/camera.avi", dir);
+    snprintf(gps, sizeof gps, "%s/gps", dir);
+    snprintf(points, sizeof points, "%s/points.sock", dir);
+    snprintf(sink, sizeof sink, "%s/costmap.sock", dir);
+    snprintf(can, sizeof can, "%s/bumpers.log", dir);
+    snprintf(cfg, sizeof cfg, "%s/vehicle.cfg", dir);
+    snprintf(log, sizeof log, "%s/run.mcap", dir);
+    snprintf(out, sizeof out, "%s/run.out", dir);
+    snprintf(err, sizeof err, "%s/run.err", dir);
+    live_write_video(video, 50);
+    /* An unrelated frame, the bumper's first status (levels only), a bump
+     * 1.5 s in (physical left), an error frame, a release and an IR hit:
+     * the layout's default id 0x0B0, contact levels. */
+    live_write_file(can, "(1700000000.000000) can0 123#0102\n"
+                         "(1700000001.000000) can0 0B0#00\n"
+                         "(1700000001.500000) can0 0B0#01\n"
+                         "(1700000001.600000) can0 20000080#0000000000000000\n"
+                         "(1700000002.000000) can0 0B0#00\n"
+                         "(1700000003.000000) can0 0B0#08\n");
+    snprintf(text, sizeof text,
+             "# the end-to-end test's vehicle\n"
+             "[camera]\nsource = file:camera.avi\nfps = 10\nrealtime = yes\n"
+             "[range]\npoints = unix:points.sock\nmax_age_ms = 300\n"
+             "[gps]\nsource = serial:gps\nbaud = 115200\nmin_quality = 1\ntimeout_ms = 500\n"
+             "reopen_ms = 100\nwait_ms = 150\n"
+             "[bumpers]\nsource = candump:bumpers.log\n"
+             "[sink]\ncostmap = unix:costmap.sock\n"
+             "[log]\npath = run.mcap\nsync = 500 ms\n"
+             "[core]\nmatch_distance = 1048576\n");
+    live_write_file(cfg, text);
+
+    /* The controller's end of the sink. */
+    fd = socket(AF_UNIX, SOCK_DGRAM, 0);
+    ck_assert_int_ge(fd, 0);
+    memset(&sa, 0, sizeof sa);
+    sa.sun_family = AF_UNIX;
+    ck_assert_uint_lt(strlen(sink), sizeof sa.sun_path);
+    memcpy(sa.sun_path, sink, strlen(sink) + 1);
+    ck_assert_int_eq(bind(fd, (struct sockaddr *)&sa, sizeof sa), 0);
+    {
+        int big = 8 << 20;
+        setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &big, sizeof big);
+    }
+
+    streamer = fork();
+    ck_assert_int_ge(streamer, 0);
+    if (streamer == 0) {
+        live_gps_streamer(gps, 10, 20, 1500); /* bad checksum at 1 s, unplugged 2 s .. 3.5 s */
+        _exit(0);
+    }
+    while (access(gps, F_OK) != 0)
+        usleep(10000);
+    args[0] = (char *)"travlearn";
+    args[1] = (char *)"run";
+    args[2] = (char *)"--config";
+    args[3] = cfg;
+    args[4] = (char *)"--stats";
+    args[5] = NULL;
+    run = live_tool_start(out, err, args);
+    /* The log is opened last: every source is open, the streamer's epochs
+     * (bad checksum at 1 s, unplug at 2 s) count from here. */
+    while (access(log, F_OK) != 0 && waitpid(run, NULL, WNOHANG) == 0)
+        usleep(10000);
+    kill(streamer, SIGUSR1);
+    {
+        char addr[420];
+        snprintf(addr, sizeof addr, "unix:%s", points);
+        while (access(points, F_OK) != 0 && waitpid(run, NULL, WNOHANG) == 0)
+            usleep(10000);
+        sender = live_spawn(live_points_sender, addr);
+    }
+    rc = -3;
+    {
+        int waited = 0, st;
+        while (waited < 60000) {
+            pid_t r = waitpid(run, &st, WNOHANG);
+            drain_sink(fd, &grids, &no_camera, &stale);
+            if (r == run) {
+                rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+                break;
+            }
+            usleep(10000);
+            waited += 10;
+        }
+        if (rc == -3)
+            live_stop(run);
+    }
+    drain_sink(fd, &grids, &no_camera, &stale);
+    live_stop(sender);
+    live_stop(streamer);
+    close(fd);
+    o = live_slurp(out);
+    e = live_slurp(err);
+    fprintf(stderr, "---- travlearn run:\n%s%s----\n", o, e);
+    ck_assert_msg(rc == 0, "travlearn run exited %d", rc);
+    /* Every source was live and is accounted for. */
+    ck_assert_msg(strstr(o, "bad checksum 1") != NULL, "the bad checksum is not counted");
+    ck_assert_msg(strstr(o, "1 unplugs, 1 reconnects") != NULL, "the unplug is not seen");
+    ck_assert_msg(strstr(e, "unplugged") && strstr(e, "is back"), "the unplug is not reported");
+    ck_assert_msg(strstr(e, "no pose") && strstr(e, "pose back"), "no pose is not reported");
+    ck_assert_msg(strstr(e, "no camera, not publishing") != NULL, "the camera's end is silent");
+    ck_assert_msg(strstr(o, "bumps; ") != NULL && strstr(o, " 0 bumps;") == NULL,
+                  "no bump reached the core");
+    ck_assert_msg(strstr(o, "1 error frames") != NULL, "the error frame is not counted");
+    ck_assert_msg(strstr(o, " 0 used,") == NULL, "no point set reached the core");
+    ck_assert_msg(strstr(o, "loop: 320x240 at 10.0 Hz: latency median_ms=") != NULL,
+                  "no loop figures");
+    ck_assert_msg(grids >= 30, "only %d cost grids reached the controller", grids);
+    ck_assert_msg(stale > 0, "no grid was flagged as placed without a pose");
+    ck_assert_int_eq(no_camera, 1);
+    free(o);
+    free(e);
+
+    /* The log verifies bit-exactly. */
+    snprintf(vout, sizeof vout, "%s/verify.out", dir);
+    snprintf(verr, sizeof verr, "%s/verify.err", dir);
+    args[1] = (char *)"replay";
+    args[2] = log;
+    args[3] = (char *)"--verify";
+    args[4] = NULL;
+    rc = live_wait(live_tool_start(vout, verr, args), 120);
+    o = live_slurp(vout);
+    e = live_slurp(verr);
+    ck_assert_msg(rc == 0, "replay --verify exited %d:\n%s%s", rc, o, e);
+    ck_assert_msg(strstr(o, "digests equal the log") != NULL, "%s", o);
+    free(o);
+    free(e);
+    /* For the aarch64 replay (run_replay_aarch64): the build keeps a copy. */
+    if (getenv("TL_BUILD_DIR")) {
+        char cmd[1200];
+        snprintf(cmd, sizeof cmd, "cp '%s' '%s/run_live.mcap'", log, getenv("TL_BUILD_DIR"));
+        ck_assert_int_eq(system(cmd), 0);
+    }
+}
+END_TEST
+
+/* A pattern camera (no end), a log; `extra` are more config lines. */
+static void endless_config(const char *cfg, const char *extra)
+{
+    char text[1024];
+    snprintf(text, sizeof text,
+             "[camera]\nsource = pattern\nfps = 20\nrealtime = yes\n"
+             "[log]\npath = run.mcap\nsync = frame\n%s", extra);
+    live_write_file(cfg, text);
+}
+
+START_TEST(sigint_closes_the_log_with_its_summary)
+{
+    char cfg[400], log[400], out[400], err[400], *args[6];
+    tl_log_reader_t *r = NULL;
+    tl_log_frame_t fr;
+    tl_log_status_t st;
+    pid_t p;
+    int rc, n = 0;
+    snprintf(cfg, sizeof cfg, "%s/vehicle.cfg", dir);
+    snprintf(log, sizeof log, "%s/run.mcap", dir);
+    snprintf(out, sizeof out, "%s/run.out", dir);
+    snprintf(err, sizeof err, "%s/run.err", dir);
+    endless_config(cfg, "");
+    args[0] = (char *)"travlearn";
+    args[1] = (char *)"run";
+    args[2] = (char *)"--config";
+    args[3] = cfg;
+    args[4] = NULL;
+    p = live_tool_start(out, err, args);
+    usleep(1500000);
+    kill(p, SIGINT);
+    rc = live_wait(p, 30);
+    ck_assert_msg(rc == 0, "run exited %d after SIGINT", rc);
+    ck_assert_int_eq(tl_log_reader_open(&r, log, NULL), TL_OK);
+    while (tl_log_read_frame(r, &fr) == 1)
+        n++;
+    tl_log_reader_status(r, &st);
+    tl_log_reader_close(r);
+    ck_assert_msg(st.complete && !st.truncated, "the log was not closed with its summary");
+    ck_assert_int_gt(n, 5);
+}
+END_TEST
+
+START_TEST(kill9_loses_at_most_the_frame_in_flight)
+{
+    char cfg[400], log[400], out[400], err[400], *args[7], *o, *last;
+    tl_log_reader_t *r = NULL;
+    tl_log_status_t st;
+    tl_log_replay_result_t res;
+    tl_log_replay_opts_t ro;
+    tl_state_t *state = (tl_state_t *)malloc(sizeof *state);
+    tl_output_t *outp = (tl_output_t *)malloc(sizeof *outp);
+    char msg[512];
+    unsigned printed = 0;
+    pid_t p;
+    snprintf(cfg, sizeof cfg, "%s/vehicle.cfg", dir);
+    snprintf(log, sizeof log, "%s/run.mcap", dir);
+    snprintf(out, sizeof out, "%s/run.out", dir);
+    snprintf(err, sizeof err, "%s/run.err", dir);
+    endless_config(cfg, "");
+    args[0] = (char *)"travlearn";
+    args[1] = (char *)"run";
+    args[2] = (char *)"--config";
+    args[3] = cfg;
+    args[4] = (char *)"--verbose";
+    args[5] = NULL;
+    p = live_tool_start(out, err, args);
+    usleep(1500000);
+    kill(p, SIGKILL);
+    ck_assert_int_eq(live_wait(p, 30), -1);
+    /* The last "frame N" line was printed before frame N was written. */
+    o = live_slurp(out);
+    for (last = o; (last = strstr(last, "frame ")) != NULL; last++)
+        printed = (unsigned)strtoul(last + 6, NULL, 10);
+    free(o);
+    ck_assert_int_gt(printed, 5);
+    ck_assert_int_eq(tl_log_reader_open(&r, log, NULL), TL_OK);
+    memset(&ro, 0, sizeof ro);
+    ro.verify = 1;
+    ck_assert_msg(tl_log_replay(r, state, outp, &ro, &res, msg, sizeof msg) == TL_OK, "%s", msg);
+    tl_log_reader_status(r, &st);
+    tl_log_reader_close(r);
+    ck_assert(st.truncated);
+    /* Frames 0 .. printed - 1 were written and flushed before frame
+     * `printed` was handed over; that one may be lost, none before it. */
+    ck_assert_msg(res.frames >= printed, "%u frames recovered, %u were printed", res.frames,
+                  printed + 1);
+    ck_assert_uint_eq(res.frames_verified, res.frames);
+    free(state);
+    free(outp);
+}
+END_TEST
+
+int main(void)
+{
+    const char *why = missing();
+    Suite *s;
+    if (why) {
+        printf("SKIP: %s\n", why);
+        return 77;
+    }
+    s = suite_create("run_live");
+    TCase *tc = tcase_create("live");
+    tcase_set_timeout(tc, 300);
+    tcase_add_checked_fixture(tc, setup, teardown);
+    tcase_add_test(tc, run_on_every_live_source);
+    tcase_add_test(tc, sigint_closes_the_log_with_its_summary);
+    tcase_add_test(tc, kill9_loses_at_most_the_frame_in_flight);
+    suite_add_tcase(s, tc);
+    return tl_check_main(s);
+}
