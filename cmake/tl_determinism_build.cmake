@@ -105,12 +105,17 @@ if(TL_REPLAY)
   endif()
   tl_run("configure" ${CMAKE_COMMAND} -S ${TL_SOURCE_DIR} -B ${TL_SUB_DIR} ${args})
   tl_run("build" ${CMAKE_COMMAND} --build ${TL_SUB_DIR} --parallel 2 --target travlearn)
+  # The replay script: the golden log's, or another (TL_REPLAY_SCRIPT,
+  # e.g. test/tools/run_replay.sh for the live run's log).
+  if(NOT TL_REPLAY_SCRIPT)
+    set(TL_REPLAY_SCRIPT ${TL_SOURCE_DIR}/test/tools/golden_replay.sh)
+  endif()
   execute_process(COMMAND ${CMAKE_COMMAND} -E env "TL_TOOL=${TL_SUB_DIR}/travlearn"
       "TL_EMULATOR=${qemu_path} -L /usr/${triple}" "TL_SOURCE_DIR=${TL_SOURCE_DIR}"
-      bash ${TL_SOURCE_DIR}/test/tools/golden_replay.sh
+      bash ${TL_REPLAY_SCRIPT}
     RESULT_VARIABLE rc)
   if(rc EQUAL 77)
-    tl_skip("golden_replay.sh skipped (see above)")
+    tl_skip("${TL_REPLAY_SCRIPT} skipped (see above)")
   elseif(NOT rc EQUAL 0)
     message(FATAL_ERROR "golden replay under ${qemu} failed (${rc})")
   endif()

@@ -103,7 +103,11 @@ if(TL_BUILD_PORT)
     string(APPEND TL_PC_LIBS " -ltravlearn_${sub}")
   endforeach()
   if(TL_WITH_OPENCV)
-    string(APPEND TL_PC_REQUIRES ", opencv4")
+    # The five OpenCV libraries cv_image.cpp uses (opencv4.pc would bring
+    # every module); their headers are not needed: image.h is plain C.
+    foreach(cv IN LISTS TL_OPENCV_COMPONENTS)
+      string(APPEND TL_PC_LIBS " -lopencv_${cv}")
+    endforeach()
   endif()
   foreach(codec IN LISTS TL_PORT_CODECS)
     string(APPEND TL_PC_LIBS " -l${codec}")

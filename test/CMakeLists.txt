@@ -264,4 +264,20 @@ add_test(NAME golden_replay_aarch64
     -DTL_OPT=-O2
     -P ${PROJECT_SOURCE_DIR}/cmake/tl_determinism_build.cmake)
 set_tests_properties(golden_replay_aarch64 PROPERTIES
-  LABELS cross TIMEOUT 900 SKIP_REGULAR_EXPRESSION "TL_MATRIX_SKIP:")
+  LABELS cross TIMEOUT 900 SKIP_REGULAR_EXPRESSION "TL_MATRIX_SKIP:"
+  RESOURCE_LOCK replay_aarch64)
+# The log `travlearn run` recorded on every live source (check_run_live),
+# verified by the same aarch64 build under qemu-user.
+if(TL_BUILD_PORT)
+  add_test(NAME run_replay_aarch64
+    COMMAND ${CMAKE_COMMAND} -E env TL_RUN_LOG=${PROJECT_BINARY_DIR}/run_live.mcap
+      ${CMAKE_COMMAND} ${TL_MATRIX_ARGS} -DTL_REPLAY=ON
+      -DTL_REPLAY_SCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/tools/run_replay.sh
+      -DTL_SUB_DIR=${PROJECT_BINARY_DIR}/determinism/replay-aarch64
+      -DTL_TOOLCHAIN=${PROJECT_SOURCE_DIR}/cmake/toolchain-aarch64.cmake
+      -DTL_OPT=-O2
+      -P ${PROJECT_SOURCE_DIR}/cmake/tl_determinism_build.cmake)
+  set_tests_properties(run_replay_aarch64 PROPERTIES
+    LABELS cross TIMEOUT 900 SKIP_REGULAR_EXPRESSION "TL_MATRIX_SKIP:"
+    RESOURCE_LOCK replay_aarch64 FIXTURES_REQUIRED run_live)
+endif()

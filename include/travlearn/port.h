@@ -39,7 +39,11 @@ enum {
     TL_ERR_MISMATCH = -28       /* replay verify: a digest differs from the log's */
 };
 
-/* A static name for any core or port error code (never NULL). */
+/* A static name for any error code of either layer (never NULL): the port
+ * layer's above, the core's (tl_err_t, named as tl_strerror does) and "unknown
+ * error" for anything else. This is the one function to name a code a
+ * travlearn function returned; the MCAP layer's codes (mcap.h) share these
+ * values. */
 const char *tl_log_strerror(int err);
 
 /* printf into msg (msg_len bytes, always terminated); does nothing when msg
