@@ -45,6 +45,7 @@ install(EXPORT travlearnTargets
 
 # What the config must find again for travlearn::port.
 get_property(TL_PORT_CODECS GLOBAL PROPERTY TL_PORT_CODECS)
+get_property(TL_OPENCV_COMPONENTS GLOBAL PROPERTY TL_OPENCV_COMPONENTS)
 set(TL_CONFIG_HAS_PORT ${TL_BUILD_PORT})
 set(TL_CONFIG_OPENCV_COMPONENTS "")
 set(TL_CONFIG_PORT_CXX FALSE)

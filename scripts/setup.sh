@@ -18,6 +18,7 @@ packages=(
     libopencv-dev                                      # image I/O in the port layer
     libzstd-dev liblz4-dev                             # compressed MCAP chunks (ROS 2 bags)
     qemu-user                                          # running cross builds
+    qemu-system-x86 busybox-static cpio                # SocketCAN on a real kernel (vcan)
     gcc-aarch64-linux-gnu libc6-dev-arm64-cross
     gcc-arm-linux-gnueabihf libc6-dev-armhf-cross
     gcc-riscv64-linux-gnu libc6-dev-riscv64-cross
@@ -74,6 +75,13 @@ if [ -f "$interop/package.json" ]; then
         fi
         touch "$stamp"
     fi
+fi
+
+# Debian's kernel and its CAN modules, unpacked (not installed) for the
+# SocketCAN test under qemu-system; a machine without the archive's kernel
+# package skips that test.
+if ! "$root/scripts/qemu_kernel.sh"; then
+    echo "setup: no kernel for the SocketCAN test under qemu (it will be skipped)"
 fi
 
 # Configure and build.

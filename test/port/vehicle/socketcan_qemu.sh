@@ -5,16 +5,20 @@
 # vcan0 and runs test/socketcan_vcan.c in it (../shared/notes/
 # socketcan-under-qemu.md). It needs, and otherwise skips:
 #   qemu-system-x86_64, busybox (static), cpio, gcc with static libc, an
-#   x86_64 host, and TL_QEMU_KERNEL_DIR: a folder holding vmlinuz-* and
-#   can.ko, can-raw.ko, can-dev.ko, vcan.ko of that kernel (unpacked from
-#   linux-image-$KVER: see the note).
+#   x86_64 host (scripts/setup.sh installs qemu-system-x86, busybox-static
+#   and cpio), and a folder holding vmlinuz-* and can.ko, can-raw.ko,
+#   can-dev.ko, vcan.ko of that kernel: TL_QEMU_KERNEL_DIR, else
+#   ~/.cache/travlearn/qemu-kernel, where scripts/qemu_kernel.sh (run by
+#   setup.sh) unpacks Debian's linux-image-$KVER as the note says.
+# The guest runs socketcan_vcan.c: the reader, its filters, error frames and
+# overflow count, and the vehicle loop's bumper source on vcan0.
 set -u
 src=${TL_SOURCE_DIR:-$(cd "$(dirname "$0")/../../.." && pwd)}
-kdir=${TL_QEMU_KERNEL_DIR:-}
+kdir=${TL_QEMU_KERNEL_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/travlearn/qemu-kernel}
 
 skip() { echo "SKIP: $*"; exit 77; }
 [ "$(uname -m)" = x86_64 ] || skip "not an x86_64 host"
-[ -n "$kdir" ] && [ -d "$kdir" ] || skip "TL_QEMU_KERNEL_DIR is not set to a kernel folder"
+[ -d "$kdir" ] || skip "no kernel folder $kdir (run scripts/qemu_kernel.sh, or set TL_QEMU_KERNEL_DIR)"
 for t in qemu-system-x86_64 busybox cpio gcc gzip; do
     command -v "$t" >/dev/null || skip "$t is not installed"
 done
@@ -41,7 +45,10 @@ cp "$bb" "$root/bin/busybox"
 for f in $mods; do cp "$f" "$root/mod/"; done
 if ! gcc -std=c99 -static -O1 -I"$src/include" -I"$src/src" \
         "$src/test/port/vehicle/socketcan_vcan.c" "$src/port/vehicle/socketcan.c" \
-        "$src/port/common/msg.c" "$src/port/common/numbers.c" "$src/src/tl_trig.c" -lm -o "$root/bin/socketcan_vcan" 2>"$tmp/cc.log"; then
+        "$src/port/vehicle/live/can_source.c" "$src/port/vehicle/bumper_can.c" \
+        "$src/port/vehicle/candump.c" "$src/port/common/file_read.c" \
+        "$src/port/common/msg.c" "$src/port/common/numbers.c" "$src/src/tl_trig.c" -lm \
+        -o "$root/bin/socketcan_vcan" 2>"$tmp/cc.log"; then
     if grep -q "cannot find -lc\|cannot find -lm" "$tmp/cc.log"; then
         skip "no static libc"
     fi

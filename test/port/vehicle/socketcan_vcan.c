@@ -7,6 +7,7 @@
 #define _DEFAULT_SOURCE 1
 
 #include <linux/can.h>
+#include <linux/can/error.h>
 #include <net/if.h>
 #include <stdio.h>
 #include <string.h>
@@ -14,6 +15,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "travlearn/run.h"
 #include "travlearn/vehicle.h"
 
 static int failures = 0;
@@ -82,6 +84,84 @@ int main(void)
 
     tl_socketcan_close(s);
     s = NULL;
+
+    /* ID filters, error frames and overflow drops (tl_socketcan_open_ex). */
+    {
+        tl_can_filter_t flt;
+        tl_socketcan_opts_t so;
+        tl_socketcan_stats_t st;
+        int i, got = 0;
+        memset(&so, 0, sizeof so);
+        flt.id = 0x0B0;
+        flt.mask = 0x7FF;
+        flt.is_extended = 0;
+        so.filters = &flt;
+        so.n_filters = 1;
+        so.error_frames = 1;
+        so.rcvbuf_bytes = 1; /* the kernel's minimum: a few frames */
+        rc = tl_socketcan_open_ex(&s, "vcan0", &so, msg, sizeof msg);
+        check(rc == 0, "open vcan0 with a filter, error frames and a tiny buffer");
+        check(send_frame(tx, 0x123, payload, 2) == 0 && send_frame(tx, 0x0B0, payload, 1) == 0,
+              "send 123# (filtered out) and 0B0#");
+        rc = tl_socketcan_read(s, &f, 2000, msg, sizeof msg);
+        check(rc == 1 && f.id == 0x0B0, "only the filtered id arrives");
+        check(send_frame(tx, CAN_ERR_FLAG | CAN_ERR_BUSOFF, payload, 8) == 0,
+              "send an error frame (bus off)");
+        rc = tl_socketcan_read(s, &f, 2000, msg, sizeof msg);
+        check(rc == 1 && f.is_error && (f.id & CAN_ERR_BUSOFF), "the error frame arrives");
+        for (i = 0; i < 400; i++)
+            (void)send_frame(tx, 0x0B0, payload, 1);
+        while (tl_socketcan_read(s, &f, 200, msg, sizeof msg) == 1)
+            got++;
+        /* The kernel stamps its drop count on the frames it queues: the
+         * first one after the drops carries it. */
+        check(send_frame(tx, 0x0B0, payload, 1) == 0 &&
+                  tl_socketcan_read(s, &f, 2000, msg, sizeof msg) == 1,
+              "a frame after the overflow");
+        got++;
+        tl_socketcan_stats(s, &st);
+        printf("  (%d of 401 frames read, %llu dropped, %llu error frames)\n", got,
+               (unsigned long long)st.drops, (unsigned long long)st.error_frames);
+        check(st.error_frames == 1, "the error frame is counted");
+        check(got < 401 && st.drops > 0 && (uint64_t)got + st.drops == 401,
+              "frames the full queue dropped are counted (SO_RXQ_OVFL)");
+        tl_socketcan_close(s);
+        s = NULL;
+    }
+
+    /* The vehicle loop's bumper source on the live interface. */
+    {
+        tl_bumpers_opts_t bo;
+        tl_bumpers_t *b = NULL;
+        tl_bumpers_stats_t st;
+        tl_can_frame_t can[8];
+        tl_bump_t bumps[8];
+        uint32_t nc = 0, nb = 0;
+        static const uint8_t zero[1] = {0}, left_ir[1] = {0x09};
+        memset(&bo, 0, sizeof bo);
+        bo.kind = TL_BUMPERS_SOCKETCAN;
+        snprintf(bo.source, sizeof bo.source, "vcan0");
+        tl_bumper_layout_default(&bo.layout);
+        rc = tl_bumpers_open(&b, &bo, msg, sizeof msg);
+        check(rc == 0, "bumpers on vcan0");
+        check(send_frame(tx, 0x0B0, zero, 1) == 0 && send_frame(tx, 0x7E0, payload, 4) == 0 &&
+                  send_frame(tx, 0x0B0, left_ir, 1) == 0,
+              "send levels, an unrelated frame, a hit (physical and IR left)");
+        usleep(200000);
+        clock_gettime(CLOCK_REALTIME, &now);
+        now_ns = (uint64_t)now.tv_sec * 1000000000u + (uint64_t)now.tv_nsec;
+        check(tl_bumpers_poll(b, now_ns, msg, sizeof msg) == 0, "poll the bumpers");
+        tl_bumpers_take(b, now_ns, can, 8, &nc, bumps, 8, &nb);
+        tl_bumpers_stats(b, &st);
+        printf("  (%u frames taken, %u bumps)\n", (unsigned)nc, (unsigned)nb);
+        check(nc == 2 && st.frames == 2, "the kernel filter passed only the bumper id");
+        check(nb == 2 && bumps[0].kind == TL_BUMP_PHYSICAL && bumps[1].kind == TL_BUMP_IR &&
+                  bumps[0].side == TL_SIDE_LEFT && bumps[1].side == TL_SIDE_LEFT,
+              "physical and IR left hits, with kernel times");
+        check(can[1].t_ns > 0 && can[1].t_ns <= now_ns, "the frames carry kernel timestamps");
+        tl_bumpers_close(b);
+    }
+
     rc = tl_socketcan_open(&s, "nocan9", msg, sizeof msg);
     check(rc < 0 && s == NULL && strstr(msg, "nocan9") != NULL, "a missing interface is named");
     printf("  (%s)\n", msg);
