@@ -50,8 +50,9 @@ static void usage(FILE *out)
             "  --config FILE   the vehicle config (required)\n"
             "  --log FILE      record to FILE (overrides [log] path)\n"
             "  --frames N      stop after N frames; --duration S after S seconds\n"
-            "  --stats         print the loop's per-frame latency (median, max), tl_step's\n"
-            "                  time and the share of the frame period spent outside it\n"
+            "  --stats         print the loop's per-frame latency (capture to published and\n"
+            "                  logged, and to published: median, max), tl_step's time and\n"
+            "                  the share of the frame period spent outside it\n"
             "  --quiet         print errors only; --verbose: a line per frame\n"
             "\n"
             "exit: 0 done, 1 failed (a source could not be opened, the log failed), 2 usage\n");
@@ -254,12 +255,13 @@ int tl_cmd_run(int argc, char **argv)
     rc = tl_run(cfg, &hooks, state, out, &stats, msg, sizeof msg);
     print_summary(&a, cfg, &stats);
     if (a.stats && stats.frames)
-        printf("loop: %ux%u at %.1f Hz: latency median_ms=%.3f max_ms=%.3f; tl_step "
-               "median_ms=%.3f max_ms=%.3f; gps wait median_ms=%.3f; outside tl_step "
-               "%.1f%% of the frame period\n",
+        printf("loop: %ux%u at %.1f Hz: latency median_ms=%.3f max_ms=%.3f; published "
+               "median_ms=%.3f max_ms=%.3f; tl_step median_ms=%.3f max_ms=%.3f; gps wait "
+               "median_ms=%.3f; outside tl_step %.1f%% of the frame period\n",
                (unsigned)cfg->core.image_width, (unsigned)cfg->core.image_height,
                1000.0 / stats.frame_period_ms, (double)stats.latency_median_ns / 1e6,
-               (double)stats.latency_max_ns / 1e6, (double)stats.step_median_ns / 1e6,
+               (double)stats.latency_max_ns / 1e6, (double)stats.publish_median_ns / 1e6,
+               (double)stats.publish_max_ns / 1e6, (double)stats.step_median_ns / 1e6,
                (double)stats.step_max_ns / 1e6, (double)stats.wait_median_ns / 1e6,
                100.0 * stats.outside_step_share);
     if (rc != TL_OK) {

@@ -110,10 +110,19 @@ size_t tl_vpoint_encode(uint8_t *buf, size_t cap, uint64_t t_ns, uint32_t set, u
 typedef struct tl_range_rx tl_range_rx_t;
 
 /* addr: "unix:/path" (a SOCK_DGRAM socket bound there; an old socket file
- * is replaced), "udp:[HOST:]PORT" (bound), or "file:/path" (the datagrams
+ * is replaced), "udp:[HOST:]PORT" (bound), "file:/path" (the datagrams
  * concatenated: the twin for tests, each set's t_ns shifted so that the
- * first set is at the time of the first tl_range_rx_poll). */
-int tl_range_rx_open(tl_range_rx_t **r, const char *addr, char *msg, size_t msg_len);
+ * first set is at the time of the first tl_range_rx_poll), or
+ * "pattern[:STEP]" (tl_vpoint_pattern's points for cfg, a set at every
+ * frame's time: for benchmarks and builds without a detector). cfg is
+ * needed for "pattern" only. */
+int tl_range_rx_open(tl_range_rx_t **r, const char *addr, const tl_config_t *cfg, char *msg,
+                     size_t msg_len);
+/* Flat ground under every step-th pixel (both ways) below the horizon of
+ * cfg's camera (intrinsics, height, pitch), in the vehicle frame, labelled
+ * GROUND, the right quarter of the image OBSTACLE 0.4 m up: a detector's
+ * output for tests and benchmarks. Returns the count (at most cap). */
+uint32_t tl_vpoint_pattern(const tl_config_t *cfg, uint32_t step, tl_vpoint_t *pts, uint32_t cap);
 /* Read every datagram waiting (never blocks). Bad datagrams are counted and
  * the first one's problem kept for tl_range_rx_stats. */
 int tl_range_rx_poll(tl_range_rx_t *r, uint64_t now_ns, char *msg, size_t msg_len);
@@ -359,12 +368,14 @@ typedef struct {
     uint32_t points_sets, depth_frames, can_frames, bumps;
     uint32_t log_frames;
     /* Per-frame loop times, ns: capture to published and logged (latency),
-     * tl_step alone, and waiting for a fix after the frame. */
+     * capture to published (the controller has the grid), tl_step alone, and
+     * waiting for a fix after the frame. */
     uint64_t latency_median_ns, latency_max_ns;
+    uint64_t publish_median_ns, publish_max_ns;
     uint64_t step_median_ns, step_max_ns;
     uint64_t wait_median_ns;
     double frame_period_ms;     /* from the camera's fps */
-    double outside_step_share;  /* mean (loop work - tl_step) / frame period */
+    double outside_step_share;  /* mean (latency - tl_step - fix wait) / frame period */
     int stopped_by_signal;
     char camera_end[256];       /* why the camera stopped */
     tl_gps_stats_t gps;

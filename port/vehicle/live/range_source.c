@@ -41,6 +41,8 @@ struct tl_range_rx {
     int file_started;
     slot_t slot[SLOTS];
     uint8_t buf[MAX_DGRAM];
+    tl_vpoint_t *pattern;       /* "pattern": the same set at every frame */
+    uint32_t n_pattern;
     tl_range_stats_t st;
 };
 
@@ -110,7 +112,38 @@ int tl_vpoint_send(const char *addr, uint64_t t_ns, uint32_t set, const tl_vpoin
     return rc;
 }
 
-int tl_range_rx_open(tl_range_rx_t **out, const char *addr, char *msg, size_t msg_len)
+uint32_t tl_vpoint_pattern(const tl_config_t *cfg, uint32_t step, tl_vpoint_t *pts, uint32_t cap)
+{
+    double fx = cfg->fx_milli / 1000.0, fy = cfg->fy_milli / 1000.0;
+    double cx = cfg->cx_milli / 1000.0, cy = cfg->cy_milli / 1000.0;
+    double sp = tl_sin_q16(cfg->cam_pitch) / 65536.0, cp = tl_cos_q16(cfg->cam_pitch) / 65536.0;
+    uint32_t u, v, n = 0;
+    if (step == 0)
+        step = 1;
+    for (v = 0; v < cfg->image_height; v += step) {
+        for (u = 0; u < cfg->image_width && n < cap; u += step) {
+            double xr = ((double)u - cx) / fx, yd = ((double)v - cy) / fy;
+            double down = sp + yd * cp, t;
+            int obstacle = u >= cfg->image_width - cfg->image_width / 4u;
+            if (down <= 0.02)
+                continue;
+            t = cfg->cam_height_mm / down;
+            if (t * (cp - yd * sp) > 30000.0)
+                continue;
+            pts[n].x_mm = cfg->cam_forward_mm + (int32_t)(t * (cp - yd * sp));
+            pts[n].y_mm = cfg->cam_left_mm - (int32_t)(t * xr);
+            pts[n].z_mm = obstacle ? 400 : 0;
+            pts[n].u = (uint16_t)u;
+            pts[n].v = (uint16_t)v;
+            pts[n].label = (uint8_t)(obstacle ? TL_LABEL_OBSTACLE : TL_LABEL_GROUND);
+            n++;
+        }
+    }
+    return n;
+}
+
+int tl_range_rx_open(tl_range_rx_t **out, const char *addr, const tl_config_t *cfg, char *msg,
+                     size_t msg_len)
 {
     tl_range_rx_t *r;
     if (!out || !addr)
@@ -120,6 +153,24 @@ int tl_range_rx_open(tl_range_rx_t **out, const char *addr, char *msg, size_t ms
     if (!r)
         return TL_ERR_NOMEM;
     r->fd = -1;
+    if (strncmp(addr, "pattern", 7) == 0 && (addr[7] == '\0' || addr[7] == ':')) {
+        uint32_t step = addr[7] == ':' ? (uint32_t)strtoul(addr + 8, NULL, 10) : 2u;
+        uint32_t cap;
+        if (!cfg) {
+            free(r);
+            tl_msgf(msg, msg_len, "range: a point pattern needs the camera's config");
+            return TL_ERR_NULL;
+        }
+        cap = (uint32_t)cfg->image_width * cfg->image_height;
+        r->pattern = (tl_vpoint_t *)malloc((cap ? cap : 1u) * sizeof *r->pattern);
+        if (!r->pattern) {
+            free(r);
+            return TL_ERR_NOMEM;
+        }
+        r->n_pattern = tl_vpoint_pattern(cfg, step, r->pattern, cap);
+        *out = r;
+        return TL_OK;
+    }
     if (strncmp(addr, "file:", 5) == 0) {
         tl_read_opts_t ro;
         char *data = NULL;
@@ -257,6 +308,8 @@ int tl_range_rx_poll(tl_range_rx_t *r, uint64_t now_ns, char *msg, size_t msg_le
 {
     if (!r)
         return TL_ERR_NULL;
+    if (r->pattern)
+        return TL_OK;
     if (r->file) {
         /* The twin: every datagram whose (shifted) time has come. */
         while (r->file_pos + TL_VPOINT_HEADER_BYTES <= r->file_len) {
@@ -303,6 +356,14 @@ int tl_range_rx_take(tl_range_rx_t *r, uint64_t t_ns, uint64_t lead_ns, uint64_t
 {
     slot_t *best = NULL;
     int i;
+    if (r->pattern) {
+        r->st.sets++;
+        r->st.used++;
+        *pts = r->pattern;
+        *n = r->n_pattern;
+        *set_t_ns = t_ns;
+        return 1;
+    }
     for (i = 0; i < SLOTS; i++) {
         slot_t *s = &r->slot[i];
         if (!s->used || !s->complete || s->taken || s->t_ns > t_ns + lead_ns)
@@ -355,5 +416,6 @@ void tl_range_rx_close(tl_range_rx_t *r)
     for (i = 0; i < SLOTS; i++)
         free(r->slot[i].pts);
     free(r->file);
+    free(r->pattern);
     free(r);
 }

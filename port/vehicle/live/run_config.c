@@ -215,6 +215,10 @@ static int set_key(ctx_t *x, tl_run_config_t *c, const char *sec, const char *ke
         return yesno(x, sec, key, v, &c->camera.realtime);
     if (IS("range", "points")) {
         c->range = TL_RANGE_POINTS;
+        if (strncmp(v, "pattern", 7) == 0 && (v[7] == '\0' || v[7] == ':')) {
+            snprintf(c->points_addr, sizeof c->points_addr, "%s", v);
+            return TL_OK;
+        }
         return dgram_source(x, sec, key, v, 1, c->points_addr, sizeof c->points_addr);
     }
     if (IS("range", "max_age_ms"))

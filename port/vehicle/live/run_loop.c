@@ -45,7 +45,7 @@ typedef struct {
     int have_pose, pose_ok;
     tl_gps_pose_t last_pose;
     int32_t stepped_rx, stepped_ry;
-    uint64_t *lat, *step, *wait;
+    uint64_t *lat, *pub, *step, *wait;
     size_t n_samples, cap_samples;
     double outside_sum;
     char msg[512];
@@ -129,7 +129,7 @@ static int open_all(loop_t *L, char *msg, size_t msg_len)
     const tl_run_config_t *c = L->cfg;
     int rc = tl_camera_open(&L->cam, &c->camera, msg, msg_len);
     if (rc == TL_OK && c->range == TL_RANGE_POINTS)
-        rc = tl_range_rx_open(&L->range, c->points_addr, msg, msg_len);
+        rc = tl_range_rx_open(&L->range, c->points_addr, &c->core, msg, msg_len);
     if (rc == TL_OK && c->range == TL_RANGE_DEPTH) {
         tl_capture_opts_t co;
         if (!L->hooks || !L->hooks->depth_to_points) {
@@ -187,23 +187,26 @@ static void close_all(loop_t *L, tl_run_stats_t *st)
     free(L->pts);
 }
 
-static int keep_sample(loop_t *L, uint64_t lat, uint64_t step, uint64_t wait)
+static int grow(uint64_t **a, size_t cap)
+{
+    uint64_t *p = (uint64_t *)realloc(*a, cap * sizeof *p);
+    if (!p)
+        return 0;
+    *a = p;
+    return 1;
+}
+
+static int keep_sample(loop_t *L, uint64_t lat, uint64_t pub, uint64_t step, uint64_t wait)
 {
     if (L->n_samples == L->cap_samples) {
         size_t cap = L->cap_samples ? 2 * L->cap_samples : 1024;
-        uint64_t *a = (uint64_t *)realloc(L->lat, cap * sizeof *a);
-        uint64_t *b = a ? (uint64_t *)realloc(L->step, cap * sizeof *b) : NULL;
-        uint64_t *w = b ? (uint64_t *)realloc(L->wait, cap * sizeof *w) : NULL;
-        if (a)
-            L->lat = a;
-        if (b)
-            L->step = b;
-        if (!a || !b || !w)
+        if (!grow(&L->lat, cap) || !grow(&L->pub, cap) || !grow(&L->step, cap) ||
+            !grow(&L->wait, cap))
             return TL_ERR_NOMEM;
-        L->wait = w;
         L->cap_samples = cap;
     }
     L->lat[L->n_samples] = lat;
+    L->pub[L->n_samples] = pub;
     L->step[L->n_samples] = step;
     L->wait[L->n_samples] = wait;
     L->n_samples++;
@@ -222,10 +225,13 @@ static void summarise(loop_t *L, tl_run_stats_t *st)
     if (n == 0)
         return;
     qsort(L->lat, n, sizeof *L->lat, cmp_u64);
+    qsort(L->pub, n, sizeof *L->pub, cmp_u64);
     qsort(L->step, n, sizeof *L->step, cmp_u64);
     qsort(L->wait, n, sizeof *L->wait, cmp_u64);
     st->latency_median_ns = L->lat[n / 2];
     st->latency_max_ns = L->lat[n - 1];
+    st->publish_median_ns = L->pub[n / 2];
+    st->publish_max_ns = L->pub[n - 1];
     st->step_median_ns = L->step[n / 2];
     st->step_max_ns = L->step[n - 1];
     st->wait_median_ns = L->wait[n / 2];
@@ -241,7 +247,7 @@ static int one_frame(loop_t *L, tl_state_t *state, tl_output_t *out, const tl_im
     tl_gps_pose_t gp;
     tl_step_digest_t d;
     uint32_t flags = 0, n_can = 0, n_bumps = 0;
-    uint64_t work0 = tl_clock_ns(), wait_ns, s0, s1, done;
+    uint64_t work0 = tl_clock_ns(), wait_ns, s0, s1, done, published, from;
     char why[300];
     int rc, have = 0;
 
@@ -351,6 +357,7 @@ static int one_frame(loop_t *L, tl_state_t *state, tl_output_t *out, const tl_im
     if (L->sink && tl_sink_send(L->sink, out, flags, why, sizeof why) != TL_OK)
         event(L, "%s", why);
     st->published++;
+    published = tl_clock_ns();
     if (L->log) {
         d.output_digest = tl_output_digest(out);
         d.state_digest = tl_state_digest(state);
@@ -368,13 +375,12 @@ static int one_frame(loop_t *L, tl_state_t *state, tl_output_t *out, const tl_im
         }
     }
     done = tl_clock_ns();
-    {
-        double period = 1e9 / (c->camera.fps > 0 ? c->camera.fps : 10.0);
-        L->outside_sum += (double)((done - work0) - (s1 - s0) - wait_ns) / period;
-    }
-    /* Latency from the capture time where it is the clock's (devices,
-     * paced files), else from when the frame was read. */
-    return keep_sample(L, done - (c->camera.realtime && t < work0 ? t : work0), s1 - s0, wait_ns);
+    /* From the capture time where it is the clock's (devices, paced files),
+     * else from when the frame was read. */
+    from = c->camera.realtime && t < work0 ? t : work0;
+    L->outside_sum += (double)((done - from) - (s1 - s0) - wait_ns) /
+                      (1e9 / (c->camera.fps > 0 ? c->camera.fps : 10.0));
+    return keep_sample(L, done - from, published - from, s1 - s0, wait_ns);
 }
 
 int tl_run(const tl_run_config_t *cfg, const tl_run_hooks_t *hooks, tl_state_t *state,
@@ -446,6 +452,7 @@ int tl_run(const tl_run_config_t *cfg, const tl_run_hooks_t *hooks, tl_state_t *
     summarise(&L, st);
     close_all(&L, st);
     free(L.lat);
+    free(L.pub);
     free(L.step);
     free(L.wait);
     crc = L.log ? tl_log_writer_finish(L.log) : TL_OK;

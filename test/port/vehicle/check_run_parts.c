@@ -145,7 +145,7 @@ START_TEST(point_datagrams_through_the_file_twin)
     snprintf(path, sizeof path, "%s/points.bin", dir);
     write_file(path, buf, len);
     snprintf(addr, sizeof addr, "file:%s", path);
-    ck_assert_int_eq(tl_range_rx_open(&r, addr, msg, sizeof msg), TL_OK);
+    ck_assert_int_eq(tl_range_rx_open(&r, addr, NULL, msg, sizeof msg), TL_OK);
     ck_assert_int_eq(tl_range_rx_poll(r, 5000000000ull, msg, sizeof msg), TL_OK);
     /* The file's first set is shifted to the first poll: t = 5 s. */
     ck_assert_int_eq(tl_range_rx_take(r, 4900000000ull, 0, 1000000000ull, &got, &n, &t), 0);
