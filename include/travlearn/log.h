@@ -63,6 +63,16 @@ typedef struct {
     uint16_t n_models;
 } tl_step_digest_t;
 
+/* What a frame's vehicle reported that the core does not consume (yet):
+ * the INS's roll and pitch (REP-103 binary angles: roll + right side down,
+ * pitch + nose down), for the flat-ground projection to use later. Recorded
+ * on /vehicle/attitude (travlearn_msgs/msg/VehicleAttitude) when the writer
+ * is opened with `attitude`, and read back into tl_log_frame_t. */
+typedef struct {
+    uint64_t t_ns;              /* the time the attitude is for (the frame's) */
+    uint16_t roll, pitch;
+} tl_log_attitude_t;
+
 /* Where a log came from (free text for people, e.g. "sim fences seed=1"). */
 typedef struct {
     const char *source;
@@ -80,6 +90,8 @@ typedef struct {
      * renamed over it at the end: for a live recording, whose frames must
      * survive a crash under the log's own name (port.h, TL_OUT_IN_PLACE). */
     int in_place;
+    /* Add the /vehicle/attitude channel (tl_log_write_frame_ex). */
+    int attitude;
 } tl_log_writer_opts_t;
 
 /* Start the log at path, by the output policy of port.h: the frames go to
@@ -104,6 +116,11 @@ int tl_log_writer_open(tl_log_writer_t **w, const char *path, const tl_config_t 
  * readable as a truncated log. */
 int tl_log_write_frame(tl_log_writer_t *w, const tl_frame_t *frame, const tl_can_frame_t *can,
                        uint32_t n_can, const tl_step_digest_t *digest);
+/* The same with the frame's roll and pitch (att may be NULL: none known);
+ * the writer must have been opened with opts.attitude for att. */
+int tl_log_write_frame_ex(tl_log_writer_t *w, const tl_frame_t *frame, const tl_can_frame_t *can,
+                          uint32_t n_can, const tl_step_digest_t *digest,
+                          const tl_log_attitude_t *att);
 /* Write summary and footer, close, put the log in place and free. Safe on
  * NULL. Returns the writer's first error, if any (then nothing is left
  * behind). */
@@ -153,6 +170,9 @@ typedef struct {
     uint32_t n_can;
     int has_digest;
     tl_step_digest_t digest;
+    /* Added fields: */
+    int has_attitude;           /* the log has the frame's roll and pitch */
+    tl_log_attitude_t attitude;
 } tl_log_frame_t;
 
 /* Open and read the header and metadata. Capacities are NOT checked here

@@ -33,6 +33,7 @@
 #define TL_TOPIC_POINTS "/stereo/points"
 #define TL_TOPIC_POSE "/vehicle/pose"
 #define TL_TOPIC_BUMPER_CAN "/vehicle/bumper_can"
+#define TL_TOPIC_ATTITUDE "/vehicle/attitude"
 #define TL_TOPIC_COSTMAP "/travlearn/costmap"
 #define TL_TOPIC_CLASSIFIED "/travlearn/classified"
 #define TL_TOPIC_STATS "/travlearn/stats"
@@ -59,6 +60,7 @@ typedef enum {
     TL_SCHEMA_POSE_STAMPED,
     TL_SCHEMA_CAN_FRAME,
     TL_SCHEMA_OCCUPANCY_GRID,
+    TL_SCHEMA_VEHICLE_ATTITUDE,
     TL_SCHEMA_COUNT
 } tl_schema_id_t;
 
@@ -120,6 +122,9 @@ int tl_msg_decode_step_digest(const uint8_t *data, size_t len, uint32_t *frame, 
                               tl_step_digest_t *d, char *msg, size_t msg_len);
 int tl_msg_decode_can(const uint8_t *data, size_t len, tl_can_frame_t *can, char *msg,
                       size_t msg_len);
+int tl_msg_encode_attitude(tl_cdr_writer_t *w, const tl_log_attitude_t *a);
+int tl_msg_decode_attitude(const uint8_t *data, size_t len, tl_log_attitude_t *a, char *msg,
+                           size_t msg_len);
 
 /* ---- metadata (log_meta.c) ------------------------------------------------ */
 /* Key/value strings of the "travlearn" metadata record. */
@@ -167,7 +172,8 @@ typedef enum {
     TL_READER_CHAN_OTHER = 0,
     TL_READER_CHAN_FRAME_INPUT,
     TL_READER_CHAN_DIGEST,
-    TL_READER_CHAN_CAN
+    TL_READER_CHAN_CAN,
+    TL_READER_CHAN_ATTITUDE
 } tl_reader_chan_kind_t;
 
 typedef struct {
@@ -205,7 +211,7 @@ struct tl_log_reader {
     /* the chunk being assembled */
     int in_chunk;
     uint64_t chunk_offset, chunk_len;
-    int have_input, have_digest, bad_frame;
+    int have_input, have_digest, have_attitude, bad_frame;
     uint32_t input_seq;
     uint32_t unknown_channel_msgs;
     tl_log_frame_t cur;

@@ -492,3 +492,29 @@ int tl_msg_decode_can(const uint8_t *data, size_t len, tl_can_frame_t *can, char
     can->t_ns = (uint64_t)sec * 1000000000u + nsec;
     return TL_OK;
 }
+
+/* ---- travlearn_msgs/VehicleAttitude ----------------------------------------- */
+
+int tl_msg_encode_attitude(tl_cdr_writer_t *w, const tl_log_attitude_t *a)
+{
+    tl_cdr_writer_begin(w);
+    tl_cdr_put_u64(w, a->t_ns);
+    tl_cdr_put_u16(w, a->roll);
+    tl_cdr_put_u16(w, a->pitch);
+    return tl_cdr_writer_status(w);
+}
+
+int tl_msg_decode_attitude(const uint8_t *data, size_t len, tl_log_attitude_t *a, char *msg,
+                           size_t msg_len)
+{
+    tl_cdr_reader_t r;
+    memset(a, 0, sizeof *a);
+    if (tl_cdr_reader_init(&r, data, len) != 0)
+        return cdr_fail(&r, "VehicleAttitude", "the encapsulation header", msg, msg_len);
+    a->t_ns = tl_cdr_get_u64(&r);
+    a->roll = tl_cdr_get_u16(&r);
+    a->pitch = tl_cdr_get_u16(&r);
+    if (r.err)
+        return cdr_fail(&r, "VehicleAttitude", "a field", msg, msg_len);
+    return TL_OK;
+}

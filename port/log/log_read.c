@@ -22,7 +22,7 @@
 static void reset_chunk(tl_log_reader_t *r)
 {
     r->in_chunk = 0;
-    r->have_input = r->have_digest = r->bad_frame = 0;
+    r->have_input = r->have_digest = r->have_attitude = r->bad_frame = 0;
     r->n_can = 0;
     r->unknown_channel_msgs = 0;
     memset(&r->cur, 0, sizeof r->cur);
@@ -102,6 +102,18 @@ static int take_message(tl_log_reader_t *r, const tl_mcap_record_t *rec)
         }
         r->n_can++;
         return TL_OK;
+    case TL_READER_CHAN_ATTITUDE:
+        rc = r->have_attitude ? TL_ERR_CORRUPT
+                              : tl_msg_decode_attitude(m->data.data, (size_t)m->data.len,
+                                                       &r->cur.attitude, why, sizeof why);
+        if (rc != TL_OK) {
+            r->bad_frame = rc;
+            snprintf(r->frame_msg, sizeof r->frame_msg, "%s",
+                     r->have_attitude ? "two VehicleAttitude messages in one chunk" : why);
+            return TL_OK;
+        }
+        r->have_attitude = 1;
+        return TL_OK;
     case TL_READER_CHAN_OTHER:
         return TL_OK;
     }
@@ -165,6 +177,7 @@ static int end_chunk(tl_log_reader_t *r)
     r->cur.can = r->n_can ? r->can : NULL;
     r->cur.n_can = r->n_can;
     r->cur.has_digest = r->have_digest;
+    r->cur.has_attitude = r->have_attitude;
     if (!r->have_digest)
         memset(&r->cur.digest, 0, sizeof r->cur.digest);
     r->in_chunk = 0;

@@ -71,6 +71,14 @@ static const char def_travlearn_frame_bump[] =
     "uint8 side                  # 0 left, 1 centre, 2 right\n"
     "uint8[2] reserved\n";
 
+static const char def_travlearn_vehicle_attitude[] =
+    "# The INS's roll and pitch at a frame (travlearn/log.h tl_log_attitude_t),\n"
+    "# which the core does not consume yet. Binary angles (65536 = one turn),\n"
+    "# REP-103: roll positive with the right side down, pitch positive nose down.\n"
+    "uint64 t_ns                 # the frame's time\n"
+    "uint16 roll\n"
+    "uint16 pitch\n";
+
 static const char def_travlearn_step_digest[] =
     "# Digests of one tl_step (FNV-1a 64, see travlearn/core.h).\n"
     "uint32 frame                # 0-based frame index\n"
@@ -272,6 +280,7 @@ enum {
     D_TIME, D_HEADER, D_POINT, D_QUATERNION, D_POSE, D_POSE_STAMPED, D_IMAGE,
     D_POINT_FIELD, D_POINT_CLOUD2, D_CAN_FRAME, D_MAP_META, D_OCC_GRID,
     D_FRAME_INPUT, D_FRAME_POINT, D_FRAME_POSE, D_FRAME_BUMP, D_STEP_DIGEST, D_STEP_STATS,
+    D_VEHICLE_ATTITUDE,
     D_COUNT
 };
 
@@ -294,6 +303,7 @@ static const msgdef_t defs[D_COUNT] = {
     {"travlearn_msgs/msg/FrameBump", def_travlearn_frame_bump},
     {"travlearn_msgs/msg/StepDigest", def_travlearn_step_digest},
     {"travlearn_msgs/msg/StepStats", def_travlearn_step_stats},
+    {"travlearn_msgs/msg/VehicleAttitude", def_travlearn_vehicle_attitude},
 };
 
 #define MAX_DEPS 6
@@ -311,6 +321,7 @@ static const int schema_defs[TL_SCHEMA_COUNT][MAX_DEPS + 1] = {
     /* TL_SCHEMA_CAN_FRAME */ {D_CAN_FRAME, D_HEADER, D_TIME, END},
     /* TL_SCHEMA_OCCUPANCY_GRID */
     {D_OCC_GRID, D_HEADER, D_TIME, D_MAP_META, D_POSE, D_POINT, D_QUATERNION},
+    /* TL_SCHEMA_VEHICLE_ATTITUDE */ {D_VEHICLE_ATTITUDE, END},
 };
 
 static const char separator[] =

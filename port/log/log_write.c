@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { CH_FRAME_INPUT, CH_DIGEST, CH_IMAGE, CH_POINTS, CH_POSE, CH_CAN, CH_COUNT };
+enum { CH_FRAME_INPUT, CH_DIGEST, CH_IMAGE, CH_POINTS, CH_POSE, CH_CAN, CH_ATTITUDE, CH_COUNT };
 
 struct tl_log_writer {
     tl_mcap_writer_t *mcap;
@@ -17,6 +17,7 @@ struct tl_log_writer {
     tl_cdr_writer_t cdr;
     uint16_t ch[CH_COUNT];
     int standard;               /* write the standard messages too */
+    int attitude;               /* the /vehicle/attitude channel exists */
     uint32_t frames;
     int finished;
     int err;                    /* sticky */
@@ -72,6 +73,7 @@ int tl_log_writer_open(tl_log_writer_t **out, const char *path, const tl_config_
         {TL_SCHEMA_POINT_CLOUD2, TL_TOPIC_POINTS, 1},
         {TL_SCHEMA_POSE_STAMPED, TL_TOPIC_POSE, 1},
         {TL_SCHEMA_CAN_FRAME, TL_TOPIC_BUMPER_CAN, 0},
+        {TL_SCHEMA_VEHICLE_ATTITUDE, TL_TOPIC_ATTITUDE, 2},
     };
     tl_mcap_writer_options_t mo;
     tl_log_meta_kv_t kv;
@@ -88,6 +90,7 @@ int tl_log_writer_open(tl_log_writer_t **out, const char *path, const tl_config_
     if (!w)
         return TL_ERR_NOMEM;
     w->standard = !(opts && opts->no_standard_messages);
+    w->attitude = opts && opts->attitude;
 
     tl_mcap_writer_options_default(&mo);
     mo.profile = TL_LOG_PROFILE;
@@ -115,7 +118,8 @@ int tl_log_writer_open(tl_log_writer_t **out, const char *path, const tl_config_
             mcap_fail(w, rc);
     }
     for (i = 0; i < CH_COUNT && !w->err; i++) {
-        if (channels[i].standard && !w->standard)
+        if ((channels[i].standard == 1 && !w->standard) ||
+            (channels[i].standard == 2 && !w->attitude))
             continue;
         rc = tl_log_add_channel(w->mcap, channels[i].schema, channels[i].topic, &w->ch[i]);
         if (rc != TL_OK)
@@ -127,6 +131,13 @@ int tl_log_writer_open(tl_log_writer_t **out, const char *path, const tl_config_
 
 int tl_log_write_frame(tl_log_writer_t *w, const tl_frame_t *frame, const tl_can_frame_t *can,
                        uint32_t n_can, const tl_step_digest_t *digest)
+{
+    return tl_log_write_frame_ex(w, frame, can, n_can, digest, NULL);
+}
+
+int tl_log_write_frame_ex(tl_log_writer_t *w, const tl_frame_t *frame, const tl_can_frame_t *can,
+                          uint32_t n_can, const tl_step_digest_t *digest,
+                          const tl_log_attitude_t *att)
 {
     const tl_image_t *img;
     uint32_t seq, i;
@@ -145,6 +156,11 @@ int tl_log_write_frame(tl_log_writer_t *w, const tl_frame_t *frame, const tl_can
     if (!frame || (n_can && !can)) {
         snprintf(w->msg, sizeof w->msg, "tl_log_write_frame: NULL frame or CAN frames");
         return TL_ERR_NULL;
+    }
+    if (att && !w->attitude) {
+        snprintf(w->msg, sizeof w->msg,
+                 "tl_log_write_frame_ex: an attitude, but the log was opened without one");
+        return TL_ERR_INPUT;
     }
     img = &frame->image;
     if (img->width > TL_MAX_IMAGE_W || img->height > TL_MAX_IMAGE_H) {
@@ -208,6 +224,12 @@ int tl_log_write_frame(tl_log_writer_t *w, const tl_frame_t *frame, const tl_can
          * the CAN frame's own time is in its header stamp. */
         if (rc == TL_OK)
             rc = tl_mcap_writer_write_message(w->mcap, w->ch[CH_CAN], seq, t, can[i].t_ns,
+                                              w->cdr.buf, w->cdr.len);
+    }
+    if (rc == TL_OK && att) {
+        rc = tl_msg_encode_attitude(&w->cdr, att);
+        if (rc == TL_OK)
+            rc = tl_mcap_writer_write_message(w->mcap, w->ch[CH_ATTITUDE], seq, t, att->t_ns,
                                               w->cdr.buf, w->cdr.len);
     }
     if (rc == TL_OK)

@@ -156,7 +156,9 @@ static int open_all(loop_t *L, char *msg, size_t msg_len)
         tl_log_meta_t meta;
         memset(&wo, 0, sizeof wo);
         wo.fsync_each_frame = c->sync == TL_SYNC_FRAME;
+        wo.in_place = 1;
         wo.no_standard_messages = !c->standard_messages;
+        wo.attitude = c->have_gps; /* roll and pitch, where the INS sends them */
         meta.source = "travlearn run";
         /* A live log is written in place: a half-written file is a
          * truncated log the reader recovers, which a temporary file that
@@ -251,6 +253,7 @@ static int one_frame(loop_t *L, tl_state_t *state, tl_output_t *out, const tl_im
     char why[300];
     int rc, have = 0;
 
+    memset(&gp, 0, sizeof gp);
     poll_sources(L, work0);
     wait_ns = wait_for_fix(L, t);
     memset(&f, 0, sizeof f);
@@ -359,10 +362,15 @@ static int one_frame(loop_t *L, tl_state_t *state, tl_output_t *out, const tl_im
     st->published++;
     published = tl_clock_ns();
     if (L->log) {
+        tl_log_attitude_t att;
         d.output_digest = tl_output_digest(out);
         d.state_digest = tl_state_digest(state);
         d.n_models = tl_model_count(state);
-        rc = tl_log_write_frame(L->log, &f, L->can, n_can, &d);
+        att.t_ns = t;
+        att.roll = gp.roll;
+        att.pitch = gp.pitch;
+        rc = tl_log_write_frame_ex(L->log, &f, L->can, n_can, &d,
+                                   have && gp.has_attitude ? &att : NULL);
         if (rc != TL_OK) {
             snprintf(L->msg, sizeof L->msg, "log: %s", tl_log_writer_error(L->log));
             return rc;

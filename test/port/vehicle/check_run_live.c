@@ -198,6 +198,26 @@ START_TEST(run_on_every_live_source)
     ck_assert_msg(strstr(o, "digests equal the log") != NULL, "%s", o);
     free(o);
     free(e);
+    /* Roll and pitch from $PASHR went into the log with the frames that had
+     * a pose (1.5 degrees right side down, 2 degrees nose up). */
+    {
+        tl_log_reader_t *r = NULL;
+        tl_log_frame_t fr;
+        unsigned with = 0, frames = 0;
+        ck_assert_int_eq(tl_log_reader_open(&r, log, NULL), TL_OK);
+        while (tl_log_read_frame(r, &fr) == 1) {
+            frames++;
+            if (!fr.has_attitude)
+                continue;
+            with++;
+            ck_assert_uint_eq(fr.attitude.roll, tl_deg_to_angle(1.5));
+            ck_assert_uint_eq(fr.attitude.pitch, tl_deg_to_angle(2.0));
+            ck_assert_uint_eq(fr.attitude.t_ns, fr.frame.t_ns);
+        }
+        tl_log_reader_close(r);
+        ck_assert_msg(with >= frames / 2 && with < frames, "%u of %u frames with an attitude",
+                      with, frames);
+    }
     /* For the aarch64 replay (run_replay_aarch64): the build keeps a copy. */
     if (getenv("TL_BUILD_DIR")) {
         char cmd[1200];
