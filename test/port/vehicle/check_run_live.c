@@ -227,6 +227,26 @@ START_TEST(run_on_every_live_source)
 }
 END_TEST
 
+/* Wait (up to 60 s: a loaded machine starts the tool slowly) until the
+ * tool's --verbose output at `out` has `n` frame lines. */
+static void wait_for_frames(const char *out, unsigned n)
+{
+    int waited;
+    for (waited = 0; waited < 60000; waited += 20) {
+        char *o = live_slurp(out), *p = o;
+        unsigned lines = 0;
+        while ((p = strstr(p, "frame ")) != NULL) {
+            lines++;
+            p++;
+        }
+        free(o);
+        if (lines >= n)
+            return;
+        usleep(20000);
+    }
+    ck_abort_msg("the tool printed fewer than %u frames in 60 s", n);
+}
+
 /* A pattern camera (no end), a log; `extra` are more config lines. */
 static void endless_config(const char *cfg, const char *extra)
 {
@@ -254,9 +274,10 @@ START_TEST(sigint_closes_the_log_with_its_summary)
     args[1] = (char *)"run";
     args[2] = (char *)"--config";
     args[3] = cfg;
-    args[4] = NULL;
+    args[4] = (char *)"--verbose";
+    args[5] = NULL;
     p = live_tool_start(out, err, args);
-    usleep(1500000);
+    wait_for_frames(out, 10);
     kill(p, SIGINT);
     rc = live_wait(p, 30);
     ck_assert_msg(rc == 0, "run exited %d after SIGINT", rc);
@@ -294,7 +315,8 @@ START_TEST(kill9_loses_at_most_the_frame_in_flight)
     args[4] = (char *)"--verbose";
     args[5] = NULL;
     p = live_tool_start(out, err, args);
-    usleep(1500000);
+    wait_for_frames(out, 10);
+    usleep(230000); /* somewhere inside a frame */
     kill(p, SIGKILL);
     ck_assert_int_eq(live_wait(p, 30), -1);
     /* The last "frame N" line was printed before frame N was written. */
@@ -320,6 +342,64 @@ START_TEST(kill9_loses_at_most_the_frame_in_flight)
 }
 END_TEST
 
+/* Range from a second capture: a sequence of 16-bit depth PNGs registered
+ * to the video, back-projected and labelled by port/import's functions. */
+START_TEST(run_with_depth_from_a_second_capture)
+{
+    static uint16_t depth[LIVE_W * LIVE_H];
+    char video[400], cfg[400], out[400], err[400], path[400], msg[256], *args[6], *o;
+    tl_img_t d;
+    unsigned i, u, v;
+    int rc;
+    snprintf(video, sizeof video, "%s/camera.avi", dir);
+    live_write_video(video, 12);
+    for (v = 0; v < LIVE_H; v++)
+        for (u = 0; u < LIVE_W; u++)
+            depth[v * LIVE_W + u] = (uint16_t)(v > 125 ? 1000000u / (v - 100u) : 0u);
+    memset(&d, 0, sizeof d);
+    d.width = LIVE_W;
+    d.height = LIVE_H;
+    d.channels = 1;
+    d.depth_bytes = 2;
+    d.stride = LIVE_W * 2;
+    d.data = (uint8_t *)depth;
+    for (i = 0; i < 12; i++) {
+        snprintf(path, sizeof path, "%s/depth_%04u.png", dir, i);
+        ck_assert_msg(tl_img_write_png(path, &d, msg, sizeof msg) == TL_OK, "%s", msg);
+    }
+    snprintf(cfg, sizeof cfg, "%s/vehicle.cfg", dir);
+    live_write_file(cfg, "[camera]\nsource = file:camera.avi\nrealtime = no\n"
+                         "[range]\ndepth = sequence:depth_%04d.png\ndepth_scale = 1000\n"
+                         "[log]\npath = run.mcap\n");
+    snprintf(out, sizeof out, "%s/run.out", dir);
+    snprintf(err, sizeof err, "%s/run.err", dir);
+    args[0] = (char *)"travlearn";
+    args[1] = (char *)"run";
+    args[2] = (char *)"--config";
+    args[3] = cfg;
+    args[4] = NULL;
+    rc = live_wait(live_tool_start(out, err, args), 120);
+    o = live_slurp(out);
+    ck_assert_msg(rc == 0, "run exited %d: %s", rc, o);
+    ck_assert_msg(strstr(o, "run: 12 frames stepped") != NULL, "%s", o);
+    ck_assert_msg(strstr(o, "range: 12 depth frames") != NULL, "%s", o);
+    free(o);
+    {
+        tl_log_reader_t *r = NULL;
+        tl_log_frame_t fr;
+        unsigned frames = 0;
+        snprintf(path, sizeof path, "%s/run.mcap", dir);
+        ck_assert_int_eq(tl_log_reader_open(&r, path, NULL), TL_OK);
+        while (tl_log_read_frame(r, &fr) == 1) {
+            frames++;
+            ck_assert_uint_gt(fr.frame.n_points, 1000); /* every frame had its depth */
+        }
+        tl_log_reader_close(r);
+        ck_assert_uint_eq(frames, 12);
+    }
+}
+END_TEST
+
 int main(void)
 {
     const char *why = missing();
@@ -335,6 +415,7 @@ int main(void)
     tcase_add_test(tc, run_on_every_live_source);
     tcase_add_test(tc, sigint_closes_the_log_with_its_summary);
     tcase_add_test(tc, kill9_loses_at_most_the_frame_in_flight);
+    tcase_add_test(tc, run_with_depth_from_a_second_capture);
     suite_add_tcase(s, tc);
     return tl_check_main(s);
 }

@@ -14,6 +14,8 @@
 #include <string.h>
 #include <sys/socket.h>
 #include <sys/un.h>
+#include <netinet/in.h>
+#include <arpa/inet.h>
 #include <unistd.h>
 
 #include "travlearn/run.h"
@@ -321,6 +323,55 @@ START_TEST(bumpers_from_candump_up_to_a_frame)
 }
 END_TEST
 
+/* NMEA over UDP: a datagram of sentences (the last without its CR LF) per
+ * epoch, received when it arrives; the epoch in progress is a pose already. */
+START_TEST(gps_over_udp)
+{
+    tl_gps_opts_t o;
+    tl_gps_t *g = NULL;
+    tl_gps_pose_t p;
+    struct sockaddr_in sa;
+    char msg[256], dgram[600];
+    const tl_gps_stats_t *st;
+    int fd, port, i;
+    uint64_t t0;
+    tl_gps_opts_default(&o);
+    o.kind = TL_GPS_UDP;
+    o.timeout_ms = 5000;
+    for (port = 47600; port < 47700; port++) {
+        snprintf(o.source, sizeof o.source, "127.0.0.1:%d", port);
+        if (tl_gps_open(&g, &o, msg, sizeof msg) == TL_OK)
+            break;
+    }
+    ck_assert_msg(g != NULL, "no free UDP port: %s", msg);
+    fd = socket(AF_INET, SOCK_DGRAM, 0);
+    memset(&sa, 0, sizeof sa);
+    sa.sin_family = AF_INET;
+    sa.sin_port = htons((uint16_t)port);
+    sa.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    t0 = tl_clock_ns();
+    for (i = 0; i < 3; i++) {
+        char body[200];
+        snprintf(body, sizeof body, "GPGGA,12000%d.00,4807.0000,N,01131.00%d0,E,1,08,0.9,500.0,M,47.0,M,,",
+                 i, i);
+        snprintf(dgram, sizeof dgram, "%s", sentence(body, "\r\n"));
+        snprintf(body, sizeof body, "GPHDT,90.0,T");
+        snprintf(dgram + strlen(dgram), sizeof dgram - strlen(dgram), "%s", sentence(body, ""));
+        ck_assert_int_gt(sendto(fd, dgram, strlen(dgram), 0, (struct sockaddr *)&sa, sizeof sa), 0);
+        usleep(20000);
+        ck_assert_int_ge(tl_gps_poll(g, tl_clock_ns(), msg, sizeof msg), 0);
+    }
+    st = tl_gps_stats(g);
+    ck_assert_uint_eq(st->counts.lines, 6);
+    ck_assert_uint_eq(st->fixes, 2); /* two epochs closed, the third in progress */
+    ck_assert(tl_gps_has_after(g, t0));
+    ck_assert_int_eq(tl_gps_pose_at(g, tl_clock_ns(), &p, msg, sizeof msg), 1);
+    ck_assert_int_gt(p.pose.x_mm, 2000); /* the third fix, 0.002' east */
+    close(fd);
+    tl_gps_close(g);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("run_parts");
@@ -335,6 +386,7 @@ int main(void)
     tcase_add_test(tc, pashr_roll_and_pitch);
     tcase_add_test(tc, gps_file_poses_interpolated_gated_held);
     tcase_add_test(tc, bumpers_from_candump_up_to_a_frame);
+    tcase_add_test(tc, gps_over_udp);
     suite_add_tcase(s, tc);
     return tl_check_main(s);
 }
