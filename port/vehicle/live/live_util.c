@@ -116,23 +116,44 @@ static socklen_t to_sockaddr(const tl_dgram_addr_t *a, struct sockaddr_storage *
     }
 }
 
-int tl_dgram_bind(const tl_dgram_addr_t *a, char *msg, size_t msg_len)
+/* A SOCK_DGRAM socket for a with a large buffer (SO_RCVBUF or SO_SNDBUF:
+ * the kernel caps it at net.core.rmem_max / wmem_max); -1 with msg. */
+static int dgram_socket(const tl_dgram_addr_t *a, int buf_opt, int bytes, char *msg,
+                        size_t msg_len)
 {
-    struct sockaddr_storage ss;
-    socklen_t len = to_sockaddr(a, &ss);
-    int fd = socket(a->is_unix ? AF_UNIX : AF_INET, SOCK_DGRAM, 0), big = 8 << 20;
+    int fd = socket(a->is_unix ? AF_UNIX : AF_INET, SOCK_DGRAM, 0);
     if (fd < 0) {
         tl_msgf(msg, msg_len, "cannot create a datagram socket: %s", strerror(errno));
         return -1;
     }
-    /* Room for several point sets between two frames (the kernel caps it
-     * at net.core.rmem_max). */
-    (void)setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &big, (socklen_t)sizeof big);
+    (void)setsockopt(fd, SOL_SOCKET, buf_opt, &bytes, (socklen_t)sizeof bytes);
+    return fd;
+}
+
+/* "unix:/path" or "udp port N", for messages. */
+static const char *addr_name(const tl_dgram_addr_t *a, char *buf, size_t n)
+{
+    if (a->is_unix)
+        snprintf(buf, n, "unix:%s", a->path);
+    else
+        snprintf(buf, n, "udp port %u", (unsigned)a->port);
+    return buf;
+}
+
+int tl_dgram_bind(const tl_dgram_addr_t *a, char *msg, size_t msg_len)
+{
+    struct sockaddr_storage ss;
+    socklen_t len = to_sockaddr(a, &ss);
+    char name[130];
+    /* Room for several point sets between two frames. */
+    int fd = dgram_socket(a, SO_RCVBUF, 8 << 20, msg, msg_len);
+    if (fd < 0)
+        return -1;
     if (a->is_unix)
         (void)unlink(a->path); /* a socket left by an earlier run */
     if (bind(fd, (struct sockaddr *)&ss, len) != 0) {
-        tl_msgf(msg, msg_len, "cannot bind %s%s%s: %s", a->is_unix ? "unix:" : "udp port ",
-                a->is_unix ? a->path : "", a->is_unix ? "" : "", strerror(errno));
+        tl_msgf(msg, msg_len, "cannot bind %s: %s", addr_name(a, name, sizeof name),
+                strerror(errno));
         close(fd);
         return -1;
     }
@@ -148,18 +169,13 @@ int tl_dgram_connect(const tl_dgram_addr_t *a, char *msg, size_t msg_len)
 {
     struct sockaddr_storage ss;
     socklen_t len = to_sockaddr(a, &ss);
-    int fd = socket(a->is_unix ? AF_UNIX : AF_INET, SOCK_DGRAM, 0), big = 4 << 20;
-    if (fd < 0) {
-        tl_msgf(msg, msg_len, "cannot create a datagram socket: %s", strerror(errno));
+    char name[130];
+    int fd = dgram_socket(a, SO_SNDBUF, 4 << 20, msg, msg_len);
+    if (fd < 0)
         return -1;
-    }
-    (void)setsockopt(fd, SOL_SOCKET, SO_SNDBUF, &big, (socklen_t)sizeof big);
     if (connect(fd, (struct sockaddr *)&ss, len) != 0) {
-        if (a->is_unix)
-            tl_msgf(msg, msg_len, "cannot reach unix:%s: %s", a->path, strerror(errno));
-        else
-            tl_msgf(msg, msg_len, "cannot reach udp port %u: %s", (unsigned)a->port,
-                    strerror(errno));
+        tl_msgf(msg, msg_len, "cannot reach %s: %s", addr_name(a, name, sizeof name),
+                strerror(errno));
         close(fd);
         return -1;
     }

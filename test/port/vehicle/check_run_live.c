@@ -257,17 +257,15 @@ static void endless_config(const char *cfg, const char *extra)
     live_write_file(cfg, text);
 }
 
-START_TEST(sigint_closes_the_log_with_its_summary)
+/* `travlearn run --verbose` on an endless pattern camera with a log in dir,
+ * started and running (10 frames printed): its pid. */
+static pid_t start_endless(char *log, char *out, size_t n)
 {
-    char cfg[400], log[400], out[400], err[400], *args[6];
-    tl_log_reader_t *r = NULL;
-    tl_log_frame_t fr;
-    tl_log_status_t st;
+    char cfg[400], err[400], *args[6];
     pid_t p;
-    int rc, n = 0;
     snprintf(cfg, sizeof cfg, "%s/vehicle.cfg", dir);
-    snprintf(log, sizeof log, "%s/run.mcap", dir);
-    snprintf(out, sizeof out, "%s/run.out", dir);
+    snprintf(log, n, "%s/run.mcap", dir);
+    snprintf(out, n, "%s/run.out", dir);
     snprintf(err, sizeof err, "%s/run.err", dir);
     endless_config(cfg, "");
     args[0] = (char *)"travlearn";
@@ -278,6 +276,17 @@ START_TEST(sigint_closes_the_log_with_its_summary)
     args[5] = NULL;
     p = live_tool_start(out, err, args);
     wait_for_frames(out, 10);
+    return p;
+}
+
+START_TEST(sigint_closes_the_log_with_its_summary)
+{
+    char log[400], out[400];
+    tl_log_reader_t *r = NULL;
+    tl_log_frame_t fr;
+    tl_log_status_t st;
+    pid_t p = start_endless(log, out, sizeof log);
+    int rc, n = 0;
     kill(p, SIGINT);
     rc = live_wait(p, 30);
     ck_assert_msg(rc == 0, "run exited %d after SIGINT", rc);
@@ -293,7 +302,7 @@ END_TEST
 
 START_TEST(kill9_loses_at_most_the_frame_in_flight)
 {
-    char cfg[400], log[400], out[400], err[400], *args[7], *o, *last;
+    char log[400], out[400], *o, *last;
     tl_log_reader_t *r = NULL;
     tl_log_status_t st;
     tl_log_replay_result_t res;
@@ -302,20 +311,7 @@ START_TEST(kill9_loses_at_most_the_frame_in_flight)
     tl_output_t *outp = (tl_output_t *)malloc(sizeof *outp);
     char msg[512];
     unsigned printed = 0;
-    pid_t p;
-    snprintf(cfg, sizeof cfg, "%s/vehicle.cfg", dir);
-    snprintf(log, sizeof log, "%s/run.mcap", dir);
-    snprintf(out, sizeof out, "%s/run.out", dir);
-    snprintf(err, sizeof err, "%s/run.err", dir);
-    endless_config(cfg, "");
-    args[0] = (char *)"travlearn";
-    args[1] = (char *)"run";
-    args[2] = (char *)"--config";
-    args[3] = cfg;
-    args[4] = (char *)"--verbose";
-    args[5] = NULL;
-    p = live_tool_start(out, err, args);
-    wait_for_frames(out, 10);
+    pid_t p = start_endless(log, out, sizeof log);
     usleep(230000); /* somewhere inside a frame */
     kill(p, SIGKILL);
     ck_assert_int_eq(live_wait(p, 30), -1);
