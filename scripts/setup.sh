@@ -16,6 +16,7 @@ packages=(
     ca-certificates                                    # npm registry over https
     check libsubunit-dev                               # unit tests (Check)
     libopencv-dev                                      # image I/O in the port layer
+    gstreamer1.0-plugins-base                          # camera from a GStreamer pipeline (test)
     libzstd-dev liblz4-dev                             # compressed MCAP chunks (ROS 2 bags)
     qemu-user                                          # running cross builds
     qemu-system-x86 busybox-static cpio                # SocketCAN on a real kernel (vcan)

@@ -396,6 +396,50 @@ START_TEST(run_with_depth_from_a_second_capture)
 }
 END_TEST
 
+/* The camera as a GStreamer pipeline string (videotestsrc: 15 frames at
+ * 640 x 480, converted to the core's 320 x 240). Passes with a message
+ * where OpenCV has no GStreamer or the base plugins are not installed. */
+START_TEST(run_on_a_gstreamer_pipeline)
+{
+    static const char pipeline[] = "videotestsrc num-buffers=15 pattern=ball ! "
+                                   "video/x-raw,width=640,height=480,framerate=10/1 ! "
+                                   "videoconvert ! appsink";
+    char cfg[400], out[400], err[400], text[600], msg[256], *args[5], *o;
+    tl_capture_opts_t co;
+    tl_capture_t *cap = NULL;
+    int rc;
+    memset(&co, 0, sizeof co);
+    co.kind = TL_CAPTURE_GSTREAMER;
+    co.source = pipeline;
+    co.channels = 3;
+    co.depth_bytes = 1;
+    if (tl_capture_open(&cap, &co, msg, sizeof msg) != TL_OK) {
+        printf("run_on_a_gstreamer_pipeline: not run: %s (needs OpenCV's GStreamer backend "
+               "and gstreamer1.0-plugins-base)\n", msg);
+        return;
+    }
+    tl_capture_close(cap);
+    snprintf(cfg, sizeof cfg, "%s/vehicle.cfg", dir);
+    snprintf(text, sizeof text, "[camera]\nsource = gstreamer:%s\nfps = 10\n[log]\npath = run.mcap\n",
+             pipeline);
+    live_write_file(cfg, text);
+    snprintf(out, sizeof out, "%s/run.out", dir);
+    snprintf(err, sizeof err, "%s/run.err", dir);
+    args[0] = (char *)"travlearn";
+    args[1] = (char *)"run";
+    args[2] = (char *)"--config";
+    args[3] = cfg;
+    args[4] = NULL;
+    rc = live_wait(live_tool_start(out, err, args), 120);
+    o = live_slurp(out);
+    /* A pipeline that ends is a camera that stopped: the run ends there. */
+    ck_assert_msg(rc == 1 || rc == 0, "run exited %d: %s", rc, o);
+    ck_assert_msg(strstr(o, "run: 15 frames stepped") != NULL, "%s", o);
+    ck_assert_msg(strstr(o, "log: ") != NULL && strstr(o, ": 15 frames") != NULL, "%s", o);
+    free(o);
+}
+END_TEST
+
 int main(void)
 {
     const char *why = missing();
@@ -412,6 +456,7 @@ int main(void)
     tcase_add_test(tc, sigint_closes_the_log_with_its_summary);
     tcase_add_test(tc, kill9_loses_at_most_the_frame_in_flight);
     tcase_add_test(tc, run_with_depth_from_a_second_capture);
+    tcase_add_test(tc, run_on_a_gstreamer_pipeline);
     suite_add_tcase(s, tc);
     return tl_check_main(s);
 }

@@ -10,8 +10,10 @@
 #   can-dev.ko, vcan.ko of that kernel: TL_QEMU_KERNEL_DIR, else
 #   ~/.cache/travlearn/qemu-kernel, where scripts/qemu_kernel.sh (run by
 #   setup.sh) unpacks Debian's linux-image-$KVER as the note says.
-# The guest runs socketcan_vcan.c: the reader, its filters, error frames and
-# overflow count, and the vehicle loop's bumper source on vcan0.
+# The guest runs socketcan_vcan.c (the reader, its filters, error frames and
+# overflow count, the vehicle loop's bumper source on vcan0) and
+# socketcan_run.c (the vehicle loop itself with live bumpers, its log read
+# back and verified).
 set -u
 src=${TL_SOURCE_DIR:-$(cd "$(dirname "$0")/../../.." && pwd)}
 kdir=${TL_QEMU_KERNEL_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/travlearn/qemu-kernel}
@@ -43,8 +45,10 @@ root=$tmp/root
 mkdir -p "$root/bin" "$root/dev" "$root/proc" "$root/sys" "$root/mod"
 cp "$bb" "$root/bin/busybox"
 for f in $mods; do cp "$f" "$root/mod/"; done
-if ! gcc -std=c99 -static -O1 -I"$src/include" -I"$src/src" \
-        "$src/test/port/vehicle/socketcan_vcan.c" "$src/port/vehicle/socketcan.c" \
+# The reader's test (few sources), then the vehicle loop's (the whole port
+# layer but OpenCV, and the core).
+cc() { gcc -std=c99 -static -O1 -I"$src/include" -I"$src/src" -I"$src/port/vehicle/live" "$@"; }
+if ! cc "$src/test/port/vehicle/socketcan_vcan.c" "$src/port/vehicle/socketcan.c" \
         "$src/port/vehicle/live/can_source.c" "$src/port/vehicle/bumper_can.c" \
         "$src/port/vehicle/candump.c" "$src/port/common/file_read.c" \
         "$src/port/common/msg.c" "$src/port/common/numbers.c" "$src/src/tl_trig.c" -lm \
@@ -53,6 +57,17 @@ if ! gcc -std=c99 -static -O1 -I"$src/include" -I"$src/src" \
         skip "no static libc"
     fi
     echo "FAIL: building the guest test failed"
+    cat "$tmp/cc.log"
+    exit 1
+fi
+port_sources=$(ls "$src"/port/common/*.c "$src"/port/mcap/*.c "$src"/port/log/*.c \
+    "$src"/port/vehicle/*.c "$src"/port/vehicle/live/*.c "$src/port/opencv/cv_none.c")
+core_sources=$(find "$src/src" -name '*.c')
+# shellcheck disable=SC2086 # lists of files
+if ! cc -I"$src/port/mcap" -I"$src/port/log" -I"$src/port/vehicle" \
+        "$src/test/port/vehicle/socketcan_run.c" $port_sources $core_sources -lm \
+        -o "$root/bin/socketcan_run" 2>"$tmp/cc.log"; then
+    echo "FAIL: building the guest's vehicle loop failed"
     cat "$tmp/cc.log"
     exit 1
 fi
@@ -66,8 +81,12 @@ for m in can can-raw can-dev vcan; do
     insmod /mod/$m.ko || echo "insmod $m.ko failed"
 done
 ip link add dev vcan0 type vcan && ip link set vcan0 up
+mkdir -p /tmp
 /bin/socketcan_vcan
-if [ $? -eq 0 ]; then v='\001'; else v='\002'; fi
+a=$?
+/bin/socketcan_run
+b=$?
+if [ $a -eq 0 ] && [ $b -eq 0 ]; then v='\001'; else v='\002'; fi
 # isa-debug-exit: qemu exits with (byte << 1) | 1: 3 = pass, 5 = fail.
 printf "$v" | dd of=/dev/port bs=1 seek=244 2>/dev/null
 poweroff -f
@@ -75,13 +94,13 @@ EOF
 chmod +x "$root/init"
 (cd "$root" && find . | cpio -o -H newc 2>/dev/null | gzip -1 >"$tmp/initrd.gz")
 
-timeout 300 qemu-system-x86_64 -accel tcg -m 256M -smp 1 -nographic -no-reboot -nodefaults \
+timeout 300 qemu-system-x86_64 -accel tcg -m 512M -smp 1 -nographic -no-reboot -nodefaults \
     -serial stdio -display none -bios "$bios" \
     -device isa-debug-exit,iobase=0xf4,iosize=0x04 \
     -kernel "$kernel" -initrd "$tmp/initrd.gz" \
     -append "console=ttyS0 quiet panic=-1 rdinit=/init" >"$tmp/console" 2>&1
 rc=$?
-grep -E '^(ok|FAIL|  |SOCKETCAN)' "$tmp/console"
+grep -E '^(ok|FAIL|  |SOCKETCAN|RUN)' "$tmp/console"
 case $rc in
 3) echo "PASS: SocketCAN on vcan0 in a qemu guest"; exit 0 ;;
 5) echo "FAIL: see above"; exit 1 ;;
