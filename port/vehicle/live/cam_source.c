@@ -104,30 +104,36 @@ int tl_camera_read(tl_camera_t *c, tl_image_t *img, uint64_t *t_ns, uint32_t *sk
     int rc;
     if (!c || !img || !t_ns)
         return TL_ERR_NULL;
+    if (skipped)
+        *skipped = 0;
     if (c->index == 0 && !c->live)
         c->t0 = tl_clock_ns();
     if (!c->live && c->o.realtime) {
         /* Wait for this frame's time; a frame whose time has passed by a
          * whole period is skipped, as a camera would have overwritten it. */
         now = tl_clock_ns();
-        while (c->index > 0 && now > c->t0 + (c->index + 1u) * c->period_ns) {
-            if (c->pattern) {
-                c->index++;
-            } else {
+        while (c->index > 0 && now > c->t0 + (c->index + 1u) * c->period_ns &&
+               !(c->pattern && c->o.frames && c->index >= c->o.frames)) {
+            if (!c->pattern) {
                 double pos;
                 rc = tl_capture_read(c->cap, &frame, &pos, msg, msg_len);
-                if (rc <= 0)
+                if (rc <= 0) {
+                    if (skipped)
+                        *skipped = skip; /* the end passed over these too */
                     return rc;
-                c->index++;
+                }
             }
+            c->index++;
             skip++;
         }
+        if (skipped)
+            *skipped = skip;
         if (c->t0 + c->index * c->period_ns > now)
             tl_sleep_ns(c->t0 + c->index * c->period_ns - now);
     }
     if (c->pattern) {
         if (c->o.frames && c->index >= c->o.frames)
-            return 0;
+            return 0; /* *skipped already says what was passed over */
         draw_pattern(c);
         img->width = c->o.width;
         img->height = c->o.height;

@@ -430,6 +430,7 @@ int tl_run(const tl_run_config_t *cfg, const tl_run_hooks_t *hooks, tl_state_t *
             (cfg->duration_s > 0 && (double)(tl_clock_ns() - start) / 1e9 >= cfg->duration_s))
             break;
         got = tl_camera_read(L.cam, &img, &t, &skipped, L.msg, sizeof L.msg);
+        st->dropped += skipped;
         if (got <= 0) {
             /* No camera: nothing more to classify, so nothing is published;
              * the controller is told so. */
@@ -447,7 +448,6 @@ int tl_run(const tl_run_config_t *cfg, const tl_run_hooks_t *hooks, tl_state_t *
         }
         if (skipped) {
             char n[32];
-            st->dropped += skipped;
             snprintf(n, sizeof n, "%u", (unsigned)skipped);
             event(&L, "camera: %s frame(s) dropped (the loop was late)", n);
         }
