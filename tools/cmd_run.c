@@ -3,8 +3,8 @@
  * sources a vehicle config names, until the camera ends, --frames,
  * --duration or SIGINT/SIGTERM (which close the log with its summary).
  *
- * The option handling is one small function (run_args) so that it can move
- * onto the command line parser of tools/common/ without touching the rest.
+ * The options are tools/common/cli_tables.c's run table; run_args turns
+ * them into what the loop needs.
  */
 #define _DEFAULT_SOURCE 1
 
@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "commands.h"
+#include "common/cli_tables.h"
 #include "travlearn/import.h"
 #include "travlearn/run.h"
 
@@ -27,91 +28,33 @@ static void on_signal(int sig)
 
 typedef struct {
     const char *config, *log;
-    long frames;
-    double duration;
+    uint32_t frames;            /* 0: [run] frames */
+    double duration;            /* 0: [run] duration_s */
     int stats, quiet, verbose;
 } run_args_t;
 
-static void usage(FILE *out)
-{
-    fprintf(out,
-            "usage: travlearn run --config VEHICLE.cfg [--log OUT.mcap] [--frames N]\n"
-            "                     [--duration S] [--stats] [--quiet | --verbose]\n"
-            "\n"
-            "The vehicle loop: per camera frame gather the range, pose and bumper events\n"
-            "up to the frame's time, step the core, hand the cost grid to the controller\n"
-            "([sink] costmap) and record what the core consumed ([log] path). The config\n"
-            "(docs/vehicle.md) names the camera, range, GPS/INS, bumpers, sink, log and\n"
-            "the core's settings. A sensor that stops is named: no pose -> frames are\n"
-            "classified but not learned from; no camera -> nothing more is published and\n"
-            "the run ends. SIGINT/SIGTERM end it after the frame in flight, closing the\n"
-            "log with its summary.\n"
-            "\n"
-            "  --config FILE   the vehicle config (required)\n"
-            "  --log FILE      record to FILE (overrides [log] path)\n"
-            "  --frames N      stop after N frames; --duration S after S seconds\n"
-            "  --stats         print the loop's per-frame latency (capture to published and\n"
-            "                  logged, and to published: median, max), tl_step's time and\n"
-            "                  the share of the frame period spent outside it\n"
-            "  --quiet         print errors only; --verbose: a line per frame\n"
-            "\n"
-            "exit: 0 done, 1 failed (a source could not be opened, the log failed), 2 usage\n");
-}
-
-/* The command line onto a; 0 to run, else the exit code. */
+/* The command line (tools/common/cli_tables.c's table) onto a: 0 to run,
+ * else the exit code. */
 static int run_args(int argc, char **argv, run_args_t *a)
 {
-    int i;
+    tl_cli_args_t c;
+    int rc = tl_cli_start(&tl_cli_run, argc, argv, &c, NULL);
     memset(a, 0, sizeof *a);
-    a->frames = -1;
-    for (i = 1; i < argc; i++) {
-        const char *o = argv[i];
-        if (strcmp(o, "-h") == 0 || strcmp(o, "--help") == 0) {
-            usage(stdout);
-            return -1;
-        } else if (strcmp(o, "--stats") == 0) {
-            a->stats = 1;
-        } else if (strcmp(o, "--quiet") == 0) {
-            a->quiet = 1;
-        } else if (strcmp(o, "--verbose") == 0) {
-            a->verbose = 1;
-        } else if (strcmp(o, "--config") == 0 || strcmp(o, "--log") == 0 ||
-                   strcmp(o, "--frames") == 0 || strcmp(o, "--duration") == 0) {
-            char *end = NULL;
-            const char *v;
-            if (i + 1 >= argc) {
-                fprintf(stderr, "travlearn run: %s needs a value\n", o);
-                return TL_EXIT_USAGE;
-            }
-            v = argv[++i];
-            if (strcmp(o, "--config") == 0) {
-                a->config = v;
-            } else if (strcmp(o, "--log") == 0) {
-                a->log = v;
-            } else if (strcmp(o, "--frames") == 0) {
-                a->frames = strtol(v, &end, 10);
-                if (*v == '\0' || *end != '\0' || a->frames < 0) {
-                    fprintf(stderr, "travlearn run: --frames takes a count, not '%s'\n", v);
-                    return TL_EXIT_USAGE;
-                }
-            } else {
-                a->duration = strtod(v, &end);
-                if (*v == '\0' || *end != '\0' || !(a->duration > 0)) {
-                    fprintf(stderr, "travlearn run: --duration takes seconds, not '%s'\n", v);
-                    return TL_EXIT_USAGE;
-                }
-            }
-        } else {
-            fprintf(stderr, "travlearn run: unknown argument '%s'\n", o);
-            usage(stderr);
-            return TL_EXIT_USAGE;
-        }
-    }
-    if (!a->config) {
-        fprintf(stderr, "travlearn run: --config VEHICLE.cfg is required\n");
-        usage(stderr);
+    if (rc != TL_CLI_GO)
+        return rc == TL_CLI_HELP ? -1 : TL_CLI_EXIT(rc);
+    if (!tl_cli_given(&c, TL_RUN_CONFIG)) {
+        tl_cli_usage_error(&tl_cli_run, "--config VEHICLE.cfg is required");
         return TL_EXIT_USAGE;
     }
+    if (tl_cli_check_files(&c) != 0)
+        return TL_EXIT_FAIL;
+    a->config = tl_cli_text(&c, TL_RUN_CONFIG);
+    a->log = tl_cli_given(&c, TL_RUN_LOG) ? tl_cli_text(&c, TL_RUN_LOG) : NULL;
+    a->frames = tl_cli_given(&c, TL_RUN_FRAMES) ? (uint32_t)c.v[TL_RUN_FRAMES].u : 0u;
+    a->duration = tl_cli_given(&c, TL_RUN_DURATION) ? c.v[TL_RUN_DURATION].d : 0.0;
+    a->stats = tl_cli_given(&c, TL_RUN_STATS);
+    a->quiet = c.verbosity < 0;
+    a->verbose = c.verbosity > 0;
     return 0;
 }
 
@@ -235,8 +178,8 @@ int tl_cmd_run(int argc, char **argv)
     }
     if (a.log)
         snprintf(cfg->log_path, sizeof cfg->log_path, "%s", a.log);
-    if (a.frames >= 0)
-        cfg->max_frames = (uint32_t)a.frames;
+    if (a.frames)
+        cfg->max_frames = a.frames;
     if (a.duration > 0)
         cfg->duration_s = a.duration;
 

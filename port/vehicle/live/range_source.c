@@ -283,6 +283,7 @@ static void take_dgram(tl_range_rx_t *r, const uint8_t *b, size_t len)
     for (i = 0; i < n; i++) {
         const uint8_t *p = b + TL_VPOINT_HEADER_BYTES + (size_t)i * TL_VPOINT_BYTES;
         tl_vpoint_t *q = &s->pts[(size_t)part * TL_VPOINT_PER_DATAGRAM + i];
+        memset(q, 0, sizeof *q); /* padding too: sets compare whole */
         q->x_mm = (int32_t)(uint32_t)tl_get_le(p, 4);
         q->y_mm = (int32_t)(uint32_t)tl_get_le(p + 4, 4);
         q->z_mm = (int32_t)(uint32_t)tl_get_le(p + 8, 4);

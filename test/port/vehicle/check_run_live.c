@@ -178,7 +178,18 @@ START_TEST(run_on_every_live_source)
     ck_assert_msg(strstr(o, " 0 used,") == NULL, "no point set reached the core");
     ck_assert_msg(strstr(o, "loop: 320x240 at 10.0 Hz: latency median_ms=") != NULL,
                   "no loop figures");
-    ck_assert_msg(grids >= 30, "only %d cost grids reached the controller", grids);
+    {
+        /* Every grid published reached the controller (a loaded or
+         * instrumented machine drops camera frames, not grids). */
+        unsigned stepped = 0, published = 0;
+        const char *r = strstr(o, "run: ");
+        ck_assert_ptr_nonnull(r);
+        ck_assert_int_eq(sscanf(r, "run: %u frames stepped, %u published", &stepped, &published),
+                         2);
+        ck_assert_uint_ge(published, 15);
+        ck_assert_msg(grids == (int)published, "%d cost grids reached the controller, %u were "
+                      "published", grids, published);
+    }
     ck_assert_msg(stale > 0, "no grid was flagged as placed without a pose");
     ck_assert_int_eq(no_camera, 1);
     free(o);
