@@ -94,12 +94,19 @@ EOF
 chmod +x "$root/init"
 (cd "$root" && find . | cpio -o -H newc 2>/dev/null | gzip -1 >"$tmp/initrd.gz")
 
-timeout 300 qemu-system-x86_64 -accel tcg -m 512M -smp 1 -nographic -no-reboot -nodefaults \
-    -serial stdio -display none -bios "$bios" \
-    -device isa-debug-exit,iobase=0xf4,iosize=0x04 \
-    -kernel "$kernel" -initrd "$tmp/initrd.gz" \
-    -append "console=ttyS0 quiet panic=-1 rdinit=/init" >"$tmp/console" 2>&1
-rc=$?
+# no_timer_check: on a loaded host the emulated clock is slow enough for the
+# kernel's IO-APIC timer check to fail and panic ("IO-APIC + timer doesn't
+# work"); a boot with no verdict (a panic exits 0) is tried once more.
+for attempt in 1 2; do
+    timeout 300 qemu-system-x86_64 -accel tcg -m 512M -smp 1 -nographic -no-reboot -nodefaults \
+        -serial stdio -display none -bios "$bios" \
+        -device isa-debug-exit,iobase=0xf4,iosize=0x04 \
+        -kernel "$kernel" -initrd "$tmp/initrd.gz" \
+        -append "console=ttyS0 quiet panic=-1 no_timer_check rdinit=/init" >"$tmp/console" 2>&1
+    rc=$?
+    [ $rc -eq 0 ] && [ $attempt -eq 1 ] && { echo "(no verdict from the first boot; booting again)"; continue; }
+    break
+done
 grep -E '^(ok|FAIL|  |SOCKETCAN|RUN)' "$tmp/console"
 case $rc in
 3) echo "PASS: SocketCAN on vcan0 in a qemu guest"; exit 0 ;;
