@@ -372,6 +372,25 @@ START_TEST(gps_over_udp)
 }
 END_TEST
 
+/* A V4L2 device that is not there is named (this machine has no camera:
+ * the device path is the one part of the camera no test here can drive). */
+START_TEST(a_missing_camera_is_named)
+{
+    tl_camera_opts_t o;
+    tl_camera_t *c = NULL;
+    char msg[400] = "";
+    memset(&o, 0, sizeof o);
+    o.kind = TL_CAMERA_CAPTURE;
+    o.capture_kind = TL_CAPTURE_DEVICE;
+    snprintf(o.source, sizeof o.source, "%.200s/video9", dir);
+    o.width = 320;
+    o.height = 240;
+    ck_assert_int_lt(tl_camera_open(&c, &o, msg, sizeof msg), 0);
+    ck_assert_ptr_null(c);
+    ck_assert_msg(strstr(msg, "video9") != NULL, "%s", msg);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("run_parts");
@@ -387,6 +406,7 @@ int main(void)
     tcase_add_test(tc, gps_file_poses_interpolated_gated_held);
     tcase_add_test(tc, bumpers_from_candump_up_to_a_frame);
     tcase_add_test(tc, gps_over_udp);
+    tcase_add_test(tc, a_missing_camera_is_named);
     suite_add_tcase(s, tc);
     return tl_check_main(s);
 }
