@@ -108,6 +108,30 @@ else()
   message(FATAL_ERROR "tl_determinism_build.cmake: set TL_CC or TL_TOOLCHAIN")
 endif()
 
+if(TL_REPLAY)
+  if(NOT TL_TOOLCHAIN)
+    message(FATAL_ERROR "TL_REPLAY needs TL_TOOLCHAIN")
+  endif()
+  tl_run("configure" ${CMAKE_COMMAND} -S ${TL_SOURCE_DIR} -B ${TL_SUB_DIR} ${args})
+  tl_run("build" ${CMAKE_COMMAND} --build ${TL_SUB_DIR} --parallel 2 --target travlearn)
+  # Only the tool and one replay script (TL_REPLAY_SCRIPT, e.g.
+  # test/tools/run_replay.sh for the live run's log) in a target's tree:
+  # the same tree and arguments as that target's matrix test, so the build
+  # is already there when the matrix ran first.
+  if(NOT TL_REPLAY_SCRIPT)
+    set(TL_REPLAY_SCRIPT ${TL_SOURCE_DIR}/test/tools/golden_replay.sh)
+  endif()
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env "TL_TOOL=${TL_SUB_DIR}/travlearn"
+      "TL_EMULATOR=${qemu_path} -L /usr/${triple}" "TL_SOURCE_DIR=${TL_SOURCE_DIR}"
+      bash ${TL_REPLAY_SCRIPT}
+    RESULT_VARIABLE rc)
+  if(rc EQUAL 77)
+    tl_skip("${TL_REPLAY_SCRIPT} skipped (see above)")
+  elseif(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${TL_REPLAY_SCRIPT} under ${qemu} failed (${rc})")
+  endif()
+  return()
+endif()
 tl_run("configure" ${CMAKE_COMMAND} -S ${TL_SOURCE_DIR} -B ${TL_SUB_DIR} ${args})
 tl_run("build" ${CMAKE_COMMAND} --build ${TL_SUB_DIR} --parallel 2)
 if(NOT EXISTS ${TL_SUB_DIR}/CTestTestfile.cmake)

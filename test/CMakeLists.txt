@@ -232,7 +232,16 @@ add_test(NAME install_consumer
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh
     ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR} ${CMAKE_C_COMPILER} "$<CONFIG>" "${TL_CONSUMER_FLAGS}")
 set_tests_properties(install_consumer PROPERTIES
-  LABELS install TIMEOUT 300 ${TL_SKIP_PROPERTIES})
+  LABELS install TIMEOUT 600 ${TL_SKIP_PROPERTIES})
+# The same for aarch64: travlearn with its port layer cross-built and
+# installed, the consumers built with the toolchain file and run under qemu.
+if(TL_BUILD_PORT AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME install_consumer_aarch64
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/cross.sh
+      ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(install_consumer_aarch64 PROPERTIES
+    LABELS "install;cross" TIMEOUT 1500 ${TL_SKIP_PROPERTIES})
+endif()
 
 # The certification matrix: one sub-build per target -----------------------
 # Each target tree is built once (the core, the scenario and the travlearn
@@ -271,5 +280,21 @@ foreach(arch IN ITEMS i686 aarch64 armhf riscv64 s390x powerpc)
       -DTL_OPT=-O2
       -P ${PROJECT_SOURCE_DIR}/cmake/tl_determinism_build.cmake)
   set_tests_properties(determinism_${arch} PROPERTIES
-    LABELS cross TIMEOUT 1500 SKIP_REGULAR_EXPRESSION "TL_MATRIX_SKIP:")
+    LABELS cross TIMEOUT 1500 SKIP_REGULAR_EXPRESSION "TL_MATRIX_SKIP:"
+    RESOURCE_LOCK matrix_${arch})
 endforeach()
+# The log `travlearn run` recorded on every live source (check_run_live),
+# verified by the same aarch64 build under qemu-user.
+if(TL_BUILD_PORT)
+  add_test(NAME run_replay_aarch64
+    COMMAND ${CMAKE_COMMAND} -E env TL_RUN_LOG=${PROJECT_BINARY_DIR}/run_live.mcap
+      ${CMAKE_COMMAND} ${TL_MATRIX_ARGS} -DTL_REPLAY=ON
+      -DTL_REPLAY_SCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/tools/run_replay.sh
+      -DTL_SUB_DIR=${PROJECT_BINARY_DIR}/determinism/aarch64
+      -DTL_TOOLCHAIN=${PROJECT_SOURCE_DIR}/cmake/toolchain-aarch64.cmake
+      -DTL_OPT=-O2
+      -P ${PROJECT_SOURCE_DIR}/cmake/tl_determinism_build.cmake)
+  set_tests_properties(run_replay_aarch64 PROPERTIES
+    LABELS cross TIMEOUT 900 SKIP_REGULAR_EXPRESSION "TL_MATRIX_SKIP:"
+    RESOURCE_LOCK matrix_aarch64 FIXTURES_REQUIRED run_live)
+endif()

@@ -29,7 +29,7 @@ static char *command_line(int argc, char **argv)
     char *s, *p;
     for (i = 0; i < argc; i++)
         n += 3 + 4 * strlen(argv[i]);
-    s = p = malloc(n);
+    s = p = calloc(n, 1);
     if (!s)
         return NULL;
     p += sprintf(p, "travlearn");

@@ -122,7 +122,7 @@ int tl_bag_tf_lookup(tl_bag_t *b, const char *target, const char *source, tl_rig
 
 static double get_coord(const uint8_t *p, uint8_t datatype, int big_endian)
 {
-    uint8_t bytes[8];
+    uint8_t bytes[8] = {0};
     size_t n = datatype == 8 ? 8u : 4u, i;
     for (i = 0; i < n; i++) {
         bytes[i] = big_endian ? p[n - 1 - i] : p[i];

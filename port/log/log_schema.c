@@ -72,6 +72,14 @@ static const char def_travlearn_frame_bump[] =
     "uint8 side                  # 0 left, 1 centre, 2 right\n"
     "uint8[2] reserved\n";
 
+static const char def_travlearn_vehicle_attitude[] =
+    "# The INS's roll and pitch at a frame (travlearn/log.h tl_log_attitude_t),\n"
+    "# which the core does not consume yet. Binary angles (65536 = one turn),\n"
+    "# REP-103: roll positive with the right side down, pitch positive nose down.\n"
+    "uint64 t_ns                 # the frame's time\n"
+    "uint16 roll\n"
+    "uint16 pitch\n";
+
 static const char def_travlearn_step_digest[] =
     "# Digests of one tl_step (FNV-1a 64, see travlearn/core.h).\n"
     "uint32 frame                # 0-based frame index\n"
@@ -480,6 +488,7 @@ enum {
     D_FRAME_INPUT, D_FRAME_POINT, D_FRAME_POSE, D_FRAME_BUMP, D_STEP_DIGEST, D_STEP_STATS,
     D_VECTOR3, D_TRANSFORM, D_TRANSFORM_STAMPED, D_TF_MESSAGE, D_ROI, D_CAMERA_INFO,
     D_COSTMAP_META, D_COSTMAP,
+    D_VEHICLE_ATTITUDE,
     D_COUNT
 };
 
@@ -510,6 +519,7 @@ static const msgdef_t defs[D_COUNT] = {
     {"sensor_msgs/msg/CameraInfo", {def_sensor_msgs_camerainfo, def_sensor_msgs_camerainfo_2, def_sensor_msgs_camerainfo_3}},
     {"nav2_msgs/msg/CostmapMetaData", {def_nav2_msgs_costmapmetadata}},
     {"nav2_msgs/msg/Costmap", {def_nav2_msgs_costmap}},
+    {"travlearn_msgs/msg/VehicleAttitude", {def_travlearn_vehicle_attitude}},
 };
 
 #define MAX_DEPS 6
@@ -532,6 +542,7 @@ static const int schema_defs[TL_SCHEMA_COUNT][MAX_DEPS + 1] = {
     /* TL_SCHEMA_CAMERA_INFO */ {D_CAMERA_INFO, D_HEADER, D_TIME, D_ROI, END},
     /* TL_SCHEMA_COSTMAP */
     {D_COSTMAP, D_HEADER, D_TIME, D_COSTMAP_META, D_POSE, D_POINT, D_QUATERNION},
+    /* TL_SCHEMA_VEHICLE_ATTITUDE */ {D_VEHICLE_ATTITUDE, END},
 };
 
 static const char separator[] =

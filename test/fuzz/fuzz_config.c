@@ -7,7 +7,7 @@
  *  - TL_OK, TL_ERR_INPUT or TL_ERR_CONFIG, the message terminated;
  *  - on an error the config is unchanged, byte for byte;
  *  - on TL_OK tl_config_check accepts the result, and writing every field
- *    back as "name = value" text and parsing that onto the default gives
+ *    back as "key = value" text in its units (tl_config_field_format) and parsing that onto the default gives
  *    the same config (the field table covers every byte).
  * Seeds in corpus_config/: the default config written out, comments,
  * signed angles, duplicates and bad values.
@@ -43,8 +43,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     for (i = 0; i < tl_config_field_count; i++) {
         const tl_config_field_t *f = &tl_config_fields[i];
-        int k = snprintf(text2 + n, sizeof text2 - n, "%s = %lld\n", f->name,
-                         (long long)tl_config_field_get(&cfg, f));
+        char value[64];
+        int k;
+        if (!f->key)
+            continue; /* reserved: not in config files */
+        tl_config_field_format(&cfg, f, value, sizeof value);
+        k = snprintf(text2 + n, sizeof text2 - n, "%s = %s\n", f->key, value);
         if (k < 0 || (size_t)k >= sizeof text2 - n) {
             tl_fz_fail("the config does not fit the round-trip buffer");
         }

@@ -3,6 +3,8 @@
 # suites (sim/, eval/, report/, label/), the command line's (common/) and
 # the development-data set's (devdata/).
 tl_add_scripts()
+# The live run's log, which check_run_live records.
+set_tests_properties(run_replay PROPERTIES FIXTURES_REQUIRED run_live)
 add_subdirectory(sim)
 add_subdirectory(eval)
 add_subdirectory(report)
