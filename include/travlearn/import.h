@@ -265,7 +265,9 @@ int tl_resize_active(const tl_resize_t *r);
 void tl_resize_camera_info(const tl_resize_t *r, tl_camera_info_t *ci);
 /* A native pixel's coordinates in the resized frame. */
 void tl_resize_pixel(const tl_resize_t *r, uint32_t x, uint32_t y, uint32_t *ox, uint32_t *oy);
-/* RGB8 src (src_w x src_h) into dst (dst_w x dst_h). TL_OK or TL_ERR_NOMEM. */
+/* RGB8 src (src_w x src_h) into dst (dst_w x dst_h). TL_OK, TL_ERR_NOMEM, or
+ * TL_ERR_INPUT for an r tl_resize_plan would not make (a zero size, or
+ * larger than the frames). tl_resize_depth refuses such an r too. */
 int tl_resize_rgb(const tl_resize_t *r, const uint8_t *src, uint32_t src_stride, uint8_t *dst,
                   uint32_t dst_stride);
 /* U16 depth src into dst (dst_w * dst_h native-endian samples); *out views

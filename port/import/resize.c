@@ -111,6 +111,22 @@ void tl_resize_camera_info(const tl_resize_t *r, tl_camera_info_t *ci)
     ci->height = r->dst_h;
 }
 
+/* A resize tl_resize_plan could have made: none, or from frames that are
+ * not empty to a size that is not zero and not larger on either axis.
+ * Anything else would divide by zero (an empty source: the weights sum to
+ * src_w * src_h) or write past dst (a zero height). */
+static int resize_valid(const tl_resize_t *r)
+{
+    return !tl_resize_active(r) || (r->dst_h != 0 && r->dst_w <= r->src_w && r->dst_h <= r->src_h);
+}
+
+static int resize_refused(const tl_resize_t *r, char *msg, size_t msg_len)
+{
+    tl_msgf(msg, msg_len, "a resize of %ux%u to %ux%u is not one tl_resize_plan makes",
+            (unsigned)r->src_w, (unsigned)r->src_h, (unsigned)r->dst_w, (unsigned)r->dst_h);
+    return TL_ERR_INPUT;
+}
+
 /* Output index of source index i along an axis of n source and m output
  * pixels: the output pixel that contains the source pixel's centre,
  * floor((i + 0.5) m / n). Depth and labels both use it. */
@@ -151,6 +167,9 @@ int tl_resize_rgb(const tl_resize_t *r, const uint8_t *src, uint32_t src_stride,
 {
     uint32_t *wx, *wy, *x_lo, *nx, max_x, max_y, x, y, c;
     uint64_t den;
+    if (!resize_valid(r)) {
+        return resize_refused(r, NULL, 0);
+    }
     if (!tl_resize_active(r)) {
         for (y = 0; y < r->src_h; y++) {
             memcpy(dst + (size_t)y * dst_stride, src + (size_t)y * src_stride,
@@ -193,6 +212,8 @@ int tl_resize_rgb(const tl_resize_t *r, const uint8_t *src, uint32_t src_stride,
                     }
                     acc += sum * wy[j];
                 }
+                /* den >= 1 (resize_valid: 1 <= dst <= src), which the analyser cannot derive */
+                /* NOLINTNEXTLINE(clang-analyzer-core.DivideZero) */
                 out[(size_t)x * 3u + c] = (uint8_t)((acc + den / 2u) / den);
             }
         }
@@ -217,6 +238,9 @@ int tl_resize_depth(const tl_resize_t *r, const tl_depth_view_t *src, uint16_t *
     uint32_t u, v, *col;
     const uint16_t probe = 1;
     uint8_t first_byte;
+    if (!resize_valid(r)) {
+        return resize_refused(r, msg, msg_len);
+    }
     if (src->kind != TL_DEPTH_U16) {
         tl_msgf(msg, msg_len, "only 16-bit depth images are resized");
         return TL_ERR_INPUT;

@@ -186,6 +186,28 @@ START_TEST(test_depth_nearest_valid)
 }
 END_TEST
 
+/* A tl_resize_t made by hand, not by tl_resize_plan, is refused: a zero
+ * source divided by zero (SIGFPE), a zero height wrote past dst. */
+START_TEST(test_unplanned_refused)
+{
+    const tl_resize_t zero_src = {0, 0, 16, 16}, zero_h = {16, 16, 16, 0}, grow = {2, 2, 4, 4};
+    uint8_t src[16 * 16 * 3], dst[16 * 16 * 3];
+    uint16_t depth[16 * 16], out[16 * 16];
+    tl_depth_view_t v, res;
+    char msg[256];
+    memset(src, 7, sizeof src);
+    memset(depth, 1, sizeof depth);
+    ck_assert_int_eq(tl_resize_rgb(&zero_src, src, 48, dst, 48), TL_ERR_INPUT);
+    ck_assert_int_eq(tl_resize_rgb(&zero_h, src, 48, dst, 48), TL_ERR_INPUT);
+    ck_assert_int_eq(tl_resize_rgb(&grow, src, 6, dst, 12), TL_ERR_INPUT);
+    v = u16_view(depth, 16, 16);
+    ck_assert_int_eq(tl_resize_depth(&zero_h, &v, out, &res, msg, sizeof msg), TL_ERR_INPUT);
+    ck_assert_msg(strstr(msg, "16x16 to 16x0") != NULL, "%s", msg);
+    v = u16_view(depth, 0, 0);
+    ck_assert_int_eq(tl_resize_depth(&zero_src, &v, out, &res, msg, sizeof msg), TL_ERR_INPUT);
+}
+END_TEST
+
 /* A 64 x 48 folder imported at 32 x 24: the log holds the 2 x 2 averages
  * and the halved intrinsics. */
 START_TEST(test_folder_half_size)
@@ -274,4 +296,4 @@ START_TEST(test_folder_half_size)
 END_TEST
 
 IMPORT_SUITE("resize", 1, 120, test_plan, test_intrinsics, test_rgb_area_average,
-             test_depth_nearest_valid, test_folder_half_size)
+             test_depth_nearest_valid, test_unplanned_refused, test_folder_half_size)
