@@ -201,12 +201,17 @@ int tl_cmd_bench(int argc, char **argv)
     }
     frames = (uint32_t)args.v[TL_BENCH_FRAMES].u;
     if (tl_cli_given(&args, TL_BENCH_SIZE)) {
-        unsigned w = 0, h = 0;
-        char extra;
+        unsigned long w = 0, h = 0;
+        char *end = NULL;
         const char *size = tl_cli_text(&args, TL_BENCH_SIZE);
-        /* within the capacity (the buffers); the core's tl_init judges the rest */
-        if (sscanf(size, "%ux%u%c", &w, &h, &extra) != 2 || w < 1 || h < 1 ||
-            w > TL_MAX_IMAGE_W || h > TL_MAX_IMAGE_H) {
+        /* within the capacity (the buffers); the core's tl_init judges the
+         * rest. strtoul, not sscanf: a number too large is refused, not wrapped. */
+        if (size[0] >= '0' && size[0] <= '9') {
+            w = strtoul(size, &end, 10);
+            if ((*end == 'x' || *end == 'X') && end[1] >= '0' && end[1] <= '9')
+                h = strtoul(end + 1, &end, 10);
+        }
+        if (h < 1 || *end != '\0' || w < 1 || w > TL_MAX_IMAGE_W || h > TL_MAX_IMAGE_H) {
             tl_cli_usage_error(&tl_cli_bench, "--size needs WxH within 16x16..%ux%u, not '%s'",
                                (unsigned)TL_MAX_IMAGE_W, (unsigned)TL_MAX_IMAGE_H, size);
             return TL_EXIT_USAGE;

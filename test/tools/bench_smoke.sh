@@ -15,4 +15,7 @@ done
 grep -Eq '^size=320x240 median_ms=[0-9]+\.[0-9]+ max_ms=[0-9]+\.[0-9]+$' "$tmp/out" || fail "no size= line"
 run bench --size 99999x1 >"$tmp/bad" 2>&1 && fail "a bad --size was accepted"
 grep -q -- "--size needs WxH" "$tmp/bad" || { cat "$tmp/bad"; fail "no message for a bad --size"; }
+# 2^32 + 16 wrapped to 16 under sscanf's %u and ran a 16x16 bench
+run bench --frames 1 --size 4294967312x16 >"$tmp/bad" 2>&1 && fail "--size 4294967312x16 was accepted"
+grep -q -- "--size needs WxH" "$tmp/bad" || { cat "$tmp/bad"; fail "no message for a too large --size"; }
 echo "PASS: bench printed the state size, a full table, every stage and the size= line"
