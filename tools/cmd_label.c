@@ -514,7 +514,6 @@ int tl_cmd_label(int argc, char **argv)
     rc = tl_cli_start(&tl_cli_label, argc, argv, &args, NULL);
     if (rc != TL_CLI_GO)
         return TL_CLI_EXIT(rc);
-    rc = TL_OK;
     s.log_path = args.operands[0];
     s.out_path = tl_cli_text(&args, TL_LABEL_OUT);
     s.points_path = tl_cli_text(&args, TL_LABEL_POINTS);

@@ -165,7 +165,6 @@ int tl_cmd_sim(int argc, char **argv)
         core_out = (tl_output_t *)malloc(sizeof(*core_out));
         if (core == NULL || core_out == NULL) {
             fprintf(stderr, "travlearn sim: out of memory\n");
-            rc = TL_ERR_NOMEM;
             goto done;
         }
         rc = tl_init(core, tl_sim_world_config(w));

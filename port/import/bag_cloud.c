@@ -166,7 +166,7 @@ int tl_bag_cloud_hold(tl_bag_t *b, const tl_bag_chan_t *ch, const tl_mcap_messag
             double x = get_coord(p + c.offset[0], c.datatype[0], c.big_endian);
             double y = get_coord(p + c.offset[1], c.datatype[1], c.big_endian);
             double z = get_coord(p + c.offset[2], c.datatype[2], c.big_endian);
-            double *o = h->xyz + 3u * k;
+            double *o = h->xyz + (size_t)k * 3u;
             /* NaN and infinity mark no return in organised clouds. */
             if (!(x - x == 0.0 && y - y == 0.0 && z - z == 0.0)) {
                 continue;

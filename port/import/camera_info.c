@@ -135,24 +135,26 @@ static tl_yaml_entry_t *tl_yaml_find(tl_yaml_t *y, const char *key)
     return NULL;
 }
 
-static int tl_yaml_new(tl_yaml_t *y, const char *key, int line, tl_yaml_entry_t **out)
+/* A new entry for key, or NULL (the error reported: it is TL_ERR_INPUT). */
+static tl_yaml_entry_t *tl_yaml_new(tl_yaml_t *y, const char *key, int line)
 {
     tl_yaml_entry_t *e = tl_yaml_find(y, key);
     if (e != NULL) {
         char what[160];
         snprintf(what, sizeof what, "key repeated (first at line %d)", e->line);
-        return tl_yaml_error(y, line, key, what);
+        (void)tl_yaml_error(y, line, key, what);
+        return NULL;
     }
     if (y->n >= TL_YAML_MAX_ENTRIES) {
-        return tl_yaml_error(y, line, key, "too many keys for a camera_info file");
+        (void)tl_yaml_error(y, line, key, "too many keys for a camera_info file");
+        return NULL;
     }
     e = &y->e[y->n++];
     memset(e, 0, sizeof *e);
     snprintf(e->key, sizeof e->key, "%s", key);
     e->line = line;
     e->open_indent = -1;
-    *out = e;
-    return TL_OK;
+    return e;
 }
 
 static void tl_entry_add_item(tl_yaml_entry_t *e, tl_span_t item)
@@ -311,10 +313,10 @@ static int tl_make_path(char *out, size_t cap, char stack[][TL_YAML_KEY_LEN], in
 static int tl_yaml_value(tl_yaml_t *y, const char *text, size_t len, const char *path,
                          tl_span_t val, size_t *pos, int *line, int indent, int flow_ok)
 {
-    tl_yaml_entry_t *e = NULL;
-    int rc = tl_yaml_new(y, path, *line, &e);
-    if (rc != TL_OK) {
-        return rc;
+    tl_yaml_entry_t *e = tl_yaml_new(y, path, *line);
+    int rc;
+    if (e == NULL) {
+        return TL_ERR_INPUT;
     }
     if (val.len == 0) {
         e->open_indent = indent;
@@ -656,7 +658,7 @@ static int tl_camera_info_interpret(tl_yaml_t *y, tl_camera_info_t *ci)
             return rc;
         }
         if ((p[0] != k[0] || p[2] != k[2] || p[5] != k[4] || p[6] != k[5]) && nl < sizeof notes) {
-            nl += (size_t)snprintf(notes + nl, sizeof notes - nl,
+            (void)snprintf(notes + nl, sizeof notes - nl,
                                    "%s%s: the projection matrix differs from the camera matrix; "
                                    "using the camera matrix (K)", nl ? "; " : "", y->origin);
         }

@@ -172,7 +172,8 @@ int tl_cloud_to_points(const double *xyz, uint32_t n, const tl_config_t *cfg,
     max_m = opts->max_depth_m > 0.0 ? opts->max_depth_m : TL_DEPTH_HARD_MAX_M;
     tl_cam_world_init(&xf, cfg, pose);
     for (i = 0; i < n; i++) {
-        double x = xyz[3 * i], y = xyz[3 * i + 1], z = xyz[3 * i + 2];
+        const double *q = xyz + (size_t)i * 3u;
+        double x = q[0], y = q[1], z = q[2];
         uint32_t u, v;
         /* (NaN fails every comparison: dropped here.) */
         if (!(z > 0.0 && z >= min_m && z <= max_m) || !(x - x == 0.0 && y - y == 0.0)) {
@@ -199,7 +200,8 @@ void tl_cloud_depth_image(const double *xyz, uint32_t n, const tl_config_t *cfg,
     uint32_t i;
     memset(depth, 0, (size_t)cfg->image_width * cfg->image_height * sizeof *depth);
     for (i = 0; i < n; i++) {
-        double x = xyz[3 * i], y = xyz[3 * i + 1], z = xyz[3 * i + 2];
+        const double *q = xyz + (size_t)i * 3u;
+        double x = q[0], y = q[1], z = q[2];
         uint32_t u, v;
         float *d;
         if (!(z > 0.0 && z <= TL_DEPTH_HARD_MAX_M) || !(x - x == 0.0 && y - y == 0.0) ||

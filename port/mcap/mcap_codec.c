@@ -67,15 +67,13 @@ int tl_mcap_codec_available(int codec)
 {
     switch (codec) {
     case TL_MCAP_CODEC_NONE:
-        return 1;
 #ifdef TL_HAVE_ZSTD
     case TL_MCAP_CODEC_ZSTD:
-        return 1;
 #endif
 #ifdef TL_HAVE_LZ4
     case TL_MCAP_CODEC_LZ4:
-        return 1;
 #endif
+        return 1;
     default:
         return 0;
     }

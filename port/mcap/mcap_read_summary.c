@@ -121,20 +121,20 @@ static int load_summary_records(tl_mcap_reader_t *r)
         int pr;
         if (n - i < TL_MCAP_RECORD_PREFIX) {
             summary_problem(r, "summary record at byte %llu: incomplete",
-                            (unsigned long long)(r->tail_start + i));
+                            (unsigned long long)r->tail_start + i);
             return TL_MCAP_OK;
         }
         op = p[i];
         len = le64(p + i + 1);
         if (len > n - i - TL_MCAP_RECORD_PREFIX) {
             summary_problem(r, "summary record at byte %llu: length runs past the footer",
-                            (unsigned long long)(r->tail_start + i));
+                            (unsigned long long)r->tail_start + i);
             return TL_MCAP_OK;
         }
         pr = tl_mcap_parse_record(op, p + i + TL_MCAP_RECORD_PREFIX, len, &rec, &bad, NULL);
         if (pr < 0) {
             summary_problem(r, "summary %s at byte %llu: field %s runs past its end",
-                            tl_mcap_opcode_name(op), (unsigned long long)(r->tail_start + i),
+                            tl_mcap_opcode_name(op), (unsigned long long)r->tail_start + i,
                             bad);
             return TL_MCAP_OK;
         }

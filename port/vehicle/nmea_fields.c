@@ -219,7 +219,7 @@ static int tl_nmea_angle(const char *val, const char *hemi, int is_lat, double *
     const char *letters = is_lat ? "NS" : "EW";
     const double limit = is_lat ? 90.0 : 180.0;
     tl_nmea_num_t n;
-    uint64_t scale, whole, frac;
+    uint64_t scale, whole, frac, whole_deg;
     double minutes, deg;
     if (*val == '\0' && *hemi == '\0') {
         return 0;
@@ -247,7 +247,8 @@ static int tl_nmea_angle(const char *val, const char *hemi, int is_lat, double *
                      minutes);
         return 0;
     }
-    deg = (double)(whole / 100u) + minutes / 60.0;
+    whole_deg = whole / 100u; /* (d)ddmm: the degrees are above the two minute digits */
+    deg = (double)whole_deg + minutes / 60.0;
     if (deg > limit) {
         tl_nmea_drop(ctx, "%s: '%s' is %.6f degrees, beyond %g (dropped)", name, val, deg,
                      limit);

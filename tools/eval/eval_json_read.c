@@ -469,7 +469,7 @@ static int jcount_member(jctx_t *c, const jnode_t *obj, const char *key, uint64_
 
 static int jcount32(jctx_t *c, const jnode_t *obj, const char *key, uint32_t *out)
 {
-    uint64_t v;
+    uint64_t v = 0;
     if (jcount_member(c, obj, key, &v) != 0)
         return -1;
     if (v > UINT32_MAX)

@@ -60,7 +60,8 @@ static void put_chart(FILE *fp, const tl_eval_log_t *lg)
                               : (double)(lg->frames > 1 ? lg->frames - 1 : 1);
     uint32_t i, max_models = 1, step;
     uint64_t cu = 0, cc = 0;
-    double tick, t;
+    double tick;
+    uint32_t k, n_ticks;
     int first;
     if (lg->frames == 0)
         return;
@@ -102,8 +103,11 @@ static void put_chart(FILE *fp, const tl_eval_log_t *lg)
     tick = nice_step(span);
     if (!timed && tick < 1.0)
         tick = 1.0;
-    for (t = 0.0; t <= span * (1.0 + 1e-9); t += tick) {
+    /* An integer counter (nice_step keeps it to about 8 ticks). */
+    n_ticks = (uint32_t)(span * (1.0 + 1e-9) / tick);
+    for (k = 0; k <= n_ticks; k++) {
         char label[32];
+        const double t = tick * (double)k;
         double x = lg->frames < 2 ? L + pw / 2 : XT(t);
         if (timed)
             tick_label(label, sizeof label, t, tick, span);

@@ -201,15 +201,18 @@ static int tl_sim_add_fence(tl_sim_world_t *w, tl_sim_rng_t *rng, double x, doub
 {
     double lx = -tl_sim_sin(heading), ly = tl_sim_cos(heading);
     double x0 = x - right * lx, y0 = y - right * ly, x1 = x + left * lx, y1 = y + left * ly;
-    double len = left + right, s;
+    double len = left + right, s = 0.0;
+    uint32_t k, gaps = 1u + (uint32_t)(len / 2.0);
     tl_sim_obstacle_t f = tl_sim_make_fence(x0, y0, x1, y1, 1.2);
     int rc = tl_sim_add(w, &f, rng, 0.03, msg, msg_len);
-    for (s = 0.0; rc == TL_OK && s <= len + 1e-9; s += len / (double)(1 + (int)(len / 2.0))) {
+    /* gaps + 1 posts; s is summed as it always was (the scenarios' digests). */
+    for (k = 0; rc == TL_OK && k <= gaps; k++) {
         /* Posts stand just behind the mesh (on the far side). */
         tl_sim_obstacle_t p = tl_sim_make_cylinder(x0 + s * lx + 0.04 * tl_sim_cos(heading),
                                                    y0 + s * ly + 0.04 * tl_sim_sin(heading), 0.025,
                                                    1.3, TL_SIM_MAT_METAL);
         rc = tl_sim_add(w, &p, rng, 0.05, msg, msg_len);
+        s += len / (double)gaps;
     }
     return rc;
 }
