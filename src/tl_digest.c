@@ -1,203 +1,259 @@
 /*
- * Digests: FNV-1a (64-bit) over a canonical serialisation: every field in
- * declaration order, each integer as its little-endian bytes. Hashing
- * fields rather than raw memory keeps padding and byte order out of it, so
- * the same state gives the same digest on every architecture.
+ * The state digest: XXH64 (seed 0) of a canonical serialisation of the
+ * state, so that replays and other architectures can prove they hold the
+ * same state bit for bit.
+ *
+ * The serialisation is a sequence of records, each the little-endian bytes
+ * of its fields in the order listed below, zero-padded to a multiple of 32
+ * bytes (one XXH64 stripe), so the hash always consumes whole stripes:
+ *
+ *  - the header: every config field in declaration order (the signed ones
+ *    as their two's complement), then frame (u32), last_t_ns (u64), vcell_x,
+ *    vcell_y (i32), map_valid (u8) and n_models (u16);
+ *  - when map_valid: one 96-byte record per cell, in storage order (index
+ *    (wy mod N) * N + (wx mod N), which depends on the cell's world
+ *    position only, so equal states always list their cells alike): the 32
+ *    histogram counts (u16, histogram by histogram), contrast_sum (u32),
+ *    n_ground, n_obstacle (u16), touched (u32), model, model_gen (u16),
+ *    seen (u32), seen_ratio + traversed * 2^17 + bumped * 2^18 (u32: a
+ *    ratio is at most 65536), seen_model, seen_gen (u16);
+ *  - one record per model slot: used (u8), gen (u16) and, for a used slot,
+ *    its 32 counts, contrast_sum, n_points, n_ground, n_obstacle,
+ *    obstacle_ratio, last_used (u32) and its 33 vector elements (u16).
+ *
+ * Why not FNV-1a over the same bytes, as before: FNV-1a is one multiply
+ * per byte in a single dependency chain, and the map alone is 3.8 MB, so
+ * the digest cost ten steps; XXH64 takes 8 bytes per multiply in four
+ * independent lanes. It is the standard XXH64, so any xxhash library can
+ * recompute a digest from the bytes described here.
  */
 #include "tl_internal.h"
 
-#define TL_FNV_OFFSET 0xcbf29ce484222325ull
-#define TL_FNV_PRIME 0x100000001b3ull
-#define TL_HALF ((int32_t)(TL_MAP_SIZE / 2))
+#define TL_XXH_P1 11400714785074694791ull
+#define TL_XXH_P2 14029467366897019727ull
+#define TL_XXH_P3 1609587929392839161ull
+#define TL_XXH_P4 9650029242287828579ull
+#define TL_XXH_P5 2870177450012600261ull
 
-void tl_hash_init(tl_hash_t *h)
+static uint64_t tl_rotl64(uint64_t x, unsigned r)
 {
-    h->h = TL_FNV_OFFSET;
+    return (x << r) | (x >> (64u - r));
 }
 
-void tl_hash_u8(tl_hash_t *h, uint8_t v)
+static uint64_t tl_xxh_round(uint64_t acc, uint64_t input)
 {
-    h->h = (h->h ^ v) * TL_FNV_PRIME;
+    acc += input * TL_XXH_P2;
+    acc = tl_rotl64(acc, 31);
+    return acc * TL_XXH_P1;
 }
 
-void tl_hash_u16(tl_hash_t *h, uint16_t v)
+static uint64_t tl_xxh_merge(uint64_t acc, uint64_t v)
 {
-    tl_hash_u8(h, (uint8_t)(v & 0xFFu));
-    tl_hash_u8(h, (uint8_t)(v >> 8));
+    acc ^= tl_xxh_round(0, v);
+    return acc * TL_XXH_P1 + TL_XXH_P4;
 }
 
-void tl_hash_u32(tl_hash_t *h, uint32_t v)
+void tl_xxh64_init(tl_xxh64_t *x)
 {
-    tl_hash_u16(h, (uint16_t)(v & 0xFFFFu));
-    tl_hash_u16(h, (uint16_t)(v >> 16));
+    x->v[0] = TL_XXH_P1 + TL_XXH_P2;
+    x->v[1] = TL_XXH_P2;
+    x->v[2] = 0;
+    x->v[3] = 0u - TL_XXH_P1;
+    x->len = 0;
 }
 
-void tl_hash_u64(tl_hash_t *h, uint64_t v)
+/* One 32-byte stripe given as its four little-endian words. */
+static void tl_xxh64_stripe(tl_xxh64_t *x, uint64_t a, uint64_t b, uint64_t c, uint64_t d)
 {
-    tl_hash_u32(h, (uint32_t)(v & 0xFFFFFFFFu));
-    tl_hash_u32(h, (uint32_t)(v >> 32));
+    x->v[0] = tl_xxh_round(x->v[0], a);
+    x->v[1] = tl_xxh_round(x->v[1], b);
+    x->v[2] = tl_xxh_round(x->v[2], c);
+    x->v[3] = tl_xxh_round(x->v[3], d);
+    x->len += 32u;
 }
 
-static void tl_hash_i32(tl_hash_t *h, int32_t v)
+static uint64_t tl_le64(const uint8_t *p)
 {
-    tl_hash_u32(h, (uint32_t)v);
+    return (uint64_t)p[0] | (uint64_t)p[1] << 8 | (uint64_t)p[2] << 16 | (uint64_t)p[3] << 24 |
+           (uint64_t)p[4] << 32 | (uint64_t)p[5] << 40 | (uint64_t)p[6] << 48 |
+           (uint64_t)p[7] << 56;
 }
 
-void tl_hash_config(tl_hash_t *h, const tl_config_t *c)
+void tl_xxh64_stripes(tl_xxh64_t *x, const uint8_t *p, size_t n)
 {
-    tl_hash_u16(h, c->image_width);
-    tl_hash_u16(h, c->image_height);
-    tl_hash_i32(h, c->fx_milli);
-    tl_hash_i32(h, c->fy_milli);
-    tl_hash_i32(h, c->cx_milli);
-    tl_hash_i32(h, c->cy_milli);
-    tl_hash_i32(h, c->cam_forward_mm);
-    tl_hash_i32(h, c->cam_left_mm);
-    tl_hash_i32(h, c->cam_height_mm);
-    tl_hash_u16(h, c->cam_pitch);
-    tl_hash_u16(h, c->cam_roll);
-    tl_hash_u32(h, c->min_points);
-    tl_hash_u16(h, c->purity_permille);
-    tl_hash_u32(h, c->merge_distance);
-    tl_hash_u32(h, c->match_distance);
-    tl_hash_u32(h, c->obstacle_ratio_q16);
-    tl_hash_u16(h, c->window);
-    tl_hash_u16(h, (uint16_t)c->horizon_margin_px);
-    tl_hash_u8(h, c->remove_singletons);
-    tl_hash_u8(h, c->reserved0);
-    tl_hash_u16(h, c->w_color);
-    tl_hash_u16(h, c->w_intensity);
-    tl_hash_u16(h, c->w_texture);
-    tl_hash_u16(h, c->w_contrast);
-    tl_hash_u32(h, c->traverse_weight);
-    tl_hash_u32(h, c->bump_weight);
-    tl_hash_i32(h, c->footprint_length_mm);
-    tl_hash_i32(h, c->footprint_width_mm);
-    tl_hash_i32(h, c->bumper_forward_mm);
-    tl_hash_i32(h, c->ir_forward_mm);
-    tl_hash_u32(h, c->lethal_ratio_q16);
-    tl_hash_i32(h, c->max_range_mm);
-    tl_hash_i32(h, c->label_obstacle_height_mm);
-    tl_hash_i32(h, c->label_min_height_mm);
-    tl_hash_i32(h, c->label_cell_spread_mm);
-}
-
-static void tl_hash_cell(tl_hash_t *h, const tl_cell_t *c)
-{
-    uint32_t f, b;
-    for (f = 0; f < 4u; f++) {
-        for (b = 0; b < 8u; b++) {
-            tl_hash_u16(h, c->hist[f][b]);
-        }
+    size_t i;
+    for (i = 0; i + 32u <= n; i += 32u) {
+        tl_xxh64_stripe(x, tl_le64(p + i), tl_le64(p + i + 8u), tl_le64(p + i + 16u),
+                        tl_le64(p + i + 24u));
     }
-    tl_hash_u32(h, c->contrast_sum);
-    tl_hash_u16(h, c->n_ground);
-    tl_hash_u16(h, c->n_obstacle);
-    tl_hash_u16(h, c->model);
-    tl_hash_u16(h, c->model_gen);
-    tl_hash_u16(h, c->seen_model);
-    tl_hash_u16(h, c->seen_gen);
-    tl_hash_u32(h, c->touched);
-    tl_hash_u32(h, c->seen);
-    tl_hash_u32(h, c->seen_ratio);
-    tl_hash_u8(h, c->traversed);
-    tl_hash_u8(h, c->bumped);
 }
 
-static void tl_hash_model(tl_hash_t *h, const tl_model_t *m)
+/* The XXH64 of what was fed: whole stripes only, so there is no tail. */
+uint64_t tl_xxh64_final(const tl_xxh64_t *x)
+{
+    uint64_t h;
+    if (x->len >= 32u) {
+        h = tl_rotl64(x->v[0], 1) + tl_rotl64(x->v[1], 7) + tl_rotl64(x->v[2], 12) +
+            tl_rotl64(x->v[3], 18);
+        h = tl_xxh_merge(h, x->v[0]);
+        h = tl_xxh_merge(h, x->v[1]);
+        h = tl_xxh_merge(h, x->v[2]);
+        h = tl_xxh_merge(h, x->v[3]);
+    } else {
+        h = TL_XXH_P5;
+    }
+    h += x->len;
+    h ^= h >> 33;
+    h *= TL_XXH_P2;
+    h ^= h >> 29;
+    h *= TL_XXH_P3;
+    h ^= h >> 32;
+    return h;
+}
+
+/* ---- records built byte by byte (the header and the models) ---- */
+
+typedef struct {
+    uint8_t b[256];
+    uint32_t n;
+} tl_record_t;
+
+static void tl_rec_put(tl_record_t *r, uint64_t v, uint32_t bytes)
+{
+    uint32_t i;
+    for (i = 0; i < bytes; i++) {
+        r->b[r->n++] = (uint8_t)(v >> (8u * i));
+    }
+}
+
+/* Pad to whole stripes and hash. */
+static void tl_rec_flush(tl_xxh64_t *x, tl_record_t *r)
+{
+    while ((r->n & 31u) != 0u) {
+        r->b[r->n++] = 0;
+    }
+    tl_xxh64_stripes(x, r->b, r->n);
+    r->n = 0;
+}
+
+static void tl_rec_config(tl_record_t *r, const tl_config_t *c)
+{
+    tl_rec_put(r, c->image_width, 2);
+    tl_rec_put(r, c->image_height, 2);
+    tl_rec_put(r, (uint32_t)c->fx_milli, 4);
+    tl_rec_put(r, (uint32_t)c->fy_milli, 4);
+    tl_rec_put(r, (uint32_t)c->cx_milli, 4);
+    tl_rec_put(r, (uint32_t)c->cy_milli, 4);
+    tl_rec_put(r, (uint32_t)c->cam_forward_mm, 4);
+    tl_rec_put(r, (uint32_t)c->cam_left_mm, 4);
+    tl_rec_put(r, (uint32_t)c->cam_height_mm, 4);
+    tl_rec_put(r, c->cam_pitch, 2);
+    tl_rec_put(r, c->cam_roll, 2);
+    tl_rec_put(r, c->min_points, 4);
+    tl_rec_put(r, c->purity_permille, 2);
+    tl_rec_put(r, c->merge_distance, 4);
+    tl_rec_put(r, c->match_distance, 4);
+    tl_rec_put(r, c->obstacle_ratio_q16, 4);
+    tl_rec_put(r, c->window, 2);
+    tl_rec_put(r, (uint16_t)c->horizon_margin_px, 2);
+    tl_rec_put(r, c->remove_singletons, 1);
+    tl_rec_put(r, c->reserved0, 1);
+    tl_rec_put(r, c->w_color, 2);
+    tl_rec_put(r, c->w_intensity, 2);
+    tl_rec_put(r, c->w_texture, 2);
+    tl_rec_put(r, c->w_contrast, 2);
+    tl_rec_put(r, c->traverse_weight, 4);
+    tl_rec_put(r, c->bump_weight, 4);
+    tl_rec_put(r, (uint32_t)c->footprint_length_mm, 4);
+    tl_rec_put(r, (uint32_t)c->footprint_width_mm, 4);
+    tl_rec_put(r, (uint32_t)c->bumper_forward_mm, 4);
+    tl_rec_put(r, (uint32_t)c->ir_forward_mm, 4);
+    tl_rec_put(r, c->lethal_ratio_q16, 4);
+    tl_rec_put(r, (uint32_t)c->max_range_mm, 4);
+    tl_rec_put(r, (uint32_t)c->label_obstacle_height_mm, 4);
+    tl_rec_put(r, (uint32_t)c->label_min_height_mm, 4);
+    tl_rec_put(r, (uint32_t)c->label_cell_spread_mm, 4);
+}
+
+static void tl_rec_model(tl_record_t *r, const tl_model_t *m)
 {
     uint32_t f, b;
-    tl_hash_u8(h, m->used);
-    tl_hash_u16(h, m->gen);
+    tl_rec_put(r, m->used, 1);
+    tl_rec_put(r, m->gen, 2);
     if (!m->used) {
         return;
     }
     for (f = 0; f < 4u; f++) {
         for (b = 0; b < 8u; b++) {
-            tl_hash_u32(h, m->hist[f][b]);
+            tl_rec_put(r, m->hist[f][b], 4);
         }
     }
-    tl_hash_u32(h, m->contrast_sum);
-    tl_hash_u32(h, m->n_points);
-    tl_hash_u32(h, m->n_ground);
-    tl_hash_u32(h, m->n_obstacle);
-    tl_hash_u32(h, m->obstacle_ratio);
-    tl_hash_u32(h, m->last_used);
+    tl_rec_put(r, m->contrast_sum, 4);
+    tl_rec_put(r, m->n_points, 4);
+    tl_rec_put(r, m->n_ground, 4);
+    tl_rec_put(r, m->n_obstacle, 4);
+    tl_rec_put(r, m->obstacle_ratio, 4);
+    tl_rec_put(r, m->last_used, 4);
     for (b = 0; b < TL_VEC_LEN; b++) {
-        tl_hash_u16(h, m->vec[b]);
+        tl_rec_put(r, m->vec[b], 2);
+    }
+}
+
+/* ---- cells: twelve words each, assembled from the fields ---- */
+
+static uint64_t tl_w16x4(const uint16_t *h)
+{
+    /* in two halves: gcc then merges the loads more often */
+    uint64_t lo = (uint32_t)h[0] | (uint32_t)h[1] << 16;
+    uint64_t hi = (uint32_t)h[2] | (uint32_t)h[3] << 16;
+    return lo | hi << 32;
+}
+
+static void tl_hash_cells(tl_xxh64_t *x, const tl_state_t *st)
+{
+    uint32_t i;
+    for (i = 0; i < TL_MAP_CELLS; i++) {
+        const tl_cell_t *c = &st->cells[i];
+        tl_xxh64_stripe(x, tl_w16x4(&c->hist[0][0]), tl_w16x4(&c->hist[0][4]),
+                        tl_w16x4(&c->hist[1][0]), tl_w16x4(&c->hist[1][4]));
+        tl_xxh64_stripe(x, tl_w16x4(&c->hist[2][0]), tl_w16x4(&c->hist[2][4]),
+                        tl_w16x4(&c->hist[3][0]), tl_w16x4(&c->hist[3][4]));
+        tl_xxh64_stripe(x,
+                        (uint64_t)c->contrast_sum | (uint64_t)c->n_ground << 32 |
+                            (uint64_t)c->n_obstacle << 48,
+                        (uint64_t)c->touched | (uint64_t)c->model << 32 |
+                            (uint64_t)c->model_gen << 48,
+                        (uint64_t)c->seen |
+                            (uint64_t)(c->seen_ratio | (uint32_t)c->traversed << 17 |
+                                       (uint32_t)c->bumped << 18) << 32,
+                        (uint64_t)c->seen_model | (uint64_t)c->seen_gen << 16);
     }
 }
 
 uint64_t tl_state_digest(const tl_state_t *st)
 {
-    tl_hash_t h;
+    tl_xxh64_t x;
+    tl_record_t r;
     uint32_t i;
-    int32_t ix, iy;
-    tl_hash_init(&h);
+    tl_xxh64_init(&x);
+    r.n = 0;
     if (st == NULL) {
-        return h.h;
+        return tl_xxh64_final(&x);
     }
-    tl_hash_config(&h, &st->cfg);
-    tl_hash_u32(&h, st->frame);
-    tl_hash_u64(&h, st->last_t_ns);
-    tl_hash_i32(&h, st->vcell_x);
-    tl_hash_i32(&h, st->vcell_y);
-    tl_hash_u8(&h, st->map_valid);
-    /* Cells in logical order (south-west first), so the digest does not
-     * depend on where the torus happens to start. */
+    tl_rec_config(&r, &st->cfg);
+    tl_rec_put(&r, st->frame, 4);
+    tl_rec_put(&r, st->last_t_ns, 8);
+    tl_rec_put(&r, (uint32_t)st->vcell_x, 4);
+    tl_rec_put(&r, (uint32_t)st->vcell_y, 4);
+    tl_rec_put(&r, st->map_valid, 1);
+    tl_rec_put(&r, st->n_models, 2);
+    tl_rec_flush(&x, &r);
     if (st->map_valid) {
-        for (iy = 0; iy < (int32_t)TL_MAP_SIZE; iy++) {
-            for (ix = 0; ix < (int32_t)TL_MAP_SIZE; ix++) {
-                int32_t idx = tl_map_index(st, st->vcell_x - TL_HALF + ix, st->vcell_y - TL_HALF + iy);
-                tl_hash_cell(&h, &st->cells[idx]);
-            }
-        }
+        tl_hash_cells(&x, st);
     }
-    tl_hash_u16(&h, st->n_models);
     for (i = 0; i < TL_MAX_MODELS; i++) {
-        tl_hash_model(&h, &st->models[i]);
+        tl_rec_model(&r, &st->models[i]);
+        tl_rec_flush(&x, &r);
     }
-    return h.h;
-}
-
-uint64_t tl_output_digest(const tl_output_t *out)
-{
-    tl_hash_t h;
-    uint32_t i, n;
-    tl_hash_init(&h);
-    if (out == NULL) {
-        return h.h;
-    }
-    tl_hash_u32(&h, out->frame);
-    tl_hash_u64(&h, out->t_ns);
-    tl_hash_u16(&h, out->window);
-    tl_hash_u16(&h, out->win_cols);
-    tl_hash_u16(&h, out->win_rows);
-    tl_hash_u16(&h, out->win_top);
-    n = (uint32_t)out->win_cols * out->win_rows;
-    for (i = 0; i < n && i < TL_MAX_WINDOWS; i++) {
-        const tl_window_t *w = &out->windows[i];
-        tl_hash_u8(&h, w->cls);
-        tl_hash_u8(&h, w->flags);
-        tl_hash_u16(&h, w->model);
-        tl_hash_u32(&h, w->obstacle_ratio);
-        tl_hash_u32(&h, w->distance);
-    }
-    tl_hash_i32(&h, out->origin_x_mm);
-    tl_hash_i32(&h, out->origin_y_mm);
-    for (i = 0; i < TL_MAP_CELLS; i++) {
-        tl_hash_u8(&h, out->cost[i]);
-    }
-    tl_hash_u32(&h, out->points_used);
-    tl_hash_u32(&h, out->points_unlabelled);
-    tl_hash_u32(&h, out->points_off_image);
-    tl_hash_u32(&h, out->points_off_map);
-    tl_hash_u16(&h, out->n_models);
-    tl_hash_u16(&h, out->models_created);
-    tl_hash_u16(&h, out->models_merged);
-    tl_hash_u16(&h, out->models_evicted);
-    tl_hash_u16(&h, out->cells_traversed);
-    tl_hash_u16(&h, out->bumps_applied);
-    tl_hash_u8(&h, out->map_cleared);
-    return h.h;
+    return tl_xxh64_final(&x);
 }

@@ -129,14 +129,15 @@ uint8_t tl_cell_cost(const tl_config_t *cfg, const tl_cell_t *c);
 void tl_costmap_write(const tl_state_t *st, tl_output_t *out);
 
 /* ---- digests (tl_digest.c) ---- */
+/* Streaming XXH64 (seed 0) over whole 32-byte stripes: the state digest's
+ * hash, exposed for its test against the reference implementation. */
 typedef struct {
-    uint64_t h;
-} tl_hash_t;
-void tl_hash_init(tl_hash_t *h);
-void tl_hash_u8(tl_hash_t *h, uint8_t v);
-void tl_hash_u16(tl_hash_t *h, uint16_t v);
-void tl_hash_u32(tl_hash_t *h, uint32_t v);
-void tl_hash_u64(tl_hash_t *h, uint64_t v);
-void tl_hash_config(tl_hash_t *h, const tl_config_t *cfg);
+    uint64_t v[4];
+    uint64_t len;
+} tl_xxh64_t;
+void tl_xxh64_init(tl_xxh64_t *x);
+/* n must be a multiple of 32; bytes are read as little-endian words. */
+void tl_xxh64_stripes(tl_xxh64_t *x, const uint8_t *p, size_t n);
+uint64_t tl_xxh64_final(const tl_xxh64_t *x);
 
 #endif

@@ -440,10 +440,12 @@ int tl_step(tl_state_t *st, const tl_frame_t *frame, tl_output_t *out);
 /* Install (or clear, with NULL) a stage hook. */
 void tl_set_stage_hook(tl_state_t *st, tl_stage_hook_t hook, void *ctx);
 
-/* 64-bit digests (FNV-1a over a canonical little-endian serialisation of
- * every field, so padding and byte order never matter). The state digest
- * covers the config, the map and the models, not derived tables or
- * scratch. The output digest covers every field of the output. */
+/* 64-bit digests over a canonical little-endian serialisation of every
+ * field, so padding, layout and byte order never matter. The state digest
+ * (XXH64, src/tl_digest.c documents the bytes) covers the config, the map
+ * and the models, not derived tables or scratch; it reads the whole state
+ * (a few MB), so call it only when a digest is wanted. The output digest
+ * (FNV-1a, src/tl_output_digest.c) covers every field of the output. */
 uint64_t tl_state_digest(const tl_state_t *st);
 uint64_t tl_output_digest(const tl_output_t *out);
 

@@ -283,7 +283,8 @@ typedef struct {
     const tl_log_frame_t *in;   /* the frame as read from the log */
     const tl_output_t *out;     /* what tl_step produced for it */
     const tl_state_t *state;    /* the state after the step */
-    tl_step_digest_t digest;    /* tl_output_digest, tl_state_digest, n_models */
+    tl_step_digest_t digest;    /* tl_output_digest, tl_state_digest, n_models
+                                   (the digests 0 under opts.no_digests) */
     int verified;               /* 1 matched the log's digest, -1 differed,
                                    0 not compared (verify off, none in the log, or a
                                    frame before it was lost) */
@@ -294,6 +295,10 @@ typedef int (*tl_log_replay_cb_t)(void *ctx, const tl_log_replay_step_t *step);
 typedef struct {
     const tl_config_t *config;  /* NULL: the config recorded in the log */
     int verify;                 /* compare each step's digests with the log's */
+    /* 1: do not compute the output and state digests (step.digest then holds
+     * only n_models): for callers that never read them, since the state
+     * digest reads the whole state every frame. Ignored when verify is set. */
+    int no_digests;
     tl_log_replay_cb_t on_step; /* optional, called after every step */
     void *ctx;
 } tl_log_replay_opts_t;

@@ -67,8 +67,11 @@ int tl_log_replay(tl_log_reader_t *r, tl_state_t *st, tl_output_t *out,
         step.in = &in;
         step.out = out;
         step.state = st;
-        step.digest.output_digest = tl_output_digest(out);
-        step.digest.state_digest = tl_state_digest(st);
+        /* The state digest reads the whole state: only when someone looks. */
+        if (opts->verify || !opts->no_digests) {
+            step.digest.output_digest = tl_output_digest(out);
+            step.digest.state_digest = tl_state_digest(st);
+        }
         step.digest.n_models = tl_model_count(st);
         res->last = step.digest;
         if (!in.has_digest) {

@@ -81,7 +81,7 @@ static const char def_travlearn_vehicle_attitude[] =
     "uint16 pitch\n";
 
 static const char def_travlearn_step_digest[] =
-    "# Digests of one tl_step (FNV-1a 64, see travlearn/core.h).\n"
+    "# Digests of one tl_step (output FNV-1a 64, state XXH64: travlearn/core.h).\n"
     "uint32 frame                # 0-based frame index\n"
     "uint64 t_ns\n"
     "uint64 output_digest        # tl_output_digest\n"

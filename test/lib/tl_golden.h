@@ -4,6 +4,6 @@
  */
 #ifndef TL_GOLDEN_H
 #define TL_GOLDEN_H
-#define TL_GOLDEN_STATE_DIGEST 0xbdb3eccdac456c4eull
+#define TL_GOLDEN_STATE_DIGEST 0x7f5598662836ab93ull
 #define TL_GOLDEN_OUTPUTS_DIGEST 0xa0171883eaa89dedull
 #endif

@@ -258,6 +258,7 @@ static int replay(const char *path, const char *what, const tl_config_t *cfg, ev
     }
     memset(&ro, 0, sizeof ro);
     ro.config = cfg;
+    ro.no_digests = 1; /* evaluation reads the outputs, never the digests */
     ro.on_step = on_step;
     ro.ctx = c;
     why[0] = '\0';

@@ -110,6 +110,30 @@ START_TEST(test_replay_verify)
     ck_assert_uint_gt(res.last.n_models, 0); /* the scenario learns */
     tl_log_reader_close(r);
 
+    /* no_digests: the same steps, no digests computed (verify off)... */
+    {
+        tl_log_replay_result_t plain;
+        opts.verify = 0;
+        opts.no_digests = 1;
+        seen.calls = 0;
+        ck_assert_int_eq(tl_log_reader_open(&r, tmp_path("scn.mcap"), NULL), TL_OK);
+        ck_assert_int_eq(tl_log_replay(r, st, out, &opts, &plain, msg, sizeof msg), TL_OK);
+        ck_assert_uint_eq(plain.frames, 10);
+        ck_assert_uint_eq(seen.calls, 10);
+        ck_assert(plain.last.output_digest == 0 && plain.last.state_digest == 0);
+        ck_assert_uint_eq(plain.last.n_models, res.last.n_models);
+        tl_log_reader_close(r);
+        /* ...but verify still computes and compares them */
+        opts.verify = 1;
+        seen.calls = 0;
+        ck_assert_int_eq(tl_log_reader_open(&r, tmp_path("scn.mcap"), NULL), TL_OK);
+        ck_assert_int_eq(tl_log_replay(r, st, out, &opts, &plain, msg, sizeof msg), TL_OK);
+        ck_assert_uint_eq(plain.frames_verified, 10);
+        ck_assert(plain.last.state_digest == res.last.state_digest);
+        tl_log_reader_close(r);
+        opts.no_digests = 0;
+    }
+
     /* A log whose frame 4 digest is wrong: stop there, naming it. */
     write_scenario_log(tmp_path("bad.mcap"), 10, 4, 0);
     ck_assert_int_eq(tl_log_reader_open(&r, tmp_path("bad.mcap"), NULL), TL_OK);
