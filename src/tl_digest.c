@@ -213,20 +213,19 @@ static void tl_hash_cells(tl_xxh64_t *x, const tl_state_t *st)
 {
     uint32_t i;
     for (i = 0; i < TL_MAP_CELLS; i++) {
-        const tl_cell_t *c = &st->cells[i];
-        tl_xxh64_stripe(x, tl_w16x4(&c->hist[0][0]), tl_w16x4(&c->hist[0][4]),
-                        tl_w16x4(&c->hist[1][0]), tl_w16x4(&c->hist[1][4]));
-        tl_xxh64_stripe(x, tl_w16x4(&c->hist[2][0]), tl_w16x4(&c->hist[2][4]),
-                        tl_w16x4(&c->hist[3][0]), tl_w16x4(&c->hist[3][4]));
+        const tl_cell_acc_t *a = &st->cell_acc[i];
+        const tl_cell_map_t *m = &st->cell_map[i];
+        tl_xxh64_stripe(x, tl_w16x4(&a->hist[0][0]), tl_w16x4(&a->hist[0][4]),
+                        tl_w16x4(&a->hist[1][0]), tl_w16x4(&a->hist[1][4]));
+        tl_xxh64_stripe(x, tl_w16x4(&a->hist[2][0]), tl_w16x4(&a->hist[2][4]),
+                        tl_w16x4(&a->hist[3][0]), tl_w16x4(&a->hist[3][4]));
         tl_xxh64_stripe(x,
-                        (uint64_t)c->contrast_sum | (uint64_t)c->n_ground << 32 |
-                            (uint64_t)c->n_obstacle << 48,
-                        (uint64_t)c->touched | (uint64_t)c->model << 32 |
-                            (uint64_t)c->model_gen << 48,
-                        (uint64_t)c->seen |
-                            (uint64_t)(c->seen_ratio | (uint32_t)c->traversed << 17 |
-                                       (uint32_t)c->bumped << 18) << 32,
-                        (uint64_t)c->seen_model | (uint64_t)c->seen_gen << 16);
+                        (uint64_t)a->contrast_sum | (uint64_t)a->n_ground << 32 |
+                            (uint64_t)a->n_obstacle << 48,
+                        (uint64_t)a->touched | (uint64_t)a->model << 32 |
+                            (uint64_t)a->model_gen << 48,
+                        (uint64_t)m->seen | (uint64_t)m->flags << 32,
+                        (uint64_t)m->seen_model | (uint64_t)m->seen_gen << 16);
     }
 }
 

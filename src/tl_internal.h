@@ -24,6 +24,9 @@
 #define TL_HIST_LBP 3
 #define TL_VEC_LEN 33
 #define TL_VEC_CONTRAST 32
+/* The classifier's per-window counts: 16 colour bins, then the 64 joint
+ * (intensity, LBP) bins from TL_ACC_JOINT. */
+#define TL_ACC_JOINT 16
 
 /* ---- map (tl_map.c) ---- */
 int32_t tl_floor_div(int32_t a, int32_t b);
@@ -33,7 +36,10 @@ uint32_t tl_map_wrap(int32_t w);
 int32_t tl_map_index(const tl_state_t *st, int32_t wx, int32_t wy);
 /* Physical index of the cell holding world point (x, y) in mm, or -1. */
 int32_t tl_map_index_mm(const tl_state_t *st, int32_t x_mm, int32_t y_mm);
-void tl_cell_clear(tl_cell_t *c);
+/* Reset cell idx (both parts and its cost) to empty. */
+void tl_cell_clear(tl_state_t *st, uint32_t idx);
+/* Cell idx as one tl_cell_t. */
+void tl_cell_view(const tl_state_t *st, uint32_t idx, tl_cell_t *out);
 /* Clear every cell (and its entry in st->cell_cost). */
 void tl_map_clear_all(tl_state_t *st);
 /* Move the map under the pose; returns 1 if the whole map was cleared. */
@@ -43,8 +49,45 @@ int tl_map_scroll(tl_state_t *st, const tl_pose_t *pose);
  * stays within int32, else -1 (and nothing changes). */
 int tl_map_recentre(tl_state_t *st, int32_t kx, int32_t ky);
 
+/* tl_cell_map_t.flags */
+#define TL_CELL_RATIO_MASK 0x1FFFFu
+#define TL_CELL_TRAVERSED (1u << 17)
+#define TL_CELL_BUMPED (1u << 18)
+
+/* tl_map_index_mm for many points under one map position: the map's
+ * south-west corner in mm and its physical column and row. Unsigned
+ * differences from the corner put points west or south of the map beyond
+ * the map's width (the pose limit keeps them from wrapping around), so one
+ * comparison per axis tests both edges. */
+typedef struct {
+    uint32_t x0_mm, y0_mm;      /* the corner, as uint32 (two's complement) */
+    uint32_t px0, py0;          /* physical column and row of the corner cell */
+    uint32_t valid;
+} tl_map_locator_t;
+void tl_map_locator(const tl_state_t *st, tl_map_locator_t *loc);
+static inline int32_t tl_map_locate(const tl_map_locator_t *loc, int32_t x_mm, int32_t y_mm)
+{
+    const uint32_t extent = (uint32_t)TL_MAP_SIZE * (uint32_t)TL_CELL_MM;
+    uint32_t dx = (uint32_t)x_mm - loc->x0_mm, dy = (uint32_t)y_mm - loc->y0_mm, px, py;
+    if (dx >= extent || dy >= extent || !loc->valid) {
+        return -1;
+    }
+    px = dx / (uint32_t)TL_CELL_MM + loc->px0;
+    py = dy / (uint32_t)TL_CELL_MM + loc->py0;
+    px = px >= (uint32_t)TL_MAP_SIZE ? px - (uint32_t)TL_MAP_SIZE : px;
+    py = py >= (uint32_t)TL_MAP_SIZE ? py - (uint32_t)TL_MAP_SIZE : py;
+    return (int32_t)(py * (uint32_t)TL_MAP_SIZE + px);
+}
+
 /* ---- features (tl_features.c) ---- */
 void tl_features_init(tl_state_t *st);
+/* The exact colour-ratio bin of (a, b) (the definition; tables hold it). */
+uint8_t tl_chroma_bin_ref(uint32_t a, uint32_t b);
+/* The same from st's table. */
+static inline uint8_t tl_chroma_lookup(const tl_state_t *st, uint32_t a, uint32_t b)
+{
+    return st->chroma_bin[b << 8 | a];
+}
 /* Per-pixel features at (u, v): four bins and the 3x3 contrast (0..255),
  * straight from the RGB image (for range points). */
 typedef struct {
@@ -53,54 +96,62 @@ typedef struct {
 } tl_pixel_features_t;
 void tl_pixel_features(const tl_state_t *st, const tl_image_t *img, uint32_t u, uint32_t v,
                        tl_pixel_features_t *pf);
-/* Row streaming for the classifier: the intensity of image row y into a
- * padded row buffer (buf[0] and buf[width + 1] repeat the edge pixels). */
-void tl_luma_row(const tl_image_t *img, uint32_t y, uint8_t *buf);
-/* LBP codes and contrast of one row from its padded intensity rows. */
-void tl_row_texture(tl_state_t *st, const uint8_t *up, const uint8_t *mid, const uint8_t *down,
-                    uint32_t width);
-/* Add row y's pixels to the histograms of windows 0..cols-1 of edge w. */
-void tl_row_accumulate(tl_state_t *st, const tl_image_t *img, uint32_t y, const uint8_t *mid,
-                       uint32_t cols, uint32_t w);
-/* The per-frame luma plane: reset at the start of a step, then rows are
- * computed on first use (padded as tl_luma_row). */
-void tl_luma_plane_reset(tl_state_t *st, uint32_t height);
-const uint8_t *tl_luma_plane_row(tl_state_t *st, const tl_image_t *img, uint32_t y);
-/* tl_pixel_features through the luma plane (same result). */
-void tl_pixel_features_plane(tl_state_t *st, const tl_image_t *img, uint32_t u, uint32_t v,
-                             tl_pixel_features_t *pf);
 /* Histograms of the w x h pixels at (x0, y0): hist[4][8] counts and the
  * contrast sum (reference implementation; the classifier streams rows). */
-void tl_window_features(tl_state_t *st, const tl_image_t *img, uint32_t x0, uint32_t y0,
+void tl_window_features(const tl_state_t *st, const tl_image_t *img, uint32_t x0, uint32_t y0,
                         uint32_t w, uint32_t h, uint32_t hist[4][8], uint32_t *contrast_sum);
+
+/* ---- window rows (tl_window_rows.c) ---- */
+/* The intensity of image row y into a padded row buffer (buf[0] and
+ * buf[width + 1] repeat the edge pixels). */
+void tl_luma_row(const tl_image_t *img, uint32_t y, uint8_t *buf);
+/* Start a window row: clear the histograms of its cols windows and the
+ * column contrast sums of width columns. */
+void tl_window_row_begin(tl_state_t *st, uint32_t cols, uint32_t width);
+/* LBP codes of one row (st->row_lbp) from its padded intensity rows, and
+ * its contrast added to the column sums (st->col_contrast). */
+void tl_row_texture(tl_state_t *st, const uint8_t *up, const uint8_t *mid, const uint8_t *down,
+                    uint32_t width);
+/* Add row y's pixels to the counts of windows 0..cols-1 of edge w (after
+ * tl_row_texture of the same row). */
+void tl_row_accumulate(tl_state_t *st, const tl_image_t *img, uint32_t y, uint32_t cols,
+                       uint32_t w);
+/* End a window row: each window's histograms (the two copies summed) and
+ * its contrast sum (from the column sums). */
+void tl_window_row_end(tl_state_t *st, uint32_t cols, uint32_t w);
 
 /* ---- models (tl_model.c) ---- */
 /* Normalise 4 histograms (each by its own sum) and a contrast sum over n
  * pixels into a Q10 feature vector. */
 void tl_vec_from_counts(const uint32_t hist[4][8], uint32_t contrast_sum, uint16_t vec[TL_VEC_LEN]);
-/* Weighted squared distance (Q20) between two vectors under cfg's weights. */
+/* Weighted squared distance (Q20) between two vectors under cfg's weights
+ * (the definition the search follows). */
 uint32_t tl_vec_distance(const tl_config_t *cfg, const uint16_t *a, const uint16_t *b);
-/* Nearest used model to vec; returns its id or TL_NO_MODEL, *dist gets
- * the distance (0xFFFFFFFF when there is none). Ties go to the lower id. */
-uint16_t tl_model_nearest(const tl_state_t *st, const uint16_t vec[TL_VEC_LEN], uint32_t *dist);
-/* Recompute a model's vector and obstacle ratio from its counts. */
-void tl_model_refresh(tl_model_t *m);
-/* Add counts to a model (halving first when they would overflow). */
-void tl_model_add(tl_model_t *m, const uint32_t hist[4][8], uint32_t contrast_sum,
+/* Add counts to model id (halving first when they would overflow), then
+ * recompute its vector, its obstacle ratio and its search row. */
+void tl_model_add(tl_state_t *st, uint16_t id, const uint32_t hist[4][8], uint32_t contrast_sum,
                   uint32_t n_ground, uint32_t n_obstacle);
-/* A slot for a new model: a free one, else the least recently used
- * (ties: the lowest id). *evicted is set when a model was dropped. */
+/* A slot for a new model: a free one (used slots are always a prefix, so
+ * the first free one is n_models), else the least recently used (ties: the
+ * lowest id). *evicted is set when a model was dropped. */
 uint16_t tl_model_alloc(tl_state_t *st, int *evicted);
 /* Is (id, gen) still the model it was when recorded? */
 int tl_model_valid(const tl_state_t *st, uint16_t id, uint16_t gen);
 uint32_t tl_ratio_q16(uint32_t n_ground, uint32_t n_obstacle);
+
+/* ---- the nearest-model search (tl_search.c) ---- */
+/* Copy model id's vector into its search row (after every change of it). */
+void tl_search_put(tl_state_t *st, uint16_t id);
+/* Nearest used model to vec; returns its id or TL_NO_MODEL, *dist gets
+ * the distance (0xFFFFFFFF when there is none). Ties go to the lower id. */
+uint16_t tl_model_nearest(const tl_state_t *st, const uint16_t vec[TL_VEC_LEN], uint32_t *dist);
 
 /* ---- learning (tl_learn.c) ---- */
 void tl_learn_points(tl_state_t *st, const tl_frame_t *f, tl_output_t *out);
 void tl_learn_models(tl_state_t *st, tl_output_t *out);
 /* The model a cell stands for: its content's match, else the model its
  * content went to, else the model the classifier saw there. */
-uint16_t tl_cell_model(const tl_state_t *st, const tl_cell_t *c);
+uint16_t tl_cell_model(const tl_state_t *st, uint32_t idx);
 
 /* ---- experience (tl_experience.c) ---- */
 void tl_experience(tl_state_t *st, const tl_frame_t *f, tl_output_t *out);
@@ -108,24 +159,50 @@ void tl_experience(tl_state_t *st, const tl_frame_t *f, tl_output_t *out);
 void tl_vehicle_to_world(const tl_pose_t *pose, int32_t fwd_mm, int32_t left_mm,
                          int32_t *x_mm, int32_t *y_mm);
 /* The same with the heading's Q16 cosine and sine given, for callers that
- * transform many offsets under one pose. */
-void tl_vehicle_to_world_cs(const tl_pose_t *pose, int64_t c, int64_t s, int32_t fwd_mm,
-                            int32_t left_mm, int32_t *x_mm, int32_t *y_mm);
+ * transform many offsets under one pose. Rounds to nearest, halves away
+ * from zero, without relying on how >> treats negative numbers. */
+static inline void tl_vehicle_to_world_cs(const tl_pose_t *pose, int64_t c, int64_t s,
+                                          int32_t fwd_mm, int32_t left_mm, int32_t *x_mm,
+                                          int32_t *y_mm)
+{
+    int64_t dx = c * fwd_mm - s * left_mm;
+    int64_t dy = s * fwd_mm + c * left_mm;
+    dx = dx >= 0 ? (dx + 32768) / 65536 : -((-dx + 32768) / 65536);
+    dy = dy >= 0 ? (dy + 32768) / 65536 : -((-dy + 32768) / 65536);
+    *x_mm = (int32_t)(pose->x_mm + dx);
+    *y_mm = (int32_t)(pose->y_mm + dy);
+}
+
+/* ---- stages ---- */
+/* Tell the stage hook (if any) that stage s starts. Inline: tl_step and
+ * tl_classify (once per window row) both mark stages, and a function in
+ * either file would make the two files call each other. */
+static inline void tl_stage_mark(const tl_state_t *st, tl_stage_t s)
+{
+    if (st->hook != NULL) {
+        st->hook(st->hook_ctx, s);
+    }
+}
 
 /* ---- classification (tl_classify.c, tl_smooth.c) ---- */
 void tl_classify(tl_state_t *st, const tl_image_t *img, tl_output_t *out);
 void tl_smooth_singletons(tl_output_t *out);
 
 /* ---- flat ground (tl_ground.c) ---- */
-/* Precompute the window grid and each window's ground samples. */
+/* Lay out the window grid and compute the cached windows' ground samples. */
 void tl_ground_init(tl_state_t *st);
+/* The ground samples of window i (row-major in the grid): vehicle-frame
+ * forward and left in cm, forward INT16_MIN for none. */
+void tl_ground_samples(const tl_state_t *st, uint32_t i,
+                       int16_t fwd_cm[TL_PROJ_SAMPLES * TL_PROJ_SAMPLES],
+                       int16_t left_cm[TL_PROJ_SAMPLES * TL_PROJ_SAMPLES]);
 void tl_ground_project(tl_state_t *st, const tl_pose_t *pose, tl_output_t *out);
 
 /* ---- planner output (tl_costmap.c) ---- */
 uint8_t tl_nav2_cost(const tl_config_t *cfg, uint32_t ratio_q16);
 /* The planner cost of one cell; st->cell_cost holds it for every cell and
  * must be updated wherever bumped, seen or seen_ratio change. */
-uint8_t tl_cell_cost(const tl_config_t *cfg, const tl_cell_t *c);
+uint8_t tl_cell_cost(const tl_config_t *cfg, const tl_cell_map_t *c);
 void tl_costmap_write(const tl_state_t *st, tl_output_t *out);
 
 /* ---- digests (tl_digest.c) ---- */

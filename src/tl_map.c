@@ -44,28 +44,63 @@ int32_t tl_map_index_mm(const tl_state_t *st, int32_t x_mm, int32_t y_mm)
     return tl_map_index(st, tl_floor_div(x_mm, TL_CELL_MM), tl_floor_div(y_mm, TL_CELL_MM));
 }
 
-void tl_cell_clear(tl_cell_t *c)
+void tl_map_locator(const tl_state_t *st, tl_map_locator_t *loc)
 {
-    memset(c, 0, sizeof(*c));
-    c->model = TL_NO_MODEL;
-    c->seen_model = TL_NO_MODEL;
+    int32_t wx0 = st->vcell_x - TL_HALF, wy0 = st->vcell_y - TL_HALF;
+    loc->x0_mm = (uint32_t)(wx0 * TL_CELL_MM);
+    loc->y0_mm = (uint32_t)(wy0 * TL_CELL_MM);
+    loc->px0 = tl_map_wrap(wx0);
+    loc->py0 = tl_map_wrap(wy0);
+    loc->valid = st->map_valid;
+}
+
+void tl_cell_clear(tl_state_t *st, uint32_t idx)
+{
+    tl_cell_acc_t *a = &st->cell_acc[idx];
+    tl_cell_map_t *m = &st->cell_map[idx];
+    memset(a, 0, sizeof(*a));
+    a->model = TL_NO_MODEL;
+    m->seen = 0;
+    m->flags = 0;
+    m->seen_model = TL_NO_MODEL;
+    m->seen_gen = 0;
+    st->cell_cost[idx] = TL_COST_UNKNOWN;
+}
+
+void tl_cell_view(const tl_state_t *st, uint32_t idx, tl_cell_t *out)
+{
+    const tl_cell_acc_t *a = &st->cell_acc[idx];
+    const tl_cell_map_t *m = &st->cell_map[idx];
+    memcpy(out->hist, a->hist, sizeof(out->hist));
+    out->contrast_sum = a->contrast_sum;
+    out->n_ground = a->n_ground;
+    out->n_obstacle = a->n_obstacle;
+    out->model = a->model;
+    out->model_gen = a->model_gen;
+    out->seen_model = m->seen_model;
+    out->seen_gen = m->seen_gen;
+    out->touched = a->touched;
+    out->seen = m->seen;
+    out->seen_ratio = m->flags & TL_CELL_RATIO_MASK;
+    out->traversed = (uint8_t)((m->flags & TL_CELL_TRAVERSED) != 0u);
+    out->bumped = (uint8_t)((m->flags & TL_CELL_BUMPED) != 0u);
+    out->reserved[0] = 0;
+    out->reserved[1] = 0;
 }
 
 void tl_map_clear_all(tl_state_t *st)
 {
     uint32_t i;
     for (i = 0; i < TL_MAP_CELLS; i++) {
-        tl_cell_clear(&st->cells[i]);
+        tl_cell_clear(st, i);
     }
-    memset(st->cell_cost, TL_COST_UNKNOWN, sizeof(st->cell_cost));
 }
 
 static void tl_map_clear_column(tl_state_t *st, int32_t wx)
 {
     uint32_t px = tl_map_wrap(wx), y;
     for (y = 0; y < TL_MAP_SIZE; y++) {
-        tl_cell_clear(&st->cells[y * TL_MAP_SIZE + px]);
-        st->cell_cost[y * TL_MAP_SIZE + px] = TL_COST_UNKNOWN;
+        tl_cell_clear(st, y * TL_MAP_SIZE + px);
     }
 }
 
@@ -73,8 +108,7 @@ static void tl_map_clear_row(tl_state_t *st, int32_t wy)
 {
     uint32_t py = tl_map_wrap(wy), x;
     for (x = 0; x < TL_MAP_SIZE; x++) {
-        tl_cell_clear(&st->cells[py * TL_MAP_SIZE + x]);
-        st->cell_cost[py * TL_MAP_SIZE + x] = TL_COST_UNKNOWN;
+        tl_cell_clear(st, py * TL_MAP_SIZE + x);
     }
 }
 

@@ -50,13 +50,6 @@ void tl_set_stage_hook(tl_state_t *st, tl_stage_hook_t hook, void *ctx)
     }
 }
 
-static void tl_stage(const tl_state_t *st, tl_stage_t s)
-{
-    if (st->hook != NULL) {
-        st->hook(st->hook_ctx, s);
-    }
-}
-
 static int tl_frame_check(const tl_state_t *st, const tl_frame_t *f)
 {
     uint32_t i;
@@ -119,32 +112,29 @@ int tl_step(tl_state_t *st, const tl_frame_t *f, tl_output_t *out)
     out->bumps_applied = 0;
     memset(out->reserved, 0, sizeof(out->reserved));
 
-    tl_luma_plane_reset(st, f->image.height);
-
-    tl_stage(st, TL_STAGE_SCROLL);
+    tl_stage_mark(st, TL_STAGE_SCROLL);
     if ((f->recentre_x != 0 || f->recentre_y != 0) && st->map_valid) {
         (void)tl_map_recentre(st, f->recentre_x, f->recentre_y); /* fits: TL_RECENTRE_LIMIT */
     }
     out->map_cleared = (uint8_t)tl_map_scroll(st, &f->pose);
-    tl_stage(st, TL_STAGE_LEARN);
+    tl_stage_mark(st, TL_STAGE_LEARN);
     tl_learn_points(st, f, out);
     tl_learn_models(st, out);
-    tl_stage(st, TL_STAGE_EXPERIENCE);
+    tl_stage_mark(st, TL_STAGE_EXPERIENCE);
     tl_experience(st, f, out);
-    tl_stage(st, TL_STAGE_CLASSIFY);
-    tl_classify(st, &f->image, out);
-    tl_stage(st, TL_STAGE_SMOOTH);
+    tl_classify(st, &f->image, out); /* marks FEATURES and MATCH */
+    tl_stage_mark(st, TL_STAGE_SMOOTH);
     if (st->cfg.remove_singletons) {
         tl_smooth_singletons(out);
     }
-    tl_stage(st, TL_STAGE_PROJECT);
+    tl_stage_mark(st, TL_STAGE_PROJECT);
     tl_ground_project(st, &f->pose, out);
-    tl_stage(st, TL_STAGE_OUTPUT);
+    tl_stage_mark(st, TL_STAGE_OUTPUT);
     tl_costmap_write(st, out);
     out->n_models = st->n_models;
     st->last_t_ns = f->t_ns;
     st->frame++;
-    tl_stage(st, TL_STAGE_DONE);
+    tl_stage_mark(st, TL_STAGE_DONE);
     return TL_OK;
 }
 
@@ -161,12 +151,16 @@ const tl_model_t *tl_model_get(const tl_state_t *st, uint16_t id)
     return &st->models[id];
 }
 
-const tl_cell_t *tl_cell_at(const tl_state_t *st, int32_t x_mm, int32_t y_mm)
+int tl_cell_at(const tl_state_t *st, int32_t x_mm, int32_t y_mm, tl_cell_t *out)
 {
     int32_t idx;
-    if (st == NULL) {
-        return NULL;
+    if (st == NULL || out == NULL) {
+        return 0;
     }
     idx = tl_map_index_mm(st, x_mm, y_mm);
-    return idx < 0 ? NULL : &st->cells[idx];
+    if (idx < 0) {
+        return 0;
+    }
+    tl_cell_view(st, (uint32_t)idx, out);
+    return 1;
 }

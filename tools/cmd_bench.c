@@ -96,7 +96,19 @@ static int tl_cmp_double(const void *a, const void *b)
 }
 
 static const char *const tl_stage_names[TL_STAGE_COUNT] = {
-    "scroll", "learn", "experience", "classify", "smooth", "project", "output", "done"};
+    "scroll", "learn", "experience", "features", "match", "smooth", "project", "output", "done"};
+
+/* The timed steps go through this function, called through a volatile
+ * pointer so that it is never inlined: scripts/callgrind.sh counts
+ * instructions with --toggle-collect=tl_bench_timed_step, which leaves out
+ * the warm-up and the painting of frames. */
+int tl_bench_timed_step(tl_state_t *st, const tl_frame_t *f, tl_output_t *out);
+int tl_bench_timed_step(tl_state_t *st, const tl_frame_t *f, tl_output_t *out)
+{
+    return tl_step(st, f, out);
+}
+static int (*volatile tl_bench_step_fn)(tl_state_t *, const tl_frame_t *,
+                                        tl_output_t *) = tl_bench_timed_step;
 
 static int tl_bench_size(uint16_t w, uint16_t h, uint32_t frames, tl_state_t *st, tl_output_t *out,
                          double *median, double *max)
@@ -158,7 +170,7 @@ static int tl_bench_size(uint16_t w, uint16_t h, uint32_t frames, tl_state_t *st
         f.pose.x_mm = (int32_t)(warm + k) * 50;
         f.t_ns = (uint64_t)(warm + k) * 100000000ull;
         t0 = tl_now_ms();
-        err = tl_step(st, &f, out);
+        err = tl_bench_step_fn(st, &f, out);
         ms[k] = tl_now_ms() - t0;
         if (err != TL_OK) {
             fprintf(stderr, "bench: tl_step: %s\n", tl_strerror(err));

@@ -80,6 +80,7 @@ extern "C" {
 #define TL_MAP_CELLS ((uint32_t)TL_MAP_SIZE * (uint32_t)TL_MAP_SIZE)
 /* The map's edge in millimetres: re-centres move the world by whole ones. */
 #define TL_MAP_EXTENT_MM ((int32_t)TL_MAP_SIZE * (int32_t)TL_CELL_MM)
+#define TL_SEARCH_LEN 40           /* a model's search row: 33 elements, zero padded */
 #define TL_MAX_WIN_COLS (TL_MAX_IMAGE_W / TL_MIN_WINDOW)
 #define TL_MAX_WIN_ROWS (TL_MAX_IMAGE_H / TL_MIN_WINDOW)
 #define TL_MAX_WINDOWS (TL_MAX_WIN_COLS * TL_MAX_WIN_ROWS)
@@ -107,6 +108,15 @@ extern "C" {
 #endif
 #if TL_PROJ_SAMPLES < 1 || TL_PROJ_SAMPLES > 8
 #error "TL_PROJ_SAMPLES must be within 1..8"
+#endif
+/* Windows whose ground samples are computed once, at tl_init (64 bytes
+ * each); the rest are computed every frame, with the same result. Memory
+ * against time only: not a capacity logs record. */
+#ifndef TL_GROUND_CACHE_WINDOWS
+#define TL_GROUND_CACHE_WINDOWS 2048
+#endif
+#if TL_GROUND_CACHE_WINDOWS < 1 || TL_GROUND_CACHE_WINDOWS > 65535
+#error "TL_GROUND_CACHE_WINDOWS must be within 1..65535"
 #endif
 
 /* ------------------------------------------------------------------------ */
@@ -329,7 +339,15 @@ typedef struct {
 /* State (internal: fields may change between versions; use the functions)  */
 /* ------------------------------------------------------------------------ */
 
-/* Per-cell accumulator and layers. */
+/* A physical cell index (the smallest type that holds one). */
+#if TL_MAP_SIZE <= 256
+typedef uint16_t tl_cell_index_t;
+#else
+typedef uint32_t tl_cell_index_t;
+#endif
+
+/* One map cell, as tl_cell_at returns it (the state keeps these fields in
+ * two arrays, tl_cell_acc_t and tl_cell_map_t, by who uses them). */
 typedef struct {
     uint16_t hist[4][8];        /* R/G, G/B, intensity, LBP counts */
     uint32_t contrast_sum;      /* sum of per-pixel contrast (0..255 each) */
@@ -343,6 +361,26 @@ typedef struct {
     uint8_t bumped;             /* a bumper hit here: lethal */
     uint8_t reserved[2];
 } tl_cell_t;
+
+/* The part of a cell that learning from points reads and writes (80 bytes,
+ * so a point touches at most two cache lines of it). */
+typedef struct {
+    uint16_t hist[4][8];
+    uint32_t contrast_sum;
+    uint16_t n_ground, n_obstacle;
+    uint32_t touched;
+    uint16_t model, model_gen;
+} tl_cell_acc_t;
+
+/* The part that classification, experience and the cost map use (12 bytes:
+ * the whole map's worth is 480 kB, so projecting windows stays in cache).
+ * flags holds seen_ratio (bits 0..16: a Q16 ratio is at most 65536), then
+ * traversed (bit 17) and bumped (bit 18). */
+typedef struct {
+    uint32_t seen;
+    uint32_t flags;
+    uint16_t seen_model, seen_gen;
+} tl_cell_map_t;
 
 /* A learned appearance model. */
 typedef struct {
@@ -366,7 +404,8 @@ typedef enum {
     TL_STAGE_SCROLL = 0,
     TL_STAGE_LEARN,
     TL_STAGE_EXPERIENCE,
-    TL_STAGE_CLASSIFY,
+    TL_STAGE_FEATURES,          /* window histograms (once per window row) */
+    TL_STAGE_MATCH,             /* nearest-model search of a window row */
     TL_STAGE_SMOOTH,
     TL_STAGE_PROJECT,
     TL_STAGE_OUTPUT,
@@ -387,35 +426,48 @@ typedef struct {
     int32_t vcell_x, vcell_y;   /* world cell of the vehicle */
     uint8_t map_valid;
     uint8_t reserved[3];
-    tl_cell_t cells[TL_MAP_CELLS];
+    tl_cell_acc_t cell_acc[TL_MAP_CELLS];
+    tl_cell_map_t cell_map[TL_MAP_CELLS];
 
     tl_model_t models[TL_MAX_MODELS];
     uint16_t n_models;
+    /* Each used model's vector again, in the order the nearest-model search
+     * sums it (src/learn/tl_search.c); derived, not digested. */
+    uint16_t search_vec[TL_MAX_MODELS][TL_SEARCH_LEN];
 
     /* Derived from the config at tl_init (not digested). */
     uint16_t win_cols, win_rows, win_top;
-    uint8_t chroma_bin[256 * 256];  /* (a, b) -> bin of a/b */
+    uint8_t chroma_bin[256 * 256];  /* a | b << 8 -> bin of a/b */
     uint8_t lbp_bin[256];
-    int16_t ground_fwd_cm[TL_MAX_WINDOWS * TL_PROJ_SAMPLES * TL_PROJ_SAMPLES];
-    int16_t ground_left_cm[TL_MAX_WINDOWS * TL_PROJ_SAMPLES * TL_PROJ_SAMPLES];
+    uint8_t int_lbp_bin[8 * 256];   /* ibin << 8 | code -> ibin * 8 + lbp_bin[code] */
+    /* Where the samples of each window meet the ground (src/classify/
+     * tl_ground.c), for the first ground_cached windows; any others are
+     * computed per frame. */
+    uint16_t ground_cached;
+    int16_t ground_fwd_cm[TL_GROUND_CACHE_WINDOWS][TL_PROJ_SAMPLES * TL_PROJ_SAMPLES];
+    int16_t ground_left_cm[TL_GROUND_CACHE_WINDOWS][TL_PROJ_SAMPLES * TL_PROJ_SAMPLES];
 
-    /* Per-frame scratch (not digested): one row of LBP codes and contrast,
-     * and the histograms of the window row being filled. */
-    uint8_t row_lbp[TL_MAX_IMAGE_W];
-    uint8_t row_contrast[TL_MAX_IMAGE_W];
+    /* Per-frame scratch of the classifier (not digested): the intensity of
+     * three image rows (padded: each end repeats the edge pixel), one row of
+     * LBP codes, the column maxima and minima of the 3 x 3 contrast, the
+     * contrast of each column summed over the window row, and the
+     * histograms of the window row being filled. */
+    uint8_t luma_ring[3][TL_MAX_IMAGE_W + 2];
+    uint16_t row_key[TL_MAX_IMAGE_W];   /* (intensity >> 5) << 8 | LBP code */
     uint8_t row_vmax[TL_MAX_IMAGE_W + 2];
     uint8_t row_vmin[TL_MAX_IMAGE_W + 2];
+    uint16_t col_contrast[TL_MAX_IMAGE_W];
+    /* Counts of the window row being filled, two copies (even and odd
+     * columns): R/G and G/B bins, then 64 joint (intensity, LBP) bins. */
+    uint16_t win_acc[2][TL_MAX_WIN_COLS][80];
     uint16_t win_hist[TL_MAX_WIN_COLS][32];
     uint32_t win_contrast[TL_MAX_WIN_COLS];
-    /* The intensity of every image row this frame needed, padded like the
-     * ring rows; luma_ready[y] says row y is computed. Learning and
-     * classification share it, so no pixel's intensity is computed twice. */
-    uint8_t luma_plane[TL_MAX_IMAGE_H][TL_MAX_IMAGE_W + 2];
-    uint8_t luma_ready[TL_MAX_IMAGE_H];
     /* Planner cost of each physical cell, kept up to date wherever a cell's
      * bumped, seen or seen_ratio changes, so the output is a copy. */
     uint8_t cell_cost[TL_MAP_CELLS];
-    uint32_t touched_list[TL_MAP_CELLS];
+    /* The cells this frame's points went to, in the order of their first
+     * point (the order cells become models in). */
+    tl_cell_index_t touched_list[TL_MAP_CELLS];
     uint32_t n_touched;
 
     tl_stage_hook_t hook;
@@ -461,8 +513,9 @@ uint16_t tl_atan2(int32_t y, int32_t x);
 /* Read-only views for tools. */
 uint16_t tl_model_count(const tl_state_t *st);
 const tl_model_t *tl_model_get(const tl_state_t *st, uint16_t id); /* NULL if unused */
-/* The cell holding world point (x, y), or NULL if it lies outside the map. */
-const tl_cell_t *tl_cell_at(const tl_state_t *st, int32_t x_mm, int32_t y_mm);
+/* The cell holding world point (x, y): copied to *out, returning 1, or 0
+ * (and *out untouched) if the point lies outside the map. */
+int tl_cell_at(const tl_state_t *st, int32_t x_mm, int32_t y_mm, tl_cell_t *out);
 
 /* ------------------------------------------------------------------------ */
 /* Geometric obstacle labeller                                              */

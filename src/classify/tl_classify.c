@@ -5,6 +5,11 @@
  * is matched to the nearest model; within match_distance it takes the
  * model's obstacle ratio and is OBSTACLE when that ratio is at least
  * obstacle_ratio_q16, else GROUND. Farther than that it stays UNKNOWN.
+ *
+ * The image is streamed once, window row by window row: the rows' pixels
+ * go into the window histograms (tl_window_rows.c, stage FEATURES), then
+ * the row's windows are matched (stage MATCH). Every pixel's intensity is
+ * computed once, into a ring of three rows.
  */
 #include "tl_internal.h"
 
@@ -40,13 +45,10 @@ static void tl_classify_row(tl_state_t *st, uint32_t r, tl_output_t *out)
     }
 }
 
-/* The image is streamed once, row by row, through the frame's luma plane
- * (rows the learner already needed are not computed again): every pixel's
- * features are computed exactly once and straight into its window's
- * histograms. */
 void tl_classify(tl_state_t *st, const tl_image_t *img, tl_output_t *out)
 {
-    const uint32_t w = st->cfg.window, h = img->height;
+    const uint32_t w = st->cfg.window, h = img->height, cols = st->win_cols;
+    uint8_t *up, *mid, *down;
     uint32_t r, y;
     out->window = (uint16_t)w;
     out->win_cols = st->win_cols;
@@ -55,16 +57,37 @@ void tl_classify(tl_state_t *st, const tl_image_t *img, tl_output_t *out)
     if (st->win_rows == 0u) {
         return;
     }
+    /* The ring: rows y - 1, y and y + 1, the image's edge rows repeated. */
+    y = st->win_top;
+    up = st->luma_ring[0];
+    mid = st->luma_ring[1];
+    down = st->luma_ring[2];
+    tl_luma_row(img, y, mid);
+    if (y > 0u) {
+        tl_luma_row(img, y - 1u, up);
+    } else {
+        memcpy(up, mid, (size_t)img->width + 2u);
+    }
     for (r = 0; r < st->win_rows; r++) {
-        memset(st->win_hist, 0, sizeof(st->win_hist[0]) * st->win_cols);
-        memset(st->win_contrast, 0, sizeof(st->win_contrast[0]) * st->win_cols);
-        for (y = st->win_top + r * w; y < st->win_top + (r + 1u) * w; y++) {
-            const uint8_t *up = tl_luma_plane_row(st, img, y > 0u ? y - 1u : y);
-            const uint8_t *mid = tl_luma_plane_row(st, img, y);
-            const uint8_t *down = tl_luma_plane_row(st, img, y + 1u < h ? y + 1u : y);
+        const uint32_t y_end = st->win_top + (r + 1u) * w;
+        tl_stage_mark(st, TL_STAGE_FEATURES);
+        tl_window_row_begin(st, cols, img->width);
+        for (; y < y_end; y++) {
+            uint8_t *t;
+            if (y + 1u < h) {
+                tl_luma_row(img, y + 1u, down);
+            } else {
+                memcpy(down, mid, (size_t)img->width + 2u);
+            }
             tl_row_texture(st, up, mid, down, img->width);
-            tl_row_accumulate(st, img, y, mid, st->win_cols, w);
+            tl_row_accumulate(st, img, y, cols, w);
+            t = up;
+            up = mid;
+            mid = down;
+            down = t;
         }
+        tl_window_row_end(st, cols, w);
+        tl_stage_mark(st, TL_STAGE_MATCH);
         tl_classify_row(st, r, out);
     }
 }

@@ -18,12 +18,13 @@ uint8_t tl_nav2_cost(const tl_config_t *cfg, uint32_t ratio_q16)
     return (uint8_t)(v > TL_COST_MAX_NONLETHAL ? TL_COST_MAX_NONLETHAL : v);
 }
 
-uint8_t tl_cell_cost(const tl_config_t *cfg, const tl_cell_t *c)
+uint8_t tl_cell_cost(const tl_config_t *cfg, const tl_cell_map_t *c)
 {
-    if (c->bumped) {
+    if (c->flags & TL_CELL_BUMPED) {
         return TL_COST_LETHAL;
     }
-    return c->seen != 0u ? tl_nav2_cost(cfg, c->seen_ratio) : (uint8_t)TL_COST_UNKNOWN;
+    return c->seen != 0u ? tl_nav2_cost(cfg, c->flags & TL_CELL_RATIO_MASK)
+                         : (uint8_t)TL_COST_UNKNOWN;
 }
 
 /* The costs are kept per physical cell (st->cell_cost), so the output is

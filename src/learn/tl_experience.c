@@ -21,29 +21,14 @@ void tl_vehicle_to_world(const tl_pose_t *pose, int32_t fwd_mm, int32_t left_mm,
                            left_mm, x_mm, y_mm);
 }
 
-void tl_vehicle_to_world_cs(const tl_pose_t *pose, int64_t c, int64_t s, int32_t fwd_mm,
-                            int32_t left_mm, int32_t *x_mm, int32_t *y_mm)
-{
-    /* Round to nearest, halves away from zero, without relying on how >>
-     * treats negative numbers. */
-    int64_t dx = c * fwd_mm - s * left_mm;
-    int64_t dy = s * fwd_mm + c * left_mm;
-    dx = dx >= 0 ? (dx + 32768) / 65536 : -((-dx + 32768) / 65536);
-    dy = dy >= 0 ? (dy + 32768) / 65536 : -((-dy + 32768) / 65536);
-    *x_mm = (int32_t)(pose->x_mm + dx);
-    *y_mm = (int32_t)(pose->y_mm + dy);
-}
-
 static void tl_model_experience(tl_state_t *st, uint16_t id, uint32_t n_ground, uint32_t n_obstacle)
 {
     static const uint32_t none[4][8];
-    tl_model_t *m;
     if (id == TL_NO_MODEL) {
         return;
     }
-    m = &st->models[id];
-    tl_model_add(m, none, 0, n_ground, n_obstacle);
-    m->last_used = st->frame + 1u;
+    tl_model_add(st, id, none, 0, n_ground, n_obstacle);
+    st->models[id].last_used = st->frame + 1u;
 }
 
 static void tl_traverse(tl_state_t *st, const tl_pose_t *pose, tl_output_t *out)
@@ -55,19 +40,19 @@ static void tl_traverse(tl_state_t *st, const tl_pose_t *pose, tl_output_t *out)
     for (f = -half_l; f <= half_l; f += step) {
         for (l = -half_w; l <= half_w; l += step) {
             int32_t x, y, idx;
-            tl_cell_t *c;
+            tl_cell_map_t *c;
             tl_vehicle_to_world(pose, f, l, &x, &y);
             idx = tl_map_index_mm(st, x, y);
             if (idx < 0) {
                 continue;
             }
-            c = &st->cells[idx];
-            if (c->traversed) {
+            c = &st->cell_map[idx];
+            if (c->flags & TL_CELL_TRAVERSED) {
                 continue;
             }
-            c->traversed = 1;
+            c->flags |= TL_CELL_TRAVERSED;
             out->cells_traversed++;
-            tl_model_experience(st, tl_cell_model(st, c), st->cfg.traverse_weight, 0);
+            tl_model_experience(st, tl_cell_model(st, (uint32_t)idx), st->cfg.traverse_weight, 0);
         }
     }
 }
@@ -76,7 +61,6 @@ static void tl_bump(tl_state_t *st, const tl_pose_t *pose, const tl_bump_t *b, t
 {
     int32_t fwd = b->kind == TL_BUMP_IR ? st->cfg.ir_forward_mm : st->cfg.bumper_forward_mm;
     int32_t left = 0, x, y, idx;
-    tl_cell_t *c;
     if (b->side == TL_SIDE_LEFT) {
         left = st->cfg.footprint_width_mm / 2;
     } else if (b->side == TL_SIDE_RIGHT) {
@@ -87,11 +71,10 @@ static void tl_bump(tl_state_t *st, const tl_pose_t *pose, const tl_bump_t *b, t
     if (idx < 0) {
         return;
     }
-    c = &st->cells[idx];
-    c->bumped = 1;
+    st->cell_map[idx].flags |= TL_CELL_BUMPED;
     st->cell_cost[idx] = TL_COST_LETHAL;
     out->bumps_applied++;
-    tl_model_experience(st, tl_cell_model(st, c), 0, st->cfg.bump_weight);
+    tl_model_experience(st, tl_cell_model(st, (uint32_t)idx), 0, st->cfg.bump_weight);
 }
 
 void tl_experience(tl_state_t *st, const tl_frame_t *f, tl_output_t *out)

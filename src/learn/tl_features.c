@@ -17,12 +17,16 @@
  *    texture).
  *  contrast: max - min of the 3x3 intensities (0..255); cells and windows
  *    average it and normalise to [0, 1] in Q10.
+ *
+ * This file holds the tables and the two ways of computing them: per pixel
+ * from the RGB image (learning's range points, which fall anywhere) and row
+ * by row (the classifier, tl_window_rows.c).
  */
 #include "tl_internal.h"
 
 static const uint16_t tl_chroma_edges_q12[7] = {1876, 2345, 2931, 3664, 4579, 5724, 7155};
 
-static uint8_t tl_chroma_bin(uint32_t a, uint32_t b)
+uint8_t tl_chroma_bin_ref(uint32_t a, uint32_t b)
 {
     uint8_t bin = 0;
     uint32_t k;
@@ -58,105 +62,26 @@ static uint8_t tl_lbp_bin_of(uint32_t code)
 void tl_features_init(tl_state_t *st)
 {
     uint32_t a, b;
-    for (a = 0; a < 256u; a++) {
-        for (b = 0; b < 256u; b++) {
-            st->chroma_bin[a * 256u + b] = tl_chroma_bin(a, b);
+    /* Indexed by a | b << 8: for the pairs (R, G) and (G, B) of a pixel
+     * that is the 16-bit little-endian word at R or at G. */
+    for (b = 0; b < 256u; b++) {
+        for (a = 0; a < 256u; a++) {
+            st->chroma_bin[b << 8 | a] = tl_chroma_bin_ref(a, b);
         }
     }
     for (a = 0; a < 256u; a++) {
         st->lbp_bin[a] = tl_lbp_bin_of(a);
     }
-}
-
-static uint8_t tl_luma(const uint8_t *p)
-{
-    return (uint8_t)((77u * p[0] + 150u * p[1] + 29u * p[2]) >> 8);
-}
-
-void tl_luma_row(const tl_image_t *img, uint32_t y, uint8_t *buf)
-{
-    /* Locals, so that the stores to buf cannot alias the loop bounds and
-     * the loop vectorises. */
-    const uint8_t *p = img->data + (size_t)y * img->stride;
-    const uint32_t width = img->width;
-    uint8_t *out = buf + 1;
-    uint32_t x;
-    for (x = 0; x < width; x++) {
-        out[x] = (uint8_t)((77u * p[3u * x] + 150u * p[3u * x + 1u] + 29u * p[3u * x + 2u]) >> 8);
-    }
-    buf[0] = buf[1];
-    buf[width + 1u] = buf[width];
-}
-
-static uint8_t tl_max3(uint8_t a, uint8_t b, uint8_t c)
-{
-    uint8_t m = a > b ? a : b;
-    return m > c ? m : c;
-}
-
-static uint8_t tl_min3(uint8_t a, uint8_t b, uint8_t c)
-{
-    uint8_t m = a < b ? a : b;
-    return m < c ? m : c;
-}
-
-/* Branch-free over the row so that compilers vectorise it: the padded rows
- * make the edge pixels no different from the others. Contrast is separable:
- * the column maxima and minima first, then across three columns. */
-void tl_row_texture(tl_state_t *st, const uint8_t *up, const uint8_t *mid, const uint8_t *down,
-                    uint32_t width)
-{
-    uint8_t *vmax = st->row_vmax, *vmin = st->row_vmin;
-    uint32_t x;
-    for (x = 0; x < width + 2u; x++) {
-        vmax[x] = tl_max3(up[x], mid[x], down[x]);
-        vmin[x] = tl_min3(up[x], mid[x], down[x]);
-    }
-    for (x = 0; x < width; x++) {
-        const uint8_t c = mid[x + 1u];
-        uint32_t code = (uint32_t)(up[x] >= c) | (uint32_t)(up[x + 1u] >= c) << 1 |
-                        (uint32_t)(up[x + 2u] >= c) << 2 | (uint32_t)(mid[x + 2u] >= c) << 3 |
-                        (uint32_t)(down[x + 2u] >= c) << 4 | (uint32_t)(down[x + 1u] >= c) << 5 |
-                        (uint32_t)(down[x] >= c) << 6 | (uint32_t)(mid[x] >= c) << 7;
-        st->row_lbp[x] = (uint8_t)code;
-        st->row_contrast[x] = (uint8_t)(tl_max3(vmax[x], vmax[x + 1u], vmax[x + 2u]) -
-                                        tl_min3(vmin[x], vmin[x + 1u], vmin[x + 2u]));
-    }
-}
-
-void tl_row_accumulate(tl_state_t *st, const tl_image_t *img, uint32_t y, const uint8_t *mid,
-                       uint32_t cols, uint32_t w)
-{
-    const uint8_t *rgb = img->data + (size_t)y * img->stride;
-    const uint8_t *chroma = st->chroma_bin, *lbp = st->lbp_bin;
-    uint32_t c, x = 0;
-    for (c = 0; c < cols; c++) {
-        uint16_t *h = st->win_hist[c];
-        uint32_t cs = 0, end = x + w;
-        for (; x < end; x++) {
-            const uint8_t *p = rgb + 3u * x;
-            h[chroma[(uint32_t)p[0] << 8 | p[1]]]++;
-            h[8u + chroma[(uint32_t)p[1] << 8 | p[2]]]++;
-            h[16u + (uint32_t)(mid[x + 1u] >> 5)]++;
-            h[24u + lbp[st->row_lbp[x]]]++;
-            cs += st->row_contrast[x];
+    for (b = 0; b < 8u; b++) {
+        for (a = 0; a < 256u; a++) {
+            st->int_lbp_bin[b << 8 | a] = (uint8_t)(b * 8u + st->lbp_bin[a]);
         }
-        st->win_contrast[c] += cs;
     }
 }
 
-void tl_luma_plane_reset(tl_state_t *st, uint32_t height)
+static uint32_t tl_luma(const uint8_t *p)
 {
-    memset(st->luma_ready, 0, height);
-}
-
-const uint8_t *tl_luma_plane_row(tl_state_t *st, const tl_image_t *img, uint32_t y)
-{
-    if (!st->luma_ready[y]) {
-        tl_luma_row(img, y, st->luma_plane[y]);
-        st->luma_ready[y] = 1;
-    }
-    return st->luma_plane[y];
+    return (77u * p[0] + 150u * p[1] + 29u * p[2]) >> 8;
 }
 
 /* The features of a pixel from its RGB, its intensity c and its eight
@@ -170,28 +95,11 @@ static void tl_pixel_finish(const tl_state_t *st, const uint8_t *rgb, uint32_t c
         lo = n[i] < lo ? n[i] : lo;
         hi = n[i] > hi ? n[i] : hi;
     }
-    pf->bin[TL_HIST_RG] = st->chroma_bin[(uint32_t)rgb[0] * 256u + rgb[1]];
-    pf->bin[TL_HIST_GB] = st->chroma_bin[(uint32_t)rgb[1] * 256u + rgb[2]];
+    pf->bin[TL_HIST_RG] = tl_chroma_lookup(st, rgb[0], rgb[1]);
+    pf->bin[TL_HIST_GB] = tl_chroma_lookup(st, rgb[1], rgb[2]);
     pf->bin[TL_HIST_INT] = (uint8_t)(c >> 5);
     pf->bin[TL_HIST_LBP] = st->lbp_bin[code];
     pf->contrast = (uint8_t)(hi - lo);
-}
-
-/* As tl_pixel_features, but the nine intensities come from the luma plane
- * (computing the three rows on first use): the padded rows repeat the edge
- * columns and clamping the row index repeats the edge rows, exactly like
- * the reference. */
-void tl_pixel_features_plane(tl_state_t *st, const tl_image_t *img, uint32_t u, uint32_t v,
-                             tl_pixel_features_t *pf)
-{
-    const uint8_t *rgb = img->data + (size_t)v * img->stride + (size_t)u * 3u;
-    const uint8_t *up = tl_luma_plane_row(st, img, v > 0u ? v - 1u : v);
-    const uint8_t *mid = tl_luma_plane_row(st, img, v);
-    const uint8_t *down = tl_luma_plane_row(st, img, v + 1u < img->height ? v + 1u : v);
-    const uint32_t c = mid[u + 1u];
-    const uint32_t n[8] = {up[u], up[u + 1u], up[u + 2u], mid[u + 2u],
-                           down[u + 2u], down[u + 1u], down[u], mid[u]};
-    tl_pixel_finish(st, rgb, c, n, pf);
 }
 
 /* The LBP code and contrast of (u, v), computing the nine intensities from
@@ -226,7 +134,7 @@ void tl_pixel_features(const tl_state_t *st, const tl_image_t *img, uint32_t u, 
     tl_pixel_finish(st, rgb, c, n, pf);
 }
 
-void tl_window_features(tl_state_t *st, const tl_image_t *img, uint32_t x0, uint32_t y0,
+void tl_window_features(const tl_state_t *st, const tl_image_t *img, uint32_t x0, uint32_t y0,
                         uint32_t w, uint32_t h, uint32_t hist[4][8], uint32_t *contrast_sum)
 {
     uint32_t x, y, k, csum = 0;

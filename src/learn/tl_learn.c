@@ -14,12 +14,9 @@
 
 /* Halve a cell's counts when one more point would overflow them; this
  * keeps the proportions and weights recent points a little more. */
-static void tl_cell_make_room(tl_cell_t *c)
+static void tl_cell_make_room(tl_cell_acc_t *c)
 {
     uint32_t f, b;
-    if ((uint32_t)c->n_ground + c->n_obstacle < 0xFFFFu && c->contrast_sum < 0xFFFFFF00u) {
-        return;
-    }
     for (f = 0; f < 4u; f++) {
         for (b = 0; b < 8u; b++) {
             c->hist[f][b] = (uint16_t)(c->hist[f][b] >> 1);
@@ -30,52 +27,65 @@ static void tl_cell_make_room(tl_cell_t *c)
     c->n_obstacle = (uint16_t)(c->n_obstacle >> 1);
 }
 
+/* The per-point loop does only what each point needs: the map position
+ * comes from a locator computed once (no divisions but by the constant
+ * cell size), the pixel's features from its 3 x 3 neighbourhood, and the
+ * counters are kept in locals until the end. */
 void tl_learn_points(tl_state_t *st, const tl_frame_t *f, tl_output_t *out)
 {
     const tl_image_t *img = &f->image;
-    const uint32_t stamp = st->frame + 1u;
-    uint32_t i;
-    st->n_touched = 0;
+    const uint32_t stamp = st->frame + 1u, width = img->width, height = img->height;
+    const tl_point_t *pts = f->points;
+    tl_map_locator_t loc;
+    uint32_t i, n_touched = 0, used = 0, unlabelled = 0, off_image = 0, off_map = 0;
+    tl_map_locator(st, &loc);
     for (i = 0; i < f->n_points; i++) {
-        const tl_point_t *p = &f->points[i];
+        const tl_point_t *p = &pts[i];
         tl_pixel_features_t pf;
-        tl_cell_t *c;
+        tl_cell_acc_t *c;
         int32_t idx;
-        uint32_t k;
         if (p->label != TL_LABEL_GROUND && p->label != TL_LABEL_OBSTACLE) {
-            out->points_unlabelled++;
+            unlabelled++;
             continue;
         }
-        if (p->u >= img->width || p->v >= img->height) {
-            out->points_off_image++;
+        if (p->u >= width || p->v >= height) {
+            off_image++;
             continue;
         }
-        idx = tl_map_index_mm(st, p->x_mm, p->y_mm);
+        idx = tl_map_locate(&loc, p->x_mm, p->y_mm);
         if (idx < 0) {
-            out->points_off_map++;
+            off_map++;
             continue;
         }
-        c = &st->cells[idx];
+        c = &st->cell_acc[idx];
         if (c->touched != stamp) {
             c->touched = stamp;
-            st->touched_list[st->n_touched++] = (uint32_t)idx;
+            st->touched_list[n_touched++] = (tl_cell_index_t)idx;
         }
-        tl_cell_make_room(c);
-        tl_pixel_features_plane(st, img, p->u, p->v, &pf);
-        for (k = 0; k < 4u; k++) {
-            c->hist[k][pf.bin[k]]++;
+        if ((uint32_t)c->n_ground + c->n_obstacle >= 0xFFFFu || c->contrast_sum >= 0xFFFFFF00u) {
+            tl_cell_make_room(c);
         }
+        tl_pixel_features(st, img, p->u, p->v, &pf);
+        c->hist[TL_HIST_RG][pf.bin[TL_HIST_RG]]++;
+        c->hist[TL_HIST_GB][pf.bin[TL_HIST_GB]]++;
+        c->hist[TL_HIST_INT][pf.bin[TL_HIST_INT]]++;
+        c->hist[TL_HIST_LBP][pf.bin[TL_HIST_LBP]]++;
         c->contrast_sum += pf.contrast;
         if (p->label == TL_LABEL_GROUND) {
             c->n_ground++;
         } else {
             c->n_obstacle++;
         }
-        out->points_used++;
+        used++;
     }
+    st->n_touched = n_touched;
+    out->points_used += used;
+    out->points_unlabelled += unlabelled;
+    out->points_off_image += off_image;
+    out->points_off_map += off_map;
 }
 
-static void tl_cell_counts(const tl_cell_t *c, uint32_t hist[4][8])
+static void tl_cell_counts(const tl_cell_acc_t *c, uint32_t hist[4][8])
 {
     uint32_t f, b;
     for (f = 0; f < 4u; f++) {
@@ -85,7 +95,7 @@ static void tl_cell_counts(const tl_cell_t *c, uint32_t hist[4][8])
     }
 }
 
-static int tl_cell_qualifies(const tl_config_t *cfg, const tl_cell_t *c)
+static int tl_cell_qualifies(const tl_config_t *cfg, const tl_cell_acc_t *c)
 {
     uint32_t n = (uint32_t)c->n_ground + c->n_obstacle;
     uint32_t major = c->n_ground > c->n_obstacle ? c->n_ground : c->n_obstacle;
@@ -97,7 +107,7 @@ void tl_learn_models(tl_state_t *st, tl_output_t *out)
     const uint32_t stamp = st->frame + 1u;
     uint32_t i;
     for (i = 0; i < st->n_touched; i++) {
-        tl_cell_t *c = &st->cells[st->touched_list[i]];
+        tl_cell_acc_t *c = &st->cell_acc[st->touched_list[i]];
         uint32_t hist[4][8];
         uint16_t vec[TL_VEC_LEN];
         uint32_t dist;
@@ -119,8 +129,9 @@ void tl_learn_models(tl_state_t *st, tl_output_t *out)
             }
             out->models_created++;
         }
+        tl_model_add(st, id, (const uint32_t(*)[8])hist, c->contrast_sum, c->n_ground,
+                     c->n_obstacle);
         m = &st->models[id];
-        tl_model_add(m, (const uint32_t(*)[8])hist, c->contrast_sum, c->n_ground, c->n_obstacle);
         m->last_used = stamp;
         memset(c->hist, 0, sizeof(c->hist));
         c->contrast_sum = 0;
@@ -131,8 +142,10 @@ void tl_learn_models(tl_state_t *st, tl_output_t *out)
     }
 }
 
-uint16_t tl_cell_model(const tl_state_t *st, const tl_cell_t *c)
+uint16_t tl_cell_model(const tl_state_t *st, uint32_t idx)
 {
+    const tl_cell_acc_t *c = &st->cell_acc[idx];
+    const tl_cell_map_t *m = &st->cell_map[idx];
     /* Enough fresh content to judge by appearance: a quarter of what a new
      * model needs. */
     uint32_t n = (uint32_t)c->n_ground + c->n_obstacle;
@@ -153,8 +166,8 @@ uint16_t tl_cell_model(const tl_state_t *st, const tl_cell_t *c)
     if (tl_model_valid(st, c->model, c->model_gen)) {
         return c->model;
     }
-    if (tl_model_valid(st, c->seen_model, c->seen_gen)) {
-        return c->seen_model;
+    if (tl_model_valid(st, m->seen_model, m->seen_gen)) {
+        return m->seen_model;
     }
     return TL_NO_MODEL;
 }

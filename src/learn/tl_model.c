@@ -42,74 +42,30 @@ void tl_vec_from_counts(const uint32_t hist[4][8], uint32_t contrast_sum, uint16
         : ((uint64_t)contrast_sum * TL_Q10_ONE + (255u * n) / 2u) / (255u * n));
 }
 
-/* Sum of squared differences of n elements. Elements are at most 1024 (one
- * Q10 unit more than 1.0 after rounding), so differences fit int16 and a
- * squared pair fits int32: written this way compilers use one
- * multiply-add instruction for eight elements. */
+/* Sum of squared differences of n elements (at most 1024 each). */
 static uint32_t tl_ssd(const uint16_t *a, const uint16_t *b, uint32_t n)
 {
     int32_t s = 0;
     uint32_t i;
     for (i = 0; i < n; i++) {
-        int16_t d = (int16_t)(a[i] - b[i]);
+        int32_t d = (int32_t)a[i] - (int32_t)b[i];
         s += d * d;
     }
     return (uint32_t)s;
 }
 
-/* The distance, giving up (returning a value > bound) as soon as the
- * partial sum passes bound: nearest-model searches skip most of the work. */
-static uint32_t tl_vec_distance_bounded(const tl_config_t *cfg, const uint16_t *a,
-                                        const uint16_t *b, uint32_t bound)
-{
-    uint64_t lim = ((uint64_t)bound << 8) | 0xFFu;
-    uint64_t acc = 0;
-    int32_t dc;
-    if (cfg->w_color != 0u) {
-        acc += (uint64_t)cfg->w_color * tl_ssd(a, b, 16);
-        if (acc > lim) {
-            return bound == 0xFFFFFFFFu ? bound : bound + 1u;
-        }
-    }
-    if (cfg->w_texture != 0u) {
-        acc += (uint64_t)cfg->w_texture * tl_ssd(a + 24, b + 24, 8);
-        if (acc > lim) {
-            return bound == 0xFFFFFFFFu ? bound : bound + 1u;
-        }
-    }
-    if (cfg->w_intensity != 0u) {
-        acc += (uint64_t)cfg->w_intensity * tl_ssd(a + 16, b + 16, 8);
-    }
-    dc = (int32_t)a[TL_VEC_CONTRAST] - (int32_t)b[TL_VEC_CONTRAST];
-    acc += (uint64_t)cfg->w_contrast * (uint64_t)(uint32_t)(dc * dc);
-    acc >>= 8;
-    return acc > 0xFFFFFFFFu ? 0xFFFFFFFFu : (uint32_t)acc;
-}
-
+/* The definition; the search (tl_search.c) sums the same terms group by
+ * group. Sums stay below 2^32 before the shift for vectors of normalised
+ * bins: each histogram's SSD is at most 2 * 1028^2. */
 uint32_t tl_vec_distance(const tl_config_t *cfg, const uint16_t *a, const uint16_t *b)
 {
-    return tl_vec_distance_bounded(cfg, a, b, 0xFFFFFFFFu);
-}
-
-uint16_t tl_model_nearest(const tl_state_t *st, const uint16_t vec[TL_VEC_LEN], uint32_t *dist)
-{
-    uint16_t best = TL_NO_MODEL;
-    uint32_t best_d = 0xFFFFFFFFu, i;
-    for (i = 0; i < TL_MAX_MODELS; i++) {
-        const tl_model_t *m = &st->models[i];
-        uint32_t d;
-        if (!m->used) {
-            continue;
-        }
-        d = tl_vec_distance_bounded(&st->cfg, vec, m->vec, best_d);
-        /* strictly nearer only: ties keep the lower id */
-        if (best == TL_NO_MODEL || d < best_d) {
-            best_d = d;
-            best = (uint16_t)i;
-        }
-    }
-    *dist = best_d;
-    return best;
+    int32_t dc = (int32_t)a[TL_VEC_CONTRAST] - (int32_t)b[TL_VEC_CONTRAST];
+    uint64_t acc = (uint64_t)cfg->w_color * tl_ssd(a, b, 16) +
+                   (uint64_t)cfg->w_texture * tl_ssd(a + 24, b + 24, 8) +
+                   (uint64_t)cfg->w_intensity * tl_ssd(a + 16, b + 16, 8) +
+                   (uint64_t)cfg->w_contrast * (uint32_t)(dc * dc);
+    acc >>= 8;
+    return acc > 0xFFFFFFFFu ? 0xFFFFFFFFu : (uint32_t)acc;
 }
 
 uint32_t tl_ratio_q16(uint32_t n_ground, uint32_t n_obstacle)
@@ -121,10 +77,12 @@ uint32_t tl_ratio_q16(uint32_t n_ground, uint32_t n_obstacle)
     return (uint32_t)(((uint64_t)n_obstacle * TL_Q16_ONE + total / 2u) / total);
 }
 
-void tl_model_refresh(tl_model_t *m)
+static void tl_model_refresh(tl_state_t *st, uint16_t id)
 {
+    tl_model_t *m = &st->models[id];
     tl_vec_from_counts((const uint32_t(*)[8])m->hist, m->contrast_sum, m->vec);
     m->obstacle_ratio = tl_ratio_q16(m->n_ground, m->n_obstacle);
+    tl_search_put(st, id);
 }
 
 static void tl_model_halve(tl_model_t *m)
@@ -144,9 +102,10 @@ static void tl_model_halve(tl_model_t *m)
     m->n_obstacle >>= 1;
 }
 
-void tl_model_add(tl_model_t *m, const uint32_t hist[4][8], uint32_t contrast_sum,
+void tl_model_add(tl_state_t *st, uint16_t id, const uint32_t hist[4][8], uint32_t contrast_sum,
                   uint32_t n_ground, uint32_t n_obstacle)
 {
+    tl_model_t *m = &st->models[id];
     uint32_t f, b, n = 0;
     for (b = 0; b < 8u; b++) {
         n += hist[0][b];
@@ -169,7 +128,7 @@ void tl_model_add(tl_model_t *m, const uint32_t hist[4][8], uint32_t contrast_su
     m->contrast_sum += contrast_sum;
     m->n_ground += n_ground;
     m->n_obstacle += n_obstacle;
-    tl_model_refresh(m);
+    tl_model_refresh(st, id);
 }
 
 uint16_t tl_model_alloc(tl_state_t *st, int *evicted)
@@ -195,6 +154,7 @@ uint16_t tl_model_alloc(tl_state_t *st, int *evicted)
     st->models[i].gen = gen;
     st->models[i].used = 1;
     st->n_models++;
+    tl_search_put(st, (uint16_t)i);
     return (uint16_t)i;
 }
 

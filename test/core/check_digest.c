@@ -115,7 +115,8 @@ static uint64_t dg_reference_digest(const tl_state_t *st)
     dg_put(&b, st->n_models, 2);
     dg_pad(&b);
     for (i = 0; st->map_valid && i < TL_MAP_CELLS; i++) {
-        const tl_cell_t cell = st->cells[i];
+        tl_cell_t cell;
+        tl_cell_view(st, i, &cell);
         for (f = 0; f < 4u; f++) {
             for (k = 0; k < 8u; k++) {
                 dg_put(&b, cell.hist[f][k], 2);
@@ -167,24 +168,26 @@ static uint64_t dg_reference_digest(const tl_state_t *st)
 #define DG_CELL_FIELDS 16u
 static void dg_cell_poke(tl_state_t *st, uint32_t idx, uint32_t k, int delta)
 {
-    tl_cell_t *c = &st->cells[idx];
+    tl_cell_acc_t *a = &st->cell_acc[idx];
+    tl_cell_map_t *m = &st->cell_map[idx];
+    const uint32_t d = (uint32_t)(int64_t)delta;
     switch (k) {
-    case 0: c->hist[0][0] = (uint16_t)(c->hist[0][0] + delta); break;
-    case 1: c->hist[1][3] = (uint16_t)(c->hist[1][3] + delta); break;
-    case 2: c->hist[2][5] = (uint16_t)(c->hist[2][5] + delta); break;
-    case 3: c->hist[3][7] = (uint16_t)(c->hist[3][7] + delta); break;
-    case 4: c->contrast_sum = (uint32_t)((int64_t)c->contrast_sum + delta); break;
-    case 5: c->n_ground = (uint16_t)(c->n_ground + delta); break;
-    case 6: c->n_obstacle = (uint16_t)(c->n_obstacle + delta); break;
-    case 7: c->touched = (uint32_t)((int64_t)c->touched + delta); break;
-    case 8: c->model = (uint16_t)(c->model + delta); break;
-    case 9: c->model_gen = (uint16_t)(c->model_gen + delta); break;
-    case 10: c->seen = (uint32_t)((int64_t)c->seen + delta); break;
-    case 11: c->seen_ratio = (uint32_t)((int64_t)c->seen_ratio + delta); break;
-    case 12: c->seen_model = (uint16_t)(c->seen_model + delta); break;
-    case 13: c->seen_gen = (uint16_t)(c->seen_gen + delta); break;
-    case 14: c->traversed = (uint8_t)(c->traversed + delta); break;
-    default: c->bumped = (uint8_t)(c->bumped + delta); break;
+    case 0: a->hist[0][0] = (uint16_t)(a->hist[0][0] + delta); break;
+    case 1: a->hist[1][3] = (uint16_t)(a->hist[1][3] + delta); break;
+    case 2: a->hist[2][5] = (uint16_t)(a->hist[2][5] + delta); break;
+    case 3: a->hist[3][7] = (uint16_t)(a->hist[3][7] + delta); break;
+    case 4: a->contrast_sum += d; break;
+    case 5: a->n_ground = (uint16_t)(a->n_ground + delta); break;
+    case 6: a->n_obstacle = (uint16_t)(a->n_obstacle + delta); break;
+    case 7: a->touched += d; break;
+    case 8: a->model = (uint16_t)(a->model + delta); break;
+    case 9: a->model_gen = (uint16_t)(a->model_gen + delta); break;
+    case 10: m->seen += d; break;
+    case 11: m->flags += d; break; /* seen_ratio */
+    case 12: m->seen_model = (uint16_t)(m->seen_model + delta); break;
+    case 13: m->seen_gen = (uint16_t)(m->seen_gen + delta); break;
+    case 14: m->flags ^= TL_CELL_TRAVERSED; break;
+    default: m->flags ^= TL_CELL_BUMPED; break;
     }
 }
 

@@ -37,8 +37,11 @@ START_TEST(test_vehicle_in_centre_cell)
     ck_assert_int_ge(tl_map_index(st, -1 + half - 1, 2), 0);
     ck_assert_int_lt(tl_map_index(st, -1 + half, 2), 0);
     ck_assert_int_lt(tl_map_index(st, -1, 2 + half), 0);
-    ck_assert_ptr_nonnull(tl_cell_at(st, -50, 450));
-    ck_assert_ptr_null(tl_cell_at(st, -50, 450 + half * TL_CELL_MM));
+    {
+        tl_cell_t c;
+        ck_assert_int_eq(tl_cell_at(st, -50, 450, &c), 1);
+        ck_assert_int_eq(tl_cell_at(st, -50, 450 + half * TL_CELL_MM, &c), 0);
+    }
     free(st);
 }
 END_TEST
@@ -51,7 +54,7 @@ static void tl_mark_all(tl_state_t *st)
     for (iy = 0; iy < (int32_t)TL_MAP_SIZE; iy++) {
         for (ix = 0; ix < (int32_t)TL_MAP_SIZE; ix++) {
             int32_t wx = st->vcell_x - half + ix, wy = st->vcell_y - half + iy;
-            tl_cell_t *c = &st->cells[tl_map_index(st, wx, wy)];
+            tl_cell_acc_t *c = &st->cell_acc[tl_map_index(st, wx, wy)];
             c->contrast_sum = (uint32_t)(wx * 7919 + wy * 104729) | 1u;
         }
     }
@@ -63,7 +66,7 @@ static void tl_check_after_move(tl_state_t *st, int32_t ox, int32_t oy)
     for (iy = 0; iy < (int32_t)TL_MAP_SIZE; iy++) {
         for (ix = 0; ix < (int32_t)TL_MAP_SIZE; ix++) {
             int32_t wx = st->vcell_x - half + ix, wy = st->vcell_y - half + iy;
-            const tl_cell_t *c = &st->cells[tl_map_index(st, wx, wy)];
+            const tl_cell_acc_t *c = &st->cell_acc[tl_map_index(st, wx, wy)];
             int was_in = wx >= ox - half && wx < ox + half && wy >= oy - half && wy < oy + half;
             if (was_in) {
                 ck_assert_uint_eq(c->contrast_sum, (uint32_t)(wx * 7919 + wy * 104729) | 1u);
@@ -106,7 +109,7 @@ START_TEST(test_jump_clears_everything)
     p = tl_pose(TL_MAP_SIZE * TL_CELL_MM, 0); /* exactly one map width */
     ck_assert_int_eq(tl_map_scroll(st, &p), 1);
     for (i = 0; i < TL_MAP_CELLS; i++) {
-        ck_assert_uint_eq(st->cells[i].contrast_sum, 0);
+        ck_assert_uint_eq(st->cell_acc[i].contrast_sum, 0);
     }
     free(st);
 }
@@ -120,11 +123,51 @@ START_TEST(test_negative_coordinates)
     ck_assert_int_eq(st->vcell_x, -1);
     ck_assert_int_eq(st->vcell_y, -1);
     /* -1 mm and +1 mm are different cells: no truncation toward zero. */
-    ck_assert_ptr_ne(tl_cell_at(st, -1, 0), tl_cell_at(st, 1, 0));
-    ck_assert_ptr_eq(tl_cell_at(st, -1, 0), tl_cell_at(st, -199, 0));
+    ck_assert_int_ne(tl_map_index_mm(st, -1, 0), tl_map_index_mm(st, 1, 0));
+    ck_assert_int_eq(tl_map_index_mm(st, -1, 0), tl_map_index_mm(st, -199, 0));
+    free(st);
+}
+END_TEST
+
+/* The locator (learning's per-point lookup) agrees with tl_map_index_mm
+ * everywhere: inside, on every edge, far off, at the int32 extremes, and
+ * with the vehicle at the pose limits. */
+START_TEST(test_locator_equals_index)
+{
+    static const int32_t poses[][2] = {{0, 0}, {-1, -1}, {123457, -98765}, {2000000000, -2000000000},
+                                       {-2000000000, 2000000000}, {199, -201}};
+    static const int32_t far[] = {INT32_MIN, INT32_MIN + 1, -2000000000, -1, 0, 1, 2000000000,
+                                  INT32_MAX};
+    tl_state_t *st = tl_check_state(NULL);
+    const int32_t extent = TL_MAP_SIZE * TL_CELL_MM;
+    size_t k, a, b;
+    for (k = 0; k < sizeof(poses) / sizeof(poses[0]); k++) {
+        tl_pose_t p = tl_pose(poses[k][0], poses[k][1]);
+        tl_map_locator_t loc;
+        int32_t x0, y0, dx, dy;
+        st->map_valid = 0;
+        tl_map_scroll(st, &p);
+        tl_map_locator(st, &loc);
+        x0 = (st->vcell_x - TL_MAP_SIZE / 2) * TL_CELL_MM;
+        y0 = (st->vcell_y - TL_MAP_SIZE / 2) * TL_CELL_MM;
+        for (dx = -3; dx <= extent + 3; dx += (dx > 3 && dx < extent - 3) ? 97 : 1) {
+            for (dy = -3; dy <= extent + 3; dy += (dy > 3 && dy < extent - 3) ? 89 : 1) {
+                ck_assert_int_eq(tl_map_locate(&loc, x0 + dx, y0 + dy),
+                                 tl_map_index_mm(st, x0 + dx, y0 + dy));
+            }
+        }
+        for (a = 0; a < sizeof(far) / sizeof(far[0]); a++) {
+            for (b = 0; b < sizeof(far) / sizeof(far[0]); b++) {
+                ck_assert_int_eq(tl_map_locate(&loc, far[a], far[b]),
+                                 tl_map_index_mm(st, far[a], far[b]));
+                ck_assert_int_eq(tl_map_locate(&loc, far[a], y0 + 5),
+                                 tl_map_index_mm(st, far[a], y0 + 5));
+            }
+        }
+    }
     free(st);
 }
 END_TEST
 
 TL_SUITE("map", test_floor_div, test_vehicle_in_centre_cell, test_scroll_keeps_and_clears,
-         test_jump_clears_everything, test_negative_coordinates)
+         test_jump_clears_everything, test_negative_coordinates, test_locator_equals_index)

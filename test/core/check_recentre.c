@@ -82,13 +82,13 @@ START_TEST(test_recentre_keeps_the_map)
             int32_t x = (a->vcell_x - (int32_t)TL_MAP_SIZE / 2 + (int32_t)(i % TL_MAP_SIZE)) *
                         TL_CELL_MM, y = (a->vcell_y - (int32_t)TL_MAP_SIZE / 2 +
                                          (int32_t)(i / TL_MAP_SIZE)) * TL_CELL_MM;
-            const tl_cell_t *ca = tl_cell_at(a, x, y);
-            const tl_cell_t *cb = tl_cell_at(b, x - kx * TL_MAP_EXTENT_MM,
-                                             y - ky * TL_MAP_EXTENT_MM);
-            ck_assert_ptr_nonnull(ca);
-            ck_assert_ptr_nonnull(cb);
-            ck_assert(ca == a->cells + (cb - b->cells)); /* the same torus slot */
-            ck_assert(memcmp(ca, cb, sizeof *ca) == 0);
+            int32_t bx = x - kx * TL_MAP_EXTENT_MM, by = y - ky * TL_MAP_EXTENT_MM;
+            tl_cell_t ca, cb;
+            ck_assert_int_eq(tl_cell_at(a, x, y, &ca), 1);
+            ck_assert_int_eq(tl_cell_at(b, bx, by, &cb), 1);
+            /* the same torus slot */
+            ck_assert_int_eq(tl_map_index_mm(a, x, y), tl_map_index_mm(b, bx, by));
+            ck_assert(memcmp(&ca, &cb, sizeof ca) == 0);
         }
         free(a);
         free(b);

@@ -113,8 +113,11 @@ START_TEST(test_stage_hook)
     tl_set_stage_hook(st, tl_count_stage, NULL);
     ck_assert(tl_state_digest(st) == d); /* the hook is not state */
     ck_assert_int_eq(tl_step(st, &f, &out), TL_OK);
+    ck_assert_uint_gt(out.win_rows, 1);
     for (i = 0; i < TL_STAGE_COUNT - 1; i++) {
-        ck_assert_int_eq(tl_stages_seen[i], 1);
+        /* features and matching alternate, once per window row */
+        int expect = i == TL_STAGE_FEATURES || i == TL_STAGE_MATCH ? out.win_rows : 1;
+        ck_assert_int_eq(tl_stages_seen[i], expect);
     }
     free(st);
 }

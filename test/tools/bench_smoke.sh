@@ -9,7 +9,7 @@ fail() { echo "FAIL: $*"; cat "$tmp/out"; exit 1; }
 run bench --frames 3 --size 320x240 >"$tmp/out" 2>&1 || fail "bench exited $?"
 grep -Eq '^sizeof\(tl_state_t\) = [0-9]+ bytes \(budget [0-9]+\)' "$tmp/out" || fail "no state size"
 grep -Eq '^320x240: 256 models' "$tmp/out" || fail "the model table was not full"
-for stage in scroll learn experience classify smooth project output; do
+for stage in scroll learn experience features match smooth project output; do
     grep -Eq "^  $stage +[0-9.]+ ms/frame" "$tmp/out" || fail "no $stage stage"
 done
 grep -Eq '^size=320x240 median_ms=[0-9]+\.[0-9]+ max_ms=[0-9]+\.[0-9]+$' "$tmp/out" || fail "no size= line"

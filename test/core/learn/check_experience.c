@@ -64,7 +64,11 @@ START_TEST(test_driving_over_raises_traversability)
     ck_assert_int_eq(tl_step(st, &f, &out), TL_OK);
     ck_assert_uint_eq(out.cells_traversed, 0);
     ck_assert_uint_eq(st->models[0].n_ground, n_ground);
-    ck_assert(tl_cell_at(st, 10 * TL_CELL_MM + 100, 100)->traversed);
+    {
+        tl_cell_t c;
+        ck_assert_int_eq(tl_cell_at(st, 10 * TL_CELL_MM + 100, 100, &c), 1);
+        ck_assert(c.traversed);
+    }
     free(st);
 }
 END_TEST
@@ -81,7 +85,7 @@ START_TEST(test_bump_lowers_traversability)
         tl_frame_t f;
         tl_bump_t b;
         uint32_t before = st->models[0].obstacle_ratio;
-        const tl_cell_t *c;
+        tl_cell_t c;
         b.kind = kinds[k];
         b.side = TL_SIDE_CENTER;
         b.reserved[0] = b.reserved[1] = 0;
@@ -92,8 +96,8 @@ START_TEST(test_bump_lowers_traversability)
         ck_assert_uint_eq(out.bumps_applied, 1);
         ck_assert_uint_eq(st->models[0].n_obstacle, st->cfg.bump_weight);
         ck_assert_uint_gt(st->models[0].obstacle_ratio, before);
-        c = tl_cell_at(st, 100, 20 * TL_CELL_MM + 100);
-        ck_assert(c->bumped);
+        ck_assert_int_eq(tl_cell_at(st, 100, 20 * TL_CELL_MM + 100, &c), 1);
+        ck_assert(c.bumped);
         /* the bumped cell is lethal in the planner's grid */
         {
             int32_t ix = (100 - out.origin_x_mm) / TL_CELL_MM;

@@ -1,6 +1,6 @@
-/* The core's fast paths agree with their references: features through the
- * luma plane with tl_pixel_features, window streaming through the plane with
- * tl_window_features, and the kept cost layer with tl_cell_cost. */
+/* The core's fast paths agree with their references: per-pixel features
+ * and row streaming with tl_window_features, and the kept cost layer with
+ * tl_cell_cost. */
 #include <string.h>
 #include "tl_check.h"
 #include "tl_internal.h"
@@ -27,54 +27,68 @@ static tl_image_t fp_random_image(uint32_t seed, uint32_t levels)
     return img;
 }
 
-START_TEST(test_plane_features_equal_reference)
+/* The learner's per-pixel features agree with the window reference: a
+ * window of one pixel is that pixel's bins and contrast. */
+START_TEST(test_pixel_features_equal_one_pixel_windows)
 {
     tl_state_t *st = tl_check_state(NULL);
     uint32_t levels[3] = {2, 5, 256}, t, u, v, k;
     for (t = 0; t < 3u; t++) {
         tl_image_t img = fp_random_image(77u + t, levels[t]);
-        tl_luma_plane_reset(st, img.height);
-        /* visit in a scattered order so rows are computed on demand */
-        for (k = 0; k < FP_W * FP_H; k++) {
-            uint32_t idx = (k * 7919u) % (FP_W * FP_H);
-            tl_pixel_features_t a, b;
-            u = idx % FP_W;
-            v = idx / FP_W;
-            tl_pixel_features(st, &img, u, v, &a);
-            tl_pixel_features_plane(st, &img, u, v, &b);
-            ck_assert_mem_eq(a.bin, b.bin, 4);
-            ck_assert_uint_eq(a.contrast, b.contrast);
+        for (v = 0; v < FP_H; v++) {
+            for (u = 0; u < FP_W; u++) {
+                tl_pixel_features_t a;
+                uint32_t hist[4][8], csum;
+                tl_pixel_features(st, &img, u, v, &a);
+                tl_window_features(st, &img, u, v, 1, 1, hist, &csum);
+                for (k = 0; k < 4u; k++) {
+                    ck_assert_uint_eq(hist[k][a.bin[k]], 1);
+                }
+                ck_assert_uint_eq(a.contrast, csum);
+            }
         }
     }
     free(st);
 }
 END_TEST
 
-START_TEST(test_plane_streaming_equals_reference)
+/* Stream the window row whose top image row is y0 as the classifier does
+ * (a ring of three intensity rows, edges repeated). */
+static void fp_stream_window_row(tl_state_t *st, const tl_image_t *img, uint32_t y0, uint32_t w,
+                                 uint32_t cols)
+{
+    static uint8_t luma[3][FP_W + 2];
+    uint32_t y;
+    tl_window_row_begin(st, cols, img->width);
+    for (y = y0; y < y0 + w; y++) {
+        tl_luma_row(img, y > 0u ? y - 1u : 0u, luma[0]);
+        tl_luma_row(img, y, luma[1]);
+        tl_luma_row(img, y + 1u < img->height ? y + 1u : y, luma[2]);
+        tl_row_texture(st, luma[0], luma[1], luma[2], img->width);
+        tl_row_accumulate(st, img, y, cols, w);
+    }
+    tl_window_row_end(st, cols, w);
+}
+
+START_TEST(test_row_streaming_equals_reference)
 {
     tl_state_t *st = tl_check_state(NULL);
-    uint32_t ws[3] = {4, 8, 11}, t, y, c, f, b, hist[4][8], csum;
+    uint32_t ws[3] = {4, 8, 11}, t, c, f, b, hist[4][8], csum, y0;
     for (t = 0; t < 3u; t++) {
         tl_image_t img = fp_random_image(5u + t, t == 0u ? 3u : 256u);
-        const uint32_t w = ws[t], cols = FP_W / w, y0 = 3;
-        tl_luma_plane_reset(st, img.height);
-        memset(st->win_hist, 0, sizeof(st->win_hist));
-        memset(st->win_contrast, 0, sizeof(st->win_contrast));
-        for (y = y0; y < y0 + w; y++) {
-            const uint8_t *up = tl_luma_plane_row(st, &img, y - 1u);
-            const uint8_t *mid = tl_luma_plane_row(st, &img, y);
-            const uint8_t *down = tl_luma_plane_row(st, &img, y + 1u < FP_H ? y + 1u : y);
-            tl_row_texture(st, up, mid, down, img.width);
-            tl_row_accumulate(st, &img, y, mid, cols, w);
-        }
-        for (c = 0; c < cols; c++) {
-            tl_window_features(st, &img, c * w, y0, w, w, hist, &csum);
-            for (f = 0; f < 4u; f++) {
-                for (b = 0; b < 8u; b++) {
-                    ck_assert_uint_eq(st->win_hist[c][f * 8u + b], hist[f][b]);
+        const uint32_t w = ws[t], cols = FP_W / w;
+        /* the top row, an inner row and the bottom row of the image */
+        for (y0 = 0; y0 + w <= FP_H; y0 += (FP_H - w) / 2u) {
+            fp_stream_window_row(st, &img, y0, w, cols);
+            for (c = 0; c < cols; c++) {
+                tl_window_features(st, &img, c * w, y0, w, w, hist, &csum);
+                for (f = 0; f < 4u; f++) {
+                    for (b = 0; b < 8u; b++) {
+                        ck_assert_uint_eq(st->win_hist[c][f * 8u + b], hist[f][b]);
+                    }
                 }
+                ck_assert_uint_eq(st->win_contrast[c], csum);
             }
-            ck_assert_uint_eq(st->win_contrast[c], csum);
         }
     }
     free(st);
@@ -129,7 +143,7 @@ START_TEST(test_cost_layer_matches_cells)
                 int32_t idx = tl_map_index(st, st->vcell_x - half + ix, st->vcell_y - half + iy);
                 ck_assert_int_ge(idx, 0);
                 ck_assert_uint_eq(out->cost[iy * (int32_t)TL_MAP_SIZE + ix],
-                                  tl_cell_cost(&st->cfg, &st->cells[idx]));
+                                  tl_cell_cost(&st->cfg, &st->cell_map[idx]));
             }
         }
     }
@@ -138,5 +152,5 @@ START_TEST(test_cost_layer_matches_cells)
 }
 END_TEST
 
-TL_SUITE("fastpath", test_plane_features_equal_reference, test_plane_streaming_equals_reference,
-         test_cost_layer_matches_cells)
+TL_SUITE("fastpath", test_pixel_features_equal_one_pixel_windows,
+         test_row_streaming_equals_reference, test_cost_layer_matches_cells)

@@ -26,17 +26,24 @@ START_TEST(test_chroma_bins)
     tl_state_t *st = tl_check_state(NULL);
     uint32_t a, b;
     for (a = 0; a < 256u; a++) {
-        ck_assert_uint_eq(st->chroma_bin[a * 256u + a], 4); /* neutral grey: bin 4 */
+        ck_assert_uint_eq(tl_chroma_bin_ref(a, a), 4); /* neutral grey: bin 4 */
     }
-    ck_assert_uint_eq(st->chroma_bin[0 * 256u + 255u], 0);
-    ck_assert_uint_eq(st->chroma_bin[255u * 256u + 0], 7);
+    ck_assert_uint_eq(tl_chroma_bin_ref(0, 255u), 0);
+    ck_assert_uint_eq(tl_chroma_bin_ref(255u, 0), 7);
     /* r = 1.2 (edge 1.118 passed, 1.397 not): bin 5; r = 0.8: bin 3 */
-    ck_assert_uint_eq(st->chroma_bin[119u * 256u + 99u], 5);
-    ck_assert_uint_eq(st->chroma_bin[79u * 256u + 99u], 3);
-    /* monotonic in the numerator */
-    for (b = 0; b < 256u; b += 17u) {
-        for (a = 1; a < 256u; a++) {
-            ck_assert_uint_ge(st->chroma_bin[a * 256u + b], st->chroma_bin[(a - 1u) * 256u + b]);
+    ck_assert_uint_eq(tl_chroma_bin_ref(119u, 99u), 5);
+    ck_assert_uint_eq(tl_chroma_bin_ref(79u, 99u), 3);
+    /* the exact edge: 229 / 256 = 3664 / 4096 goes up */
+    ck_assert_uint_eq(tl_chroma_bin_ref(228u, 255u), 4);
+    ck_assert_uint_eq(tl_chroma_bin_ref(227u, 255u), 3);
+    for (b = 0; b < 256u; b++) {
+        for (a = 0; a < 256u; a++) {
+            /* the table is the definition, for every pair */
+            ck_assert_uint_eq(tl_chroma_lookup(st, a, b), tl_chroma_bin_ref(a, b));
+            /* monotonic in the numerator */
+            if (a > 0u) {
+                ck_assert_uint_ge(tl_chroma_bin_ref(a, b), tl_chroma_bin_ref(a - 1u, b));
+            }
         }
     }
     free(st);
@@ -122,15 +129,15 @@ START_TEST(test_streaming_equals_reference)
         img_buf[i] = (uint8_t)(seed >> 24);
     }
     static uint8_t luma[3][16 + 2];
-    memset(st->win_hist, 0, sizeof(st->win_hist));
-    memset(st->win_contrast, 0, sizeof(st->win_contrast));
+    tl_window_row_begin(st, 2, 16);
     for (y = 0; y < 16u; y++) {
         tl_luma_row(&img, y > 0u ? y - 1u : 0u, luma[0]);
         tl_luma_row(&img, y, luma[1]);
         tl_luma_row(&img, y + 1u < 16u ? y + 1u : y, luma[2]);
         tl_row_texture(st, luma[0], luma[1], luma[2], 16);
-        tl_row_accumulate(st, &img, y, luma[1], 2, 8); /* two 8-wide windows */
+        tl_row_accumulate(st, &img, y, 2, 8); /* two 8-wide windows */
     }
+    tl_window_row_end(st, 2, 8);
     tl_window_features(st, &img, 0, 0, 8, 16, hist, &csum);
     for (f = 0; f < 4u; f++) {
         for (b = 0; b < 8u; b++) {

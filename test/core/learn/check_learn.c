@@ -53,7 +53,7 @@ START_TEST(test_enough_points_make_a_model)
 {
     tl_state_t *st = tl_learn_state();
     tl_frame_t f;
-    const tl_cell_t *c;
+    tl_cell_t c;
     uint32_t n = tl_cell_points(buf.points, 0, 72, 0, 0, 60, 3, 3);
     tl_frame_of(&f, n);
     ck_assert_int_eq(tl_step(st, &f, &out), TL_OK);
@@ -67,10 +67,9 @@ START_TEST(test_enough_points_make_a_model)
     ck_assert_uint_eq(st->models[0].n_points, 73);
     ck_assert_uint_eq(st->models[0].n_ground, 73);
     ck_assert_uint_eq(st->models[0].obstacle_ratio, 0);
-    c = tl_cell_at(st, 3 * TL_CELL_MM + 1, 3 * TL_CELL_MM + 1);
-    ck_assert_ptr_nonnull(c);
-    ck_assert_uint_eq(c->model, 0);          /* the cell remembers its model */
-    ck_assert_uint_eq(c->n_ground, 0);       /* and starts again */
+    ck_assert_int_eq(tl_cell_at(st, 3 * TL_CELL_MM + 1, 3 * TL_CELL_MM + 1, &c), 1);
+    ck_assert_uint_eq(c.model, 0);           /* the cell remembers its model */
+    ck_assert_uint_eq(c.n_ground, 0);        /* and starts again */
     free(st);
 }
 END_TEST
@@ -87,7 +86,11 @@ START_TEST(test_purity)
     ck_assert_uint_eq(st->n_models, 1);
     ck_assert_uint_eq(st->models[0].n_obstacle, 3);
     ck_assert_uint_eq(st->models[0].obstacle_ratio, tl_ratio_q16(70, 3));
-    ck_assert_uint_eq(tl_cell_at(st, 3 * TL_CELL_MM, 3 * TL_CELL_MM)->n_ground, 69);
+    {
+        tl_cell_t c;
+        ck_assert_int_eq(tl_cell_at(st, 3 * TL_CELL_MM, 3 * TL_CELL_MM, &c), 1);
+        ck_assert_uint_eq(c.n_ground, 69);
+    }
     free(st);
 }
 END_TEST

@@ -68,6 +68,7 @@ START_TEST(test_nearest_ties_lowest_id)
     ck_assert_uint_eq(tl_model_nearest(st, v, &d), a);
     ck_assert_uint_eq(d, 0);
     st->models[a].vec[0] = 100;
+    tl_search_put(st, a);
     ck_assert_uint_eq(tl_model_nearest(st, v, &d), b);
     free(st);
 }
@@ -106,20 +107,88 @@ END_TEST
 
 START_TEST(test_model_counts_saturate)
 {
-    tl_model_t m;
+    tl_state_t *st = tl_check_state(NULL);
+    tl_model_t *m;
     uint32_t hist[4][8];
-    memset(&m, 0, sizeof(m));
+    int ev;
+    uint16_t id = tl_model_alloc(st, &ev);
+    m = &st->models[id];
     memset(hist, 0, sizeof(hist));
     hist[0][0] = hist[1][0] = hist[2][0] = hist[3][0] = 1000;
-    m.n_ground = (1u << 30) - 10u;
-    m.n_points = 4000;
-    m.hist[0][0] = m.hist[1][0] = m.hist[2][0] = m.hist[3][0] = 4000;
-    tl_model_add(&m, (const uint32_t(*)[8])hist, 0, 1000, 0);
-    ck_assert_uint_lt(m.n_ground, 1u << 30);
-    ck_assert_uint_eq(m.n_points, 2000u + 1000u);
-    ck_assert_uint_eq(m.obstacle_ratio, 0);
+    m->n_ground = (1u << 30) - 10u;
+    m->n_points = 4000;
+    m->hist[0][0] = m->hist[1][0] = m->hist[2][0] = m->hist[3][0] = 4000;
+    tl_model_add(st, id, (const uint32_t(*)[8])hist, 0, 1000, 0);
+    ck_assert_uint_lt(m->n_ground, 1u << 30);
+    ck_assert_uint_eq(m->n_points, 2000u + 1000u);
+    ck_assert_uint_eq(m->obstacle_ratio, 0);
+    free(st);
+}
+END_TEST
+
+/* The search gives what a scan of the definition gives (nearest, ties to
+ * the lowest id, the exact distance), for random tables and queries, with
+ * the default weights and with each group switched off or reweighted. */
+static void tm_random_vec(uint32_t *seed, uint16_t v[TL_VEC_LEN], uint32_t levels)
+{
+    uint32_t hist[4][8], f, b;
+    for (f = 0; f < 4u; f++) {
+        for (b = 0; b < 8u; b++) {
+            *seed = *seed * 1103515245u + 12345u;
+            hist[f][b] = (*seed >> 16) % levels;
+        }
+    }
+    *seed = *seed * 1103515245u + 12345u;
+    tl_vec_from_counts((const uint32_t(*)[8])hist, (*seed >> 12) % 4096u, v);
+}
+
+START_TEST(test_search_equals_scan)
+{
+    static const uint16_t weights[][4] = {{256, 256, 256, 256}, {0, 256, 256, 256},
+                                          {256, 0, 0, 256}, {17, 256, 3, 0}, {256, 128, 64, 32}};
+    tl_config_t cfg;
+    uint32_t seed = 4242u, w, t, n_models[3] = {1, 7, TL_MAX_MODELS}, k;
+    for (w = 0; w < sizeof(weights) / sizeof(weights[0]); w++) {
+        for (t = 0; t < 3u; t++) {
+            tl_state_t *st;
+            uint32_t i;
+            tl_config_default(&cfg);
+            cfg.w_color = weights[w][0];
+            cfg.w_texture = weights[w][1];
+            cfg.w_intensity = weights[w][2];
+            cfg.w_contrast = weights[w][3];
+            st = tl_check_state(&cfg);
+            for (i = 0; i < n_models[t] && i < TL_MAX_MODELS; i++) {
+                int ev;
+                uint16_t id = tl_model_alloc(st, &ev);
+                /* few levels: many equal vectors, so ties are tested */
+                tm_random_vec(&seed, st->models[id].vec, i % 3u == 0u ? 2u : 40u);
+                tl_search_put(st, id);
+            }
+            for (k = 0; k < 300u; k++) {
+                uint16_t q[TL_VEC_LEN], got, want = TL_NO_MODEL;
+                uint32_t d, want_d = 0xFFFFFFFFu;
+                if (k % 5u == 0u) {
+                    memcpy(q, st->models[k % st->n_models].vec, sizeof(q)); /* distance 0 */
+                } else {
+                    tm_random_vec(&seed, q, k % 2u == 0u ? 2u : 40u);
+                }
+                for (i = 0; i < st->n_models; i++) {
+                    uint32_t di = tl_vec_distance(&st->cfg, q, st->models[i].vec);
+                    if (want == TL_NO_MODEL || di < want_d) {
+                        want = (uint16_t)i;
+                        want_d = di;
+                    }
+                }
+                got = tl_model_nearest(st, q, &d);
+                ck_assert_uint_eq(got, want);
+                ck_assert_uint_eq(d, want_d);
+            }
+            free(st);
+        }
+    }
 }
 END_TEST
 
 TL_SUITE("model", test_vec_normalised, test_distance, test_ratio, test_nearest_ties_lowest_id,
-         test_full_table_evicts_lru, test_model_counts_saturate)
+         test_full_table_evicts_lru, test_model_counts_saturate, test_search_equals_scan)

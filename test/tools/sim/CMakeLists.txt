@@ -1,1 +1,1 @@
-tl_add_checks(LIBS travlearn_sim)
+tl_add_checks(LIBS travlearn_sim INCLUDES ${PROJECT_SOURCE_DIR}/src)

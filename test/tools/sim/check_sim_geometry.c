@@ -8,6 +8,7 @@
 
 #include "sim_fixtures.h"
 #include "sim/sim_internal.h"   /* the camera and its rays */
+#include "tl_internal.h"       /* tl_ground_samples: the core's ground geometry */
 
 /* ---- geometry ------------------------------------------------------------- */
 
@@ -37,11 +38,13 @@ START_TEST(test_camera_matches_core_projection)
             uint32_t si, sj;
             for (sj = 0; sj < n; sj++) {
                 for (si = 0; si < n; si++) {
-                    uint32_t k = (i * n + sj) * n + si;
+                    uint32_t k = sj * n + si;
                     double u = (double)x0 + (double)(2u * si + 1u) * win / (2.0 * n);
                     double v = (double)y0 + (double)(2u * sj + 1u) * win / (2.0 * n);
                     double d[3], t, fwd, left, ef, el;
-                    if (st->ground_fwd_cm[k] == INT16_MIN) {
+                    int16_t gf[TL_PROJ_SAMPLES * TL_PROJ_SAMPLES], gl[TL_PROJ_SAMPLES * TL_PROJ_SAMPLES];
+                    tl_ground_samples(st, i, gf, gl);
+                    if (gf[k] == INT16_MIN) {
                         continue;
                     }
                     /* tl_sim_pixel_ray takes pixel indices (centre at +0.5). */
@@ -50,13 +53,12 @@ START_TEST(test_camera_matches_core_projection)
                     t = -cam.pos[2] / d[2];
                     fwd = (cam.pos[0] + t * d[0]) * 100.0;
                     left = (cam.pos[1] + t * d[1]) * 100.0;
-                    ef = fwd - st->ground_fwd_cm[k];
-                    el = left - st->ground_left_cm[k];
+                    ef = fwd - gf[k];
+                    el = left - gl[k];
                     /* 1 cm of rounding plus 0.5% of range for Q16 rays */
                     ck_assert_msg(ef * ef + el * el <= (1.5 + 0.005 * fwd) * (1.5 + 0.005 * fwd),
                                   "%ux%u window %u sample %u: sim (%.1f, %.1f) cm, core (%d, %d)",
-                                  sizes[z][0], sizes[z][1], i, k, fwd, left,
-                                  st->ground_fwd_cm[k], st->ground_left_cm[k]);
+                                  sizes[z][0], sizes[z][1], i, k, fwd, left, gf[k], gl[k]);
                     checked++;
                 }
             }

@@ -1,0 +1,151 @@
+/*
+ * Window histograms, streamed row by row: the classifier walks the image
+ * once from the top window row down, keeping the intensity of three image
+ * rows (above, this, below) in a ring, and adds every pixel's four bins and
+ * its contrast to the histograms of the window it lies in.
+ *
+ * Each row costs three passes, split by what compilers can vectorise:
+ *  - tl_luma_row: the intensity of one row (stride-3 loads: vectorised where
+ *    the target has interleaved loads, such as aarch64's ld3);
+ *  - tl_row_texture: the LBP code of every pixel and the contrast of its
+ *    3 x 3 neighbourhood, branch-free over padded rows, and each column's
+ *    contrast added up over the window row (so a window's contrast is a sum
+ *    of w column sums, not of w * w pixels);
+ *  - tl_row_accumulate: the table lookups and increments, the only scalar
+ *    part: three per pixel, since intensity and LBP are counted as one
+ *    joint bin of 64 and split into their two histograms once per window.
+ * The results equal tl_window_features pixel for pixel (test/core/learn/
+ * check_fastpath.c).
+ */
+#include "tl_internal.h"
+
+TL_STATIC_ASSERT(TL_MAX_WINDOW * TL_MAX_WINDOW <= 65535, window_counts_fit_uint16);
+TL_STATIC_ASSERT(TL_MAX_WINDOW * 255 <= 65535, column_contrast_fits_uint16);
+
+void tl_luma_row(const tl_image_t *img, uint32_t y, uint8_t *buf)
+{
+    /* Locals and a size_t index, so that the stores to buf cannot alias the
+     * loop bounds and the index needs no wrap-around checks. */
+    const uint8_t *p = img->data + (size_t)y * img->stride;
+    const size_t width = img->width;
+    uint8_t *out = buf + 1;
+    size_t x;
+    for (x = 0; x < width; x++) {
+        out[x] = (uint8_t)((77u * p[3u * x] + 150u * p[3u * x + 1u] + 29u * p[3u * x + 2u]) >> 8);
+    }
+    buf[0] = buf[1];
+    buf[width + 1u] = buf[width];
+}
+
+static uint8_t tl_max3(uint8_t a, uint8_t b, uint8_t c)
+{
+    uint8_t m = a > b ? a : b;
+    return m > c ? m : c;
+}
+
+static uint8_t tl_min3(uint8_t a, uint8_t b, uint8_t c)
+{
+    uint8_t m = a < b ? a : b;
+    return m < c ? m : c;
+}
+
+/* Contrast is separable: the column maxima and minima first, then across
+ * three columns. The LBP code goes out with the pixel's intensity bin as
+ * one 11-bit key, (intensity >> 5) << 8 | code, which indexes the table of
+ * joint (intensity, LBP) bins the scalar pass counts. */
+void tl_row_texture(tl_state_t *st, const uint8_t *up, const uint8_t *mid, const uint8_t *down,
+                    uint32_t width)
+{
+    uint8_t *vmax = st->row_vmax, *vmin = st->row_vmin;
+    uint16_t *key = st->row_key, *colsum = st->col_contrast;
+    const size_t n = width;
+    size_t x;
+    for (x = 0; x < n + 2u; x++) {
+        vmax[x] = tl_max3(up[x], mid[x], down[x]);
+        vmin[x] = tl_min3(up[x], mid[x], down[x]);
+    }
+    for (x = 0; x < n; x++) {
+        const uint8_t c = mid[x + 1u];
+        uint32_t code = (uint32_t)(up[x] >= c) | (uint32_t)(up[x + 1u] >= c) << 1 |
+                        (uint32_t)(up[x + 2u] >= c) << 2 | (uint32_t)(mid[x + 2u] >= c) << 3 |
+                        (uint32_t)(down[x + 2u] >= c) << 4 | (uint32_t)(down[x + 1u] >= c) << 5 |
+                        (uint32_t)(down[x] >= c) << 6 | (uint32_t)(mid[x] >= c) << 7;
+        key[x] = (uint16_t)((uint32_t)(c >> 5) << 8 | code);
+        colsum[x] = (uint16_t)(colsum[x] + (uint8_t)(tl_max3(vmax[x], vmax[x + 1u], vmax[x + 2u]) -
+                                                     tl_min3(vmin[x], vmin[x + 1u], vmin[x + 2u])));
+    }
+}
+
+/* Per pixel: the two colour-ratio bins (the table is indexed by the 16-bit
+ * words R | G << 8 and G | B << 8, read straight from the image) and the
+ * joint (intensity, LBP) bin. Two pixels per step, into two copies of the
+ * counts (even and odd columns, summed when the window row ends):
+ * neighbouring pixels usually fall in the same bins, and with one copy
+ * every increment would wait for the previous one to be stored. */
+void tl_row_accumulate(tl_state_t *st, const tl_image_t *img, uint32_t y, uint32_t cols,
+                       uint32_t w)
+{
+    const uint8_t *rgb = img->data + (size_t)y * img->stride;
+    const uint8_t *chroma = st->chroma_bin, *joint = st->int_lbp_bin;
+    const uint16_t *key = st->row_key;
+    uint32_t c;
+    for (c = 0; c < cols; c++) {
+        uint16_t *h0 = st->win_acc[0][c], *h1 = st->win_acc[1][c];
+        uint16_t *j0 = h0 + TL_ACC_JOINT, *j1 = h1 + TL_ACC_JOINT;
+        const size_t x0 = (size_t)c * w, x1 = x0 + w;
+        size_t x;
+        for (x = x0; x + 2u <= x1; x += 2u) {
+            const uint8_t *p = rgb + 3u * x;
+            h0[chroma[(uint32_t)p[0] | (uint32_t)p[1] << 8]]++;
+            h1[chroma[(uint32_t)p[3] | (uint32_t)p[4] << 8]]++;
+            h0[8u + chroma[(uint32_t)p[1] | (uint32_t)p[2] << 8]]++;
+            h1[8u + chroma[(uint32_t)p[4] | (uint32_t)p[5] << 8]]++;
+            j0[joint[key[x]]]++;
+            j1[joint[key[x + 1u]]]++;
+        }
+        if (x < x1) {
+            const uint8_t *p = rgb + 3u * x;
+            h0[chroma[(uint32_t)p[0] | (uint32_t)p[1] << 8]]++;
+            h0[8u + chroma[(uint32_t)p[1] | (uint32_t)p[2] << 8]]++;
+            j0[joint[key[x]]]++;
+        }
+    }
+}
+
+void tl_window_row_begin(tl_state_t *st, uint32_t cols, uint32_t width)
+{
+    memset(st->win_acc[0], 0, sizeof(st->win_acc[0][0]) * cols);
+    memset(st->win_acc[1], 0, sizeof(st->win_acc[1][0]) * cols);
+    memset(st->col_contrast, 0, sizeof(st->col_contrast[0]) * width);
+}
+
+/* The two copies summed, the joint bins split into the intensity histogram
+ * (sums over LBP) and the LBP histogram (sums over intensity), and each
+ * window's contrast from its columns. */
+void tl_window_row_end(tl_state_t *st, uint32_t cols, uint32_t w)
+{
+    const uint16_t *colsum = st->col_contrast;
+    uint32_t c, x, k, i, l;
+    for (c = 0; c < cols; c++) {
+        const uint16_t *a = st->win_acc[0][c], *b = st->win_acc[1][c];
+        uint16_t *h = st->win_hist[c];
+        uint32_t s = 0;
+        for (k = 0; k < 16u; k++) {
+            h[k] = (uint16_t)(a[k] + b[k]);
+        }
+        for (k = 16; k < 32u; k++) {
+            h[k] = 0;
+        }
+        for (i = 0; i < 8u; i++) {
+            for (l = 0; l < 8u; l++) {
+                uint16_t n = (uint16_t)(a[TL_ACC_JOINT + i * 8u + l] + b[TL_ACC_JOINT + i * 8u + l]);
+                h[16u + i] = (uint16_t)(h[16u + i] + n);
+                h[24u + l] = (uint16_t)(h[24u + l] + n);
+            }
+        }
+        for (x = c * w; x < (c + 1u) * w; x++) {
+            s += colsum[x];
+        }
+        st->win_contrast[c] = s;
+    }
+}

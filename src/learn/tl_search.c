@@ -1,0 +1,100 @@
+/*
+ * The nearest-model search: for a feature vector, the used model at the
+ * smallest weighted distance (tl_model.c defines it), ties to the lowest id.
+ * Classification asks this for every window, learning for every qualified
+ * cell, so it is the core's innermost loop.
+ *
+ * What makes it fast, and still exact:
+ *  - Used models are always a prefix of the table (a slot, once used, is
+ *    only ever reused), so the scan stops at n_models.
+ *  - Each model's vector is kept a second time in st->search_vec, in the
+ *    order the distance is summed (colour, texture, intensity, contrast,
+ *    zero padding to 40), contiguous, 80 bytes a model: the whole table is
+ *    20 kB and streams through L1.
+ *  - The distance is summed group by group, and a model is given up as soon
+ *    as the partial sum exceeds the best distance so far. Partial sums only
+ *    grow, so a model given up could never have been nearer, nor tied: the
+ *    result is the one a full scan gives. Colour alone rules out about 95%
+ *    of the models of a full table (bench frames).
+ *  - Sums of squared differences of 8 elements per instruction (tl_ssd).
+ */
+#include "tl_internal.h"
+
+/* Search-row layout. */
+#define TL_S_COLOR 0
+#define TL_S_TEXTURE 16
+#define TL_S_INTENSITY 24
+#define TL_S_CONTRAST 32
+
+void tl_search_put(tl_state_t *st, uint16_t id)
+{
+    const uint16_t *v = st->models[id].vec;
+    uint16_t *s = st->search_vec[id];
+    memcpy(s + TL_S_COLOR, v, 16u * sizeof(uint16_t));
+    memcpy(s + TL_S_TEXTURE, v + 24, 8u * sizeof(uint16_t));
+    memcpy(s + TL_S_INTENSITY, v + 16, 8u * sizeof(uint16_t));
+    s[TL_S_CONTRAST] = v[TL_VEC_CONTRAST];
+    memset(s + TL_S_CONTRAST + 1, 0, (TL_SEARCH_LEN - TL_S_CONTRAST - 1u) * sizeof(uint16_t));
+}
+
+/* The sum of squared differences of n elements (n a constant at every
+ * call). Elements are at most 1024, so differences fit int16 and a pair of
+ * squares fits int32: compilers turn the loop into multiply-adds of eight
+ * elements (pmaddwd, smlal). gcc unrolls a short constant loop into scalar
+ * code before it would vectorise it; TL_VECTORISE_LOOP asks it not to
+ * (clang vectorises it unasked, and unrolls it better without the hint). */
+#if defined(__GNUC__) && !defined(__clang__)
+#define TL_VECTORISE_LOOP _Pragma("GCC unroll 1")
+#else
+#define TL_VECTORISE_LOOP
+#endif
+
+static uint32_t tl_ssd(const uint16_t *a, const uint16_t *b, uint32_t n)
+{
+    int32_t s = 0;
+    uint32_t i;
+    TL_VECTORISE_LOOP
+    for (i = 0; i < n; i++) {
+        int16_t d = (int16_t)(a[i] - b[i]);
+        s += d * d;
+    }
+    return (uint32_t)s;
+}
+
+uint16_t tl_model_nearest(const tl_state_t *st, const uint16_t vec[TL_VEC_LEN], uint32_t *dist)
+{
+    const uint64_t wc = st->cfg.w_color, wt = st->cfg.w_texture, wi = st->cfg.w_intensity;
+    const uint64_t wk = st->cfg.w_contrast;
+    const uint32_t n = st->n_models;
+    uint16_t q[TL_SEARCH_LEN];
+    uint64_t lim = 0xFFFFFFFFull << 8 | 0xFFu; /* (best distance << 8) | 0xFF */
+    uint32_t best = TL_NO_MODEL, best_d = 0xFFFFFFFFu, j;
+    memcpy(q + TL_S_COLOR, vec, 16u * sizeof(uint16_t));
+    memcpy(q + TL_S_TEXTURE, vec + 24, 8u * sizeof(uint16_t));
+    memcpy(q + TL_S_INTENSITY, vec + 16, 8u * sizeof(uint16_t));
+    q[TL_S_CONTRAST] = vec[TL_VEC_CONTRAST];
+    for (j = 0; j < n; j++) {
+        const uint16_t *m = st->search_vec[j];
+        uint64_t acc;
+        int32_t dc;
+        acc = wc * tl_ssd(q + TL_S_COLOR, m + TL_S_COLOR, 16);
+        if (acc > lim) {
+            continue;
+        }
+        acc += wt * tl_ssd(q + TL_S_TEXTURE, m + TL_S_TEXTURE, 8);
+        if (acc > lim) {
+            continue;
+        }
+        dc = (int32_t)q[TL_S_CONTRAST] - (int32_t)m[TL_S_CONTRAST];
+        acc += wi * tl_ssd(q + TL_S_INTENSITY, m + TL_S_INTENSITY, 8) + wk * (uint32_t)(dc * dc);
+        /* strictly nearer only: ties keep the lower id */
+        if (acc > lim || (best != TL_NO_MODEL && (uint32_t)(acc >> 8) == best_d)) {
+            continue;
+        }
+        best = j;
+        best_d = (uint32_t)(acc >> 8);
+        lim = (uint64_t)best_d << 8 | 0xFFu;
+    }
+    *dist = best_d;
+    return (uint16_t)best;
+}
