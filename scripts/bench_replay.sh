@@ -6,9 +6,10 @@
 # kept in a cache keyed by the tool's checksum, since a log only verifies in
 # the build that recorded it), then replays it R times and prints frames/s
 # of the fastest and the median round, and the same for a one-frame log (the
-# tool's start-up, part of every run). A benchmark: it prints numbers and
-# never fails on them. Ends with one line per size:
-#   replay size=WxH frames=N best_fps=F median_fps=F startup_ms=T
+# tool's start-up, part of every run, which loop_fps leaves out). A
+# benchmark: it prints numbers and never fails on them. Ends with one line
+# per size:
+#   replay size=WxH frames=N best_fps=F median_fps=F startup_ms=T loop_fps=F
 set -euo pipefail
 
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -63,10 +64,13 @@ for size in $sizes; do
     read -r best med < <(time_replays "$log")
     read -r sbest _ < <(time_replays "$one")
     bytes=$(stat -c %s "$log")
+    # loop_fps leaves out what a one-frame run also pays (start-up, opening):
+    # (N - 1) frames in the difference of the two fastest times.
     line=$(awk -v n="$frames" -v b="$best" -v m="$med" -v s="$sbest" -v by="$bytes" -v z="$size" 'BEGIN {
-        printf "%s: %d frames, %.0f kB per frame: fastest %.3f s (%.0f frames/s), median %.3f s (%.0f frames/s); a 1-frame log takes %.0f ms\n",
-            z, n, by / n / 1000, b, n / b, m, n / m, s * 1000
-        printf "replay size=%s frames=%d best_fps=%.0f median_fps=%.0f startup_ms=%.0f\n", z, n, n / b, n / m, s * 1000 }')
+        lf = (b > s) ? (n - 1) / (b - s) : 0
+        printf "%s: %d frames, %.0f kB per frame: fastest %.3f s (%.0f frames/s), median %.3f s (%.0f frames/s); a 1-frame log %.0f ms; without it %.0f frames/s\n",
+            z, n, by / n / 1000, b, n / b, m, n / m, s * 1000, lf
+        printf "replay size=%s frames=%d best_fps=%.0f median_fps=%.0f startup_ms=%.0f loop_fps=%.0f\n", z, n, n / b, n / m, s * 1000, lf }')
     echo "$line" | head -n 1
     results+=("$(echo "$line" | tail -n 1)")
 done

@@ -27,6 +27,7 @@
  * independent lanes. It is the standard XXH64, so any xxhash library can
  * recompute a digest from the bytes described here.
  */
+#include <stddef.h>
 #include "tl_internal.h"
 
 #define TL_XXH_P1 11400714785074694791ull
@@ -199,7 +200,31 @@ static void tl_rec_model(tl_record_t *r, const tl_model_t *m)
     }
 }
 
-/* ---- cells: twelve words each, assembled from the fields ---- */
+/* ---- cells: twelve words each ---- */
+
+/* On a little-endian host a cell's two parts, as laid out in core.h, are
+ * already the serialisation's bytes (no padding, fields in order): the
+ * words are loaded as they are. Elsewhere they are assembled from the
+ * fields. Both give the same words (test/core/check_digest.c builds the
+ * bytes a third way). */
+TL_STATIC_ASSERT(sizeof(tl_cell_acc_t) == 80u && sizeof(tl_cell_map_t) == 12u, cell_sizes);
+TL_STATIC_ASSERT(offsetof(tl_cell_acc_t, contrast_sum) == 64u &&
+                     offsetof(tl_cell_acc_t, n_ground) == 68u &&
+                     offsetof(tl_cell_acc_t, n_obstacle) == 70u &&
+                     offsetof(tl_cell_acc_t, touched) == 72u && offsetof(tl_cell_acc_t, model) == 76u &&
+                     offsetof(tl_cell_acc_t, model_gen) == 78u,
+                 cell_acc_is_its_serialisation);
+TL_STATIC_ASSERT(offsetof(tl_cell_map_t, flags) == 4u && offsetof(tl_cell_map_t, seen_model) == 8u &&
+                     offsetof(tl_cell_map_t, seen_gen) == 10u,
+                 cell_map_is_its_serialisation);
+
+static int tl_host_little_endian(void)
+{
+    const uint32_t one = 1;
+    uint8_t b;
+    memcpy(&b, &one, 1);
+    return b == 1u;
+}
 
 static uint64_t tl_w16x4(const uint16_t *h)
 {
@@ -209,7 +234,7 @@ static uint64_t tl_w16x4(const uint16_t *h)
     return lo | hi << 32;
 }
 
-static void tl_hash_cells(tl_xxh64_t *x, const tl_state_t *st)
+static void tl_hash_cells_fields(tl_xxh64_t *x, const tl_state_t *st)
 {
     uint32_t i;
     for (i = 0; i < TL_MAP_CELLS; i++) {
@@ -226,6 +251,34 @@ static void tl_hash_cells(tl_xxh64_t *x, const tl_state_t *st)
                             (uint64_t)a->model_gen << 48,
                         (uint64_t)m->seen | (uint64_t)m->flags << 32,
                         (uint64_t)m->seen_model | (uint64_t)m->seen_gen << 16);
+    }
+}
+
+static void tl_hash_cells_memory(tl_xxh64_t *x, const tl_state_t *st)
+{
+    uint32_t i;
+    for (i = 0; i < TL_MAP_CELLS; i++) {
+        const unsigned char *a = (const unsigned char *)&st->cell_acc[i];
+        const unsigned char *m = (const unsigned char *)&st->cell_map[i];
+        uint64_t w[12];
+        uint32_t last;
+        memcpy(w, a, 80);
+        memcpy(&w[10], m, 8);
+        memcpy(&last, m + 8, 4);
+        w[11] = last;
+        tl_xxh64_stripe(x, w[0], w[1], w[2], w[3]);
+        tl_xxh64_stripe(x, w[4], w[5], w[6], w[7]);
+        tl_xxh64_stripe(x, w[8], w[9], w[10], w[11]);
+    }
+}
+
+/* Either path; exposed so that the test can compare them. */
+void tl_hash_cells(tl_xxh64_t *x, const tl_state_t *st, int by_fields)
+{
+    if (by_fields || !tl_host_little_endian()) {
+        tl_hash_cells_fields(x, st);
+    } else {
+        tl_hash_cells_memory(x, st);
     }
 }
 
@@ -248,7 +301,7 @@ uint64_t tl_state_digest(const tl_state_t *st)
     tl_rec_put(&r, st->n_models, 2);
     tl_rec_flush(&x, &r);
     if (st->map_valid) {
-        tl_hash_cells(&x, st);
+        tl_hash_cells(&x, st, 0);
     }
     for (i = 0; i < TL_MAX_MODELS; i++) {
         tl_rec_model(&r, &st->models[i]);

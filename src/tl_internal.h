@@ -105,11 +105,12 @@ void tl_window_features(const tl_state_t *st, const tl_image_t *img, uint32_t x0
 /* The intensity of image row y into a padded row buffer (buf[0] and
  * buf[width + 1] repeat the edge pixels). */
 void tl_luma_row(const tl_image_t *img, uint32_t y, uint8_t *buf);
-/* Start a window row: clear the histograms of its cols windows and the
- * column contrast sums of width columns. */
-void tl_window_row_begin(tl_state_t *st, uint32_t cols, uint32_t width);
-/* LBP codes of one row (st->row_lbp) from its padded intensity rows, and
- * its contrast added to the column sums (st->col_contrast). */
+/* Zero the counts once (tl_init); every window row leaves them zero. */
+void tl_window_rows_init(tl_state_t *st);
+/* LBP codes of the first width pixels of a row (st->row_lbp, st->row_key)
+ * from its padded intensity rows, and their contrast added to the column
+ * sums (st->col_contrast). width is that of the window grid (cols * w): the
+ * columns right of the last window are not needed. */
 void tl_row_texture(tl_state_t *st, const uint8_t *up, const uint8_t *mid, const uint8_t *down,
                     uint32_t width);
 /* Add row y's pixels to the counts of windows 0..cols-1 of edge w (after
@@ -117,7 +118,7 @@ void tl_row_texture(tl_state_t *st, const uint8_t *up, const uint8_t *mid, const
 void tl_row_accumulate(tl_state_t *st, const tl_image_t *img, uint32_t y, uint32_t cols,
                        uint32_t w);
 /* End a window row: each window's histograms (the two copies summed) and
- * its contrast sum (from the column sums). */
+ * its contrast sum (from the column sums); the counts are left zero. */
 void tl_window_row_end(tl_state_t *st, uint32_t cols, uint32_t w);
 
 /* ---- models (tl_model.c) ---- */
@@ -216,5 +217,9 @@ void tl_xxh64_init(tl_xxh64_t *x);
 /* n must be a multiple of 32; bytes are read as little-endian words. */
 void tl_xxh64_stripes(tl_xxh64_t *x, const uint8_t *p, size_t n);
 uint64_t tl_xxh64_final(const tl_xxh64_t *x);
+/* Hash the cells' records, from memory (little-endian hosts) or, when
+ * by_fields is set or the host is big-endian, assembled field by field:
+ * the same words either way. */
+void tl_hash_cells(tl_xxh64_t *x, const tl_state_t *st, int by_fields);
 
 #endif

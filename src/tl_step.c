@@ -38,6 +38,7 @@ int tl_init(tl_state_t *st, const tl_config_t *cfg)
     st->hook_ctx = NULL;
     tl_features_init(st);
     tl_ground_init(st);
+    tl_window_rows_init(st);
     st->magic = TL_STATE_MAGIC;
     return TL_OK;
 }

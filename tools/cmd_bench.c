@@ -95,6 +95,22 @@ static int tl_cmp_double(const void *a, const void *b)
     return x < y ? -1 : (x > y ? 1 : 0);
 }
 
+static double tl_median(double *v, uint32_t n)
+{
+    qsort(v, n, sizeof(double), tl_cmp_double);
+    return n % 2u ? v[n / 2u] : (v[n / 2u - 1u] + v[n / 2u]) / 2.0;
+}
+
+static double tl_min(const double *v, uint32_t n)
+{
+    double m = v[0];
+    uint32_t i;
+    for (i = 1; i < n; i++) {
+        m = v[i] < m ? v[i] : m;
+    }
+    return m;
+}
+
 static const char *const tl_stage_names[TL_STAGE_COUNT] = {
     "scroll", "learn", "experience", "features", "match", "smooth", "project", "output", "done"};
 
@@ -110,33 +126,51 @@ int tl_bench_timed_step(tl_state_t *st, const tl_frame_t *f, tl_output_t *out)
 static int (*volatile tl_bench_step_fn)(tl_state_t *, const tl_frame_t *,
                                         tl_output_t *) = tl_bench_timed_step;
 
-static int tl_bench_size(uint16_t w, uint16_t h, uint32_t frames, tl_state_t *st, tl_output_t *out,
-                         double *median, double *max)
+/* What one size gives, per round: the median frame and each stage's mean. */
+typedef struct {
+    uint32_t rounds, frames;
+    double *frame_ms;                   /* rounds * frames */
+    double *round_median;               /* rounds */
+    double *stage_mean;                 /* rounds * TL_STAGE_DONE */
+} tl_bench_result_t;
+
+typedef struct {
+    uint16_t w, h;
+    int whole_image;                    /* classify every row (all windows) */
+} tl_bench_setup_t;
+
+/* Warm up (fill the model table), then `rounds` rounds of `frames` timed
+ * steps of the same frames; round r times frames warm .. warm + frames - 1
+ * again, so every round does the same work. */
+static int tl_bench_run(const tl_bench_setup_t *su, tl_state_t *st, tl_output_t *out,
+                        tl_bench_result_t *res, uint32_t *warm_out)
 {
+    const uint16_t w = su->w, h = su->h;
     tl_config_t cfg;
     tl_frame_t f;
     tl_bench_timer_t timer;
-    uint32_t max_pts = (uint32_t)w * h / (TL_BENCH_GRID * TL_BENCH_GRID) + 1u, k, warm = 0;
+    uint32_t max_pts = (uint32_t)w * h / (TL_BENCH_GRID * TL_BENCH_GRID) + 1u, k, r, warm = 0;
     uint8_t *rgb = malloc((size_t)w * h * 3u);
     tl_point_t *pts = malloc(sizeof(tl_point_t) * max_pts);
-    double *ms = malloc(sizeof(double) * frames);
     int err, s;
-    if (rgb == NULL || pts == NULL || ms == NULL) {
+    if (rgb == NULL || pts == NULL) {
         free(rgb);
         free(pts);
-        free(ms);
         fprintf(stderr, "bench: out of memory\n");
         return -1;
     }
     tl_config_default(&cfg);
     /* Same 90 degree field of view at every size; classify the whole image
-     * below the horizon. */
+     * below the horizon (or all of it). */
     cfg.image_width = w;
     cfg.image_height = h;
     cfg.fx_milli = cfg.fy_milli = (int32_t)w * 500;
     cfg.cx_milli = (int32_t)w * 500;
     cfg.cy_milli = (int32_t)h * 500;
     cfg.remove_singletons = 1;
+    if (su->whole_image) {
+        cfg.horizon_margin_px = (int16_t)h;
+    }
     err = tl_init(st, &cfg);
     if (err != TL_OK) {
         const char *field = NULL;
@@ -145,7 +179,6 @@ static int tl_bench_size(uint16_t w, uint16_t h, uint32_t frames, tl_state_t *st
                 field ? ": field " : "", field ? field : "");
         free(rgb);
         free(pts);
-        free(ms);
         return -1;
     }
     memset(&f, 0, sizeof(f));
@@ -161,48 +194,168 @@ static int tl_bench_size(uint16_t w, uint16_t h, uint32_t frames, tl_state_t *st
         tl_step(st, &f, out);
         warm++;
     }
-    memset(&timer, 0, sizeof(timer));
-    timer.stage = -1;
     tl_set_stage_hook(st, tl_bench_hook, &timer);
-    for (k = 0; k < frames; k++) {
-        double t0;
-        f.n_points = tl_bench_frame(rgb, w, h, warm + k, pts, max_pts);
-        f.pose.x_mm = (int32_t)(warm + k) * 50;
-        f.t_ns = (uint64_t)(warm + k) * 100000000ull;
-        t0 = tl_now_ms();
-        err = tl_bench_step_fn(st, &f, out);
-        ms[k] = tl_now_ms() - t0;
-        if (err != TL_OK) {
-            fprintf(stderr, "bench: tl_step: %s\n", tl_strerror(err));
-            break;
+    for (r = 0; r < res->rounds; r++) {
+        double *ms = &res->frame_ms[(size_t)r * res->frames];
+        memset(&timer, 0, sizeof(timer));
+        timer.stage = -1;
+        for (k = 0; k < res->frames; k++) {
+            double t0;
+            f.n_points = tl_bench_frame(rgb, w, h, warm + k, pts, max_pts);
+            f.pose.x_mm = (int32_t)(warm + k) * 50;
+            f.t_ns = (uint64_t)(warm + k) * 100000000ull;
+            t0 = tl_now_ms();
+            err = tl_bench_step_fn(st, &f, out);
+            ms[k] = tl_now_ms() - t0;
+            if (err != TL_OK) {
+                fprintf(stderr, "bench: tl_step: %s\n", tl_strerror(err));
+                tl_set_stage_hook(st, NULL, NULL);
+                free(rgb);
+                free(pts);
+                return -1;
+            }
+        }
+        for (s = 0; s < TL_STAGE_DONE; s++) {
+            res->stage_mean[r * TL_STAGE_DONE + (uint32_t)s] = timer.stage_ms[s] / res->frames;
+        }
+        {
+            double *tmp = malloc(sizeof(double) * res->frames);
+            if (tmp == NULL) {
+                fprintf(stderr, "bench: out of memory\n");
+                free(rgb);
+                free(pts);
+                return -1;
+            }
+            memcpy(tmp, ms, sizeof(double) * res->frames);
+            res->round_median[r] = tl_median(tmp, res->frames);
+            free(tmp);
         }
     }
     tl_set_stage_hook(st, NULL, NULL);
-    qsort(ms, frames, sizeof(double), tl_cmp_double);
-    *median = ms[frames / 2u];
-    *max = ms[frames - 1u];
-    printf("%ux%u: %u models, %u windows, %u points/frame, warm-up %u frames\n", w, h,
-           tl_model_count(st), (unsigned)out->win_cols * out->win_rows, f.n_points, warm);
-    if (tl_model_count(st) < TL_MAX_MODELS) {
+    *warm_out = warm;
+    free(rgb);
+    free(pts);
+    return 0;
+}
+
+static int tl_bench_alloc(tl_bench_result_t *res, uint32_t rounds, uint32_t frames)
+{
+    res->rounds = rounds;
+    res->frames = frames;
+    res->frame_ms = malloc(sizeof(double) * rounds * frames);
+    res->round_median = malloc(sizeof(double) * rounds);
+    res->stage_mean = malloc(sizeof(double) * rounds * TL_STAGE_DONE);
+    return res->frame_ms && res->round_median && res->stage_mean ? 0 : -1;
+}
+
+static void tl_bench_free(tl_bench_result_t *res)
+{
+    free(res->frame_ms);
+    free(res->round_median);
+    free(res->stage_mean);
+}
+
+/* min and median over rounds of stage s (or of the round medians, s < 0) */
+static void tl_bench_minmed(const tl_bench_result_t *res, int s, double *mn, double *med)
+{
+    double *v = calloc(res->rounds, sizeof(double));
+    uint32_t r;
+    if (v == NULL) {
+        *mn = *med = 0.0;
+        return;
+    }
+    for (r = 0; r < res->rounds; r++) {
+        v[r] = s < 0 ? res->round_median[r] : res->stage_mean[r * TL_STAGE_DONE + (uint32_t)s];
+    }
+    *mn = tl_min(v, res->rounds);
+    *med = tl_median(v, res->rounds);
+    free(v);
+}
+
+static int tl_bench_size(uint16_t w, uint16_t h, uint32_t rounds, uint32_t frames, tl_state_t *st,
+                         tl_output_t *out)
+{
+    tl_bench_setup_t su;
+    tl_bench_result_t res, whole;
+    uint32_t warm = 0, windows, models, n_all = rounds * frames;
+    double mn, med, all_med, worst, wmn, wmed;
+    int s, rc = -1;
+    memset(&res, 0, sizeof(res));
+    memset(&whole, 0, sizeof(whole));
+    su.w = w;
+    su.h = h;
+    su.whole_image = 0;
+    if (tl_bench_alloc(&res, rounds, frames) != 0 || tl_bench_alloc(&whole, rounds, frames) != 0) {
+        fprintf(stderr, "bench: out of memory\n");
+        goto done;
+    }
+    if (tl_bench_run(&su, st, out, &res, &warm) != 0) {
+        goto done;
+    }
+    windows = (uint32_t)out->win_cols * out->win_rows;
+    models = tl_model_count(st);
+    printf("%ux%u: %u models, %u windows, %u points/frame, warm-up %u frames\n", w, h, models,
+           windows, out->points_used + out->points_unlabelled + out->points_off_image +
+                        out->points_off_map, warm);
+    if (models < TL_MAX_MODELS) {
         /* small frames have too few blocks to fill the table in the warm-up */
         printf("  note: the model table is not full (%u of %u): matching is cheaper than the "
                "worst case\n",
-               tl_model_count(st), (unsigned)TL_MAX_MODELS);
+               models, (unsigned)TL_MAX_MODELS);
     }
+    printf("  %-11s %9s %9s   (ms/frame: min and median over %u rounds of each round's mean)\n",
+           "stage", "min", "median", rounds);
     for (s = 0; s < TL_STAGE_DONE; s++) {
-        printf("  %-11s %8.3f ms/frame (mean)\n", tl_stage_names[s], timer.stage_ms[s] / frames);
+        tl_bench_minmed(&res, s, &mn, &med);
+        printf("  %-11s %9.3f %9.3f ms/frame\n", tl_stage_names[s], mn, med);
     }
-    free(rgb);
-    free(pts);
-    free(ms);
-    return 0;
+    tl_bench_minmed(&res, -1, &mn, &med);
+    printf("  %-11s %9.3f %9.3f ms (each round's median frame)\n", "step", mn, med);
+    all_med = tl_median(res.frame_ms, n_all); /* sorts frame_ms */
+    worst = res.frame_ms[n_all - 1u];
+    printf("  worst frame %.3f ms = %.2f x the median of all %u frames\n", worst,
+           all_med > 0.0 ? worst / all_med : 0.0, n_all);
+    /* The same frames with every image row classified: the window features
+     * of all the image's windows. */
+    su.whole_image = 1;
+    if (tl_bench_run(&su, st, out, &whole, &warm) != 0) {
+        goto done;
+    }
+    tl_bench_minmed(&whole, TL_STAGE_FEATURES, &wmn, &wmed);
+    printf("  features of the whole image (%u windows): %.3f min, %.3f median ms/frame\n",
+           (unsigned)out->win_cols * out->win_rows, wmn, wmed);
+    printf("size=%ux%u median_ms=%.3f max_ms=%.3f min_round_median_ms=%.3f\n", w, h, all_med, worst,
+           mn);
+    rc = 0;
+done:
+    tl_bench_free(&res);
+    tl_bench_free(&whole);
+    return rc;
+}
+
+static void tl_bench_print_load(void)
+{
+    /* The first three fields of /proc/loadavg, as the kernel wrote them. */
+    FILE *fp = fopen("/proc/loadavg", "r");
+    char line[128];
+    size_t n = 0, fields = 0;
+    if (fp == NULL) {
+        return;
+    }
+    if (fgets(line, sizeof line, fp) != NULL) {
+        while (line[n] != '\0' && line[n] != '\n' && !(line[n] == ' ' && ++fields == 3)) {
+            n++;
+        }
+        line[n] = '\0';
+        printf("machine: load average %s (other processes share the cores)\n", line);
+    }
+    fclose(fp);
 }
 
 int tl_cmd_bench(int argc, char **argv)
 {
     uint16_t sizes[3][2] = {{320, 240}, {640, 480}, {1280, 720}};
-    double med[3], mx[3];
-    uint32_t frames;
+    uint32_t frames, rounds;
     int i, rc, n_sizes = 3;
     tl_cli_args_t args;
     tl_state_t *st;
@@ -212,6 +365,7 @@ int tl_cmd_bench(int argc, char **argv)
         return TL_CLI_EXIT(rc);
     }
     frames = (uint32_t)args.v[TL_BENCH_FRAMES].u;
+    rounds = (uint32_t)args.v[TL_BENCH_ROUNDS].u;
     if (tl_cli_given(&args, TL_BENCH_SIZE)) {
         unsigned w = 0, h = 0;
         char extra;
@@ -235,23 +389,23 @@ int tl_cmd_bench(int argc, char **argv)
         fprintf(stderr, "bench: out of memory\n");
         return TL_EXIT_FAIL;
     }
-    printf("travlearn %s bench: %u timed frames per size, one core\n", TL_VERSION_STRING, frames);
+    printf("travlearn %s bench: %u rounds of %u timed frames per size, one core\n",
+           TL_VERSION_STRING, rounds, frames);
+    tl_bench_print_load();
     printf("sizeof(tl_state_t) = %zu bytes (budget %u), sizeof(tl_output_t) = %zu bytes\n",
            sizeof(tl_state_t), (unsigned)TL_STATE_BUDGET_BYTES, sizeof(tl_output_t));
     for (i = 0; i < n_sizes; i++) {
         if (args.verbosity > 0) {
-            fprintf(stderr, "travlearn bench: timing %ux%u, %u frames\n", sizes[i][0],
-                    sizes[i][1], frames);
+            fprintf(stderr, "travlearn bench: timing %ux%u, %u rounds of %u frames\n",
+                    sizes[i][0], sizes[i][1], rounds, frames);
         }
-        if (tl_bench_size(sizes[i][0], sizes[i][1], frames, st, out, &med[i], &mx[i]) != 0) {
+        if (tl_bench_size(sizes[i][0], sizes[i][1], rounds, frames, st, out) != 0) {
             free(st);
             free(out);
             return TL_EXIT_FAIL;
         }
     }
-    for (i = 0; i < n_sizes; i++) {
-        printf("size=%ux%u median_ms=%.3f max_ms=%.3f\n", sizes[i][0], sizes[i][1], med[i], mx[i]);
-    }
+    tl_bench_print_load();
     free(st);
     free(out);
     return TL_EXIT_OK;

@@ -453,6 +453,7 @@ typedef struct {
      * contrast of each column summed over the window row, and the
      * histograms of the window row being filled. */
     uint8_t luma_ring[3][TL_MAX_IMAGE_W + 2];
+    uint8_t row_lbp[TL_MAX_IMAGE_W];    /* LBP codes */
     uint16_t row_key[TL_MAX_IMAGE_W];   /* (intensity >> 5) << 8 | LBP code */
     uint8_t row_vmax[TL_MAX_IMAGE_W + 2];
     uint8_t row_vmin[TL_MAX_IMAGE_W + 2];

@@ -71,7 +71,6 @@ void tl_classify(tl_state_t *st, const tl_image_t *img, tl_output_t *out)
     for (r = 0; r < st->win_rows; r++) {
         const uint32_t y_end = st->win_top + (r + 1u) * w;
         tl_stage_mark(st, TL_STAGE_FEATURES);
-        tl_window_row_begin(st, cols, img->width);
         for (; y < y_end; y++) {
             uint8_t *t;
             if (y + 1u < h) {
@@ -79,7 +78,7 @@ void tl_classify(tl_state_t *st, const tl_image_t *img, tl_output_t *out)
             } else {
                 memcpy(down, mid, (size_t)img->width + 2u);
             }
-            tl_row_texture(st, up, mid, down, img->width);
+            tl_row_texture(st, up, mid, down, cols * w);
             tl_row_accumulate(st, img, y, cols, w);
             t = up;
             up = mid;

@@ -56,7 +56,7 @@ static uint8_t tl_min3(uint8_t a, uint8_t b, uint8_t c)
 void tl_row_texture(tl_state_t *st, const uint8_t *up, const uint8_t *mid, const uint8_t *down,
                     uint32_t width)
 {
-    uint8_t *vmax = st->row_vmax, *vmin = st->row_vmin;
+    uint8_t *vmax = st->row_vmax, *vmin = st->row_vmin, *lbp = st->row_lbp;
     uint16_t *key = st->row_key, *colsum = st->col_contrast;
     const size_t n = width;
     size_t x;
@@ -64,15 +64,17 @@ void tl_row_texture(tl_state_t *st, const uint8_t *up, const uint8_t *mid, const
         vmax[x] = tl_max3(up[x], mid[x], down[x]);
         vmin[x] = tl_min3(up[x], mid[x], down[x]);
     }
+    /* In bytes throughout, so each comparison covers 16 pixels on x86. */
     for (x = 0; x < n; x++) {
         const uint8_t c = mid[x + 1u];
-        uint32_t code = (uint32_t)(up[x] >= c) | (uint32_t)(up[x + 1u] >= c) << 1 |
-                        (uint32_t)(up[x + 2u] >= c) << 2 | (uint32_t)(mid[x + 2u] >= c) << 3 |
-                        (uint32_t)(down[x + 2u] >= c) << 4 | (uint32_t)(down[x + 1u] >= c) << 5 |
-                        (uint32_t)(down[x] >= c) << 6 | (uint32_t)(mid[x] >= c) << 7;
-        key[x] = (uint16_t)((uint32_t)(c >> 5) << 8 | code);
+        lbp[x] = (uint8_t)((up[x] >= c) | (up[x + 1u] >= c) << 1 | (up[x + 2u] >= c) << 2 |
+                           (mid[x + 2u] >= c) << 3 | (down[x + 2u] >= c) << 4 |
+                           (down[x + 1u] >= c) << 5 | (down[x] >= c) << 6 | (mid[x] >= c) << 7);
         colsum[x] = (uint16_t)(colsum[x] + (uint8_t)(tl_max3(vmax[x], vmax[x + 1u], vmax[x + 2u]) -
                                                      tl_min3(vmin[x], vmin[x + 1u], vmin[x + 2u])));
+    }
+    for (x = 0; x < n; x++) {
+        key[x] = (uint16_t)(lbp[x] | (mid[x + 1u] & 0xE0u) << 3);
     }
 }
 
@@ -112,39 +114,53 @@ void tl_row_accumulate(tl_state_t *st, const tl_image_t *img, uint32_t y, uint32
     }
 }
 
-void tl_window_row_begin(tl_state_t *st, uint32_t cols, uint32_t width)
+/* The counts and the column sums are left zero by every tl_window_row_end
+ * (it clears what it reads), so a window row starts without clearing
+ * anything; tl_window_rows_init zeroes them once. */
+void tl_window_rows_init(tl_state_t *st)
 {
-    memset(st->win_acc[0], 0, sizeof(st->win_acc[0][0]) * cols);
-    memset(st->win_acc[1], 0, sizeof(st->win_acc[1][0]) * cols);
-    memset(st->col_contrast, 0, sizeof(st->col_contrast[0]) * width);
+    memset(st->win_acc, 0, sizeof(st->win_acc));
+    memset(st->col_contrast, 0, sizeof(st->col_contrast));
 }
 
 /* The two copies summed, the joint bins split into the intensity histogram
  * (sums over LBP) and the LBP histogram (sums over intensity), and each
- * window's contrast from its columns. */
+ * window's contrast from its columns; the counts are cleared for the next
+ * window row. */
 void tl_window_row_end(tl_state_t *st, uint32_t cols, uint32_t w)
 {
-    const uint16_t *colsum = st->col_contrast;
+    uint16_t *colsum = st->col_contrast;
     uint32_t c, x, k, i, l;
     for (c = 0; c < cols; c++) {
-        const uint16_t *a = st->win_acc[0][c], *b = st->win_acc[1][c];
+        uint16_t *a = st->win_acc[0][c], *b = st->win_acc[1][c];
         uint16_t *h = st->win_hist[c];
+        uint16_t joint[64], lbp[8];
         uint32_t s = 0;
         for (k = 0; k < 16u; k++) {
             h[k] = (uint16_t)(a[k] + b[k]);
         }
-        for (k = 16; k < 32u; k++) {
-            h[k] = 0;
+        for (k = 0; k < 64u; k++) {
+            joint[k] = (uint16_t)(a[TL_ACC_JOINT + k] + b[TL_ACC_JOINT + k]);
+        }
+        memset(a, 0, sizeof(st->win_acc[0][0]));
+        memset(b, 0, sizeof(st->win_acc[1][0]));
+        for (l = 0; l < 8u; l++) {
+            lbp[l] = 0;
         }
         for (i = 0; i < 8u; i++) {
+            uint32_t row = 0;
             for (l = 0; l < 8u; l++) {
-                uint16_t n = (uint16_t)(a[TL_ACC_JOINT + i * 8u + l] + b[TL_ACC_JOINT + i * 8u + l]);
-                h[16u + i] = (uint16_t)(h[16u + i] + n);
-                h[24u + l] = (uint16_t)(h[24u + l] + n);
+                row += joint[i * 8u + l];
+                lbp[l] = (uint16_t)(lbp[l] + joint[i * 8u + l]);
             }
+            h[16u + i] = (uint16_t)row;
+        }
+        for (l = 0; l < 8u; l++) {
+            h[24u + l] = lbp[l];
         }
         for (x = c * w; x < (c + 1u) * w; x++) {
             s += colsum[x];
+            colsum[x] = 0;
         }
         st->win_contrast[c] = s;
     }

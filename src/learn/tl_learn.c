@@ -27,28 +27,73 @@ static void tl_cell_make_room(tl_cell_acc_t *c)
     c->n_obstacle = (uint16_t)(c->n_obstacle >> 1);
 }
 
+static uint32_t tl_luma_px(const uint8_t *p)
+{
+    return (77u * p[0] + 150u * p[1] + 29u * p[2]) >> 8;
+}
+
+static uint32_t tl_max_u32(uint32_t a, uint32_t b)
+{
+    return a > b ? a : b;
+}
+
+static uint32_t tl_min_u32(uint32_t a, uint32_t b)
+{
+    return a < b ? a : b;
+}
+
+/* Add the features of interior pixel rgb (not on the image border) to cell
+ * c: tl_pixel_features, written out for the loop below so that nothing
+ * goes through memory but the image and the cell. */
+static void tl_learn_interior(const tl_state_t *st, tl_cell_acc_t *c, const uint8_t *rgb,
+                              size_t stride)
+{
+    const uint8_t *up = rgb - stride, *down = rgb + stride;
+    const uint32_t n0 = tl_luma_px(up - 3), n1 = tl_luma_px(up), n2 = tl_luma_px(up + 3);
+    const uint32_t n7 = tl_luma_px(rgb - 3), m = tl_luma_px(rgb), n3 = tl_luma_px(rgb + 3);
+    const uint32_t n6 = tl_luma_px(down - 3), n5 = tl_luma_px(down), n4 = tl_luma_px(down + 3);
+    const uint32_t code = (uint32_t)(n0 >= m) | (uint32_t)(n1 >= m) << 1 |
+                          (uint32_t)(n2 >= m) << 2 | (uint32_t)(n3 >= m) << 3 |
+                          (uint32_t)(n4 >= m) << 4 | (uint32_t)(n5 >= m) << 5 |
+                          (uint32_t)(n6 >= m) << 6 | (uint32_t)(n7 >= m) << 7;
+    const uint32_t hi = tl_max_u32(tl_max_u32(tl_max_u32(n0, n1), tl_max_u32(n2, n3)),
+                                   tl_max_u32(tl_max_u32(n4, n5), tl_max_u32(tl_max_u32(n6, n7), m)));
+    const uint32_t lo = tl_min_u32(tl_min_u32(tl_min_u32(n0, n1), tl_min_u32(n2, n3)),
+                                   tl_min_u32(tl_min_u32(n4, n5), tl_min_u32(tl_min_u32(n6, n7), m)));
+    c->hist[TL_HIST_RG][tl_chroma_lookup(st, rgb[0], rgb[1])]++;
+    c->hist[TL_HIST_GB][tl_chroma_lookup(st, rgb[1], rgb[2])]++;
+    c->hist[TL_HIST_INT][m >> 5]++;
+    c->hist[TL_HIST_LBP][st->lbp_bin[code]]++;
+    c->contrast_sum += hi - lo;
+}
+
 /* The per-point loop does only what each point needs: the map position
  * comes from a locator computed once (no divisions but by the constant
- * cell size), the pixel's features from its 3 x 3 neighbourhood, and the
- * counters are kept in locals until the end. */
+ * cell size), the pixel's features from its 3 x 3 neighbourhood (pixels on
+ * the image border through tl_pixel_features, which repeats the edge), and
+ * the counters are kept in locals until the end. */
 void tl_learn_points(tl_state_t *st, const tl_frame_t *f, tl_output_t *out)
 {
     const tl_image_t *img = &f->image;
     const uint32_t stamp = st->frame + 1u, width = img->width, height = img->height;
+    const size_t stride = img->stride;
+    const uint8_t *data = img->data;
     const tl_point_t *pts = f->points;
+    tl_cell_acc_t *cells = st->cell_acc;
+    tl_cell_index_t *touched = st->touched_list;
     tl_map_locator_t loc;
     uint32_t i, n_touched = 0, used = 0, unlabelled = 0, off_image = 0, off_map = 0;
     tl_map_locator(st, &loc);
     for (i = 0; i < f->n_points; i++) {
         const tl_point_t *p = &pts[i];
-        tl_pixel_features_t pf;
+        const uint32_t u = p->u, v = p->v;
         tl_cell_acc_t *c;
         int32_t idx;
         if (p->label != TL_LABEL_GROUND && p->label != TL_LABEL_OBSTACLE) {
             unlabelled++;
             continue;
         }
-        if (p->u >= width || p->v >= height) {
+        if (u >= width || v >= height) {
             off_image++;
             continue;
         }
@@ -57,20 +102,25 @@ void tl_learn_points(tl_state_t *st, const tl_frame_t *f, tl_output_t *out)
             off_map++;
             continue;
         }
-        c = &st->cell_acc[idx];
+        c = &cells[idx];
         if (c->touched != stamp) {
             c->touched = stamp;
-            st->touched_list[n_touched++] = (tl_cell_index_t)idx;
+            touched[n_touched++] = (tl_cell_index_t)idx;
         }
         if ((uint32_t)c->n_ground + c->n_obstacle >= 0xFFFFu || c->contrast_sum >= 0xFFFFFF00u) {
             tl_cell_make_room(c);
         }
-        tl_pixel_features(st, img, p->u, p->v, &pf);
-        c->hist[TL_HIST_RG][pf.bin[TL_HIST_RG]]++;
-        c->hist[TL_HIST_GB][pf.bin[TL_HIST_GB]]++;
-        c->hist[TL_HIST_INT][pf.bin[TL_HIST_INT]]++;
-        c->hist[TL_HIST_LBP][pf.bin[TL_HIST_LBP]]++;
-        c->contrast_sum += pf.contrast;
+        if (u - 1u < width - 2u && v - 1u < height - 2u) {
+            tl_learn_interior(st, c, data + (size_t)v * stride + (size_t)u * 3u, stride);
+        } else {
+            tl_pixel_features_t pf;
+            tl_pixel_features(st, img, u, v, &pf);
+            c->hist[TL_HIST_RG][pf.bin[TL_HIST_RG]]++;
+            c->hist[TL_HIST_GB][pf.bin[TL_HIST_GB]]++;
+            c->hist[TL_HIST_INT][pf.bin[TL_HIST_INT]]++;
+            c->hist[TL_HIST_LBP][pf.bin[TL_HIST_LBP]]++;
+            c->contrast_sum += pf.contrast;
+        }
         if (p->label == TL_LABEL_GROUND) {
             c->n_ground++;
         } else {

@@ -212,6 +212,23 @@ START_TEST(test_state_digest_is_the_documented_bytes)
 }
 END_TEST
 
+/* Both ways of hashing the cells give the same words. */
+START_TEST(test_cells_by_memory_equal_by_fields)
+{
+    tl_state_t *st = malloc(sizeof(*st));
+    tl_xxh64_t a, b;
+    uint64_t s, o;
+    ck_assert_ptr_nonnull(st);
+    ck_assert_int_eq(tl_scn_run(st, &dg_out, &dg_bufs, TL_SCN_FRAMES, &s, &o), TL_OK);
+    tl_xxh64_init(&a);
+    tl_xxh64_init(&b);
+    tl_hash_cells(&a, st, 0);
+    tl_hash_cells(&b, st, 1);
+    ck_assert(tl_xxh64_final(&a) == tl_xxh64_final(&b));
+    free(st);
+}
+END_TEST
+
 START_TEST(test_state_digest_sees_every_cell_field)
 {
     tl_state_t *st = malloc(sizeof(*st));
@@ -241,4 +258,4 @@ START_TEST(test_state_digest_sees_every_cell_field)
 END_TEST
 
 TL_SUITE("digest", test_xxh64_reference_values, test_state_digest_is_the_documented_bytes,
-         test_state_digest_sees_every_cell_field)
+         test_cells_by_memory_equal_by_fields, test_state_digest_sees_every_cell_field)

@@ -6,13 +6,19 @@
 set -u
 . "$(dirname "$0")/../lib/tool.sh"
 fail() { echo "FAIL: $*"; cat "$tmp/out"; exit 1; }
-run bench --frames 3 --size 320x240 >"$tmp/out" 2>&1 || fail "bench exited $?"
+run bench --frames 3 --rounds 2 --size 320x240 >"$tmp/out" 2>&1 || fail "bench exited $?"
 grep -Eq '^sizeof\(tl_state_t\) = [0-9]+ bytes \(budget [0-9]+\)' "$tmp/out" || fail "no state size"
 grep -Eq '^320x240: 256 models' "$tmp/out" || fail "the model table was not full"
 for stage in scroll learn experience features match smooth project output; do
-    grep -Eq "^  $stage +[0-9.]+ ms/frame" "$tmp/out" || fail "no $stage stage"
+    grep -Eq "^  $stage +[0-9.]+ +[0-9.]+ ms/frame" "$tmp/out" || fail "no $stage stage"
 done
-grep -Eq '^size=320x240 median_ms=[0-9]+\.[0-9]+ max_ms=[0-9]+\.[0-9]+$' "$tmp/out" || fail "no size= line"
+grep -Eq '^  step +[0-9.]+ +[0-9.]+ ms' "$tmp/out" || fail "no step line"
+grep -Eq '^  worst frame [0-9.]+ ms = [0-9.]+ x the median' "$tmp/out" || fail "no worst frame"
+grep -Eq '^  features of the whole image \(300 windows\)' "$tmp/out" || fail "no whole-image features"
+grep -Eq '^machine: load average' "$tmp/out" || fail "no load average"
+grep -Eq '^size=320x240 median_ms=[0-9]+\.[0-9]+ max_ms=[0-9]+\.[0-9]+ min_round_median_ms=[0-9]+\.[0-9]+$' "$tmp/out" || fail "no size= line"
 run bench --size 99999x1 >"$tmp/bad" 2>&1 && fail "a bad --size was accepted"
 grep -q -- "--size needs WxH" "$tmp/bad" || { cat "$tmp/bad"; fail "no message for a bad --size"; }
-echo "PASS: bench printed the state size, a full table, every stage and the size= line"
+run bench --rounds 0 >"$tmp/bad" 2>&1 && fail "--rounds 0 was accepted"
+grep -q -- "bad --rounds '0'" "$tmp/bad" || { cat "$tmp/bad"; fail "no message for a bad --rounds"; }
+echo "PASS: bench printed the state size, a full table, every stage, the step, the worst frame and the size= line"

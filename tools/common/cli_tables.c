@@ -188,7 +188,10 @@ const tl_cli_cmd_t tl_cli_sim = {
 
 static const tl_cli_opt_t bench_opts[TL_BENCH_N_OPTS] = {
     [TL_BENCH_FRAMES] = {.name = "frames", .kind = TL_CLI_UINT, .arg = "N", .umin = 1,
-                         .umax = 100000, .help = "timed frames per size", .dflt = "50"},
+                         .umax = 100000, .help = "timed frames per round", .dflt = "50"},
+    [TL_BENCH_ROUNDS] = {.name = "rounds", .kind = TL_CLI_UINT, .arg = "R", .umin = 1,
+                         .umax = 1000, .help = "rounds per size (min and median over them)",
+                         .dflt = "5"},
     [TL_BENCH_SIZE] = {.name = "size", .kind = TL_CLI_TEXT, .arg = "WxH",
                        .help = "time this size only, 16x16.." TL_MAX_SIZE "\n"
                                "(default: 320x240, 640x480 and 1280x720)"},
@@ -197,10 +200,12 @@ static const tl_cli_opt_t bench_opts[TL_BENCH_N_OPTS] = {
 const tl_cli_cmd_t tl_cli_bench = {
     .name = "bench",
     .summary = "time tl_step on synthetic frames with a full model table",
-    .synopsis = "[--frames N] [--size WxH]",
+    .synopsis = "[--frames N] [--rounds R] [--size WxH]",
     .description =
-        "Time tl_step on synthetic frames with a full model table and print per-stage\n"
-        "and per-frame figures. A benchmark: it prints numbers and never judges them.",
+        "Time tl_step on synthetic frames with a full model table: R rounds of N frames\n"
+        "per size, then the same frames with the whole image classified. Prints the min\n"
+        "and median over rounds of each stage and of the median frame, and the load\n"
+        "average. A benchmark: it prints numbers and never judges them.",
     .opts = bench_opts,
     .n_opts = TL_BENCH_N_OPTS,
     .quiet_help = "(bench prints only its results: nothing to leave out)",

@@ -59,12 +59,11 @@ static void fp_stream_window_row(tl_state_t *st, const tl_image_t *img, uint32_t
 {
     static uint8_t luma[3][FP_W + 2];
     uint32_t y;
-    tl_window_row_begin(st, cols, img->width);
     for (y = y0; y < y0 + w; y++) {
         tl_luma_row(img, y > 0u ? y - 1u : 0u, luma[0]);
         tl_luma_row(img, y, luma[1]);
         tl_luma_row(img, y + 1u < img->height ? y + 1u : y, luma[2]);
-        tl_row_texture(st, luma[0], luma[1], luma[2], img->width);
+        tl_row_texture(st, luma[0], luma[1], luma[2], cols * w);
         tl_row_accumulate(st, img, y, cols, w);
     }
     tl_window_row_end(st, cols, w);

@@ -129,7 +129,6 @@ START_TEST(test_streaming_equals_reference)
         img_buf[i] = (uint8_t)(seed >> 24);
     }
     static uint8_t luma[3][16 + 2];
-    tl_window_row_begin(st, 2, 16);
     for (y = 0; y < 16u; y++) {
         tl_luma_row(&img, y > 0u ? y - 1u : 0u, luma[0]);
         tl_luma_row(&img, y, luma[1]);
