@@ -29,7 +29,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
 valgrind --tool=callgrind --callgrind-out-file="$tmp/cg.out" --toggle-collect=tl_bench_timed_step \
-    "$tool" bench --size "$size" --frames "$frames" >"$tmp/bench.txt" 2>"$tmp/valgrind.txt" ||
+    "$tool" bench --size "$size" --frames "$frames" --rounds 1 --no-whole >"$tmp/bench.txt" 2>"$tmp/valgrind.txt" ||
     { cat "$tmp/valgrind.txt" >&2; exit 1; }
 callgrind_annotate --inclusive=yes --threshold=100 "$tmp/cg.out" >"$tmp/annotate.txt" 2>/dev/null
 

@@ -10,6 +10,18 @@
 
 #define TL_STATE_MAGIC 0x544C5354u /* "TLST" */
 
+/* Loop hints for gcc, whose vectoriser needs them (explained where used);
+ * other compilers do without. C99 _Pragma, so they are plain C. */
+#if defined(__GNUC__) && !defined(__clang__)
+#define TL_VECTORISE_LOOP _Pragma("GCC unroll 1")
+#define TL_UNROLL2 _Pragma("GCC unroll 2")
+#define TL_UNROLL4 _Pragma("GCC unroll 4")
+#else
+#define TL_VECTORISE_LOOP
+#define TL_UNROLL2
+#define TL_UNROLL4
+#endif
+
 /* Compile-time checks (nanopb style: a negative array size on failure). */
 #define TL_STATIC_ASSERT(cond, name) typedef char tl_static_assert_##name[(cond) ? 1 : -1]
 

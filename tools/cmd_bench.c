@@ -272,8 +272,8 @@ static void tl_bench_minmed(const tl_bench_result_t *res, int s, double *mn, dou
     free(v);
 }
 
-static int tl_bench_size(uint16_t w, uint16_t h, uint32_t rounds, uint32_t frames, tl_state_t *st,
-                         tl_output_t *out)
+static int tl_bench_size(uint16_t w, uint16_t h, uint32_t rounds, uint32_t frames, int whole_too,
+                         tl_state_t *st, tl_output_t *out)
 {
     tl_bench_setup_t su;
     tl_bench_result_t res, whole;
@@ -317,13 +317,15 @@ static int tl_bench_size(uint16_t w, uint16_t h, uint32_t rounds, uint32_t frame
            all_med > 0.0 ? worst / all_med : 0.0, n_all);
     /* The same frames with every image row classified: the window features
      * of all the image's windows. */
-    su.whole_image = 1;
-    if (tl_bench_run(&su, st, out, &whole, &warm) != 0) {
-        goto done;
+    if (whole_too) {
+        su.whole_image = 1;
+        if (tl_bench_run(&su, st, out, &whole, &warm) != 0) {
+            goto done;
+        }
+        tl_bench_minmed(&whole, TL_STAGE_FEATURES, &wmn, &wmed);
+        printf("  features of the whole image (%u windows): %.3f min, %.3f median ms/frame\n",
+               (unsigned)out->win_cols * out->win_rows, wmn, wmed);
     }
-    tl_bench_minmed(&whole, TL_STAGE_FEATURES, &wmn, &wmed);
-    printf("  features of the whole image (%u windows): %.3f min, %.3f median ms/frame\n",
-           (unsigned)out->win_cols * out->win_rows, wmn, wmed);
     printf("size=%ux%u median_ms=%.3f max_ms=%.3f min_round_median_ms=%.3f\n", w, h, all_med, worst,
            mn);
     rc = 0;
@@ -356,7 +358,7 @@ int tl_cmd_bench(int argc, char **argv)
 {
     uint16_t sizes[3][2] = {{320, 240}, {640, 480}, {1280, 720}};
     uint32_t frames, rounds;
-    int i, rc, n_sizes = 3;
+    int i, rc, n_sizes = 3, whole_too;
     tl_cli_args_t args;
     tl_state_t *st;
     tl_output_t *out;
@@ -366,6 +368,7 @@ int tl_cmd_bench(int argc, char **argv)
     }
     frames = (uint32_t)args.v[TL_BENCH_FRAMES].u;
     rounds = (uint32_t)args.v[TL_BENCH_ROUNDS].u;
+    whole_too = !tl_cli_given(&args, TL_BENCH_NO_WHOLE);
     if (tl_cli_given(&args, TL_BENCH_SIZE)) {
         unsigned w = 0, h = 0;
         char extra;
@@ -399,7 +402,7 @@ int tl_cmd_bench(int argc, char **argv)
             fprintf(stderr, "travlearn bench: timing %ux%u, %u rounds of %u frames\n",
                     sizes[i][0], sizes[i][1], rounds, frames);
         }
-        if (tl_bench_size(sizes[i][0], sizes[i][1], rounds, frames, st, out) != 0) {
+        if (tl_bench_size(sizes[i][0], sizes[i][1], rounds, frames, whole_too, st, out) != 0) {
             free(st);
             free(out);
             return TL_EXIT_FAIL;

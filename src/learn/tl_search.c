@@ -41,14 +41,9 @@ void tl_search_put(tl_state_t *st, uint16_t id)
  * call). Elements are at most 1024, so differences fit int16 and a pair of
  * squares fits int32: compilers turn the loop into multiply-adds of eight
  * elements (pmaddwd, smlal). gcc unrolls a short constant loop into scalar
- * code before it would vectorise it; TL_VECTORISE_LOOP asks it not to
- * (clang vectorises it unasked, and unrolls it better without the hint). */
-#if defined(__GNUC__) && !defined(__clang__)
-#define TL_VECTORISE_LOOP _Pragma("GCC unroll 1")
-#else
-#define TL_VECTORISE_LOOP
-#endif
-
+ * code before it would vectorise it; TL_VECTORISE_LOOP (tl_internal.h)
+ * asks it not to (clang vectorises it unasked, and unrolls it better
+ * without the hint). */
 static uint32_t tl_ssd(const uint16_t *a, const uint16_t *b, uint32_t n)
 {
     int32_t s = 0;
@@ -65,23 +60,26 @@ uint16_t tl_model_nearest(const tl_state_t *st, const uint16_t vec[TL_VEC_LEN], 
 {
     const uint64_t wc = st->cfg.w_color, wt = st->cfg.w_texture, wi = st->cfg.w_intensity;
     const uint64_t wk = st->cfg.w_contrast;
-    const uint32_t n = st->n_models;
+    const uint16_t (*row)[TL_SEARCH_LEN] = st->search_vec, (*const end)[TL_SEARCH_LEN] = row + st->n_models;
     uint16_t q[TL_SEARCH_LEN];
-    uint64_t lim = 0xFFFFFFFFull << 8 | 0xFFu; /* (best distance << 8) | 0xFF */
-    uint32_t best = TL_NO_MODEL, best_d = 0xFFFFFFFFu, j;
+    /* The bound: a model is given up when its weighted partial sum passes
+     * lim = (best distance << 8) | 0xFF; for the colour sum alone that is
+     * when the unweighted sum passes lim / wc, which saves a multiply. */
+    uint64_t lim = 0xFFFFFFFFull << 8 | 0xFFu, lim_c = wc != 0u ? lim / wc : 0xFFFFFFFFFFull;
+    uint32_t best = TL_NO_MODEL, best_d = 0xFFFFFFFFu;
     memcpy(q + TL_S_COLOR, vec, 16u * sizeof(uint16_t));
     memcpy(q + TL_S_TEXTURE, vec + 24, 8u * sizeof(uint16_t));
     memcpy(q + TL_S_INTENSITY, vec + 16, 8u * sizeof(uint16_t));
     q[TL_S_CONTRAST] = vec[TL_VEC_CONTRAST];
-    for (j = 0; j < n; j++) {
-        const uint16_t *m = st->search_vec[j];
-        uint64_t acc;
+    for (; row < end; row++) {
+        const uint16_t *m = *row;
+        uint64_t acc, col;
         int32_t dc;
-        acc = wc * tl_ssd(q + TL_S_COLOR, m + TL_S_COLOR, 16);
-        if (acc > lim) {
+        col = tl_ssd(q + TL_S_COLOR, m + TL_S_COLOR, 16);
+        if (col > lim_c) {
             continue;
         }
-        acc += wt * tl_ssd(q + TL_S_TEXTURE, m + TL_S_TEXTURE, 8);
+        acc = wc * col + wt * tl_ssd(q + TL_S_TEXTURE, m + TL_S_TEXTURE, 8);
         if (acc > lim) {
             continue;
         }
@@ -91,9 +89,10 @@ uint16_t tl_model_nearest(const tl_state_t *st, const uint16_t vec[TL_VEC_LEN], 
         if (acc > lim || (best != TL_NO_MODEL && (uint32_t)(acc >> 8) == best_d)) {
             continue;
         }
-        best = j;
+        best = (uint32_t)(row - st->search_vec);
         best_d = (uint32_t)(acc >> 8);
         lim = (uint64_t)best_d << 8 | 0xFFu;
+        lim_c = wc != 0u ? lim / wc : 0xFFFFFFFFFFull;
     }
     *dist = best_d;
     return (uint16_t)best;

@@ -195,17 +195,21 @@ static const tl_cli_opt_t bench_opts[TL_BENCH_N_OPTS] = {
     [TL_BENCH_SIZE] = {.name = "size", .kind = TL_CLI_TEXT, .arg = "WxH",
                        .help = "time this size only, 16x16.." TL_MAX_SIZE "\n"
                                "(default: 320x240, 640x480 and 1280x720)"},
+    [TL_BENCH_NO_WHOLE] = {.name = "no-whole", .kind = TL_CLI_FLAG,
+                           .help = "skip the pass with the whole image classified (for the\n"
+                                   "instruction counters, which time one configuration)"},
 };
 
 const tl_cli_cmd_t tl_cli_bench = {
     .name = "bench",
     .summary = "time tl_step on synthetic frames with a full model table",
-    .synopsis = "[--frames N] [--rounds R] [--size WxH]",
+    .synopsis = "[--frames N] [--rounds R] [--size WxH] [--no-whole]",
     .description =
         "Time tl_step on synthetic frames with a full model table: R rounds of N frames\n"
-        "per size, then the same frames with the whole image classified. Prints the min\n"
-        "and median over rounds of each stage and of the median frame, and the load\n"
-        "average. A benchmark: it prints numbers and never judges them.",
+        "per size, then the same frames with the whole image classified (not with\n"
+        "--no-whole). Prints the min and median over rounds of each stage and of the\n"
+        "median frame, and the load average. A benchmark: it prints numbers and never\n"
+        "judges them.",
     .opts = bench_opts,
     .n_opts = TL_BENCH_N_OPTS,
     .quiet_help = "(bench prints only its results: nothing to leave out)",
