@@ -86,9 +86,11 @@ extern "C" {
 #define TL_MAX_WINDOWS (TL_MAX_WIN_COLS * TL_MAX_WIN_ROWS)
 
 /* The documented memory budget for tl_state_t; a static assert in the core
- * keeps sizeof(tl_state_t) within it. `travlearn bench` prints the size. */
+ * keeps sizeof(tl_state_t) within it (with the default capacities it is
+ * about 4.15 MB: the map is 3.7 MB of it). `travlearn bench` prints the
+ * size. Raise it with larger capacities. */
 #ifndef TL_STATE_BUDGET_BYTES
-#define TL_STATE_BUDGET_BYTES (8u * 1024u * 1024u)
+#define TL_STATE_BUDGET_BYTES (4u * 1024u * 1024u)
 #endif
 
 #if TL_MAP_SIZE < 8 || TL_MAP_SIZE > 4096 || (TL_MAP_SIZE % 2) != 0
