@@ -132,6 +132,9 @@ typedef struct {
     double *frame_ms;                   /* rounds * frames */
     double *round_median;               /* rounds */
     double *stage_mean;                 /* rounds * TL_STAGE_DONE */
+    /* each stage's time in its fastest frame: on a shared machine the
+     * frames that ran without being preempted */
+    double stage_fastest[TL_STAGE_DONE];
 } tl_bench_result_t;
 
 typedef struct {
@@ -200,13 +203,20 @@ static int tl_bench_run(const tl_bench_setup_t *su, tl_state_t *st, tl_output_t 
         memset(&timer, 0, sizeof(timer));
         timer.stage = -1;
         for (k = 0; k < res->frames; k++) {
-            double t0;
+            double t0, before[TL_STAGE_DONE];
+            memcpy(before, timer.stage_ms, sizeof(before));
             f.n_points = tl_bench_frame(rgb, w, h, warm + k, pts, max_pts);
             f.pose.x_mm = (int32_t)(warm + k) * 50;
             f.t_ns = (uint64_t)(warm + k) * 100000000ull;
             t0 = tl_now_ms();
             err = tl_bench_step_fn(st, &f, out);
             ms[k] = tl_now_ms() - t0;
+            for (s = 0; s < TL_STAGE_DONE; s++) {
+                double d = timer.stage_ms[s] - before[s];
+                if ((r == 0u && k == 0u) || d < res->stage_fastest[s]) {
+                    res->stage_fastest[s] = d;
+                }
+            }
             if (err != TL_OK) {
                 fprintf(stderr, "bench: tl_step: %s\n", tl_strerror(err));
                 tl_set_stage_hook(st, NULL, NULL);
@@ -303,15 +313,18 @@ static int tl_bench_size(uint16_t w, uint16_t h, uint32_t rounds, uint32_t frame
                "worst case\n",
                models, (unsigned)TL_MAX_MODELS);
     }
-    printf("  %-11s %9s %9s   (ms/frame: min and median over %u rounds of each round's mean)\n",
-           "stage", "min", "median", rounds);
+    printf("  %-11s %9s %9s %9s   (ms/frame: min and median over %u rounds of each round's\n"
+           "  %-11s %9s %9s %9s    mean; fastest: the stage in its fastest frame)\n",
+           "stage", "min", "median", "fastest", rounds, "", "", "", "");
     for (s = 0; s < TL_STAGE_DONE; s++) {
         tl_bench_minmed(&res, s, &mn, &med);
-        printf("  %-11s %9.3f %9.3f ms/frame\n", tl_stage_names[s], mn, med);
+        printf("  %-11s %9.3f %9.3f %9.3f ms/frame\n", tl_stage_names[s], mn, med,
+               res.stage_fastest[s]);
     }
     tl_bench_minmed(&res, -1, &mn, &med);
-    printf("  %-11s %9.3f %9.3f ms (each round's median frame)\n", "step", mn, med);
     all_med = tl_median(res.frame_ms, n_all); /* sorts frame_ms */
+    printf("  %-11s %9.3f %9.3f %9.3f ms (each round's median frame; the fastest frame)\n", "step",
+           mn, med, res.frame_ms[0]);
     worst = res.frame_ms[n_all - 1u];
     printf("  worst frame %.3f ms = %.2f x the median of all %u frames\n", worst,
            all_med > 0.0 ? worst / all_med : 0.0, n_all);
@@ -323,8 +336,10 @@ static int tl_bench_size(uint16_t w, uint16_t h, uint32_t rounds, uint32_t frame
             goto done;
         }
         tl_bench_minmed(&whole, TL_STAGE_FEATURES, &wmn, &wmed);
-        printf("  features of the whole image (%u windows): %.3f min, %.3f median ms/frame\n",
-               (unsigned)out->win_cols * out->win_rows, wmn, wmed);
+        printf("  features of the whole image (%u windows): %.3f min, %.3f median, %.3f fastest "
+               "ms/frame\n",
+               (unsigned)out->win_cols * out->win_rows, wmn, wmed,
+               whole.stage_fastest[TL_STAGE_FEATURES]);
     }
     printf("size=%ux%u median_ms=%.3f max_ms=%.3f min_round_median_ms=%.3f\n", w, h, all_med, worst,
            mn);

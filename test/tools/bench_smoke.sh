@@ -10,9 +10,9 @@ run bench --frames 3 --rounds 2 --size 320x240 >"$tmp/out" 2>&1 || fail "bench e
 grep -Eq '^sizeof\(tl_state_t\) = [0-9]+ bytes \(budget [0-9]+\)' "$tmp/out" || fail "no state size"
 grep -Eq '^320x240: 256 models' "$tmp/out" || fail "the model table was not full"
 for stage in scroll learn experience features match smooth project output; do
-    grep -Eq "^  $stage +[0-9.]+ +[0-9.]+ ms/frame" "$tmp/out" || fail "no $stage stage"
+    grep -Eq "^  $stage +[0-9.]+ +[0-9.]+ +[0-9.]+ ms/frame" "$tmp/out" || fail "no $stage stage"
 done
-grep -Eq '^  step +[0-9.]+ +[0-9.]+ ms' "$tmp/out" || fail "no step line"
+grep -Eq '^  step +[0-9.]+ +[0-9.]+ +[0-9.]+ ms' "$tmp/out" || fail "no step line"
 grep -Eq '^  worst frame [0-9.]+ ms = [0-9.]+ x the median' "$tmp/out" || fail "no worst frame"
 grep -Eq '^  features of the whole image \(300 windows\)' "$tmp/out" || fail "no whole-image features"
 grep -Eq '^machine: load average' "$tmp/out" || fail "no load average"
