@@ -1,0 +1,175 @@
+/*
+ * Window histograms, streamed row by row: the classifier walks the image
+ * once from the top window row down, keeping the intensity of three image
+ * rows (above, this, below) in a ring, and adds every pixel's four bins and
+ * its contrast to the histograms of the window it lies in.
+ *
+ * Each row costs three passes, split by what compilers can vectorise:
+ *  - tl_luma_row: the intensity of one row (scalar: SSE2 has no interleaved
+ *    loads to vectorise its stride-3 reads);
+ *  - tl_row_texture: the LBP code of every pixel and the contrast of its
+ *    3 x 3 neighbourhood, branch-free over padded rows, and each column's
+ *    contrast added up over the window row (so a window's contrast is a sum
+ *    of w column sums, not of w * w pixels);
+ *  - tl_row_accumulate: the table lookups and increments, the only scalar
+ *    part: three per pixel, since intensity and LBP are counted as one
+ *    joint bin of 64 and split into their two histograms once per window.
+ * The results equal tl_window_features pixel for pixel (test/core/learn/
+ * check_fastpath.c).
+ */
+#include "tl_internal.h"
+
+TL_STATIC_ASSERT(TL_MAX_WINDOW * TL_MAX_WINDOW <= 65535, window_counts_fit_uint16);
+TL_STATIC_ASSERT(TL_MAX_WINDOW * 255 <= 65535, column_contrast_fits_uint16);
+
+static uint8_t tl_luma_of(const uint8_t *p)
+{
+    return (uint8_t)((77u * p[0] + 150u * p[1] + 29u * p[2]) >> 8);
+}
+
+/* One loop for every target: aarch64 vectorises it (ld3 reads the
+ * interleaved channels), x86's SSE2 cannot, and there gcc unrolling it
+ * four times saves a third of its instructions. */
+void tl_luma_row(const tl_image_t *img, uint32_t y, uint8_t *buf)
+{
+    const uint8_t *p = img->data + (size_t)y * img->stride;
+    const size_t width = img->width;
+    uint8_t *out = buf + 1;
+    size_t x;
+    TL_UNROLL4
+    for (x = 0; x < width; x++) {
+        out[x] = tl_luma_of(p + 3u * x);
+    }
+    buf[0] = buf[1];
+    buf[width + 1u] = buf[width];
+}
+
+static uint8_t tl_max3(uint8_t a, uint8_t b, uint8_t c)
+{
+    uint8_t m = a > b ? a : b;
+    return m > c ? m : c;
+}
+
+static uint8_t tl_min3(uint8_t a, uint8_t b, uint8_t c)
+{
+    uint8_t m = a < b ? a : b;
+    return m < c ? m : c;
+}
+
+/* Contrast is separable: the column maxima and minima first, then across
+ * three columns. The LBP code goes out with the pixel's intensity bin as
+ * one 11-bit key, (intensity >> 5) << 8 | code, which indexes the table of
+ * joint (intensity, LBP) bins the scalar pass counts. */
+void tl_row_texture(tl_state_t *st, const uint8_t *up, const uint8_t *mid, const uint8_t *down,
+                    uint32_t width)
+{
+    uint8_t *vmax = st->row_vmax, *vmin = st->row_vmin, *lbp = st->row_lbp;
+    uint16_t *key = st->row_key, *colsum = st->col_contrast;
+    const size_t n = width;
+    size_t x;
+    for (x = 0; x < n + 2u; x++) {
+        vmax[x] = tl_max3(up[x], mid[x], down[x]);
+        vmin[x] = tl_min3(up[x], mid[x], down[x]);
+    }
+    /* In bytes throughout, so each comparison covers 16 pixels on x86. */
+    for (x = 0; x < n; x++) {
+        const uint8_t c = mid[x + 1u];
+        lbp[x] = (uint8_t)((up[x] >= c) | (up[x + 1u] >= c) << 1 | (up[x + 2u] >= c) << 2 |
+                           (mid[x + 2u] >= c) << 3 | (down[x + 2u] >= c) << 4 |
+                           (down[x + 1u] >= c) << 5 | (down[x] >= c) << 6 | (mid[x] >= c) << 7);
+        colsum[x] = (uint16_t)(colsum[x] + (uint8_t)(tl_max3(vmax[x], vmax[x + 1u], vmax[x + 2u]) -
+                                                     tl_min3(vmin[x], vmin[x + 1u], vmin[x + 2u])));
+    }
+    for (x = 0; x < n; x++) {
+        key[x] = (uint16_t)(lbp[x] | (mid[x + 1u] & 0xE0u) << 3);
+    }
+}
+
+/* Per pixel: the two colour-ratio bins (the table is indexed by the 16-bit
+ * words R | G << 8 and G | B << 8, read straight from the image) and the
+ * joint (intensity, LBP) bin. Two pixels per step, into two copies of the
+ * counts (even and odd columns, summed when the window row ends):
+ * neighbouring pixels usually fall in the same bins, and with one copy
+ * every increment would wait for the previous one to be stored. */
+void tl_row_accumulate(tl_state_t *st, const tl_image_t *img, uint32_t y, uint32_t cols,
+                       uint32_t w)
+{
+    const uint8_t *rgb = img->data + (size_t)y * img->stride;
+    const uint8_t *chroma = st->chroma_bin, *joint = st->int_lbp_bin;
+    const uint16_t *key = st->row_key;
+    uint32_t c;
+    for (c = 0; c < cols; c++) {
+        uint16_t *h0 = st->win_acc[0][c], *h1 = st->win_acc[1][c];
+        uint16_t *j0 = h0 + TL_ACC_JOINT, *j1 = h1 + TL_ACC_JOINT;
+        const size_t x0 = (size_t)c * w, x1 = x0 + w;
+        size_t x;
+        TL_UNROLL2
+        for (x = x0; x + 2u <= x1; x += 2u) {
+            const uint8_t *p = rgb + 3u * x;
+            h0[chroma[(uint32_t)p[0] | (uint32_t)p[1] << 8]]++;
+            h1[chroma[(uint32_t)p[3] | (uint32_t)p[4] << 8]]++;
+            h0[8u + chroma[(uint32_t)p[1] | (uint32_t)p[2] << 8]]++;
+            h1[8u + chroma[(uint32_t)p[4] | (uint32_t)p[5] << 8]]++;
+            j0[joint[key[x]]]++;
+            j1[joint[key[x + 1u]]]++;
+        }
+        if (x < x1) {
+            const uint8_t *p = rgb + 3u * x;
+            h0[chroma[(uint32_t)p[0] | (uint32_t)p[1] << 8]]++;
+            h0[8u + chroma[(uint32_t)p[1] | (uint32_t)p[2] << 8]]++;
+            j0[joint[key[x]]]++;
+        }
+    }
+}
+
+/* The counts and the column sums are left zero by every tl_window_row_end
+ * (it clears what it reads), so a window row starts without clearing
+ * anything; tl_window_rows_init zeroes them once. */
+void tl_window_rows_init(tl_state_t *st)
+{
+    memset(st->win_acc, 0, sizeof(st->win_acc));
+    memset(st->col_contrast, 0, sizeof(st->col_contrast));
+}
+
+/* The two copies summed, the joint bins split into the intensity histogram
+ * (sums over LBP) and the LBP histogram (sums over intensity), and each
+ * window's contrast from its columns; the counts are cleared for the next
+ * window row. */
+void tl_window_row_end(tl_state_t *st, uint32_t cols, uint32_t w)
+{
+    uint16_t *colsum = st->col_contrast;
+    uint32_t c, x, k, i, l;
+    for (c = 0; c < cols; c++) {
+        uint16_t *a = st->win_acc[0][c], *b = st->win_acc[1][c];
+        uint16_t *h = st->win_hist[c];
+        uint16_t joint[64], lbp[8];
+        uint32_t s = 0;
+        for (k = 0; k < 16u; k++) {
+            h[k] = (uint16_t)(a[k] + b[k]);
+        }
+        for (k = 0; k < 64u; k++) {
+            joint[k] = (uint16_t)(a[TL_ACC_JOINT + k] + b[TL_ACC_JOINT + k]);
+        }
+        memset(a, 0, sizeof(st->win_acc[0][0]));
+        memset(b, 0, sizeof(st->win_acc[1][0]));
+        for (l = 0; l < 8u; l++) {
+            lbp[l] = 0;
+        }
+        for (i = 0; i < 8u; i++) {
+            uint32_t row = 0;
+            for (l = 0; l < 8u; l++) {
+                row += joint[i * 8u + l];
+                lbp[l] = (uint16_t)(lbp[l] + joint[i * 8u + l]);
+            }
+            h[16u + i] = (uint16_t)row;
+        }
+        for (l = 0; l < 8u; l++) {
+            h[24u + l] = lbp[l];
+        }
+        for (x = c * w; x < (c + 1u) * w; x++) {
+            s += colsum[x];
+            colsum[x] = 0;
+        }
+        st->win_contrast[c] = s;
+    }
+}
