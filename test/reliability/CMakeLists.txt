@@ -18,3 +18,10 @@ target_link_libraries(tl_soak PRIVATE travlearn_sim travlearn_core)
 add_test(NAME soak_short COMMAND tl_soak --frames 3000 --memory-only)
 set_tests_properties(soak_short PROPERTIES
   ENVIRONMENT "${TL_TEST_ENV}" LABELS unit TIMEOUT 600 ${TL_SKIP_PROPERTIES})
+# Peak and resident memory under AddressSanitizer are the sanitizer's
+# shadow and quarantine (the tool alone starts at ~140 MB there, and freed
+# blocks are held back), not the tool's: the caps and the soak's flat
+# memory are measured in the plain build only.
+if(TL_SANITIZE)
+  set_tests_properties(check_caps soak_short PROPERTIES DISABLED TRUE)
+endif()

@@ -65,12 +65,14 @@ static int keep(const tl_sim_frame_t *sf, tl_soak_frame_t *k)
     memcpy(k->rgb, k->f.image.data, img);
     k->f.image.data = k->rgb;
     k->f.image.stride = (uint32_t)sf->width * 3u;
-    memcpy(k->points, k->f.points, k->f.n_points * sizeof *k->points);
+    if (k->f.n_points) /* memcpy from NULL is undefined even for 0 bytes */
+        memcpy(k->points, k->f.points, k->f.n_points * sizeof *k->points);
     k->f.points = k->points;
     if (k->f.n_bumps > TL_SIM_MAX_BUMPS) {
         return -1;
     }
-    memcpy(k->bumps, k->f.bumps, k->f.n_bumps * sizeof *k->bumps);
+    if (k->f.n_bumps)
+        memcpy(k->bumps, k->f.bumps, k->f.n_bumps * sizeof *k->bumps);
     k->f.bumps = k->bumps;
     return 0;
 }

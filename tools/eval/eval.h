@@ -290,6 +290,8 @@ void tl_eval_run_free(tl_eval_run_t *run);
 tl_eval_log_t *tl_eval_run_add_log(tl_eval_run_t *run, uint32_t frames);
 /* Resize a log's series to `frames` (new entries zero). 0 or -1 (memory). */
 int tl_eval_log_resize_series(tl_eval_log_t *lg, uint32_t frames);
+/* Free a log's series (the log itself belongs to its run). */
+void tl_eval_log_free(tl_eval_log_t *lg);
 /* Append a point (copied). 0 or -1 (memory). */
 int tl_eval_run_add_point(tl_eval_run_t *run, const tl_eval_point_t *p);
 /* Offer a frame with ground truth to the report (eval_frames.c): its

@@ -714,12 +714,8 @@ int tl_eval_parse_json(const char *text, size_t len, const char *origin, tl_eval
 out:
     if (rc != 0) {
         /* leave the run as it was before this file */
-        while (run->n_logs > first) {
-            tl_eval_log_t *lg = &run->logs[--run->n_logs];
-            free(lg->series_models);
-            free(lg->series_usable);
-            free(lg->series_correct);
-        }
+        while (run->n_logs > first)
+            tl_eval_log_free(&run->logs[--run->n_logs]);
     }
     jfree(p.all);
     return rc;

@@ -13,7 +13,7 @@ void tl_eval_run_init(tl_eval_run_t *run)
     memset(run, 0, sizeof *run);
 }
 
-static void log_free(tl_eval_log_t *lg)
+void tl_eval_log_free(tl_eval_log_t *lg)
 {
     free(lg->series_models);
     free(lg->series_usable);
@@ -29,7 +29,7 @@ void tl_eval_run_free(tl_eval_run_t *run)
 {
     uint32_t i;
     for (i = 0; i < run->n_logs; i++)
-        log_free(&run->logs[i]);
+        tl_eval_log_free(&run->logs[i]);
     free(run->logs);
     free(run->points);
     for (i = 0; i < run->n_snapshots; i++) {
@@ -85,7 +85,7 @@ tl_eval_log_t *tl_eval_run_add_log(tl_eval_run_t *run, uint32_t frames)
     lg = &run->logs[run->n_logs];
     memset(lg, 0, sizeof *lg);
     if (tl_eval_log_resize_series(lg, frames) != 0) {
-        log_free(lg);
+        tl_eval_log_free(lg);
         return NULL;
     }
     run->n_logs++;

@@ -470,10 +470,7 @@ fail:
     if (lg) {
         tl_eval_run_drop_snapshots(run, run->n_logs - 1);
         run->n_logs--;
-        free(lg->series_models);
-        free(lg->series_usable);
-        free(lg->series_correct);
-        free(lg->series_t_ns);
+        tl_eval_log_free(lg);
     }
     run->n_points = n_points_before;
     free(refs);

@@ -249,7 +249,7 @@ START_TEST(test_report_content)
 
     /* merged results: no frames, no times, no config, files not read */
     run.merged = 1;
-    run.n_snapshots = 0;
+    tl_eval_run_drop_snapshots(&run, 0); /* freed, not only forgotten */
     lg->have_times = 0;
     lg->have_config = 0;
     run.command_line = NULL;
