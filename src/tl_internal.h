@@ -36,6 +36,11 @@
 #define TL_HIST_LBP 3
 #define TL_VEC_LEN 33
 #define TL_VEC_CONTRAST 32
+
+/* Pixel samples per edge of a range point's patch (tl_point_t.patch): at
+ * most 9 per point, so a sparse point costs a few dense ones. Fixed: the
+ * learning result depends on it. */
+#define TL_PATCH_SAMPLES 3u
 /* The classifier's per-window counts: 16 colour bins, then the 64 joint
  * (intensity, LBP) bins from TL_ACC_JOINT. */
 #define TL_ACC_JOINT 16

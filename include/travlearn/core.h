@@ -169,12 +169,21 @@ typedef enum {
 
 /* One range point: where it is in the image and in the world. Points whose
  * pixel lies outside the image, whose (x, y) falls outside the map, or whose
- * label is NONE are not learned from; tl_output_t counts them. */
+ * label is NONE are not learned from; tl_output_t counts them.
+ *
+ * patch: the edge in pixels of the square of image the point stands for,
+ * centred on (u, v): the range sensor's spacing there (a depth image read
+ * every 4th pixel: 4; sparse lidar: the spacing of its returns). Learning
+ * takes the appearance of up to 3 x 3 pixels spread
+ * over the patch (clipped to the image and to cfg.window), each a
+ * sample with the point's label, so that sparse range data teaches as much
+ * of the image as it covers. 0 and 1: the point's own pixel only. */
 typedef struct {
     int32_t x_mm, y_mm, z_mm;   /* local ENU */
     uint16_t u, v;              /* pixel column and row */
     uint8_t label;              /* tl_label_t */
-    uint8_t reserved[3];        /* zero */
+    uint8_t patch;              /* pixels per edge the point stands for (0, 1: one) */
+    uint8_t reserved[2];        /* zero */
 } tl_point_t;
 
 /* Vehicle pose. z is the height of the wheel plane. */
@@ -228,8 +237,9 @@ typedef struct {
     uint16_t cam_pitch, cam_roll;               /* binary angles */
 
     /* Learning: a cell becomes (or merges into) a model once it holds at
-     * least min_points labelled points of which at least purity_permille
-     * per mille carry one label. The default min_points is 73: the sample
+     * least min_points labelled pixel samples (a point gives one per pixel
+     * of its patch that learning samples, tl_point_t.patch) of which at
+     * least purity_permille per mille carry one label. The default min_points is 73: the sample
      * size n = ceil(z^2 p (1 - p) / E^2) that estimates a label share of
      * p = 0.95 to within E = +-0.05 with 95% confidence (z = 1.96). */
     uint32_t min_points;

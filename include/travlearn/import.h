@@ -139,9 +139,15 @@ int tl_depth_to_points(const tl_depth_view_t *d, const tl_config_t *cfg, const t
                        uint32_t max_pts, uint32_t *n, char *msg, size_t msg_len);
 
 /* Label count points with lab (tl_label_points; nothing when lab is NULL),
- * msg naming a failure: the last step of both importers' points. */
+ * msg naming a failure, and give each the patch it stands for
+ * (tl_import_patch): the last step of both importers' points. */
 int tl_import_label(tl_labeler_t *lab, const tl_config_t *cfg, const tl_pose_t *pose,
                     tl_point_t *pts, uint32_t count, char *msg, size_t msg_len);
+/* The image each point stands for (tl_point_t.patch): the mean spacing of
+ * the points over the image rows they span, sqrt(width x rows / count)
+ * rounded, within 1..255 (a depth image read every s-th pixel, all valid:
+ * s; sparse lidar: the spacing of its returns). Returns the patch set. */
+uint32_t tl_import_patch(uint32_t width, tl_point_t *pts, uint32_t count);
 /* A point of the camera's optical frame (millimetres) in the world: through
  * the config's mount and the pose, as tl_depth_to_points places each pixel
  * (the sines and cosines set up once per frame). */

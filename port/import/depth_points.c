@@ -408,9 +408,32 @@ int tl_depth_to_points(const tl_depth_view_t *d, const tl_config_t *cfg, const t
     return tl_import_label(lab, cfg, pose, pts, count, msg, msg_len);
 }
 
+uint32_t tl_import_patch(uint32_t width, tl_point_t *pts, uint32_t count)
+{
+    uint32_t vmin = UINT32_MAX, vmax = 0, i, k = 1;
+    uint64_t area;
+    if (count == 0 || pts == NULL) {
+        return 0;
+    }
+    for (i = 0; i < count; i++) {
+        vmin = pts[i].v < vmin ? pts[i].v : vmin;
+        vmax = pts[i].v > vmax ? pts[i].v : vmax;
+    }
+    /* The smallest k with k^2 >= area / count - k, i.e. sqrt rounded. */
+    area = (uint64_t)width * (vmax - vmin + 1u);
+    while (k < 255u && ((uint64_t)k * k + k) * count < area) {
+        k++;
+    }
+    for (i = 0; i < count; i++) {
+        pts[i].patch = (uint8_t)k;
+    }
+    return k;
+}
+
 int tl_import_label(tl_labeler_t *lab, const tl_config_t *cfg, const tl_pose_t *pose,
                     tl_point_t *pts, uint32_t count, char *msg, size_t msg_len)
 {
+    (void)tl_import_patch(cfg->image_width, pts, count);
     if (lab != NULL && count > 0) {
         int rc = tl_label_points(lab, cfg, pose, pts, count);
         if (rc != TL_OK) {

@@ -90,6 +90,7 @@ int tl_msg_encode_frame_input(tl_cdr_writer_t *w, const tl_frame_t *f)
         tl_cdr_put_u16(w, p->u);
         tl_cdr_put_u16(w, p->v);
         tl_cdr_put_u8(w, p->label);
+        tl_cdr_put_u8(w, p->patch);
         tl_cdr_put_raw(w, p->reserved, sizeof p->reserved);
     }
     tl_cdr_put_i32(w, f->pose.x_mm);
@@ -380,6 +381,7 @@ int tl_msg_decode_frame_input(const uint8_t *data, size_t len, tl_frame_store_t 
         p->u = tl_cdr_get_u16(&r);
         p->v = tl_cdr_get_u16(&r);
         p->label = tl_cdr_get_u8(&r);
+        p->patch = tl_cdr_get_u8(&r);
         res = tl_cdr_get_raw(&r, sizeof p->reserved);
         if (res)
             memcpy(p->reserved, res, sizeof p->reserved);

@@ -55,7 +55,8 @@ static const char def_travlearn_frame_point[] =
     "uint16 u                    # pixel column\n"
     "uint16 v                    # pixel row\n"
     "uint8 label                 # 0 none, 1 ground, 2 obstacle\n"
-    "uint8[3] reserved\n";
+    "uint8 patch                 # pixels per edge the point stands for (0, 1: one)\n"
+    "uint8[2] reserved\n";
 
 static const char def_travlearn_frame_pose[] =
     "# tl_pose_t: local ENU millimetres; heading is a binary angle\n"

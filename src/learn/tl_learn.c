@@ -2,8 +2,10 @@
  * Learning from labelled range points.
  *
  * Every labelled point whose pixel is in the image and whose (x, y) is in
- * the map adds its pixel's four bins, its contrast and its label to the
- * cell it falls in, whatever its height. After the frame's points, each
+ * the map adds the four bins and the contrast of its pixel, or of up to
+ * TL_PATCH_SAMPLES x TL_PATCH_SAMPLES pixels spread over its patch (the
+ * image it stands for, tl_point_t.patch), to the cell it falls in, and its
+ * label once per pixel sampled, whatever its height. After the frame's points, each
  * cell they touched is tested: once it holds at least min_points points and
  * at least purity_permille per mille of one label, its content merges into
  * the nearest model (distance <= merge_distance) or becomes a new model,
@@ -67,6 +69,58 @@ static void tl_learn_interior(const tl_state_t *st, tl_cell_acc_t *c, const uint
     c->contrast_sum += hi - lo;
 }
 
+/* One pixel's features into cell c: the unrolled interior path, or
+ * tl_pixel_features on the image border (which repeats the edge). */
+static void tl_learn_pixel(const tl_state_t *st, const tl_image_t *img, tl_cell_acc_t *c,
+                           uint32_t u, uint32_t v)
+{
+    if (u - 1u < (uint32_t)img->width - 2u && v - 1u < (uint32_t)img->height - 2u) {
+        tl_learn_interior(st, c, img->data + (size_t)v * img->stride + (size_t)u * 3u,
+                          img->stride);
+    } else {
+        tl_pixel_features_t pf;
+        tl_pixel_features(st, img, u, v, &pf);
+        c->hist[TL_HIST_RG][pf.bin[TL_HIST_RG]]++;
+        c->hist[TL_HIST_GB][pf.bin[TL_HIST_GB]]++;
+        c->hist[TL_HIST_INT][pf.bin[TL_HIST_INT]]++;
+        c->hist[TL_HIST_LBP][pf.bin[TL_HIST_LBP]]++;
+        c->contrast_sum += pf.contrast;
+    }
+}
+
+/* A point's patch of k x k pixels centred on (u, v), k clipped to the
+ * window edge: n x n samples (n = min(k, TL_PATCH_SAMPLES)) at the centres
+ * of an n x n split of the patch, those off the image skipped. Returns the
+ * samples taken (at least the point's own pixel's row of them: u, v is in
+ * the image, so the middle sample always is). */
+static uint32_t tl_learn_patch(const tl_state_t *st, const tl_image_t *img, tl_cell_acc_t *c,
+                               uint32_t u, uint32_t v, uint32_t k)
+{
+    const uint32_t kk = k < st->cfg.window ? k : st->cfg.window;
+    const uint32_t n = kk < TL_PATCH_SAMPLES ? kk : TL_PATCH_SAMPLES;
+    const int32_t half = (int32_t)(kk / 2u);
+    uint32_t i, j, taken = 0;
+    if ((uint32_t)c->n_ground + c->n_obstacle + n * n > 0xFFFFu ||
+        c->contrast_sum > 0xFFFFFFFFu - 256u * n * n) {
+        tl_cell_make_room(c);
+    }
+    for (j = 0; j < n; j++) {
+        const int32_t y = (int32_t)v - half + (int32_t)((2u * j + 1u) * kk / (2u * n));
+        if (y < 0 || y >= (int32_t)img->height) {
+            continue;
+        }
+        for (i = 0; i < n; i++) {
+            const int32_t x = (int32_t)u - half + (int32_t)((2u * i + 1u) * kk / (2u * n));
+            if (x < 0 || x >= (int32_t)img->width) {
+                continue;
+            }
+            tl_learn_pixel(st, img, c, (uint32_t)x, (uint32_t)y);
+            taken++;
+        }
+    }
+    return taken;
+}
+
 /* The per-point loop does only what each point needs: the map position
  * comes from a locator computed once (no divisions but by the constant
  * cell size), the pixel's features from its 3 x 3 neighbourhood (pixels on
@@ -76,8 +130,6 @@ void tl_learn_points(tl_state_t *st, const tl_frame_t *f, tl_output_t *out)
 {
     const tl_image_t *img = &f->image;
     const uint32_t stamp = st->frame + 1u, width = img->width, height = img->height;
-    const size_t stride = img->stride;
-    const uint8_t *data = img->data;
     const tl_point_t *pts = f->points;
     tl_cell_acc_t *cells = st->cell_acc;
     tl_cell_index_t *touched = st->touched_list;
@@ -89,6 +141,7 @@ void tl_learn_points(tl_state_t *st, const tl_frame_t *f, tl_output_t *out)
         const uint32_t u = p->u, v = p->v;
         tl_cell_acc_t *c;
         int32_t idx;
+        uint32_t samples;
         if (p->label != TL_LABEL_GROUND && p->label != TL_LABEL_OBSTACLE) {
             unlabelled++;
             continue;
@@ -107,24 +160,20 @@ void tl_learn_points(tl_state_t *st, const tl_frame_t *f, tl_output_t *out)
             c->touched = stamp;
             touched[n_touched++] = (tl_cell_index_t)idx;
         }
-        if ((uint32_t)c->n_ground + c->n_obstacle >= 0xFFFFu || c->contrast_sum >= 0xFFFFFF00u) {
-            tl_cell_make_room(c);
-        }
-        if (u - 1u < width - 2u && v - 1u < height - 2u) {
-            tl_learn_interior(st, c, data + (size_t)v * stride + (size_t)u * 3u, stride);
+        if (p->patch <= 1u) {
+            if ((uint32_t)c->n_ground + c->n_obstacle >= 0xFFFFu ||
+                c->contrast_sum >= 0xFFFFFF00u) {
+                tl_cell_make_room(c);
+            }
+            tl_learn_pixel(st, img, c, u, v);
+            samples = 1u;
         } else {
-            tl_pixel_features_t pf;
-            tl_pixel_features(st, img, u, v, &pf);
-            c->hist[TL_HIST_RG][pf.bin[TL_HIST_RG]]++;
-            c->hist[TL_HIST_GB][pf.bin[TL_HIST_GB]]++;
-            c->hist[TL_HIST_INT][pf.bin[TL_HIST_INT]]++;
-            c->hist[TL_HIST_LBP][pf.bin[TL_HIST_LBP]]++;
-            c->contrast_sum += pf.contrast;
+            samples = tl_learn_patch(st, img, c, u, v, p->patch);
         }
         if (p->label == TL_LABEL_GROUND) {
-            c->n_ground++;
+            c->n_ground = (uint16_t)(c->n_ground + samples);
         } else {
-            c->n_obstacle++;
+            c->n_obstacle = (uint16_t)(c->n_obstacle + samples);
         }
         used++;
     }

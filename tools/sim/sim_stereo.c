@@ -147,7 +147,8 @@ int tl_sim_render_points(const tl_sim_world_t *w, uint32_t k, const tl_sim_camer
             p->u = (uint16_t)u;
             p->v = (uint16_t)v;
             p->label = TL_LABEL_NONE;
-            p->reserved[0] = p->reserved[1] = p->reserved[2] = 0;
+            p->patch = (uint8_t)step; /* the pixels between the matched ones */
+            p->reserved[0] = p->reserved[1] = 0;
             f->point_source[n] = cls;
             n++;
         }

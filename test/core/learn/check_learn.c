@@ -135,5 +135,62 @@ START_TEST(test_points_rejected_not_learned)
 }
 END_TEST
 
+/* A point's patch: 9 points standing for 4 x 4 pixels each give 3 x 3
+ * samples apiece, 81 >= 73: a model, whose histograms hold the pixels of
+ * the patches (the orange right of x = 80 seen from points just left of
+ * it); patch 0 or 1 is the point's own pixel; samples off the image are
+ * skipped; a patch wider than the window is clipped to it. */
+START_TEST(test_patch_samples)
+{
+    tl_state_t *st = tl_learn_state();
+    tl_frame_t f;
+    uint32_t n = tl_cell_points(buf.points, 0, 9, 9, 78, 60, 3, 3), i;
+    for (i = 0; i < n; i++) {
+        buf.points[i].u = 79;
+        buf.points[i].patch = 4;
+    }
+    tl_frame_of(&f, n);
+    ck_assert_int_eq(tl_step(st, &f, &out), TL_OK);
+    ck_assert_uint_eq(out.points_used, 9);
+    ck_assert_uint_eq(st->n_models, 1);
+    ck_assert_uint_eq(st->models[0].n_obstacle, 81);
+    ck_assert_uint_eq(st->models[0].n_points, 81);
+    free(st);
+
+    /* 72 points of patch 1 (and 0): still one sample each, no model */
+    st = tl_learn_state();
+    n = tl_cell_points(buf.points, 0, 72, 0, 0, 60, 3, 3);
+    for (i = 0; i < n; i++) {
+        buf.points[i].patch = (uint8_t)(i % 2u);
+    }
+    tl_frame_of(&f, n);
+    ck_assert_int_eq(tl_step(st, &f, &out), TL_OK);
+    ck_assert_uint_eq(st->n_models, 0);
+    free(st);
+
+    /* at the image corner a 3 x 3 patch keeps 4 of its 9 samples; a patch
+     * of 200 is clipped to the window (3 x 3 samples within it) */
+    st = tl_learn_state();
+    n = tl_cell_points(buf.points, 0, 19, 0, 0, 0, 3, 3);
+    for (i = 0; i < n; i++) {
+        buf.points[i].u = 0;
+        buf.points[i].v = 0;
+        buf.points[i].patch = 3;
+    }
+    tl_frame_of(&f, n);
+    ck_assert_int_eq(tl_step(st, &f, &out), TL_OK);
+    ck_assert_uint_eq(st->n_models, 1); /* 19 x 4 = 76 */
+    ck_assert_uint_eq(st->models[0].n_ground, 76);
+    n = tl_cell_points(buf.points, 0, 9, 0, 40, 60, 5, 5);
+    for (i = 0; i < n; i++) {
+        buf.points[i].patch = 200;
+    }
+    tl_frame_of(&f, n);
+    ck_assert_int_eq(tl_step(st, &f, &out), TL_OK);
+    ck_assert_uint_eq(out.models_merged + out.models_created, 1);
+    free(st);
+}
+END_TEST
+
 TL_SUITE("learn", test_enough_points_make_a_model, test_purity, test_merge_or_new,
-         test_points_rejected_not_learned)
+         test_points_rejected_not_learned, test_patch_samples)

@@ -439,5 +439,38 @@ START_TEST(test_cloud_ground_fit)
 }
 END_TEST
 
+/* The patch each point stands for: a depth image read every 4th pixel,
+ * all valid, stands for 4 x 4 pixels a point; sparse returns spread over
+ * some rows stand for the spacing there; nothing to do without points. */
+START_TEST(test_point_patch)
+{
+    static tl_point_t pts[80 * 60];
+    uint32_t i, n = 0, u, v;
+    for (v = 2; v < 240; v += 4) {
+        for (u = 2; u < 320; u += 4) {
+            memset(&pts[n], 0, sizeof pts[n]);
+            pts[n].u = (uint16_t)u;
+            pts[n].v = (uint16_t)v;
+            n++;
+        }
+    }
+    ck_assert_uint_eq(tl_import_patch(320, pts, n), 4);
+    ck_assert_uint_eq(pts[0].patch, 4);
+    ck_assert_uint_eq(pts[n - 1].patch, 4);
+    /* 100 returns over rows 100..199 of a 640 px wide image: 640 px each,
+     * about 25 x 25 */
+    for (i = 0; i < 100; i++) {
+        pts[i].u = (uint16_t)(i * 6u);
+        pts[i].v = (uint16_t)(100u + i);
+    }
+    ck_assert_uint_eq(tl_import_patch(640, pts, 100), 25);
+    ck_assert_uint_eq(tl_import_patch(640, pts, 0), 0);
+    /* one point spans one row: sqrt(1280) = 35.8; wider: capped at 255 */
+    ck_assert_uint_eq(tl_import_patch(1280, pts, 1), 36);
+    ck_assert_uint_eq(tl_import_patch(70000, pts, 1), 255);
+}
+END_TEST
+
 IMPORT_SUITE("bag clouds", 1, 300, test_cloud_through_tf_static, test_cloud_transform_given,
-             test_cloud_formats, test_cloud_or_depth, test_cloud_bad, test_cloud_ground_fit)
+             test_cloud_formats, test_cloud_or_depth, test_cloud_bad, test_cloud_ground_fit,
+             test_point_patch)

@@ -123,6 +123,7 @@ static inline void synth_frame(synth_t *s, uint32_t k, uint16_t w, uint16_t h,
         p->u = (uint16_t)(rng_next(&seed) % (w + 10u));
         p->v = (uint16_t)(rng_next(&seed) % (h + 10u));
         p->label = (uint8_t)(rng_next(&seed) % 3u);
+        p->patch = (uint8_t)(rng_next(&seed) % 9u);
         p->reserved[0] = (uint8_t)(k == 1 ? 7 : 0);
     }
     s->f.points = s->pts;
