@@ -31,7 +31,11 @@ void tl_config_default(tl_config_t *cfg)
     cfg->match_distance = 1048576;
     cfg->obstacle_ratio_q16 = 32768; /* 0.5 */
     cfg->window = 16;
-    cfg->horizon_margin_px = 32;
+    /* The whole image: the one margin that means the same at every
+     * resolution and field of view. The paper classifies every window (tree
+     * crowns and fences above the horizon too); windows whose rays miss the
+     * ground never reach the map, so the planner is unaffected. */
+    cfg->horizon_margin_px = TL_MAX_IMAGE_H;
     cfg->remove_singletons = 0;
 
     cfg->w_color = 256;

@@ -254,7 +254,7 @@ typedef struct {
     uint32_t match_distance;
     uint32_t obstacle_ratio_q16;
     uint16_t window;                /* window edge in pixels, TL_MIN_WINDOW..TL_MAX_WINDOW */
-    int16_t horizon_margin_px;      /* rows classified above the horizon */
+    int16_t horizon_margin_px;      /* rows classified above the horizon (default: all) */
     uint8_t remove_singletons;      /* 0 or 1 */
     uint8_t reserved0;
 

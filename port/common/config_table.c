@@ -51,7 +51,9 @@ const tl_config_field_t tl_config_fields[] = {
       "classifies its windows as obstacle, else as ground."),
     F(window, TL_CFG_U16, "window", TL_UNIT_PX, "Edge of the square classification windows."),
     F(horizon_margin_px, TL_CFG_I16, "horizon_margin", TL_UNIT_PX,
-      "Image rows classified above the horizon (trees, fences); negative: fewer below it."),
+      "Image rows classified above the horizon (trees, fences); negative: fewer below it. The "
+      "default, 720 (at least the image height), classifies the whole image at every "
+      "resolution."),
     F(remove_singletons, TL_CFG_U8, "remove_singletons", TL_UNIT_FLAG,
       "1: a classified window that no neighbour shares the class of becomes unknown."),
     F(reserved0, TL_CFG_U8, NULL, TL_UNIT_NONE, "Reserved, 0."),

@@ -4,6 +4,6 @@
  */
 #ifndef TL_GOLDEN_H
 #define TL_GOLDEN_H
-#define TL_GOLDEN_STATE_DIGEST 0x7f5598662836ab93ull
-#define TL_GOLDEN_OUTPUTS_DIGEST 0xa0171883eaa89dedull
+#define TL_GOLDEN_STATE_DIGEST 0xfc696ab35964b9ceull
+#define TL_GOLDEN_OUTPUTS_DIGEST 0x1ba481afe339e6fdull
 #endif

@@ -110,10 +110,8 @@ static void tl_sim_fill_config(tl_sim_world_t *w, uint32_t width, uint32_t heigh
     c->cam_height_mm = 1000;
     c->cam_pitch = TL_DEG(10);
     c->cam_roll = 0;
-    /* The paper's evaluation labels points anywhere in the image, tree
-     * canopies above the horizon included: classify half the image height
-     * above the horizon (the planner only gets what lies on the ground). */
-    c->horizon_margin_px = (int16_t)(height / 2u);
+    /* Everything else (the horizon margin too) is the library's default,
+     * so that the README's figures are what a user gets. */
 }
 
 int tl_sim_world_create(tl_sim_world_t **out, const char *scenario, uint64_t seed,

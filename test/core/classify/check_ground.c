@@ -21,18 +21,27 @@ START_TEST(test_window_grid_from_horizon)
     tl_config_t cfg;
     tl_state_t *st;
     tl_config_default(&cfg);
+    /* The default: the whole image, at every size the core can take. */
+    st = tl_check_state(&cfg);
+    ck_assert_uint_eq(st->win_cols, 20);
+    ck_assert_uint_eq(st->win_rows, 15);
+    ck_assert_uint_eq(st->win_top, 0);
+    free(st);
+    cfg.image_width = TL_MAX_IMAGE_W;
+    cfg.image_height = TL_MAX_IMAGE_H;
+    cfg.cy_milli = TL_MAX_IMAGE_H * 500;
+    st = tl_check_state(&cfg);
+    ck_assert_uint_eq(st->win_rows, TL_MAX_IMAGE_H / 16);
+    ck_assert_uint_eq(st->win_top, TL_MAX_IMAGE_H % 16);
+    free(st);
+    tl_config_default(&cfg);
     /* 320 x 240, fy 160, pitch 10 deg: horizon at 120 - 160 tan(10) = 91.8,
      * so row 92 is the first to see the ground; margin 32 -> rows from 60
      * down: (240 - 60) / 16 = 11 rows, the top one at 240 - 176 = 64 */
+    cfg.horizon_margin_px = 32;
     st = tl_check_state(&cfg);
-    ck_assert_uint_eq(st->win_cols, 20);
     ck_assert_uint_eq(st->win_rows, 11);
     ck_assert_uint_eq(st->win_top, 64);
-    free(st);
-    cfg.horizon_margin_px = 200; /* the whole image */
-    st = tl_check_state(&cfg);
-    ck_assert_uint_eq(st->win_rows, 15);
-    ck_assert_uint_eq(st->win_top, 0);
     free(st);
 }
 END_TEST
