@@ -6,9 +6,8 @@
 #     in total, agreement with the person's labels, the majority baseline,
 #     the points above it and obstacle recall;
 #  2. the simulator's four scenarios (seed 1, FRAMES frames) at each SIZE,
-#     each evaluated twice: as simulated (tools/sim overrides
-#     horizon_margin_px to half the image height) and with the library's
-#     default horizon_margin_px (eval --config), with the same columns.
+#     from the library's defaults (tools/sim overrides none of the
+#     learner's settings), with the same columns.
 #
 #   scripts/measure_figures.sh [--build DIR] [--out DIR] [--frames N]
 #                              [--sizes "320x240 1280x720"] [--scenarios "fences ..."]
@@ -82,29 +81,16 @@ if [ $devdata -eq 1 ]; then
 fi
 
 if [ $sim -eq 1 ]; then
-    # The library's default horizon margin: what an imported log records
-    # (tl_config_default), else the documented default.
-    margin=
-    if [ -f "$out/devdata/kitti_0926_sfnd.mcap" ]; then
-        margin=$("$tool" info "$out/devdata/kitti_0926_sfnd.mcap" | awk '$1 == "horizon_margin_px" {print $3}')
-    fi
-    [ -n "$margin" ] || margin=32
-    printf 'horizon_margin_px = %s\n' "$margin" >"$out/library_defaults.cfg"
-    echo "== Simulator, seed 1, $frames frames: as simulated (tools/sim: horizon_margin_px = half the"
-    echo "   image height) and with the library default (horizon_margin_px = $margin)"
-    header "scenario size config"
+    echo "== Simulator, seed 1, $frames frames, the library's defaults"
+    header "scenario size"
     for size in $sizes; do
         for sc in $scenarios; do
             log=$out/$sc-$size.mcap
             "$tool" sim --scenario "$sc" --seed 1 --frames "$frames" --size "$size" --out "$log" \
                 --gt "$out/$sc-$size.csv" >"$out/$sc-$size.sim.txt" 2>&1
-            "$tool" eval "$log" "$out/$sc-$size.csv" >"$out/$sc-$size.sim-eval.txt" 2>/dev/null
-            "$tool" eval "$log" "$out/$sc-$size.csv" --config "$out/library_defaults.cfg" \
-                >"$out/$sc-$size.lib-eval.txt" 2>/dev/null
-            chance_rows "$out/$sc-$size.sim-eval.txt" | awk -v n="$sc $size sim" '$1 == "all" {$1 = n; print}' |
-                awk '{printf "%-24s %7s %9s %8s %10s %9s %8s   %s %s %s\n", $1" "$2" "$3, $4, $5, $6, $7, $8, $9, $10, $11, $12}'
-            chance_rows "$out/$sc-$size.lib-eval.txt" | awk -v n="$sc $size lib" '$1 == "all" {$1 = n; print}' |
-                awk '{printf "%-24s %7s %9s %8s %10s %9s %8s   %s %s %s\n", $1" "$2" "$3, $4, $5, $6, $7, $8, $9, $10, $11, $12}'
+            "$tool" eval "$log" "$out/$sc-$size.csv" >"$out/$sc-$size.eval.txt" 2>/dev/null
+            chance_rows "$out/$sc-$size.eval.txt" | awk -v n="$sc $size" '$1 == "all" {$1 = n; print}' |
+                awk '{printf "%-24s %7s %9s %8s %10s %9s %8s   %s %s %s\n", $1" "$2, $3, $4, $5, $6, $7, $8, $9, $10, $11}'
             [ $keep -eq 1 ] || rm -f "$log"
         done
     done
