@@ -21,7 +21,11 @@ int tl_init(tl_state_t *st, const tl_config_t *cfg)
         return err;
     }
     /* Only the parts that matter are reset: the scratch buffers are written
-     * before they are read, and clearing megabytes of them would only cost. */
+     * before they are read, and clearing megabytes of them would only cost.
+     * Those filled up to a count that grows over a run (the search rows, the
+     * touched cells) are zeroed here all the same, so that their pages are
+     * mapped now and not by a later step (a step stays bounded, and the
+     * process's memory does not grow after the start). */
     st->magic = 0;
     st->cfg = *cfg;
     st->frame = 0;
@@ -32,7 +36,9 @@ int tl_init(tl_state_t *st, const tl_config_t *cfg)
     memset(st->reserved, 0, sizeof(st->reserved));
     tl_map_clear_all(st);
     memset(st->models, 0, sizeof(st->models));
+    memset(st->search_vec, 0, sizeof(st->search_vec));
     st->n_models = 0;
+    memset(st->touched_list, 0, sizeof(st->touched_list));
     st->n_touched = 0;
     st->hook = NULL;
     st->hook_ctx = NULL;
