@@ -2,7 +2,11 @@
 # Instructions per pixel of tl_step, per stage, counted by callgrind (exact
 # counts, so they do not depend on the machine's load):
 #   ./scripts/callgrind.sh [--build DIR] [--size WxH] [--frames N]
-# Runs `travlearn bench` (a full table of 256 models; 640 x 480 by default)
+# Builds `travlearn` without OpenCV into build-callgrind (Release: the same
+# flags as build/; OpenCV pulls in libraries whose start-up code uses
+# instructions valgrind does not know, e.g. rdtscp in libhwy), or takes the
+# one of --build DIR as it is, then
+# runs `travlearn bench` (a full table of 256 models; 640 x 480 by default)
 # under callgrind, counting only inside tl_bench_timed_step (the timed
 # frames, not the warm-up), and attributes each stage's inclusive count to
 # it by the core function that runs it. Prints a table and ends with
@@ -11,7 +15,7 @@
 set -euo pipefail
 
 root=$(cd "$(dirname "$0")/.." && pwd)
-build=$root/build
+build=
 size=640x480
 frames=5
 while [ $# -gt 0 ]; do
@@ -23,6 +27,11 @@ while [ $# -gt 0 ]; do
     esac
 done
 command -v valgrind >/dev/null || { echo "callgrind.sh: valgrind is not installed (scripts/setup.sh installs it)" >&2; exit 1; }
+if [ -z "$build" ]; then
+    build=$root/build-callgrind
+    cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DTL_WITH_OPENCV=OFF -DBUILD_TESTING=OFF >/dev/null
+    cmake --build "$build" --parallel 2 --target travlearn >/dev/null
+fi
 tool=$build/travlearn
 [ -x "$tool" ] || { echo "callgrind.sh: no $tool (build first)" >&2; exit 1; }
 tmp=$(mktemp -d)

@@ -29,6 +29,7 @@ packages=(
     gcc-powerpc-linux-gnu libc6-dev-powerpc-cross
     gcc-arm-none-eabi                                  # the core on bare metal (Cortex-M7)
     cppcheck clang-tidy                                # static analysis (ctest)
+    valgrind                                           # instruction counts (scripts/callgrind.sh, a benchmark)
     xvfb xdotool chromium                              # GUI and browser tests
     nodejs npm                                         # interop tests
     parallel                                           # many logs on many machines (README; test/tools/parallel_eval.sh)
