@@ -258,6 +258,13 @@ int tl_bag_decode_can(const uint8_t *data, size_t len, uint64_t log_time, tl_can
         tl_msgf(why, why_len, "CAN dlc %u is above 8", (unsigned)f->dlc);
         return TL_ERR_INPUT;
     }
+    /* 29 bits for an extended id (or an error frame's classes), 11 for a
+     * standard one: anything above is not a CAN frame */
+    if (f->id > ((f->is_extended || f->is_error) ? 0x1FFFFFFFu : 0x7FFu)) {
+        tl_msgf(why, why_len, "CAN id 0x%X is above the %s id's range", (unsigned)f->id,
+                (f->is_extended || f->is_error) ? "extended (29-bit)" : "standard (11-bit)");
+        return TL_ERR_INPUT;
+    }
     if (f->t_ns == 0) {
         f->t_ns = log_time;
     }

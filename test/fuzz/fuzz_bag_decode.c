@@ -85,7 +85,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     default: {
         tl_can_frame_t f;
         rc = tl_bag_decode_can(m, n, 12345u, &f, why, sizeof why);
-        if (rc == TL_OK && (f.dlc > 8u || f.id > 0x1FFFFFFFu)) {
+        if (rc == TL_OK && (f.dlc > 8u || f.id > (f.is_extended || f.is_error ? 0x1FFFFFFFu : 0x7FFu))) {
             tl_fz_fail("a decoded CAN frame is out of range");
         }
         break;

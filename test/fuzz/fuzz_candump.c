@@ -53,7 +53,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (rc == TL_OK) {
         for (i = 0; i < log.n; i++) {
             const tl_can_frame_t *f = &log.f[i];
-            if (f->dlc > 8u || f->id > (f->is_extended ? 0x1FFFFFFFu : 0x7FFu)) {
+            /* an error frame's id holds error classes (29 bits), not an address */
+            if (f->dlc > 8u || f->id > (f->is_extended || f->is_error ? 0x1FFFFFFFu : 0x7FFu)) {
                 tl_fz_fail("a parsed CAN frame is out of range");
             }
             if (i > 0 && (f->t_ns < log.f[i - 1].t_ns || log.line[i] <= log.line[i - 1])) {
