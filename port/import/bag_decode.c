@@ -8,6 +8,7 @@
  */
 #include "import_internal.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -171,6 +172,11 @@ int tl_bag_decode_info(const uint8_t *data, size_t len, tl_camera_info_t *ci, ch
     }
     if (!(k[0] > 0.0 && k[4] > 0.0) || k[3] != 0.0 || k[6] != 0.0 || k[7] != 0.0 || k[8] != 1.0) {
         tl_msgf(why, why_len, "k is not a camera matrix [fx, s, cx, 0, fy, cy, 0, 0, 1]");
+        return TL_ERR_INPUT;
+    }
+    if (!isfinite(k[0]) || !isfinite(k[1]) || !isfinite(k[2]) || !isfinite(k[4]) ||
+        !isfinite(k[5])) {
+        tl_msgf(why, why_len, "k holds a value that is not a finite number (NaN or infinity)");
         return TL_ERR_INPUT;
     }
     ci->fx = k[0];
