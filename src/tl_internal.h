@@ -138,7 +138,10 @@ void tl_row_accumulate(tl_state_t *st, const tl_image_t *img, uint32_t y, uint32
  * its contrast sum (from the column sums); the counts are left zero. */
 void tl_window_row_end(tl_state_t *st, uint32_t cols, uint32_t w);
 
-/* ---- models (tl_model.c) ---- */
+/* ---- models (tl_model.c; tl_model_io.c saves and restores them) ---- */
+/* Model counts are halved before they would pass this, so sums of a model
+ * and a cell never overflow 32 bits (a restored set is held to it too). */
+#define TL_MODEL_COUNT_LIMIT (1u << 30)
 /* Normalise 4 histograms (each by its own sum) and a contrast sum over n
  * pixels into a Q10 feature vector. */
 void tl_vec_from_counts(const uint32_t hist[4][8], uint32_t contrast_sum, uint16_t vec[TL_VEC_LEN]);
@@ -149,6 +152,9 @@ uint32_t tl_vec_distance(const tl_config_t *cfg, const uint16_t *a, const uint16
  * recompute its vector, its obstacle ratio and its search row. */
 void tl_model_add(tl_state_t *st, uint16_t id, const uint32_t hist[4][8], uint32_t contrast_sum,
                   uint32_t n_ground, uint32_t n_obstacle);
+/* Recompute model id's vector, obstacle ratio and search row from its
+ * counts (after tl_model_add's sums, and after tl_models_load). */
+void tl_model_refresh(tl_state_t *st, uint16_t id);
 /* A slot for a new model: a free one (used slots are always a prefix, so
  * the first free one is n_models), else the least recently used (ties: the
  * lowest id). *evicted is set when a model was dropped. */

@@ -141,7 +141,14 @@ typedef enum {
     TL_ERR_IMAGE_CAPACITY = -4, /* image larger than TL_MAX_IMAGE_W x TL_MAX_IMAGE_H */
     TL_ERR_STRIDE = -5,         /* stride smaller than width * 3 */
     TL_ERR_STATE = -6,          /* state not initialised by tl_init */
-    TL_ERR_INPUT = -7           /* a frame field is out of its range (e.g. bump kind) */
+    TL_ERR_INPUT = -7,          /* a frame field is out of its range (e.g. bump kind) */
+    /* Model sets (tl_models_*): tl_models_info_t holds the details. */
+    TL_ERR_MODELS_FORMAT = -8,  /* not a model set (no "TLMODELS" magic) */
+    TL_ERR_MODELS_VERSION = -9, /* a model set format this build does not read */
+    TL_ERR_MODELS_TRUNCATED = -10, /* shorter than its header says */
+    TL_ERR_MODELS_CORRUPT = -11, /* CRC mismatch, or a field out of its range */
+    TL_ERR_MODELS_COMPAT = -12, /* saved with other capacities or feature definitions */
+    TL_ERR_BUFFER = -13         /* the output buffer is too small */
 } tl_err_t;
 
 /* A static, human-readable name for an error code (never NULL). */
@@ -529,6 +536,53 @@ const tl_model_t *tl_model_get(const tl_state_t *st, uint16_t id); /* NULL if un
 /* The cell holding world point (x, y): copied to *out, returning 1, or 0
  * (and *out untouched) if the point lies outside the map. */
 int tl_cell_at(const tl_state_t *st, int32_t x_mm, int32_t y_mm, tl_cell_t *out);
+
+/* ------------------------------------------------------------------------ */
+/* Model sets: saving and restoring what was learned (src/learn/tl_model_io.c) */
+/* ------------------------------------------------------------------------ */
+
+/* A model set is a versioned, documented little-endian byte format (see
+ * tl_model_io.c) of every model slot's counts, with a CRC-32: the same
+ * bytes on every architecture, independent of the in-memory layout. It
+ * holds the models only, not the map or the frame count. */
+#define TL_MODELS_FORMAT_VERSION 1u
+
+/* What tl_models_check / tl_models_load found (also on failure, as far as
+ * it got), so a caller can say exactly why a set was refused. */
+typedef struct {
+    uint32_t version;           /* format version in the set */
+    uint32_t slots;             /* TL_MAX_MODELS of the build that saved it */
+    uint32_t hists, bins;       /* feature layout (4 x 8 here) */
+    uint32_t fingerprint;       /* feature fingerprint of the saving build */
+    uint32_t fingerprint_here;  /* this build's (when a state was given) */
+    uint32_t n_models;          /* models in use */
+    size_t bytes;               /* size the set says it has */
+    uint32_t crc_stored, crc_computed;
+    uint32_t bad_slot;          /* first slot found bad, 0xFFFFFFFF if none */
+} tl_models_info_t;
+
+/* Bytes tl_models_save needs for st's models (at most
+ * 44 + TL_MAX_MODELS * 151). 0 for NULL. */
+size_t tl_models_size(const tl_state_t *st);
+/* Serialise st's model table into buf. TL_OK with *len the size written;
+ * TL_ERR_BUFFER (with *len the size needed) when cap is too small;
+ * TL_ERR_NULL, TL_ERR_STATE. */
+int tl_models_save(const tl_state_t *st, uint8_t *buf, size_t cap, size_t *len);
+/* Validate a set without changing anything: magic, version, size, CRC,
+ * capacity, feature layout, every slot; with st (initialised) also the
+ * feature fingerprint. TL_OK or a TL_ERR_MODELS_* code (TL_ERR_NULL,
+ * TL_ERR_STATE); info (may be NULL) says what was found. */
+int tl_models_check(const tl_state_t *st, const uint8_t *buf, size_t len,
+                    tl_models_info_t *info);
+/* Replace st's model table with the set: every slot as saved (counts,
+ * generation, last use; vectors and ratios recomputed), so the restored
+ * table is the saved one bit for bit. st must be initialised and not have
+ * stepped a frame yet (TL_ERR_STATE): a set is where a run starts. On any
+ * error st is unchanged. */
+int tl_models_load(tl_state_t *st, const uint8_t *buf, size_t len, tl_models_info_t *info);
+/* This build's feature fingerprint (a CRC-32 of the features of a fixed
+ * probe image; st initialised): sets with another one are refused. */
+uint32_t tl_models_fingerprint(const tl_state_t *st);
 
 /* ------------------------------------------------------------------------ */
 /* Geometric obstacle labeller                                              */

@@ -17,10 +17,6 @@
  */
 #include "tl_internal.h"
 
-/* Model counts are halved before they would pass this, so sums of a model
- * and a cell never overflow 32 bits. */
-#define TL_MODEL_COUNT_LIMIT (1u << 30)
-
 void tl_vec_from_counts(const uint32_t hist[4][8], uint32_t contrast_sum, uint16_t vec[TL_VEC_LEN])
 {
     uint32_t f, b;
@@ -77,7 +73,7 @@ uint32_t tl_ratio_q16(uint32_t n_ground, uint32_t n_obstacle)
     return (uint32_t)(((uint64_t)n_obstacle * TL_Q16_ONE + total / 2u) / total);
 }
 
-static void tl_model_refresh(tl_state_t *st, uint16_t id)
+void tl_model_refresh(tl_state_t *st, uint16_t id)
 {
     tl_model_t *m = &st->models[id];
     tl_vec_from_counts((const uint32_t(*)[8])m->hist, m->contrast_sum, m->vec);

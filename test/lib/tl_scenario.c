@@ -146,6 +146,13 @@ void tl_scn_frame(uint32_t k, tl_scn_buffers_t *b, tl_frame_t *f)
 int tl_scn_run(tl_state_t *st, tl_output_t *out, tl_scn_buffers_t *b, uint32_t frames,
                uint64_t *state_digest, uint64_t *outputs_digest)
 {
+    return tl_scn_run_from(st, out, b, frames, NULL, 0, state_digest, outputs_digest);
+}
+
+int tl_scn_run_from(tl_state_t *st, tl_output_t *out, tl_scn_buffers_t *b, uint32_t frames,
+                    const uint8_t *models, size_t models_len, uint64_t *state_digest,
+                    uint64_t *outputs_digest)
+{
     tl_config_t cfg;
     tl_frame_t f;
     uint32_t k;
@@ -154,6 +161,9 @@ int tl_scn_run(tl_state_t *st, tl_output_t *out, tl_scn_buffers_t *b, uint32_t f
     tl_scn_config(&cfg);
     cfg.remove_singletons = 1;
     err = tl_init(st, &cfg);
+    if (err == TL_OK && models != NULL) {
+        err = tl_models_load(st, models, models_len, NULL);
+    }
     if (err != TL_OK) {
         return err;
     }

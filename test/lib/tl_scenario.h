@@ -6,6 +6,7 @@
 #ifndef TL_SCENARIO_H
 #define TL_SCENARIO_H
 
+#include <stddef.h>
 #include <stdint.h>
 #include "travlearn/core.h"
 
@@ -44,6 +45,12 @@ void tl_scn_frame(uint32_t k, tl_scn_buffers_t *b, tl_frame_t *f);
  * frame's output digest. Returns TL_OK or the first error. */
 int tl_scn_run(tl_state_t *st, tl_output_t *out, tl_scn_buffers_t *b, uint32_t frames,
                uint64_t *state_digest, uint64_t *outputs_digest);
+
+/* The same, starting from a saved model set (tl_models_load after tl_init;
+ * NULL for none). */
+int tl_scn_run_from(tl_state_t *st, tl_output_t *out, tl_scn_buffers_t *b, uint32_t frames,
+                    const uint8_t *models, size_t models_len, uint64_t *state_digest,
+                    uint64_t *outputs_digest);
 
 #define TL_SCN_FRAMES 24
 
