@@ -98,9 +98,18 @@ typedef struct {
     uint16_t roll, pitch;
 } tl_log_attitude_t;
 
-/* Where a log came from (free text for people, e.g. "sim fences seed=1"). */
+/* Where a log came from. Zero-initialise it: fields added later are then
+ * "not given". */
 typedef struct {
-    const char *source;
+    const char *source;         /* free text for people, e.g. "sim fences seed=1" */
+    /* The model set the run started from (tl_models_save bytes; NULL: an
+     * empty model table). The writer checks it (tl_models_check), records
+     * its size, model count and CRC in the metadata (start_models.bytes,
+     * .count, .crc) and the bytes as the Attachment "travlearn.start_models"
+     * right after the metadata, so that replay starts from the same set. */
+    const uint8_t *start_models;
+    size_t start_models_len;
+    const char *start_models_source; /* e.g. the file's name, for people; may be NULL */
 } tl_log_meta_t;
 
 /* ---- writer ---- */
@@ -230,6 +239,13 @@ const char *tl_log_reader_error(const tl_log_reader_t *r);
 
 /* The config recorded in the log. */
 const tl_config_t *tl_log_config(const tl_log_reader_t *r);
+/* The model set the recorded run started from: TL_OK with *data NULL and
+ * *len 0 when it started from an empty table, or with the set's bytes
+ * (valid until close; they passed tl_models_check and match the
+ * metadata); TL_ERR_CORRUPT when the metadata announces a set that is
+ * missing or damaged (msg says which). Known once the reader is open. */
+int tl_log_start_models(const tl_log_reader_t *r, const uint8_t **data, size_t *len, char *msg,
+                        size_t msg_len);
 /* TL_OK, or TL_ERR_CAPACITY with a message naming each capacity that
  * differs between the log and this build. */
 int tl_log_check_capacities(const tl_log_reader_t *r, char *msg, size_t msg_len);
@@ -294,6 +310,10 @@ typedef int (*tl_log_replay_cb_t)(void *ctx, const tl_log_replay_step_t *step);
 
 typedef struct {
     const tl_config_t *config;  /* NULL: the config recorded in the log */
+    /* A model set (tl_models_save bytes) to start from instead of the one
+     * the log records (tl_log_start_models); NULL: the log's. */
+    const uint8_t *models;
+    size_t models_len;
     int verify;                 /* compare each step's digests with the log's */
     /* 1: do not compute the output and state digests (step.digest then holds
      * only n_models): for callers that never read them, since the state
@@ -318,10 +338,17 @@ typedef struct {
     int lost;                   /* 1: a frame was lost before the last frame stepped */
     uint32_t first_lost;        /* the first lost frame's index */
     uint32_t frames_unverified; /* frames after it that had digests */
+    /* Where the models the replay started from came from: 0 an empty
+     * table, 1 the log's start set, 2 opts.models; and how many. */
+    int models_from;
+    uint32_t start_models;
 } tl_log_replay_result_t;
 
 /* Check the log's capacities against this build, initialise st with the
- * config (opts->config or the log's), then read every frame from r, step
+ * config (opts->config or the log's), load the start model set
+ * (opts->models or the log's; refused sets are TL_ERR_MODELS_* with msg
+ * saying why, a set the log announces but lost is TL_ERR_CORRUPT), then
+ * read every frame from r, step
  * it into out and report it through opts->on_step. st and out are the
  * caller's (they are large: allocate them, or make them static).
  * Returns TL_OK when the log was read to its end (a truncated log too: see

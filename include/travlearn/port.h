@@ -6,6 +6,8 @@
  *  - tl_msgf, the one formatter of error messages into a caller's buffer;
  *  - the one whole-file reader;
  *  - the output policy: no output over an input, temporary file + rename;
+ *  - model set files (the core's tl_models_* bytes on disk) and the words
+ *    for a refused set;
  *  - numbers, angles and times converted deterministically between the
  *    outside world's doubles and text and the core's integers.
  *
@@ -156,6 +158,25 @@ void tl_out_msg_target(const tl_out_t *o, char *msg, size_t msg_len);
  * reports a write error, e.g. ENOSPC, with the target's name. */
 FILE *tl_out_fopen(tl_out_t *o, const char *target, unsigned flags, char *msg, size_t msg_len);
 int tl_out_fclose(tl_out_t *o, FILE *fp, int ok, char *msg, size_t msg_len);
+
+/* ---- model set files (port/common/models_file.c) --------------------- */
+
+/* The words for a refusal of tl_models_check / tl_models_load (or TL_OK),
+ * naming `what` (a path, "the log's start model set"): which check failed
+ * and with which values, e.g. "m.tlm: saved by a build with TL_MAX_MODELS
+ * = 512; this build has 256". */
+void tl_models_explain(int err, const tl_models_info_t *info, const char *what, char *msg,
+                       size_t msg_len);
+/* Read a model set file (unchecked) into a malloc'd buffer; tl_read_file's
+ * errors. */
+int tl_models_file_read(const char *path, uint8_t **data, size_t *len, char *msg,
+                        size_t msg_len);
+/* Read path and tl_models_load it into st (initialised, no frame stepped).
+ * TL_OK, or the error with msg naming the file and the reason. */
+int tl_models_file_load(const char *path, tl_state_t *st, char *msg, size_t msg_len);
+/* Save st's models to path, by the output policy (tl_out_*: an existing
+ * file is replaced whole or not at all). TL_OK, TL_ERR_IO... */
+int tl_models_file_save(const char *path, const tl_state_t *st, char *msg, size_t msg_len);
 
 /* ---- numbers, angles, text (port/common/numbers.c) ------------------- */
 

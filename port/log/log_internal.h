@@ -158,9 +158,11 @@ typedef struct {
     char crc_text[12];
 } tl_log_meta_kv_t;
 
-/* Every pair, the last one being metadata_crc (tl_log_meta_seal). */
-int tl_log_meta_build(tl_log_meta_kv_t *m, const tl_config_t *cfg, const char *source,
-                      const char *kind);
+/* Every pair, the last one being metadata_crc (tl_log_meta_seal); with
+ * meta's start model set (checked first: TL_ERR_INPUT with msg if refused)
+ * also the start_models.* pairs. meta may be NULL. */
+int tl_log_meta_build(tl_log_meta_kv_t *m, const tl_config_t *cfg, const tl_log_meta_t *meta,
+                      const char *kind, char *msg, size_t msg_len);
 void tl_log_meta_free(tl_log_meta_kv_t *m);
 /* Metadata records have no CRC of their own in MCAP (only the data section
  * CRC at the very end covers them), so ours carries one: metadata_crc is
@@ -185,6 +187,13 @@ extern const size_t tl_log_capacity_count;
 #define TL_META_CONFIG_PREFIX "config."
 #define TL_META_KIND_INPUT "input"
 #define TL_META_KIND_REPLAY_OUTPUT "replay_output"
+/* The start model set: metadata pairs, and the Attachment holding it. */
+#define TL_META_KEY_START_BYTES "start_models.bytes"
+#define TL_META_KEY_START_COUNT "start_models.count"
+#define TL_META_KEY_START_CRC "start_models.crc"
+#define TL_META_KEY_START_SOURCE "start_models.source"
+#define TL_LOG_START_MODELS_NAME "travlearn.start_models"
+#define TL_LOG_MODELS_MEDIA_TYPE "application/x-travlearn-models"
 
 /* ---- the reader (log_read.c, log_read_meta.c, log_read_state.c) ----------- */
 /* Calls go one way: log_read.c -> log_read_meta.c -> log_read_state.c (and
@@ -226,6 +235,15 @@ struct tl_log_reader {
     tl_config_t cfg;
     int cfg_rc;                 /* TL_OK or the problem found parsing it */
     char cfg_msg[256];
+
+    /* the model set the run started from (start_models.* and the attachment) */
+    int start_expected;         /* the metadata announces one */
+    int start_pending;          /* announced and not read yet: open reads on to it */
+    uint64_t start_bytes;
+    uint32_t start_crc, start_count;
+    uint8_t *start_models;      /* its bytes, once read and sound */
+    size_t start_len;
+    char start_msg[300];        /* why it is missing or refused */
 
     tl_reader_schema_t *schemas;
     uint32_t n_schemas, cap_schemas;
@@ -281,6 +299,12 @@ int tl_reader_preload_summary(tl_log_reader_t *r);
  * pairs, CRC, kind, format version and config. TL_OK (a config problem is
  * kept for tl_log_config_check) or the error, with r->msg set. */
 int tl_reader_take_meta(tl_log_reader_t *r, const tl_mcap_metadata_t *m, uint64_t offset);
+/* An Attachment: the start model set if it is the one the metadata
+ * announces (checked against it; damage reported if not). TL_OK or
+ * TL_ERR_NOMEM. */
+int tl_reader_take_attachment(tl_log_reader_t *r, const tl_mcap_attachment_t *a, uint64_t offset);
+/* The first chunk arrived while the announced set was still pending. */
+void tl_reader_start_models_lost(tl_log_reader_t *r, uint64_t offset);
 
 /* ---- nav2 (log_nav2.c) ----------------------------------------------------- */
 /* nav2_costmap_2d's cost -> occupancy translation: 0 -> 0, 1..252 ->

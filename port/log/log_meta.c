@@ -1,4 +1,5 @@
 /* The "travlearn" metadata record at the start of every log: versions,
+ * the start model set's size, count and CRC (if the run started from one),
  * compiled-in capacities and every config field, as decimal strings. */
 #include "log_internal.h"
 
@@ -41,12 +42,21 @@ const char tl_log_qos_yaml[] =
 #define KEY_MAX 48
 #define VALUE_MAX 24
 
-int tl_log_meta_build(tl_log_meta_kv_t *m, const tl_config_t *cfg, const char *source,
-                      const char *kind)
+int tl_log_meta_build(tl_log_meta_kv_t *m, const tl_config_t *cfg, const tl_log_meta_t *meta,
+                      const char *kind, char *msg, size_t msg_len)
 {
-    size_t n = 5 + tl_log_capacity_count + tl_config_field_count, i, at = 0;
+    size_t n = 9 + tl_log_capacity_count + tl_config_field_count, i, at = 0;
+    const char *source = meta ? meta->source : NULL;
+    tl_models_info_t start;
     char *s;
     memset(m, 0, sizeof *m);
+    if (meta && meta->start_models) {
+        int rc = tl_models_check(NULL, meta->start_models, meta->start_models_len, &start);
+        if (rc != TL_OK) {
+            tl_models_explain(rc, &start, "the start model set", msg, msg_len);
+            return TL_ERR_INPUT;
+        }
+    }
     m->kv = (tl_mcap_kv_t *)calloc(n, sizeof *m->kv);
     m->strings = (char *)malloc(n * (KEY_MAX + VALUE_MAX));
     if (!m->kv || !m->strings) {
@@ -64,6 +74,22 @@ int tl_log_meta_build(tl_log_meta_kv_t *m, const tl_config_t *cfg, const char *s
     m->kv[at++].value = kind ? kind : TL_META_KIND_INPUT;
     m->kv[at].key = TL_META_KEY_SOURCE;
     m->kv[at++].value = source ? source : "";
+    if (meta && meta->start_models) {
+        snprintf(s, VALUE_MAX, "%lu", (unsigned long)meta->start_models_len);
+        m->kv[at].key = TL_META_KEY_START_BYTES;
+        m->kv[at++].value = s;
+        s += VALUE_MAX;
+        snprintf(s, VALUE_MAX, "%lu", (unsigned long)start.n_models);
+        m->kv[at].key = TL_META_KEY_START_COUNT;
+        m->kv[at++].value = s;
+        s += VALUE_MAX;
+        snprintf(s, VALUE_MAX, "%08lx", (unsigned long)start.crc_stored);
+        m->kv[at].key = TL_META_KEY_START_CRC;
+        m->kv[at++].value = s;
+        s += VALUE_MAX;
+        m->kv[at].key = TL_META_KEY_START_SOURCE;
+        m->kv[at++].value = meta->start_models_source ? meta->start_models_source : "";
+    }
     for (i = 0; i < tl_log_capacity_count; i++) {
         snprintf(s, VALUE_MAX, "%lld", (long long)tl_log_capacities[i].value);
         m->kv[at].key = tl_log_capacities[i].name;

@@ -144,7 +144,7 @@ int tl_log_outputs_open(tl_log_outputs_t **out, const char *path, const tl_confi
         free(o);
         return rc;
     }
-    rc = tl_log_meta_build(&kv, cfg, meta ? meta->source : NULL, TL_META_KIND_REPLAY_OUTPUT);
+    rc = tl_log_meta_build(&kv, cfg, meta, TL_META_KIND_REPLAY_OUTPUT, o->msg, sizeof o->msg);
     if (rc == TL_OK) {
         rc = tl_mcap_writer_write_metadata(o->mcap, TL_LOG_META_NAME, kv.kv, kv.n);
         tl_log_meta_free(&kv);

@@ -209,6 +209,10 @@ static int take_record(tl_log_reader_t *r, const tl_mcap_record_t *rec)
         if (!r->have_meta && tl_mcap_str_eq(rec->u.metadata.name, TL_LOG_META_NAME))
             rc = tl_reader_take_meta(r, &rec->u.metadata, rec->offset);
         break;
+    case TL_MCAP_OP_ATTACHMENT:
+        if (r->have_meta)
+            rc = tl_reader_take_attachment(r, &rec->u.attachment, rec->offset);
+        break;
     case TL_MCAP_OP_CHUNK:
         if (!r->have_meta)
             return tl_reader_set_msg(r, TL_ERR_FORMAT,
@@ -247,7 +251,9 @@ static int pump(tl_log_reader_t *r, int until_meta)
     for (;;) {
         tl_mcap_record_t rec;
         int rc, chunk_damaged;
-        if (until_meta && r->have_meta)
+        /* Open reads the metadata and, when it announces one, the start
+         * model set after it. */
+        if (until_meta && r->have_meta && !r->start_pending)
             return 0;
         if (r->done)
             return r->done < 0 ? r->done : 0;
@@ -275,6 +281,16 @@ static int pump(tl_log_reader_t *r, int until_meta)
             e = end_chunk(r);
             if (e != 0)
                 return e;
+            continue;
+        }
+        if (rc == TL_MCAP_OK && r->start_pending && rec.opcode == TL_MCAP_OP_CHUNK) {
+            /* The frames begin and the announced set never came: say so,
+             * and leave the chunk for the next read. */
+            tl_reader_start_models_lost(r, rec.offset);
+            r->stash = rec;
+            r->stash_rc = rc;
+            r->stash_chunk_damaged = chunk_damaged;
+            r->have_stash = 1;
             continue;
         }
         if (rc == TL_MCAP_OK) {
@@ -448,6 +464,7 @@ void tl_log_reader_close(tl_log_reader_t *r)
     free(r->chans);
     tl_frame_store_free(&r->store);
     free(r->can);
+    free(r->start_models);
     free(r);
 }
 

@@ -1,7 +1,9 @@
 /*
  * The log reader's metadata: the "travlearn" record as read (its pairs, CRC,
- * kind, format version and the config it carries) and what the reader
- * answers from it (tl_log_meta_*, tl_log_config*, tl_log_check_capacities).
+ * kind, format version and the config it carries), the start model set it
+ * announces (and the Attachment holding it), and what the reader answers
+ * from them (tl_log_meta_*, tl_log_config*, tl_log_check_capacities,
+ * tl_log_start_models).
  * log_read.c hands it the record; it uses log_read_state.c.
  */
 #include "log_internal.h"
@@ -80,6 +82,34 @@ int tl_reader_take_meta(tl_log_reader_t *r, const tl_mcap_metadata_t *m, uint64_
         r->kind_input = !kind || strcmp(kind, TL_META_KIND_INPUT) == 0;
     }
 
+    /* A start model set: its announcement. The attachment follows. */
+    {
+        const char *b = tl_log_meta_get(r, TL_META_KEY_START_BYTES);
+        const char *c = tl_log_meta_get(r, TL_META_KEY_START_COUNT);
+        const char *crc = tl_log_meta_get(r, TL_META_KEY_START_CRC);
+        if (b || c || crc) {
+            int64_t nb = -1, nc = -1;
+            char *end = NULL;
+            unsigned long crc_v = crc ? strtoul(crc, &end, 16) : 0;
+            r->start_expected = 1;
+            if (!b || !c || !crc || parse_i64(b, &nb) != 0 || parse_i64(c, &nc) != 0 || nb < 0 ||
+                nc < 0 || nc > 65535 || !end || *end || strlen(crc) != 8) {
+                snprintf(r->start_msg, sizeof r->start_msg,
+                         "the log's metadata announces a start model set but its "
+                         "start_models.bytes/count/crc are missing or malformed");
+            } else {
+                r->start_pending = 1;
+                r->start_bytes = (uint64_t)nb;
+                r->start_count = (uint32_t)nc;
+                r->start_crc = (uint32_t)crc_v;
+                snprintf(r->start_msg, sizeof r->start_msg,
+                         "the start model set the metadata announces (%s models, %s bytes, CRC "
+                         "%.8s) is missing from the log",
+                         c, b, crc);
+            }
+        }
+    }
+
     ver = tl_log_meta_get(r, TL_META_KEY_FORMAT_VERSION);
     if (!ver || parse_i64(ver, &x) != 0)
         return tl_reader_set_msg(r, TL_ERR_FORMAT, "the log metadata has no valid '%s'",
@@ -131,6 +161,75 @@ int tl_reader_take_meta(tl_log_reader_t *r, const tl_mcap_metadata_t *m, uint64_
                      field ? field : "?");
         }
     }
+    return TL_OK;
+}
+
+int tl_reader_take_attachment(tl_log_reader_t *r, const tl_mcap_attachment_t *a, uint64_t offset)
+{
+    tl_models_info_t info;
+    char why[200];
+    int rc;
+    if (!tl_mcap_str_eq(a->name, TL_LOG_START_MODELS_NAME))
+        return TL_OK; /* someone else's attachment */
+    if (!r->start_pending) {
+        if (!r->start_expected || r->start_models)
+            tl_reader_report_damage(r, TL_ERR_CORRUPT, offset, 0, 1,
+                                    "a start model set the metadata does not announce (ignored)");
+        return TL_OK;
+    }
+    r->start_pending = 0;
+    rc = tl_models_check(NULL, a->data.data, (size_t)a->data.len, &info);
+    if (rc != TL_OK) {
+        tl_models_explain(rc, &info, "the log's start model set", why, sizeof why);
+    } else if (a->data.len != r->start_bytes || info.n_models != r->start_count ||
+               info.crc_stored != r->start_crc) {
+        snprintf(why, sizeof why,
+                 "the log's start model set (%lu models, %llu bytes, CRC %08lx) is not the one "
+                 "its metadata announces (%lu models, %llu bytes, CRC %08lx)",
+                 (unsigned long)info.n_models, (unsigned long long)a->data.len,
+                 (unsigned long)info.crc_stored, (unsigned long)r->start_count,
+                 (unsigned long long)r->start_bytes, (unsigned long)r->start_crc);
+        rc = TL_ERR_CORRUPT;
+    }
+    if (rc != TL_OK) {
+        snprintf(r->start_msg, sizeof r->start_msg, "%s", why);
+        tl_reader_report_damage(r, TL_ERR_CORRUPT, offset, 0, 1, why);
+        return TL_OK;
+    }
+    r->start_models = (uint8_t *)malloc((size_t)a->data.len);
+    if (!r->start_models)
+        return tl_reader_set_msg(r, TL_ERR_NOMEM, "out of memory for the start model set");
+    memcpy(r->start_models, a->data.data, (size_t)a->data.len);
+    r->start_len = (size_t)a->data.len;
+    r->start_msg[0] = '\0';
+    return TL_OK;
+}
+
+void tl_reader_start_models_lost(tl_log_reader_t *r, uint64_t offset)
+{
+    r->start_pending = 0;
+    tl_reader_report_damage(r, TL_ERR_CORRUPT, offset, 0, 1, r->start_msg);
+}
+
+int tl_log_start_models(const tl_log_reader_t *r, const uint8_t **data, size_t *len, char *msg,
+                        size_t msg_len)
+{
+    if (data)
+        *data = NULL;
+    if (len)
+        *len = 0;
+    if (!r)
+        return TL_ERR_NULL;
+    if (r->start_models) {
+        if (data)
+            *data = r->start_models;
+        if (len)
+            *len = r->start_len;
+    } else if (r->start_expected) {
+        tl_msgf(msg, msg_len, "%s", r->start_msg);
+        return TL_ERR_CORRUPT;
+    }
+    tl_msgf(msg, msg_len, "%s", "");
     return TL_OK;
 }
 

@@ -5,6 +5,36 @@
 
 #include <string.h>
 
+/* The model set the replay starts from: the caller's, else the one the
+ * recorded run started from (a log that lost its set cannot be replayed
+ * as the run it records). */
+static int start_models(tl_log_reader_t *r, tl_state_t *st, const tl_log_replay_opts_t *opts,
+                        tl_log_replay_result_t *res, char *msg, size_t msg_len)
+{
+    const uint8_t *set = opts->models;
+    size_t len = opts->models_len;
+    tl_models_info_t info;
+    int rc;
+    res->models_from = set ? 2 : 0;
+    if (!set) {
+        rc = tl_log_start_models(r, &set, &len, msg, msg_len);
+        if (rc != TL_OK)
+            return rc;
+        res->models_from = set ? 1 : 0;
+    }
+    if (!set)
+        return TL_OK;
+    rc = tl_models_load(st, set, len, &info);
+    if (rc != TL_OK) {
+        tl_models_explain(rc, &info,
+                          opts->models ? "the model set to start from" : "the log's start model set",
+                          msg, msg_len);
+        return rc;
+    }
+    res->start_models = info.n_models;
+    return TL_OK;
+}
+
 int tl_log_replay(tl_log_reader_t *r, tl_state_t *st, tl_output_t *out,
                   const tl_log_replay_opts_t *opts, tl_log_replay_result_t *res, char *msg,
                   size_t msg_len)
@@ -46,6 +76,9 @@ int tl_log_replay(tl_log_reader_t *r, tl_state_t *st, tl_output_t *out,
                     field ? ": invalid field " : "", field ? field : "");
         return rc;
     }
+    rc = start_models(r, st, opts, res, msg, msg_len);
+    if (rc != TL_OK)
+        return rc;
 
     while ((rc = tl_log_read_frame(r, &in)) == 1) {
         tl_log_replay_step_t step;

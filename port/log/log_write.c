@@ -1,7 +1,8 @@
 /*
  * Log writer: a travlearn log is an MCAP file with the "travlearn" metadata
- * first, then every schema and channel (written outside chunks, so even a
- * file cut after its first chunk is readable), then one chunk per frame.
+ * first, then the start model set (an Attachment, when the run started
+ * from one), then every schema and channel (written outside chunks, so even
+ * a file cut after its first chunk is readable), then one chunk per frame.
  */
 #include "log_internal.h"
 
@@ -117,12 +118,22 @@ static int writer_open(tl_log_writer_t **out, const tl_mcap_io_t *io, const char
         return rc;
     }
 
-    rc = tl_log_meta_build(&kv, cfg, meta ? meta->source : NULL, TL_META_KIND_INPUT);
+    rc = tl_log_meta_build(&kv, cfg, meta, TL_META_KIND_INPUT, err, sizeof err);
     if (rc != TL_OK) {
-        fail(w, rc, "%s", "out of memory for the log metadata");
+        fail(w, rc, "%s", rc == TL_ERR_NOMEM ? "out of memory for the log metadata" : err);
     } else {
         rc = tl_mcap_writer_write_metadata(w->mcap, TL_LOG_META_NAME, kv.kv, kv.n);
         tl_log_meta_free(&kv);
+        if (rc != TL_MCAP_OK)
+            mcap_fail(w, rc);
+    }
+    /* The start model set right after the metadata that announces it, so a
+     * reader has both before the first frame. Times 0: the bytes of a log
+     * depend on nothing but what is recorded. */
+    if (!w->err && meta && meta->start_models) {
+        rc = tl_mcap_writer_write_attachment(w->mcap, TL_LOG_START_MODELS_NAME,
+                                             TL_LOG_MODELS_MEDIA_TYPE, 0, 0, meta->start_models,
+                                             meta->start_models_len);
         if (rc != TL_MCAP_OK)
             mcap_fail(w, rc);
     }

@@ -30,7 +30,7 @@ int main(int argc, char **argv)
     tl_config_t cfg;
     tl_log_writer_t *w = NULL;
     tl_log_reader_t *r = NULL;
-    tl_log_meta_t meta = {"tl_port_consumer"};
+    tl_log_meta_t meta;
     tl_log_replay_opts_t ropts;
     tl_log_replay_result_t res;
     tl_nmea_fix_t fix;
@@ -43,6 +43,8 @@ int main(int argc, char **argv)
     char msg[256];
     int rc;
 
+    memset(&meta, 0, sizeof meta); /* log.h: fields added later are then "not given" */
+    meta.source = "tl_port_consumer";
     tl_config_default(&cfg);
     if ((rc = tl_init(&state, &cfg)) != TL_OK)
         return fail("tl_init", rc);

@@ -109,11 +109,13 @@ static unsigned record(tl_dev_t *d, int *finished)
     tl_mcap_io_t io = {dev_write, dev_flush, dev_sync, dev_close, NULL};
     tl_log_writer_opts_t wo;
     tl_log_writer_t *w = NULL;
-    tl_log_meta_t meta = {"power loss test"};
+    tl_log_meta_t meta;
     tl_config_t cfg;
     unsigned ok = 0, k;
     int rc;
     io.ctx = d;
+    memset(&meta, 0, sizeof meta);
+    meta.source = "power loss test";
     memset(&wo, 0, sizeof wo);
     wo.fsync_each_frame = 1;
     tl_scn_config(&cfg);

@@ -53,7 +53,7 @@ START_TEST(test_recentre_logged_and_replayed)
     tl_log_frame_t lf;
     tl_log_replay_opts_t ro;
     tl_log_replay_result_t res;
-    tl_log_meta_t meta = {"check_log_recentre"};
+    tl_log_meta_t meta = {"check_log_recentre", NULL, 0, NULL};
     tl_frame_t f;
     uint32_t k;
     ck_assert_ptr_nonnull(out);

@@ -39,6 +39,7 @@ static void write_scenario_log(const char *path, uint32_t frames, int corrupt_di
     ck_assert_int_eq(tl_init(st, &cfg), TL_OK);
     memset(&opts, 0, sizeof opts);
     opts.no_standard_messages = !standard;
+    memset(&meta, 0, sizeof meta);
     meta.source = "check_log scenario (test/tl_scenario.c)";
     ck_assert_int_eq(tl_log_writer_open(&w, path, &cfg, &meta, &opts), TL_OK);
     for (k = 0; k < frames; k++) {
@@ -241,6 +242,7 @@ static void replay_to_outputs(const char *log, const char *outpath)
     outputs_ctx_t c;
     char msg[1024];
     ck_assert_int_eq(tl_log_reader_open(&r, log, NULL), TL_OK);
+    memset(&meta, 0, sizeof meta);
     meta.source = "check_log";
     ck_assert_int_eq(
         tl_log_outputs_open(&c.o, outpath, tl_log_config(r), &meta, NULL, msg, sizeof msg), TL_OK);

@@ -120,6 +120,7 @@ static void write_with_meta(const char *path, const tl_config_t *cfg, const char
     tl_mcap_writer_t *mw = NULL;
     tl_mcap_writer_options_t mo;
     tl_log_meta_kv_t kv;
+    tl_log_meta_t meta;
     tl_cdr_writer_t cw;
     uint16_t ch;
     synth_t s;
@@ -128,7 +129,9 @@ static void write_with_meta(const char *path, const tl_config_t *cfg, const char
     tl_mcap_writer_options_default(&mo);
     mo.profile = "ros2";
     ck_assert_int_eq(tl_mcap_writer_open(&mw, path, &mo, err, sizeof err), TL_MCAP_OK);
-    ck_assert_int_eq(tl_log_meta_build(&kv, cfg, "hand-made", NULL), TL_OK);
+    memset(&meta, 0, sizeof meta);
+    meta.source = "hand-made";
+    ck_assert_int_eq(tl_log_meta_build(&kv, cfg, &meta, NULL, NULL, 0), TL_OK);
     for (i = 0; i < kv.n; i++) {
         if (key && strcmp(kv.kv[i].key, key) == 0)
             kv.kv[i].value = value;

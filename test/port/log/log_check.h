@@ -208,6 +208,7 @@ static inline void write_seq(const char *path, const seq_t *q, const tl_config_t
     int rc;
     memset(&opts, 0, sizeof opts);
     opts.no_standard_messages = !standard;
+    memset(&meta, 0, sizeof meta);
     meta.source = "check_log synthetic";
     rc = tl_log_writer_open(&w, path, cfg, &meta, &opts);
     ck_assert_msg(rc == TL_OK, "open %s: %d %s", path, rc, tl_log_writer_error(w));
