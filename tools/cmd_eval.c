@@ -1,7 +1,7 @@
 /*
  * `travlearn eval LOG GT.csv [LOG2 GT2.csv ...] [--out points.csv]
  *                 [--report report.html] [--report-frames N] [--ablation]
- *                 [--config FILE] [--json results.json]`
+ *                 [--config FILE] [--json results.json] [--models FILE]`
  * `travlearn eval --merge a.json b.json ... [--json merged.json]
  *                 [--report report.html]`
  *
@@ -18,6 +18,7 @@
 #include "common/cli_tables.h"
 #include "eval/eval.h"
 #include "report/report.h"
+#include "travlearn/port.h"
 
 /* The command line as typed, for the report's provenance: arguments with
  * anything but [A-Za-z0-9_./:=+,@%-] in single quotes. malloc'd; NULL when
@@ -79,7 +80,9 @@ static int duplicate(const tl_eval_run_t *run, uint32_t first, uint32_t *earlier
 int tl_cmd_eval(int argc, char **argv)
 {
     const char *const *pos = NULL;
-    const char *out_path = NULL, *report_path = NULL, *json_path = NULL;
+    const char *out_path = NULL, *report_path = NULL, *json_path = NULL, *models_path;
+    uint8_t *models = NULL;
+    size_t models_len = 0;
     tl_cli_args_t args;
     tl_eval_opts_t opts;
     tl_eval_run_t run;
@@ -104,6 +107,7 @@ int tl_cmd_eval(int argc, char **argv)
     report_path = tl_cli_text(&args, TL_EVAL_REPORT);
     json_path = tl_cli_text(&args, TL_EVAL_JSON);
     opts.config_path = tl_cli_text(&args, TL_EVAL_CONFIG);
+    models_path = tl_cli_text(&args, TL_EVAL_MODELS);
     opts.ablation = tl_cli_given(&args, TL_EVAL_ABLATION);
     merge = tl_cli_given(&args, TL_EVAL_MERGE);
     if (n_pos == 0 || (!merge && n_pos % 2 != 0)) {
@@ -115,11 +119,25 @@ int tl_cmd_eval(int argc, char **argv)
         free(cmdline);
         return TL_EXIT_USAGE;
     }
-    if (merge && (out_path || opts.ablation || opts.config_path)) {
-        tl_cli_usage_error(&tl_cli_eval, "--merge reads results only: --out, --ablation and "
-                                         "--config need the logs");
+    if (merge && (out_path || opts.ablation || opts.config_path || models_path)) {
+        tl_cli_usage_error(&tl_cli_eval, "--merge reads results only: --out, --ablation, "
+                                         "--config and --models need the logs");
         free(cmdline);
         return TL_EXIT_USAGE;
+    }
+    if (models_path) {
+        tl_models_info_t info;
+        rc = tl_models_file_read(models_path, &models, &models_len, msg, sizeof msg);
+        if (rc == TL_OK && (rc = tl_models_check(NULL, models, models_len, &info)) != TL_OK)
+            tl_models_explain(rc, &info, models_path, msg, sizeof msg);
+        if (rc != TL_OK) {
+            fprintf(stderr, "travlearn eval: %s\n", msg);
+            free(models);
+            free(cmdline);
+            return TL_EXIT_FAIL;
+        }
+        opts.models = models;
+        opts.models_len = models_len;
     }
 
     tl_eval_run_init(&run);
@@ -196,5 +214,6 @@ int tl_cmd_eval(int argc, char **argv)
     }
     tl_eval_run_free(&run);
     free(cmdline);
+    free(models);
     return rc;
 }

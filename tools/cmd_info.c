@@ -125,6 +125,21 @@ int tl_cmd_info(int argc, char **argv)
     printf("format:      %s\n", v ? v : "?");
     v = tl_log_meta_get(r, "source");
     printf("source:      %s\n", v && *v ? v : "(not given)");
+    {
+        const uint8_t *set;
+        size_t set_len;
+        const char *count = tl_log_meta_get(r, "start_models.count");
+        const char *from = tl_log_meta_get(r, "start_models.source");
+        if (tl_log_start_models(r, &set, &set_len, msg, sizeof msg) != TL_OK)
+            printf("models:      MISSING: %s\n", msg);
+        else if (!set)
+            printf("models:      started from none (an empty model table)\n");
+        else
+            printf("models:      started from %s models (%lu bytes, CRC %s%s%s)\n",
+                   count ? count : "?", (unsigned long)set_len,
+                   tl_log_meta_get(r, "start_models.crc"), from && *from ? ", from " : "",
+                   from && *from ? from : "");
+    }
     if (n)
         printf("frames:      %" PRIu32 " (indices %" PRIu32 "..%" PRIu32 "), %" PRIu32
                " with digests\n",

@@ -10,6 +10,7 @@
 #include "travlearn/config_file.h"
 #include "travlearn/core.h"
 #include "travlearn/log.h"
+#include "travlearn/port.h"
 
 typedef struct {
     tl_log_outputs_t *outputs;
@@ -57,8 +58,8 @@ static void on_damage(void *ctx, const tl_log_damage_t *d)
 
 /* --map-out writes PREFIX.pgm and PREFIX.yaml: the output policy's
  * same-file check for them (the table's check covers the other paths). */
-static int check_map_files(const char *log, const char *config, const char *out,
-                           const char *prefix)
+static int check_map_files(const char *log, const char *config, const char *models,
+                           const char *out, const char *save_models, const char *prefix)
 {
     tl_files_t f;
     char pgm[1024], yaml[1024], msg[1024];
@@ -69,8 +70,12 @@ static int check_map_files(const char *log, const char *config, const char *out,
     rc = tl_files_input(&f, log, "LOG", msg, sizeof msg);
     if (rc == TL_OK && config)
         rc = tl_files_input(&f, config, "--config", msg, sizeof msg);
+    if (rc == TL_OK && models)
+        rc = tl_files_input(&f, models, "--models", msg, sizeof msg);
     if (rc == TL_OK && out)
         rc = tl_files_output(&f, out, "--out", msg, sizeof msg);
+    if (rc == TL_OK && save_models)
+        rc = tl_files_output(&f, save_models, "--save-models", msg, sizeof msg);
     if (rc == TL_OK)
         rc = tl_files_output(&f, pgm, "--map-out (.pgm)", msg, sizeof msg);
     if (rc == TL_OK)
@@ -86,6 +91,9 @@ static int check_map_files(const char *log, const char *config, const char *out,
 int tl_cmd_replay(int argc, char **argv)
 {
     const char *log_path = NULL, *out_path = NULL, *config_path = NULL, *map_prefix = NULL;
+    const char *models_path = NULL, *save_models_path = NULL;
+    uint8_t *models = NULL;
+    size_t models_len = 0;
     int verify = 0, with_inputs = 0, rc, stopped, exit_code = TL_EXIT_OK;
     tl_cli_args_t args;
     tl_log_reader_opts_t ropts;
@@ -117,7 +125,10 @@ int tl_cmd_replay(int argc, char **argv)
         return TL_EXIT_USAGE;
     }
     config_path = tl_cli_text(&args, TL_REPLAY_CONFIG);
-    if (map_prefix && check_map_files(log_path, config_path, out_path, map_prefix) != 0)
+    models_path = tl_cli_text(&args, TL_REPLAY_MODELS);
+    save_models_path = tl_cli_text(&args, TL_REPLAY_SAVE_MODELS);
+    if (map_prefix && check_map_files(log_path, config_path, models_path, out_path,
+                                      save_models_path, map_prefix) != 0)
         return TL_EXIT_FAIL;
     ropts.on_corrupt = args.v[TL_REPLAY_ON_CORRUPT].choice == TL_ON_CORRUPT_SKIP
                            ? TL_LOG_ON_CORRUPT_SKIP
@@ -162,6 +173,24 @@ int tl_cmd_replay(int argc, char **argv)
     } else {
         cfg = *tl_log_config(r);
     }
+    if (models_path) {
+        tl_models_info_t info;
+        rc = tl_models_file_read(models_path, &models, &models_len, msg, sizeof msg);
+        if (rc == TL_OK && (rc = tl_models_check(NULL, models, models_len, &info)) != TL_OK)
+            tl_models_explain(rc, &info, models_path, msg, sizeof msg);
+        if (rc != TL_OK) {
+            fprintf(stderr, "travlearn replay: %s\n", msg);
+            free(models);
+            tl_log_reader_close(r);
+            return TL_EXIT_FAIL;
+        }
+        opts.models = models;
+        opts.models_len = models_len;
+        if (verify && args.verbosity >= 0)
+            printf("note: --models %s replaces the log's start model set: the digests are "
+                   "expected to differ from the log's\n",
+                   models_path);
+    }
     opts.verify = verify;
     opts.on_step = on_step;
     opts.ctx = &ctx;
@@ -175,6 +204,7 @@ int tl_cmd_replay(int argc, char **argv)
         fprintf(stderr, "travlearn replay: out of memory for the core state\n");
         free(state);
         free(out);
+        free(models);
         tl_log_reader_close(r);
         return TL_EXIT_FAIL;
     }
@@ -185,7 +215,17 @@ int tl_cmd_replay(int argc, char **argv)
          * wherever the log lives. */
         const char *base = strrchr(log_path, '/');
         snprintf(src, sizeof src, "travlearn replay %s", base ? base + 1 : log_path);
+        memset(&meta, 0, sizeof meta);
         meta.source = src;
+        /* The outputs record the models they were computed from. */
+        if (models) {
+            meta.start_models = models;
+            meta.start_models_len = models_len;
+            meta.start_models_source = models_path;
+        } else if (tl_log_start_models(r, &meta.start_models, &meta.start_models_len, NULL, 0) ==
+                   TL_OK) {
+            meta.start_models_source = tl_log_meta_get(r, "start_models.source");
+        }
         if (tl_log_check_capacities(r, msg, sizeof msg) != TL_OK) {
             fprintf(stderr, "travlearn replay: %s\n", msg);
             exit_code = TL_EXIT_FAIL;
@@ -229,6 +269,9 @@ int tl_cmd_replay(int argc, char **argv)
     }
 
     printf("replayed %" PRIu32 " frames of %s\n", res.frames, log_path);
+    if (res.models_from)
+        printf("started from %" PRIu32 " models (%s)\n", res.start_models,
+               res.models_from == 2 ? models_path : "the log's start model set");
     if (res.frames)
         printf("final output 0x%016" PRIx64 " state 0x%016" PRIx64 " models %u\n",
                res.last.output_digest, res.last.state_digest, (unsigned)res.last.n_models);
@@ -265,6 +308,14 @@ int tl_cmd_replay(int argc, char **argv)
         printf("log recovered: no summary or footer; recovered %" PRIu32 " frames\n",
                st.frames_read);
     }
+    if (save_models_path && exit_code != TL_EXIT_FAIL) {
+        if (tl_models_file_save(save_models_path, state, msg, sizeof msg) != TL_OK) {
+            fprintf(stderr, "travlearn replay: %s\n", msg);
+            exit_code = TL_EXIT_FAIL;
+        } else {
+            printf("saved %u models to %s\n", (unsigned)tl_model_count(state), save_models_path);
+        }
+    }
     if (exit_code == TL_EXIT_OK && (st.truncated || st.damage_reports || !st.complete))
         exit_code = TL_EXIT_DAMAGED;
     if (map_prefix && exit_code != TL_EXIT_FAIL) {
@@ -299,6 +350,7 @@ done:
     }
     free(state);
     free(out);
+    free(models);
     tl_log_reader_close(r);
     return exit_code;
 }

@@ -10,6 +10,7 @@
 #include "sim/sim_args.h"
 #include "sim/sim_world.h"
 #include "travlearn/log.h"
+#include "travlearn/port.h"
 #include "travlearn/image.h"
 
 /* After the options in --help: the scenarios. */
@@ -79,9 +80,11 @@ int tl_cmd_sim(int argc, char **argv)
     tl_output_t *core_out = NULL;
     tl_step_digest_t digest;
     tl_gt_point_t *gt = NULL;
-    FILE *gt_file = NULL;
-    tl_out_t gt_out;
+    FILE *gt_file = NULL, *models_file = NULL;
+    tl_out_t gt_out, models_out;
     uint8_t *pic = NULL;
+    uint8_t *models = NULL;
+    size_t models_len = 0;
     tl_progress_t prog;
     char msg[1024], source[256];
     uint32_t frames, k;
@@ -91,6 +94,7 @@ int tl_cmd_sim(int argc, char **argv)
 
     memset(&f, 0, sizeof(f));
     tl_out_init(&gt_out);
+    tl_out_init(&models_out);
     if (tl_sim_args_parse(argc, argv, &a, msg, sizeof(msg)) != TL_OK) {
         tl_cli_usage_error(&tl_cli_sim, "%s", msg);
         return TL_EXIT_USAGE;
@@ -146,21 +150,21 @@ int tl_cmd_sim(int argc, char **argv)
             goto done;
         }
     }
-    if (a.out != NULL) {
-        tl_log_meta_t meta;
-        tl_log_writer_opts_t opts;
-        (void)snprintf(source, sizeof(source), "sim scenario=%s seed=%llu size=%lux%lu frames=%lu",
-                       a.scenario, (unsigned long long)a.seed, (unsigned long)a.width,
-                       (unsigned long)a.height, (unsigned long)frames);
-        meta.source = source;
-        memset(&opts, 0, sizeof(opts));
-        rc = tl_log_writer_open(&lw, a.out, tl_sim_world_config(w), &meta, &opts);
+    if (a.models != NULL) {
+        tl_models_info_t info;
+        rc = tl_models_file_read(a.models, &models, &models_len, msg, sizeof(msg));
+        if (rc == TL_OK && (rc = tl_models_check(NULL, models, models_len, &info)) != TL_OK) {
+            tl_models_explain(rc, &info, a.models, msg, sizeof(msg));
+        }
         if (rc != TL_OK) {
-            fprintf(stderr, "travlearn sim: %s\n", tl_log_writer_error(lw));
+            fprintf(stderr, "travlearn sim: %s\n", msg);
             goto done;
         }
+    }
+    if (a.out != NULL || a.save_models != NULL) {
         /* Step a core as the vehicle would, so the log carries the digests
-         * of every step and `replay --verify` can check them. */
+         * of every step and `replay --verify` can check them (and there are
+         * models to save). */
         core = (tl_state_t *)malloc(sizeof(*core));
         core_out = (tl_output_t *)malloc(sizeof(*core_out));
         if (core == NULL || core_out == NULL) {
@@ -168,8 +172,38 @@ int tl_cmd_sim(int argc, char **argv)
             goto done;
         }
         rc = tl_init(core, tl_sim_world_config(w));
+        if (rc == TL_OK && models != NULL) {
+            tl_models_info_t info;
+            rc = tl_models_load(core, models, models_len, &info);
+            if (rc != TL_OK) {
+                tl_models_explain(rc, &info, a.models, msg, sizeof(msg));
+                fprintf(stderr, "travlearn sim: %s\n", msg);
+                goto done;
+            }
+        }
         if (rc != TL_OK) {
             fprintf(stderr, "travlearn sim: core: %s\n", tl_strerror(rc));
+            goto done;
+        }
+    }
+    if (a.out != NULL) {
+        tl_log_meta_t meta;
+        tl_log_writer_opts_t opts;
+        (void)snprintf(source, sizeof(source), "sim scenario=%s seed=%llu size=%lux%lu frames=%lu",
+                       a.scenario, (unsigned long long)a.seed, (unsigned long)a.width,
+                       (unsigned long)a.height, (unsigned long)frames);
+        memset(&meta, 0, sizeof(meta));
+        meta.source = source;
+        meta.start_models = models;
+        meta.start_models_len = models_len;
+        if (a.models != NULL) {
+            const char *base = strrchr(a.models, '/');
+            meta.start_models_source = base != NULL ? base + 1 : a.models;
+        }
+        memset(&opts, 0, sizeof(opts));
+        rc = tl_log_writer_open(&lw, a.out, tl_sim_world_config(w), &meta, &opts);
+        if (rc != TL_OK) {
+            fprintf(stderr, "travlearn sim: %s\n", tl_log_writer_error(lw));
             goto done;
         }
     }
@@ -191,7 +225,7 @@ int tl_cmd_sim(int argc, char **argv)
             printf("frame %lu: %lu stereo points, %lu bump events\n", (unsigned long)k,
                    (unsigned long)f.n_points, (unsigned long)f.n_bumps);
         }
-        if (lw != NULL) {
+        if (core != NULL) {
             tl_sim_frame_input(&f, &in);
             tl_sim_bumper_can(&f, &can);
             rc = tl_step(core, &in, core_out);
@@ -201,6 +235,8 @@ int tl_cmd_sim(int argc, char **argv)
                         tl_strerror(rc));
                 goto done;
             }
+        }
+        if (lw != NULL) {
             digest.output_digest = tl_output_digest(core_out);
             digest.state_digest = tl_state_digest(core);
             digest.n_models = tl_model_count(core);
@@ -239,6 +275,13 @@ int tl_cmd_sim(int argc, char **argv)
         fprintf(stderr, "travlearn sim: %s: write failed: %s\n", a.gt, strerror(errno));
         goto done;
     }
+    if (a.save_models != NULL) {
+        models_file = tl_models_file_open(&models_out, a.save_models, core, msg, sizeof msg);
+        if (models_file == NULL || fflush(models_file) != 0) {
+            fprintf(stderr, "travlearn sim: %s\n", models_file == NULL ? msg : a.save_models);
+            goto done;
+        }
+    }
     if (lw != NULL) {
         rc = tl_log_writer_finish(lw);
         if (rc != TL_OK) {
@@ -249,6 +292,14 @@ int tl_cmd_sim(int argc, char **argv)
     if (gt_file != NULL) {
         rc = tl_out_fclose(&gt_out, gt_file, 1, msg, sizeof msg);
         gt_file = NULL;
+        if (rc != TL_OK) {
+            fprintf(stderr, "travlearn sim: %s\n", msg);
+            goto done;
+        }
+    }
+    if (models_file != NULL) {
+        rc = tl_out_fclose(&models_out, models_file, 1, msg, sizeof msg);
+        models_file = NULL;
         if (rc != TL_OK) {
             fprintf(stderr, "travlearn sim: %s\n", msg);
             goto done;
@@ -266,6 +317,12 @@ int tl_cmd_sim(int argc, char **argv)
     if (a.png_dir != NULL) {
         printf("pictures: %s\n", a.png_dir);
     }
+    if (a.models != NULL) {
+        printf("started from: %s\n", a.models);
+    }
+    if (a.save_models != NULL) {
+        printf("models: %s (%u)\n", a.save_models, (unsigned)tl_model_count(core));
+    }
     status = TL_EXIT_OK;
 done:
     if (lw != NULL) {
@@ -280,6 +337,11 @@ done:
         (void)tl_out_fclose(&gt_out, gt_file, 0, NULL, 0); /* removed: nothing left behind */
     }
     tl_out_abort(&gt_out);
+    if (models_file != NULL) {
+        (void)tl_out_fclose(&models_out, models_file, 0, NULL, 0);
+    }
+    tl_out_abort(&models_out);
+    free(models);
     free(gt);
     free(pic);
     free(core);

@@ -177,6 +177,12 @@ int tl_models_file_load(const char *path, tl_state_t *st, char *msg, size_t msg_
 /* Save st's models to path, by the output policy (tl_out_*: an existing
  * file is replaced whole or not at all). TL_OK, TL_ERR_IO... */
 int tl_models_file_save(const char *path, const tl_state_t *st, char *msg, size_t msg_len);
+/* The same in two steps, for a command that puts several outputs in place
+ * together: the set written to o's temporary file, which
+ * tl_out_fclose(o, fp, ok, ...) then commits or removes. NULL with msg on
+ * failure (nothing left behind). */
+FILE *tl_models_file_open(tl_out_t *o, const char *path, const tl_state_t *st, char *msg,
+                          size_t msg_len);
 
 /* ---- numbers, angles, text (port/common/numbers.c) ------------------- */
 

@@ -105,34 +105,44 @@ int tl_models_file_load(const char *path, tl_state_t *st, char *msg, size_t msg_
     return rc;
 }
 
-int tl_models_file_save(const char *path, const tl_state_t *st, char *msg, size_t msg_len)
+FILE *tl_models_file_open(tl_out_t *o, const char *path, const tl_state_t *st, char *msg,
+                          size_t msg_len)
 {
     size_t need = tl_models_size(st), len = 0;
     uint8_t *buf;
-    tl_out_t o;
     FILE *f;
     int rc;
+    tl_out_init(o);
     if (path == NULL || st == NULL) {
-        tl_msgf(msg, msg_len, "tl_models_file_save: NULL %s", path == NULL ? "path" : "state");
-        return TL_ERR_NULL;
+        tl_msgf(msg, msg_len, "tl_models_file_open: NULL %s", path == NULL ? "path" : "state");
+        return NULL;
     }
     buf = (uint8_t *)malloc(need ? need : 1u);
     if (buf == NULL) {
         tl_msgf(msg, msg_len, "%s: out of memory", path);
-        return TL_ERR_NOMEM;
+        return NULL;
     }
     rc = tl_models_save(st, buf, need, &len);
     if (rc != TL_OK) {
         tl_msgf(msg, msg_len, "%s: saving the models: %s", path, tl_strerror(rc));
         free(buf);
-        return rc;
+        return NULL;
     }
-    f = tl_out_fopen(&o, path, 0, msg, msg_len);
-    if (f == NULL) {
-        free(buf);
-        return TL_ERR_IO;
+    f = tl_out_fopen(o, path, 0, msg, msg_len);
+    if (f != NULL && fwrite(buf, 1, len, f) != len) {
+        (void)tl_out_fclose(o, f, 0, NULL, 0);
+        tl_msgf(msg, msg_len, "%s: write failed", path);
+        f = NULL;
     }
-    rc = tl_out_fclose(&o, f, fwrite(buf, 1, len, f) == len, msg, msg_len);
     free(buf);
-    return rc;
+    return f;
+}
+
+int tl_models_file_save(const char *path, const tl_state_t *st, char *msg, size_t msg_len)
+{
+    tl_out_t o;
+    FILE *f = tl_models_file_open(&o, path, st, msg, msg_len);
+    if (f == NULL)
+        return path == NULL || st == NULL ? TL_ERR_NULL : TL_ERR_IO;
+    return tl_out_fclose(&o, f, 1, msg, msg_len);
 }

@@ -83,6 +83,13 @@ static const tl_cli_opt_t replay_opts[TL_REPLAY_N_OPTS] = {
                           .help = "replay with the log's config changed by FILE (key = value\n"
                                   "lines in units, docs/config.md); digests then differ",
                           .io = TL_CLI_IN},
+    [TL_REPLAY_MODELS] = {.name = "models", .kind = TL_CLI_FILE, .arg = "FILE",
+                          .help = "start from the model set in FILE (saved by --save-models)\n"
+                                  "instead of the log's; digests then differ",
+                          .io = TL_CLI_IN},
+    [TL_REPLAY_SAVE_MODELS] = {.name = "save-models", .kind = TL_CLI_FILE, .arg = "FILE",
+                               .help = "save the models learned by the end of the log to FILE",
+                               .io = TL_CLI_OUT},
     [TL_REPLAY_ON_CORRUPT] = {.name = "on-corrupt", .kind = TL_CLI_CHOICE, .arg = "skip|stop",
                               .choices = "skip|stop",
                               .help = "a damaged chunk: skip it and go on, or stop",
@@ -93,10 +100,12 @@ const tl_cli_cmd_t tl_cli_replay = {
     .name = "replay",
     .summary = "feed a log through a fresh core; print, verify or write its outputs",
     .synopsis = "LOG [--verify] [--out OUT.mcap [--with-inputs]] [--map-out PREFIX]\n"
-                " [--config FILE] [--on-corrupt skip|stop]",
+                " [--config FILE] [--models FILE] [--save-models FILE]\n"
+                " [--on-corrupt skip|stop]",
     .description =
         "Feed every frame of LOG, in order, through a fresh core initialised with the\n"
-        "log's config, and print one line per frame:\n"
+        "log's config and the model set the recorded run started from (if any), and\n"
+        "print one line per frame:\n"
         "  frame N output 0x<16 hex> state 0x<16 hex> models M\n"
         "(when stdout is a pipe or a file, or with --verbose; on a terminal a progress\n"
         "bar instead), then a summary. A log whose capacities differ from this build,\n"
@@ -124,10 +133,11 @@ const tl_cli_cmd_t tl_cli_info = {
     .synopsis = "LOG",
     .description =
         "Read LOG from start to end and print: its state (complete, or recovered\n"
-        "after truncation or damage, with where reading stopped), versions, frames\n"
-        "and time span, channels with their message counts, the capacities it was\n"
-        "recorded with (against this build's) and its config, in units as a config\n"
-        "file takes it (docs/config.md), with the integer the log records.",
+        "after truncation or damage, with where reading stopped), versions, the model\n"
+        "set the run started from, frames, what a frame costs in bytes, time span,\n"
+        "channels with their message counts, the capacities it was recorded with\n"
+        "(against this build's) and its config, in units as a config file takes it\n"
+        "(docs/config.md), with the integer the log records.",
     .opts = NULL,
     .n_opts = TL_INFO_N_OPTS,
     .operand = "LOG",
@@ -163,6 +173,14 @@ static const tl_cli_opt_t sim_opts[TL_SIM_N_OPTS] = {
     [TL_SIM_PNG_DIR] = {.name = "png-dir", .kind = TL_CLI_DIR, .arg = "DIR",
                         .help = "also write DIR/frame_NNNNN.png and DIR/truth_NNNNN.png\n"
                                 "(truth: green G, red O, dark U; stereo points as dots)"},
+    [TL_SIM_MODELS] = {.name = "models", .kind = TL_CLI_FILE, .arg = "FILE",
+                       .help = "the vehicle's core starts from the model set in FILE (what\n"
+                               "an earlier run learned); the log records it, so replay\n"
+                               "starts from it too", .io = TL_CLI_IN},
+    [TL_SIM_SAVE_MODELS] = {.name = "save-models", .kind = TL_CLI_FILE, .arg = "FILE",
+                            .help = "save what the core learned by the last frame to FILE\n"
+                                    "(e.g. run 1 of `barrier`, for --models of run 2)",
+                            .io = TL_CLI_OUT},
     [TL_SIM_LIST] = {.name = "list", .kind = TL_CLI_FLAG, .help = "list the scenarios"},
 };
 
@@ -171,7 +189,7 @@ const tl_cli_cmd_t tl_cli_sim = {
     .summary = "simulate a LAGR-like scenario into a log (and ground truth)",
     .synopsis = "--scenario NAME --seed N [--frames K] [--size WxH]\n"
                 " --out LOG.mcap [--gt GT.csv] [--gt-points N] [--gt-noise RATE]\n"
-                " [--png-dir DIR]\n"
+                " [--png-dir DIR] [--models FILE] [--save-models FILE]\n"
                 "--list",
     .description =
         "Drive a simulated vehicle along a scenario's route and record every frame\n"
@@ -296,6 +314,10 @@ static const tl_cli_opt_t eval_opts[TL_EVAL_N_OPTS] = {
     [TL_EVAL_CONFIG] = {.name = "config", .kind = TL_CLI_FILE, .arg = "FILE",
                         .help = "settings applied on top of each log's recorded config",
                         .io = TL_CLI_IN},
+    [TL_EVAL_MODELS] = {.name = "models", .kind = TL_CLI_FILE, .arg = "FILE",
+                        .help = "start every replay from the model set in FILE (saved by\n"
+                                "replay/sim --save-models) instead of the log's",
+                        .io = TL_CLI_IN},
     [TL_EVAL_MERGE] = {.name = "merge", .kind = TL_CLI_FLAG,
                        .help = "the arguments are results files from --json"},
 };
@@ -305,11 +327,12 @@ const tl_cli_cmd_t tl_cli_eval = {
     .summary = "score a log's classification against ground truth (the paper's tables)",
     .synopsis = "LOG GT.csv [LOG2 GT2.csv ...] [--out points.csv]\n"
                 " [--report report.html] [--report-frames N] [--ablation] [--config FILE]\n"
-                " [--json results.json]\n"
+                " [--json results.json] [--models FILE]\n"
                 "--merge a.json b.json ... [--json merged.json] [--report report.html]",
     .description =
-        "Replays each LOG from an empty model set and, at every frame with ground truth,\n"
-        "scores its points by what has been learned so far. Prints per log and in total\n"
+        "Replays each LOG from the model set its run started from (usually none) and, at\n"
+        "every frame with ground truth, scores its points by what has been learned so\n"
+        "far. Prints per log and in total\n"
         "the points, usable points (U labels are not usable), correct, incorrect,\n"
         "% correct with a Wilson 95% interval beside the majority-class baseline,\n"
         "recall and precision of ground and obstacle, the confusion matrix, the error\n"

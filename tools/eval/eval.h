@@ -354,6 +354,10 @@ typedef struct {
     /* A config file (travlearn/config_file.h) applied on top of the log's
      * config, or NULL for the log's config as recorded. */
     const char *config_path;
+    /* A model set (tl_models_save bytes) every replay starts from instead
+     * of the one the log's run started from; NULL: the log's. */
+    const uint8_t *models;
+    size_t models_len;
     int ablation;               /* also replay the ablation variants */
 } tl_eval_opts_t;
 

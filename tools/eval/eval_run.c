@@ -1,6 +1,7 @@
 /*
- * Evaluating one log: read its ground truth, replay it from an empty model
- * set through tl_log_replay, and score each ground-truth point with the
+ * Evaluating one log: read its ground truth, replay it through
+ * tl_log_replay from the model set its run started from (or the caller's),
+ * and score each ground-truth point with the
  * output of the step of its frame (what had been learned so far, as in the
  * paper). With ablation, the replay is repeated once per variant config.
  */
@@ -240,8 +241,9 @@ static void drop_lost(const char *log_path, const log_frames_t *lf, tl_gt_set_t 
     gt->n = kept;
 }
 
-static int replay(const char *path, const char *what, const tl_config_t *cfg, eval_ctx_t *c,
-                  tl_state_t *st, tl_output_t *out, char *msg, size_t msg_len)
+static int replay(const char *path, const char *what, const tl_config_t *cfg,
+                  const tl_eval_opts_t *opts, eval_ctx_t *c, tl_state_t *st, tl_output_t *out,
+                  char *msg, size_t msg_len)
 {
     tl_log_reader_t *r = NULL;
     tl_log_replay_opts_t ro;
@@ -259,6 +261,10 @@ static int replay(const char *path, const char *what, const tl_config_t *cfg, ev
     memset(&ro, 0, sizeof ro);
     ro.config = cfg;
     ro.no_digests = 1; /* evaluation reads the outputs, never the digests */
+    if (opts) {
+        ro.models = opts->models;
+        ro.models_len = opts->models_len;
+    }
     ro.on_step = on_step;
     ro.ctx = c;
     why[0] = '\0';
@@ -421,7 +427,7 @@ int tl_eval_add_log(tl_eval_run_t *run, const char *log_path, const char *gt_pat
     c.log_index = run->n_logs - 1;
     c.pts = pts;
     c.n_pts = n_pts;
-    rc = replay(log_path, "eval", &base, &c, st, out, msg, msg_len);
+    rc = replay(log_path, "eval", &base, opts, &c, st, out, msg, msg_len);
     if (rc != TL_OK)
         goto fail;
     lg->have_times = 1;
@@ -452,7 +458,7 @@ int tl_eval_add_log(tl_eval_run_t *run, const char *log_path, const char *gt_pat
                 c.pts = pts;
                 c.n_pts = n_pts;
                 c.counts = &var->counts;
-                rc = replay(log_path, names[v], &cfgs[v], &c, st, out, msg, msg_len);
+                rc = replay(log_path, names[v], &cfgs[v], opts, &c, st, out, msg, msg_len);
                 if (rc != TL_OK)
                     goto fail;
             }

@@ -123,6 +123,8 @@ int tl_sim_args_parse(int argc, char **argv, tl_sim_args_t *a, char *msg, size_t
     a->gt = tl_cli_text(cp, TL_SIM_GT);
     a->gt_points = (uint32_t)cp->v[TL_SIM_GT_POINTS].u;
     a->png_dir = tl_cli_text(cp, TL_SIM_PNG_DIR);
+    a->models = tl_cli_text(cp, TL_SIM_MODELS);
+    a->save_models = tl_cli_text(cp, TL_SIM_SAVE_MODELS);
     rc = tl_sim_parse_size(tl_cli_text(cp, TL_SIM_SIZE), &a->width, &a->height, msg, msg_len);
     if (rc != TL_OK) {
         return rc;
@@ -142,7 +144,7 @@ int tl_sim_args_parse(int argc, char **argv, tl_sim_args_t *a, char *msg, size_t
     if (!a->have_seed) {
         return tl_sim_arg_fail(msg, msg_len, "missing --seed N");
     }
-    if (a->out == NULL && a->png_dir == NULL) {
+    if (a->out == NULL && a->png_dir == NULL && a->save_models == NULL) {
         return tl_sim_arg_fail(msg, msg_len, "missing --out LOG.mcap");
     }
     if ((tl_cli_given(cp, TL_SIM_GT_POINTS) || tl_cli_given(cp, TL_SIM_GT_NOISE)) &&

@@ -24,6 +24,8 @@ typedef struct {
     uint32_t gt_points;         /* per frame */
     uint32_t gt_noise_ppm;      /* label noise, parts per million */
     const char *png_dir;        /* debug pictures or NULL */
+    const char *models;         /* model set the sim's core starts from, or NULL */
+    const char *save_models;    /* where to save the core's models at the end, or NULL */
     int list, help;
     int verbosity;              /* -1 --quiet, 0, 1 --verbose */
     tl_cli_args_t cli;          /* the parsed command line (for tl_cli_check_files) */

@@ -36,6 +36,7 @@ static void write_scn_log(const char *path)
     uint32_t k;
     ck_assert_ptr_nonnull(b);
     tl_scn_config(&cfg);
+    memset(&meta, 0, sizeof meta);
     meta.source = "check_eval: the core's test scenario";
     ck_assert_int_eq(tl_log_writer_open(&w, path, &cfg, &meta, NULL), TL_OK);
     for (k = 0; k < E2E_FRAMES; k++) {

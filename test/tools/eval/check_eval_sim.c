@@ -211,6 +211,7 @@ START_TEST(test_ablation_needs_colour)
     tmp_path(log, sizeof log, "colour.mcap");
     tmp_path(gt, sizeof gt, "colour.csv");
     tl_scn_config(&cfg);
+    memset(&meta, 0, sizeof meta);
     meta.source = "check_eval: a scene that needs colour";
     ck_assert_int_eq(tl_log_writer_open(&w, log, &cfg, &meta, NULL), TL_OK);
     fp = fopen(gt, "w");
