@@ -4,6 +4,7 @@
 # layering, lowest first.
 add_subdirectory(common)    # errors, messages, files, numbers, config files
 add_subdirectory(mcap)      # the MCAP file format
+add_subdirectory(codec)     # lossless image and range-point codecs (log format 3)
 add_subdirectory(log)       # travlearn logs on MCAP, CDR messages, replay
 add_subdirectory(opencv)    # image files and the labelling window
 add_subdirectory(vehicle)   # CAN, bumpers, NMEA, pose tracks
@@ -13,5 +14,5 @@ add_subdirectory(import)    # folders and ROS 2 bags into logs
 add_library(travlearn_port INTERFACE)
 add_library(travlearn::port ALIAS travlearn_port)
 target_link_libraries(travlearn_port INTERFACE
-  travlearn_common travlearn_mcap travlearn_log travlearn_opencv travlearn_vehicle
+  travlearn_common travlearn_mcap travlearn_codec travlearn_log travlearn_opencv travlearn_vehicle
   travlearn_import)

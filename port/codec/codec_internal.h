@@ -1,0 +1,213 @@
+/*
+ * Internal interfaces of the codecs (port/codec/codec_*.c). Not installed.
+ *
+ * codec_bits.c    output buffers, the bit writer's end, the bit reader's start
+ * codec_image.c   tl_image_encode / tl_image_decode
+ * codec_points.c  tl_points_encode / tl_points_decode
+ *
+ * Both codecs write bits most significant first and code their values
+ * with adaptive Golomb-Rice codes as JPEG-LS does (ISO 14495-1): a
+ * context keeps the sum A of the magnitudes it coded and their count N
+ * (both halved when N reaches 64), and codes a value m >= 0 with
+ * k = the least k with N * 2^k >= A as: m >> k zero bits, a one bit, then
+ * the k low bits of m. A quotient of TL_GOLOMB_ESCAPE or more is sent as
+ * TL_GOLOMB_ESCAPE zeros, a one, then m - 1 in the value's full width.
+ * The bit functions are here, inline: they run millions of times per
+ * frame.
+ */
+#ifndef TRAVLEARN_CODEC_INTERNAL_H
+#define TRAVLEARN_CODEC_INTERNAL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "travlearn/codec.h"
+
+#define TL_GOLOMB_RESET 64
+/* Unary quotients longer than this are escaped (JPEG-LS's LIMIT - qbpp - 1
+ * for 8-bit samples). */
+#define TL_GOLOMB_ESCAPE 23u
+
+/* ---- bit writer --------------------------------------------------------- */
+typedef struct {
+    uint64_t acc;               /* the last `n` bits written, lowest bits */
+    uint32_t n;                 /* 0..7 between calls */
+    tl_codec_buf_t *out;
+} tl_bw_t;
+
+/* Start writing into out, after its first `keep` bytes. */
+void tl_bw_init(tl_bw_t *w, tl_codec_buf_t *out, size_t keep);
+/* Room for `bits` more bits. TL_OK or TL_ERR_NOMEM. Every put must be
+ * covered by a reserve. */
+int tl_bw_reserve(tl_bw_t *w, size_t bits);
+/* Pad the last byte with zero bits. */
+void tl_bw_finish(tl_bw_t *w);
+
+/* The low `nbits` (0..32) bits of v. */
+static inline void tl_bw_put(tl_bw_t *w, uint32_t v, uint32_t nbits)
+{
+    if (nbits == 0u) {
+        return;
+    }
+    w->acc = (w->acc << nbits) | (v & (0xFFFFFFFFu >> (32u - nbits)));
+    w->n += nbits;
+    while (w->n >= 8u) {
+        w->n -= 8u;
+        w->out->data[w->out->len++] = (uint8_t)(w->acc >> w->n);
+    }
+}
+
+/* ---- bit reader ---------------------------------------------------------- */
+typedef struct {
+    const uint8_t *p, *end;
+    uint64_t acc;               /* next bits, left-aligned */
+    uint32_t n;                 /* valid bits in acc */
+    uint32_t overrun;           /* bytes wanted past the end (read as 0) */
+} tl_br_t;
+
+void tl_br_init(tl_br_t *r, const uint8_t *data, size_t len);
+/* After the last value: TL_OK if what was read ends in the last byte and
+ * its padding is zero, else TL_ERR_CORRUPT. */
+int tl_br_finish(const tl_br_t *r);
+
+static inline void tl_br_refill(tl_br_t *r)
+{
+    while (r->n <= 56u) {
+        uint64_t byte = 0;
+        if (r->p < r->end) {
+            byte = *r->p++;
+        } else {
+            r->overrun++;
+        }
+        r->acc |= byte << (56u - r->n);
+        r->n += 8u;
+    }
+}
+
+static inline uint32_t tl_br_get(tl_br_t *r, uint32_t nbits)
+{
+    uint32_t v;
+    if (nbits == 0u) {
+        return 0;
+    }
+    if (r->n < nbits) {
+        tl_br_refill(r);
+    }
+    v = (uint32_t)(r->acc >> (64u - nbits));
+    r->acc <<= nbits;
+    r->n -= nbits;
+    return v;
+}
+
+/* Zero bits before the next one bit, reading at most max + 1 bits: max + 1
+ * means there were more zeros than any encoder writes. max < 56. */
+static inline uint32_t tl_br_zeros(tl_br_t *r, uint32_t max)
+{
+    uint32_t z;
+    if (r->n <= max) {
+        tl_br_refill(r);
+    }
+    /* The refill leaves at least 57 bits, so the first max + 1 are real. */
+#if defined(__GNUC__)
+    z = r->acc != 0u ? (uint32_t)__builtin_clzll(r->acc) : 64u;
+#else
+    for (z = 0; z < 64u && !((r->acc << z) >> 63); z++) {
+    }
+#endif
+    if (z > max) {
+        z = max + 1u;
+        r->acc <<= z;
+        r->n -= z;
+        return z;
+    }
+    r->acc <<= z + 1u;
+    r->n -= z + 1u;
+    return z;
+}
+
+/* ---- adaptive Golomb-Rice codes ------------------------------------------- */
+typedef struct {
+    uint32_t a, n;
+} tl_golomb_t;
+
+static inline void tl_golomb_init(tl_golomb_t *g, uint32_t a0)
+{
+    g->a = a0;
+    g->n = 1;
+}
+
+static inline uint32_t tl_golomb_k(const tl_golomb_t *g)
+{
+    uint32_t k = 0;
+    while ((g->n << k) < g->a && k < 24u) {
+        k++;
+    }
+    return k;
+}
+
+static inline void tl_golomb_update(tl_golomb_t *g, uint32_t m)
+{
+    g->a += m;
+    if (g->n == (uint32_t)TL_GOLOMB_RESET) {
+        g->a >>= 1;
+        g->n >>= 1;
+    }
+    g->n++;
+}
+
+/* m >= 0 of at most `width` bits (<= 32) with parameter k. Worst case:
+ * TL_GOLOMB_ESCAPE + 1 + 32 bits. */
+static inline void tl_golomb_put(tl_bw_t *w, uint32_t m, uint32_t k, uint32_t width)
+{
+    uint32_t q = m >> k;
+    if (q < TL_GOLOMB_ESCAPE) {
+        tl_bw_put(w, 1u, q + 1u);
+        tl_bw_put(w, m, k);
+    } else {
+        tl_bw_put(w, 1u, TL_GOLOMB_ESCAPE + 1u);
+        tl_bw_put(w, m - 1u, width);
+    }
+}
+
+/* The inverse; *bad is set when the bits cannot be a code. */
+static inline uint32_t tl_golomb_get(tl_br_t *r, uint32_t k, uint32_t width, int *bad)
+{
+    uint32_t q = tl_br_zeros(r, TL_GOLOMB_ESCAPE);
+    if (q < TL_GOLOMB_ESCAPE) {
+        return (q << k) | tl_br_get(r, k);
+    }
+    if (q > TL_GOLOMB_ESCAPE) {
+        *bad = 1;
+        return 0;
+    }
+    return tl_br_get(r, width) + 1u;
+}
+
+/* Signed to unsigned (0, -1, 1, -2, ... -> 0, 1, 2, 3, ...), on the 32-bit
+ * two's complement difference of a value and its prediction. */
+static inline uint32_t tl_zigzag(uint32_t v)
+{
+    return (v << 1) ^ (0u - (v >> 31));
+}
+
+static inline uint32_t tl_unzigzag(uint32_t m)
+{
+    return (m >> 1) ^ (0u - (m & 1u));
+}
+
+/* Adaptive code of a 32-bit signed difference in context g. */
+static inline void tl_golomb_put_signed(tl_bw_t *w, tl_golomb_t *g, uint32_t diff)
+{
+    uint32_t m = tl_zigzag(diff);
+    tl_golomb_put(w, m, tl_golomb_k(g), 32u);
+    tl_golomb_update(g, m > 0x00FFFFFFu ? 0x00FFFFFFu : m);
+}
+
+static inline uint32_t tl_golomb_get_signed(tl_br_t *r, tl_golomb_t *g, int *bad)
+{
+    uint32_t m = tl_golomb_get(r, tl_golomb_k(g), 32u, bad);
+    tl_golomb_update(g, m > 0x00FFFFFFu ? 0x00FFFFFFu : m);
+    return tl_unzigzag(m);
+}
+
+#endif /* TRAVLEARN_CODEC_INTERNAL_H */
