@@ -19,7 +19,7 @@ set(TL_PORT_SUBSYSTEMS "")
 if(TL_BUILD_PORT)
   # Lowest layer last, so that a linker reading the archives once in this
   # order (pkg-config's Libs) resolves every reference.
-  set(TL_PORT_SUBSYSTEMS import vehicle opencv log mcap common)
+  set(TL_PORT_SUBSYSTEMS import vehicle opencv log codec mcap common)
   foreach(sub IN LISTS TL_PORT_SUBSYSTEMS)
     set_target_properties(travlearn_${sub} PROPERTIES EXPORT_NAME port_${sub})
   endforeach()

@@ -4,12 +4,14 @@
  * A log is an MCAP file (profile "ros2", message encoding "cdr", schema
  * encoding "ros2msg") with one chunk per frame. Each frame carries:
  *  - /travlearn/frame_input  travlearn_msgs/msg/FrameInput: the exact
- *    tl_frame_t that tl_step consumed (integers only). This is the
- *    certification record: replay feeds it back bit for bit.
- *  - /camera/image           sensor_msgs/msg/Image (rgb8)
- *  - /stereo/points          sensor_msgs/msg/PointCloud2 (x, y, z float32 m,
- *                            u, v uint16, label uint8)
+ *    tl_frame_t that tl_step consumed (integers only; image and points
+ *    losslessly coded, see port/codec). This is the certification record:
+ *    replay feeds it back bit for bit. Each input is stored once.
  *  - /vehicle/pose           geometry_msgs/msg/PoseStamped
+ *  - with tl_log_writer_opts_t.standard_copies only, copies for viewers:
+ *    /camera/image           sensor_msgs/msg/Image (rgb8)
+ *    /stereo/points          sensor_msgs/msg/PointCloud2 (x, y, z float32 m,
+ *                            u, v uint16, label uint8)
  *  - /vehicle/bumper_can     can_msgs/msg/Frame, one per raw CAN frame, when
  *                            the frame has any
  *  - /travlearn/digest       travlearn_msgs/msg/StepDigest: output and state
@@ -43,9 +45,12 @@
 extern "C" {
 #endif
 
-/* 2: FrameInput ends with the frame's re-centre (recentre_x/y). Version 1
- * logs (no re-centre) are still read. */
-#define TL_LOG_FORMAT_VERSION 2
+/* 3: FrameInput holds the image and the points each with a codec (raw, or
+ * the lossless codecs of port/codec: about a third of the raw size), and
+ * the standard copies of image and points are optional (off by default).
+ * 2: FrameInput ends with the frame's re-centre (recentre_x/y).
+ * Version 1 and 2 logs are still read. */
+#define TL_LOG_FORMAT_VERSION 3
 
 /* Limits of one frame in a log, tied to the compiled capacities, so that a
  * log this build writes is always one it reads, and a crafted file cannot
@@ -117,9 +122,21 @@ typedef struct tl_log_writer tl_log_writer_t;
 
 typedef struct {
     int fsync_each_frame;       /* fdatasync after each frame's chunk */
-    /* Leave out /camera/image, /stereo/points and /vehicle/pose (the
-     * FrameInput alone is what replay needs), e.g. for small test logs. */
-    int no_standard_messages;
+    /* Also write the image and the points as standard messages
+     * (/camera/image sensor_msgs/Image, /stereo/points PointCloud2) for
+     * viewers that cannot read FrameInput: they repeat what the FrameInput
+     * holds, uncompressed (about 2.8 MB + 20 bytes a point for 1280 x 720).
+     * Off by default: `replay --out` derives viewable outputs from a log.
+     * /vehicle/pose (a few bytes) is always written. */
+    int standard_copies;
+    /* Store the FrameInput's image and points raw (codec 0) instead of
+     * coded: faster to write and read, about three times larger. */
+    int raw_frames;
+    /* MCAP chunk compression: NULL or "" (the default: the FrameInput is
+     * compressed already, and every build reads such logs), "zstd" or
+     * "lz4" (worth it with standard_copies; a build without the library
+     * cannot read the log). */
+    const char *compression;
     /* Write path itself (truncated at open) instead of a temporary file
      * renamed over it at the end: for a live recording, whose frames must
      * survive a crash under the log's own name (port.h, TL_OUT_IN_PLACE). */
@@ -127,6 +144,14 @@ typedef struct {
     /* Add the /vehicle/attitude channel (tl_log_write_frame_ex). */
     int attitude;
 } tl_log_writer_opts_t;
+
+/* What the last frame written took in the file. */
+typedef struct {
+    uint64_t chunk_bytes;       /* its chunk and message indexes: the file grew by this */
+    uint64_t image_bytes;       /* the FrameInput's image_data */
+    uint64_t points_bytes;      /* the FrameInput's points_data */
+    uint32_t image_codec, points_codec; /* 0 raw, 1 coded */
+} tl_log_frame_size_t;
 
 /* Start the log at path, by the output policy of port.h: the frames go to
  * a temporary file beside path, renamed over it by a successful finish or
@@ -179,6 +204,8 @@ int tl_log_writer_finish(tl_log_writer_t *w);
 void tl_log_writer_abandon(tl_log_writer_t *w);
 /* Frames written so far. */
 uint32_t tl_log_writer_frames(const tl_log_writer_t *w);
+/* The sizes of the last frame written (zeros before the first). */
+void tl_log_writer_last_frame(const tl_log_writer_t *w, tl_log_frame_size_t *size);
 /* The last error's description (never NULL). */
 const char *tl_log_writer_error(const tl_log_writer_t *w);
 
@@ -209,6 +236,8 @@ typedef struct {
 typedef struct {
     uint32_t index;             /* 0-based frame number in the log */
     uint64_t file_offset;       /* byte offset of its chunk */
+    tl_log_frame_size_t size;   /* what it takes in the file (chunk_bytes: the
+                                   Chunk record only; codecs 0 before format 3) */
     tl_frame_t frame;
     const tl_can_frame_t *can;
     uint32_t n_can;

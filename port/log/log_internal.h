@@ -2,8 +2,10 @@
  * Internal interfaces of the log layer (port/log/log_*.c). Not installed.
  *
  * log_schema.c     ros2msg schema texts of every channel
- * log_msgs.c       CDR encoders of every message we write, decoders of the
- *                  ones we read back (FrameInput, StepDigest, can Frame)
+ * log_frame.c      the FrameInput (the certification record): encoder, and
+ *                  decoders of log formats 1 to 3
+ * log_msgs.c       CDR encoders of every other message we write, decoders of
+ *                  the ones we read back (StepDigest, can Frame)
  * log_meta.c       the "travlearn" metadata record: build and parse
  * log_write.c      tl_log_writer_*
  * log_read.c       tl_log_reader_*: the frame reader and its recovery
@@ -28,6 +30,7 @@
 #include <stdint.h>
 
 #include "travlearn/cdr.h"
+#include "travlearn/codec.h"
 #include "travlearn/core.h"
 #include "travlearn/log.h"
 #include "travlearn/mcap.h"
@@ -92,6 +95,26 @@ int tl_schema_text(tl_schema_id_t id, char **text, size_t *len);
 int tl_log_add_channel(tl_mcap_writer_t *w, tl_schema_id_t schema, const char *topic,
                        uint16_t *channel_id);
 
+/* ---- the FrameInput (log_frame.c) ---------------------------------------- */
+/* The encoder's reusable buffers (zero-initialise; free with
+ * tl_frame_enc_free) and what it stored for the last frame. */
+typedef struct {
+    tl_codec_buf_t image, points;
+    int raw;                    /* 1: store both raw (codec 0), never coded */
+    /* The camera mounting (the config's cam_*), so the points coder knows
+     * where their rays start; has_mount 0: no hint. */
+    int has_mount;
+    int32_t cam_forward_mm, cam_left_mm, cam_height_mm;
+    /* the last frame's image_data and points_data: sizes, 1 if coded */
+    size_t last_image_bytes, last_points_bytes;
+    uint32_t image_coded, points_coded;
+} tl_frame_enc_t;
+void tl_frame_enc_free(tl_frame_enc_t *e);
+/* Encode a FrameInput of the current format (3) into w; enc may be NULL
+ * (temporary buffers). TL_OK, TL_ERR_NULL, TL_ERR_CAPACITY (more than
+ * TL_LOG_MAX_POINTS points), TL_ERR_NOMEM or the writer's error. */
+int tl_msg_encode_frame_input(tl_cdr_writer_t *w, const tl_frame_t *f, tl_frame_enc_t *enc);
+
 /* ---- message codecs (log_msgs.c) ------------------------------------------ */
 /* Parts of the standard messages: builtin_interfaces/Time from
  * nanoseconds, std_msgs/Header, geometry_msgs/Pose. */
@@ -102,7 +125,6 @@ double tl_mm_to_m(int32_t mm);
 
 /* Every encoder starts a new message in w (tl_cdr_writer_begin) and returns
  * TL_OK or the writer's error. */
-int tl_msg_encode_frame_input(tl_cdr_writer_t *w, const tl_frame_t *f);
 int tl_msg_encode_step_digest(tl_cdr_writer_t *w, uint32_t frame, uint64_t t_ns,
                               const tl_step_digest_t *d);
 int tl_msg_encode_step_stats(tl_cdr_writer_t *w, const tl_output_t *out);
@@ -121,6 +143,14 @@ int tl_msg_encode_can(tl_cdr_writer_t *w, const tl_can_frame_t *can);
  * trigonometry so it is identical on every machine. */
 void tl_heading_quaternion(uint16_t heading, double q[4]);
 
+/* Shared by the codecs of log_msgs.c and log_frame.c: an image view the
+ * encoders accept (empty, or data and a stride of at least width * 3);
+ * n little-endian bytes of v; the message for a CDR reader's error. */
+int tl_msg_image_args_ok(const tl_image_t *img);
+void tl_msg_store_le(uint8_t *p, uint32_t v, unsigned n);
+int tl_msg_cdr_fail(const tl_cdr_reader_t *r, const char *what, const char *field, char *msg,
+                    size_t msg_len);
+
 /* Reader-owned storage a decoded frame points into. */
 typedef struct {
     uint8_t *image;
@@ -130,14 +160,18 @@ typedef struct {
     tl_bump_t *bumps;
     size_t bumps_cap;
     /* The log's format version, if older than TL_LOG_FORMAT_VERSION (0:
-     * the current one): version 1 FrameInputs end after the bumps. */
+     * the current one): version 1 FrameInputs end after the bumps, 1 and
+     * 2 hold the image and points raw. */
     int format_version;
+    /* What the last decoded FrameInput held (chunk_bytes: not known here). */
+    tl_log_frame_size_t size;
 } tl_frame_store_t;
 void tl_frame_store_free(tl_frame_store_t *s);
 
-/* Decode a FrameInput: every count is checked against the bytes present and
- * the image against TL_MAX_IMAGE_W x TL_MAX_IMAGE_H before anything is
- * allocated. Returns TL_OK, TL_ERR_CORRUPT / TL_ERR_CAPACITY /
+/* Decode a FrameInput (log_frame.c) of store->format_version: every count
+ * is checked against the bytes present (coded points against
+ * TL_LOG_MAX_POINTS) and the image against TL_MAX_IMAGE_W x TL_MAX_IMAGE_H
+ * before anything is allocated. Returns TL_OK, TL_ERR_CORRUPT / TL_ERR_CAPACITY /
  * TL_ERR_UNSUPPORTED / TL_ERR_NOMEM with msg saying which field. */
 int tl_msg_decode_frame_input(const uint8_t *data, size_t len, tl_frame_store_t *store,
                               tl_frame_t *out, char *msg, size_t msg_len);
@@ -253,6 +287,7 @@ struct tl_log_reader {
     /* the chunk being assembled */
     int in_chunk;
     uint64_t chunk_offset, chunk_len;
+    uint64_t chunk_bytes;       /* the Chunk record's size in the file */
     int have_input, have_digest, have_attitude, bad_frame;
     uint32_t input_seq;
     uint32_t unknown_channel_msgs;

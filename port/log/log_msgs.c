@@ -1,6 +1,8 @@
 /*
  * CDR encoders of the log's messages and decoders of the ones replay reads
- * back. Field order follows the definitions in log_schema.c exactly.
+ * back (FrameInput, the certification record, has its own file:
+ * log_frame.c). Field order follows the definitions in log_schema.c
+ * exactly.
  *
  * Floating point appears only in the standard messages for people and
  * other tools (metres, quaternions); it is computed with +, -, *, / and
@@ -46,7 +48,7 @@ void tl_heading_quaternion(uint16_t heading, double q[4])
     q[3] = n > 0.0 ? c / n : 1.0;
 }
 
-static int image_args_ok(const tl_image_t *img)
+int tl_msg_image_args_ok(const tl_image_t *img)
 {
     if (img->width == 0 || img->height == 0)
         return 1;
@@ -70,44 +72,6 @@ static void put_image_rows(tl_cdr_writer_t *w, const tl_image_t *img)
 }
 
 /* ---- travlearn_msgs --------------------------------------------------------- */
-
-int tl_msg_encode_frame_input(tl_cdr_writer_t *w, const tl_frame_t *f)
-{
-    uint32_t i;
-    if (!image_args_ok(&f->image) || (f->n_points && !f->points) || (f->n_bumps && !f->bumps))
-        return TL_ERR_NULL;
-    tl_cdr_writer_begin(w);
-    tl_cdr_put_u64(w, f->t_ns);
-    tl_cdr_put_u16(w, f->image.width);
-    tl_cdr_put_u16(w, f->image.height);
-    put_image_rows(w, &f->image);
-    tl_cdr_put_seq_len(w, f->n_points);
-    for (i = 0; i < f->n_points; i++) {
-        const tl_point_t *p = &f->points[i];
-        tl_cdr_put_i32(w, p->x_mm);
-        tl_cdr_put_i32(w, p->y_mm);
-        tl_cdr_put_i32(w, p->z_mm);
-        tl_cdr_put_u16(w, p->u);
-        tl_cdr_put_u16(w, p->v);
-        tl_cdr_put_u8(w, p->label);
-        tl_cdr_put_u8(w, p->patch);
-        tl_cdr_put_raw(w, p->reserved, sizeof p->reserved);
-    }
-    tl_cdr_put_i32(w, f->pose.x_mm);
-    tl_cdr_put_i32(w, f->pose.y_mm);
-    tl_cdr_put_i32(w, f->pose.z_mm);
-    tl_cdr_put_u16(w, f->pose.heading);
-    tl_cdr_put_u16(w, f->pose.reserved);
-    tl_cdr_put_seq_len(w, f->n_bumps);
-    for (i = 0; i < f->n_bumps; i++) {
-        tl_cdr_put_u8(w, f->bumps[i].kind);
-        tl_cdr_put_u8(w, f->bumps[i].side);
-        tl_cdr_put_raw(w, f->bumps[i].reserved, sizeof f->bumps[i].reserved);
-    }
-    tl_cdr_put_i32(w, f->recentre_x);
-    tl_cdr_put_i32(w, f->recentre_y);
-    return tl_cdr_writer_status(w);
-}
 
 int tl_msg_encode_step_digest(tl_cdr_writer_t *w, uint32_t frame, uint64_t t_ns,
                               const tl_step_digest_t *d)
@@ -145,7 +109,7 @@ int tl_msg_encode_step_stats(tl_cdr_writer_t *w, const tl_output_t *out)
 int tl_msg_encode_image(tl_cdr_writer_t *w, uint64_t t_ns, const char *frame_id,
                         const tl_image_t *img)
 {
-    if (!image_args_ok(img))
+    if (!tl_msg_image_args_ok(img))
         return TL_ERR_NULL;
     tl_cdr_writer_begin(w);
     tl_msg_put_header(w, t_ns, frame_id);
@@ -188,7 +152,7 @@ static void put_point_field(tl_cdr_writer_t *w, const char *name, uint32_t offse
     tl_cdr_put_u32(w, 1);
 }
 
-static void store_le(uint8_t *p, uint32_t v, unsigned n)
+void tl_msg_store_le(uint8_t *p, uint32_t v, unsigned n)
 {
     unsigned i;
     for (i = 0; i < n; i++)
@@ -200,7 +164,7 @@ static void store_f32(uint8_t *p, double v)
     float f = (float)v;
     uint32_t bits;
     memcpy(&bits, &f, sizeof bits);
-    store_le(p, bits, 4);
+    tl_msg_store_le(p, bits, 4);
 }
 
 int tl_msg_encode_points(tl_cdr_writer_t *w, uint64_t t_ns, const tl_point_t *pts, uint32_t n)
@@ -233,8 +197,8 @@ int tl_msg_encode_points(tl_cdr_writer_t *w, uint64_t t_ns, const tl_point_t *pt
             store_f32(p + 0, tl_mm_to_m(pts[i].x_mm));
             store_f32(p + 4, tl_mm_to_m(pts[i].y_mm));
             store_f32(p + 8, tl_mm_to_m(pts[i].z_mm));
-            store_le(p + 12, pts[i].u, 2);
-            store_le(p + 14, pts[i].v, 2);
+            tl_msg_store_le(p + 12, pts[i].u, 2);
+            tl_msg_store_le(p + 14, pts[i].v, 2);
             p[16] = pts[i].label;
             p[17] = p[18] = p[19] = 0;
         }
@@ -279,30 +243,7 @@ int tl_msg_encode_can(tl_cdr_writer_t *w, const tl_can_frame_t *can)
 
 /* ---- decoders ---------------------------------------------------------------- */
 
-void tl_frame_store_free(tl_frame_store_t *s)
-{
-    free(s->image);
-    free(s->points);
-    free(s->bumps);
-    memset(s, 0, sizeof *s);
-}
-
-static int reserve(void **buf, size_t *cap, size_t n, size_t elem)
-{
-    void *nb;
-    if (n <= *cap)
-        return TL_OK;
-    if (n > SIZE_MAX / elem)
-        return TL_ERR_NOMEM;
-    nb = realloc(*buf, n * elem);
-    if (!nb)
-        return TL_ERR_NOMEM;
-    *buf = nb;
-    *cap = n;
-    return TL_OK;
-}
-
-static int cdr_fail(const tl_cdr_reader_t *r, const char *what, const char *field, char *msg,
+int tl_msg_cdr_fail(const tl_cdr_reader_t *r, const char *what, const char *field, char *msg,
                     size_t msg_len)
 {
     if (r->err == TL_ERR_UNSUPPORTED)
@@ -314,136 +255,19 @@ static int cdr_fail(const tl_cdr_reader_t *r, const char *what, const char *fiel
     return r->err;
 }
 
-#define POINT_CDR_SIZE 20u  /* 3 x int32, 2 x uint16, uint8, uint8[3]: no padding */
-#define BUMP_CDR_SIZE 4u
-
-int tl_msg_decode_frame_input(const uint8_t *data, size_t len, tl_frame_store_t *store,
-                              tl_frame_t *out, char *msg, size_t msg_len)
-{
-    static const char what[] = "FrameInput";
-    tl_cdr_reader_t r;
-    uint32_t n, i, expect;
-    const uint8_t *px;
-    int rc;
-
-    memset(out, 0, sizeof *out);
-    if (tl_cdr_reader_init(&r, data, len) != 0)
-        return cdr_fail(&r, what, "the encapsulation header", msg, msg_len);
-    out->t_ns = tl_cdr_get_u64(&r);
-    out->image.width = tl_cdr_get_u16(&r);
-    out->image.height = tl_cdr_get_u16(&r);
-    if (r.err)
-        return cdr_fail(&r, what, "the image size", msg, msg_len);
-    if (out->image.width > TL_MAX_IMAGE_W || out->image.height > TL_MAX_IMAGE_H) {
-        tl_msgf(msg, msg_len,
-                    "%s: image %ux%u exceeds this build's capacity TL_MAX_IMAGE_W x "
-                    "TL_MAX_IMAGE_H = %ux%u",
-                    what, (unsigned)out->image.width, (unsigned)out->image.height,
-                    (unsigned)TL_MAX_IMAGE_W, (unsigned)TL_MAX_IMAGE_H);
-        return TL_ERR_CAPACITY;
-    }
-    expect = (uint32_t)out->image.width * out->image.height * 3u;
-    n = tl_cdr_get_seq_len(&r, 1);
-    if (r.err)
-        return cdr_fail(&r, what, "image_rgb8", msg, msg_len);
-    if (n != expect) {
-        tl_msgf(msg, msg_len, "%s: image_rgb8 holds %lu bytes, %ux%u RGB8 needs %lu", what,
-                    (unsigned long)n, (unsigned)out->image.width, (unsigned)out->image.height,
-                    (unsigned long)expect);
-        return TL_ERR_CORRUPT;
-    }
-    px = tl_cdr_get_raw(&r, n);
-    if (!px)
-        return cdr_fail(&r, what, "image_rgb8", msg, msg_len);
-    if ((rc = reserve((void **)&store->image, &store->image_cap, n ? n : 1, 1)) != TL_OK) {
-        tl_msgf(msg, msg_len, "%s: out of memory for the image", what);
-        return rc;
-    }
-    if (n)
-        memcpy(store->image, px, n);
-    out->image.stride = (uint32_t)out->image.width * 3u;
-    out->image.data = store->image;
-
-    n = tl_cdr_get_seq_len(&r, POINT_CDR_SIZE);
-    if (r.err)
-        return cdr_fail(&r, what, "the point count", msg, msg_len);
-    if ((rc = reserve((void **)&store->points, &store->points_cap, n ? n : 1,
-                      sizeof(tl_point_t))) != TL_OK) {
-        tl_msgf(msg, msg_len, "%s: out of memory for %lu points", what, (unsigned long)n);
-        return rc;
-    }
-    for (i = 0; i < n && !r.err; i++) {
-        tl_point_t *p = &store->points[i];
-        const uint8_t *res;
-        p->x_mm = tl_cdr_get_i32(&r);
-        p->y_mm = tl_cdr_get_i32(&r);
-        p->z_mm = tl_cdr_get_i32(&r);
-        p->u = tl_cdr_get_u16(&r);
-        p->v = tl_cdr_get_u16(&r);
-        p->label = tl_cdr_get_u8(&r);
-        p->patch = tl_cdr_get_u8(&r);
-        res = tl_cdr_get_raw(&r, sizeof p->reserved);
-        if (res)
-            memcpy(p->reserved, res, sizeof p->reserved);
-    }
-    if (r.err)
-        return cdr_fail(&r, what, "points", msg, msg_len);
-    out->points = store->points;
-    out->n_points = n;
-
-    out->pose.x_mm = tl_cdr_get_i32(&r);
-    out->pose.y_mm = tl_cdr_get_i32(&r);
-    out->pose.z_mm = tl_cdr_get_i32(&r);
-    out->pose.heading = tl_cdr_get_u16(&r);
-    out->pose.reserved = tl_cdr_get_u16(&r);
-    if (r.err)
-        return cdr_fail(&r, what, "pose", msg, msg_len);
-
-    n = tl_cdr_get_seq_len(&r, BUMP_CDR_SIZE);
-    if (r.err)
-        return cdr_fail(&r, what, "the bump count", msg, msg_len);
-    if ((rc = reserve((void **)&store->bumps, &store->bumps_cap, n ? n : 1,
-                      sizeof(tl_bump_t))) != TL_OK) {
-        tl_msgf(msg, msg_len, "%s: out of memory for %lu bumps", what, (unsigned long)n);
-        return rc;
-    }
-    for (i = 0; i < n && !r.err; i++) {
-        tl_bump_t *b = &store->bumps[i];
-        const uint8_t *res;
-        b->kind = tl_cdr_get_u8(&r);
-        b->side = tl_cdr_get_u8(&r);
-        res = tl_cdr_get_raw(&r, sizeof b->reserved);
-        if (res)
-            memcpy(b->reserved, res, sizeof b->reserved);
-    }
-    if (r.err)
-        return cdr_fail(&r, what, "bumps", msg, msg_len);
-    out->bumps = store->bumps;
-    out->n_bumps = n;
-    if (store->format_version != 1) { /* version 1 has no re-centre */
-        out->recentre_x = tl_cdr_get_i32(&r);
-        out->recentre_y = tl_cdr_get_i32(&r);
-        if (r.err)
-            return cdr_fail(&r, what, "recentre", msg, msg_len);
-    }
-    /* Trailing bytes (CDR padding, or fields a later format appends) are
-     * ignored like MCAP ignores extra record bytes. */
-    return TL_OK;
-}
-
 int tl_msg_decode_step_digest(const uint8_t *data, size_t len, uint32_t *frame, uint64_t *t_ns,
                               tl_step_digest_t *d, char *msg, size_t msg_len)
 {
     tl_cdr_reader_t r;
     if (tl_cdr_reader_init(&r, data, len) != 0)
-        return cdr_fail(&r, "StepDigest", "the encapsulation header", msg, msg_len);
+        return tl_msg_cdr_fail(&r, "StepDigest", "the encapsulation header", msg, msg_len);
     *frame = tl_cdr_get_u32(&r);
     *t_ns = tl_cdr_get_u64(&r);
     d->output_digest = tl_cdr_get_u64(&r);
     d->state_digest = tl_cdr_get_u64(&r);
     d->n_models = tl_cdr_get_u16(&r);
     if (r.err)
-        return cdr_fail(&r, "StepDigest", "a field", msg, msg_len);
+        return tl_msg_cdr_fail(&r, "StepDigest", "a field", msg, msg_len);
     return TL_OK;
 }
 
@@ -456,7 +280,7 @@ int tl_msg_decode_can(const uint8_t *data, size_t len, tl_can_frame_t *can, char
     const uint8_t *payload;
     memset(can, 0, sizeof *can);
     if (tl_cdr_reader_init(&r, data, len) != 0)
-        return cdr_fail(&r, "can_msgs/Frame", "the encapsulation header", msg, msg_len);
+        return tl_msg_cdr_fail(&r, "can_msgs/Frame", "the encapsulation header", msg, msg_len);
     sec = tl_cdr_get_i32(&r);
     nsec = tl_cdr_get_u32(&r);
     (void)tl_cdr_get_string(&r, NULL); /* frame_id */
@@ -467,7 +291,7 @@ int tl_msg_decode_can(const uint8_t *data, size_t len, tl_can_frame_t *can, char
     can->dlc = tl_cdr_get_u8(&r);
     payload = tl_cdr_get_raw(&r, sizeof can->data);
     if (r.err || !payload)
-        return cdr_fail(&r, "can_msgs/Frame", "a field", msg, msg_len);
+        return tl_msg_cdr_fail(&r, "can_msgs/Frame", "a field", msg, msg_len);
     if (sec < 0 || nsec >= 1000000000u) {
         tl_msgf(msg, msg_len, "can_msgs/Frame: bad stamp %ld s %lu ns", (long)sec,
                     (unsigned long)nsec);
@@ -495,11 +319,11 @@ int tl_msg_decode_attitude(const uint8_t *data, size_t len, tl_log_attitude_t *a
     tl_cdr_reader_t r;
     memset(a, 0, sizeof *a);
     if (tl_cdr_reader_init(&r, data, len) != 0)
-        return cdr_fail(&r, "VehicleAttitude", "the encapsulation header", msg, msg_len);
+        return tl_msg_cdr_fail(&r, "VehicleAttitude", "the encapsulation header", msg, msg_len);
     a->t_ns = tl_cdr_get_u64(&r);
     a->roll = tl_cdr_get_u16(&r);
     a->pitch = tl_cdr_get_u16(&r);
     if (r.err)
-        return cdr_fail(&r, "VehicleAttitude", "a field", msg, msg_len);
+        return tl_msg_cdr_fail(&r, "VehicleAttitude", "a field", msg, msg_len);
     return TL_OK;
 }

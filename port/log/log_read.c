@@ -69,6 +69,7 @@ static int take_message(tl_log_reader_t *r, const tl_mcap_record_t *rec)
         }
         r->have_input = 1;
         r->input_seq = m->sequence;
+        r->cur.size = r->store.size;
         return TL_OK;
     case TL_READER_CHAN_DIGEST: {
         uint32_t frame;
@@ -178,6 +179,7 @@ static int end_chunk(tl_log_reader_t *r)
     }
     r->cur.index = r->input_seq;
     r->cur.file_offset = off;
+    r->cur.size.chunk_bytes = r->chunk_bytes;
     r->cur.can = r->n_can ? r->can : NULL;
     r->cur.n_can = r->n_can;
     r->cur.has_digest = r->have_digest;
@@ -222,6 +224,7 @@ static int take_record(tl_log_reader_t *r, const tl_mcap_record_t *rec)
         reset_chunk(r);
         r->in_chunk = 1;
         r->chunk_offset = rec->offset;
+        r->chunk_bytes = TL_MCAP_RECORD_PREFIX + rec->length;
         /* what the inner records span: uncompressed_size (records.len is
          * the stored, possibly compressed, size) */
         r->chunk_len = rec->u.chunk.uncompressed_size;

@@ -25,38 +25,42 @@
 
 /* Changing any of these changes the log format: bump TL_LOG_FORMAT_VERSION. */
 static const char def_travlearn_frame_input[] =
-    "# The exact input of one tl_step call (travlearn/core.h tl_frame_t).\n"
-    "# Integers only: replay feeds these values back bit for bit.\n"
+    "# The exact input of one tl_step call (travlearn/core.h tl_frame_t),\n"
+    "# log format 3. Integers only: replay feeds these values back bit for bit.\n"
     "# The MCAP message sequence is the 0-based frame index.\n"
     "\n"
     "uint64 t_ns                 # frame time, nanoseconds\n"
     "\n"
-    "# Colour image, RGB8, rows packed: image_rgb8 holds exactly\n"
-    "# image_width * image_height * 3 bytes, top row first.\n"
+    "# Colour image, RGB8: image_width * image_height * 3 bytes, rows packed,\n"
+    "# top row first, stored in image_data as image_codec says:\n"
+    "#   0 raw: those bytes as they are\n"
+    "#   1 travlearn lossless (LOCO-I / JPEG-LS on G, R-G, B-G; the stream\n"
+    "#     format is documented in port/codec/codec_image.c)\n"
     "uint16 image_width\n"
     "uint16 image_height\n"
-    "uint8[] image_rgb8\n"
+    "uint8 image_codec\n"
+    "uint8[] image_data\n"
     "\n"
-    "FramePoint[] points         # range points, in the order tl_step saw them\n"
+    "# Range points (tl_point_t), in the order tl_step saw them, stored in\n"
+    "# points_data as points_codec says:\n"
+    "#   0 raw: n_points records of 20 bytes, little endian: int32 x_mm,\n"
+    "#     y_mm, z_mm (local ENU), uint16 u, v (pixel column, row), uint8\n"
+    "#     label (0 none, 1 ground, 2 obstacle), uint8 patch (pixels per\n"
+    "#     edge the point stands for; 0, 1: one), uint8[2] reserved\n"
+    "#   1 travlearn range codec (pixel, label and x/y/z predicted from the\n"
+    "#     points left of and above each one; port/codec/codec_points.c)\n"
+    "uint32 n_points\n"
+    "uint8 points_codec\n"
+    "uint8[] points_data\n"
+    "\n"
     "FramePose pose              # vehicle pose\n"
     "FrameBump[] bumps           # bumper events of this frame\n"
     "\n"
-    "# Re-centre (log format 2 on): before this frame the local ENU origin\n"
-    "# moved by this many map extents (TL_MAP_SIZE * TL_CELL_MM mm) east and\n"
-    "# north; the pose and points are in the new frame. 0, 0 for none.\n"
+    "# Re-centre: before this frame the local ENU origin moved by this many\n"
+    "# map extents (TL_MAP_SIZE * TL_CELL_MM mm) east and north; the pose\n"
+    "# and points are in the new frame. 0, 0 for none.\n"
     "int32 recentre_x\n"
     "int32 recentre_y\n";
-
-static const char def_travlearn_frame_point[] =
-    "# tl_point_t: a range point in local ENU millimetres and its pixel.\n"
-    "int32 x_mm\n"
-    "int32 y_mm\n"
-    "int32 z_mm\n"
-    "uint16 u                    # pixel column\n"
-    "uint16 v                    # pixel row\n"
-    "uint8 label                 # 0 none, 1 ground, 2 obstacle\n"
-    "uint8 patch                 # pixels per edge the point stands for (0, 1: one)\n"
-    "uint8[2] reserved\n";
 
 static const char def_travlearn_frame_pose[] =
     "# tl_pose_t: local ENU millimetres; heading is a binary angle\n"
@@ -486,7 +490,7 @@ typedef struct {
 enum {
     D_TIME, D_HEADER, D_POINT, D_QUATERNION, D_POSE, D_POSE_STAMPED, D_IMAGE,
     D_POINT_FIELD, D_POINT_CLOUD2, D_CAN_FRAME, D_MAP_META, D_OCC_GRID,
-    D_FRAME_INPUT, D_FRAME_POINT, D_FRAME_POSE, D_FRAME_BUMP, D_STEP_DIGEST, D_STEP_STATS,
+    D_FRAME_INPUT, D_FRAME_POSE, D_FRAME_BUMP, D_STEP_DIGEST, D_STEP_STATS,
     D_VECTOR3, D_TRANSFORM, D_TRANSFORM_STAMPED, D_TF_MESSAGE, D_ROI, D_CAMERA_INFO,
     D_COSTMAP_META, D_COSTMAP,
     D_VEHICLE_ATTITUDE,
@@ -507,7 +511,6 @@ static const msgdef_t defs[D_COUNT] = {
     {"nav_msgs/msg/MapMetaData", {def_nav_msgs_mapmetadata}},
     {"nav_msgs/msg/OccupancyGrid", {def_nav_msgs_occupancygrid}},
     {"travlearn_msgs/msg/FrameInput", {def_travlearn_frame_input}},
-    {"travlearn_msgs/msg/FramePoint", {def_travlearn_frame_point}},
     {"travlearn_msgs/msg/FramePose", {def_travlearn_frame_pose}},
     {"travlearn_msgs/msg/FrameBump", {def_travlearn_frame_bump}},
     {"travlearn_msgs/msg/StepDigest", {def_travlearn_step_digest}},
@@ -528,7 +531,7 @@ static const msgdef_t defs[D_COUNT] = {
 
 /* Top-level type, then every type it uses (transitively), each once. */
 static const int schema_defs[TL_SCHEMA_COUNT][MAX_DEPS + 1] = {
-    /* TL_SCHEMA_FRAME_INPUT */ {D_FRAME_INPUT, D_FRAME_POINT, D_FRAME_POSE, D_FRAME_BUMP, END},
+    /* TL_SCHEMA_FRAME_INPUT */ {D_FRAME_INPUT, D_FRAME_POSE, D_FRAME_BUMP, END},
     /* TL_SCHEMA_STEP_DIGEST */ {D_STEP_DIGEST, END},
     /* TL_SCHEMA_STEP_STATS */ {D_STEP_STATS, END},
     /* TL_SCHEMA_IMAGE */ {D_IMAGE, D_HEADER, D_TIME, END},

@@ -17,9 +17,11 @@ struct tl_log_writer {
     tl_out_t out;               /* the output policy: temporary file + rename */
     int on_port;                /* opened over the caller's I/O port (no file) */
     tl_cdr_writer_t cdr;
+    tl_frame_enc_t enc;
     uint16_t ch[CH_COUNT];
-    int standard;               /* write the standard messages too */
+    int standard;               /* write the standard copies of image and points too */
     int attitude;               /* the /vehicle/attitude channel exists */
+    tl_log_frame_size_t last;
     uint32_t frames;
     int finished;
     int err;                    /* sticky */
@@ -75,7 +77,7 @@ static int writer_open(tl_log_writer_t **out, const tl_mcap_io_t *io, const char
         {TL_SCHEMA_STEP_DIGEST, TL_TOPIC_DIGEST, 0},
         {TL_SCHEMA_IMAGE, TL_TOPIC_IMAGE, 1},
         {TL_SCHEMA_POINT_CLOUD2, TL_TOPIC_POINTS, 1},
-        {TL_SCHEMA_POSE_STAMPED, TL_TOPIC_POSE, 1},
+        {TL_SCHEMA_POSE_STAMPED, TL_TOPIC_POSE, 0},
         {TL_SCHEMA_CAN_FRAME, TL_TOPIC_BUMPER_CAN, 0},
         {TL_SCHEMA_VEHICLE_ATTITUDE, TL_TOPIC_ATTITUDE, 2},
     };
@@ -93,13 +95,19 @@ static int writer_open(tl_log_writer_t **out, const tl_mcap_io_t *io, const char
     w = (tl_log_writer_t *)calloc(1, sizeof *w);
     if (!w)
         return TL_ERR_NOMEM;
-    w->standard = !(opts && opts->no_standard_messages);
+    w->standard = opts && opts->standard_copies;
     w->attitude = opts && opts->attitude;
+    w->enc.raw = opts && opts->raw_frames;
+    w->enc.has_mount = 1;
+    w->enc.cam_forward_mm = cfg->cam_forward_mm;
+    w->enc.cam_left_mm = cfg->cam_left_mm;
+    w->enc.cam_height_mm = cfg->cam_height_mm;
 
     tl_mcap_writer_options_default(&mo);
     mo.profile = TL_LOG_PROFILE;
     mo.library = TL_LOG_LIBRARY;
     mo.fsync_each_chunk = opts ? opts->fsync_each_frame != 0 : 0;
+    mo.compression = opts ? opts->compression : NULL;
     err[0] = '\0';
     if (io != NULL) {
         /* The caller's port: no file, so no output policy to apply. */
@@ -178,7 +186,7 @@ int tl_log_write_frame_ex(tl_log_writer_t *w, const tl_frame_t *frame, const tl_
 {
     const tl_image_t *img;
     uint32_t seq, i;
-    uint64_t t;
+    uint64_t t, offset;
     int rc;
 
     if (!w)
@@ -236,8 +244,9 @@ int tl_log_write_frame_ex(tl_log_writer_t *w, const tl_frame_t *frame, const tl_
 
     seq = w->frames;
     t = frame->t_ns;
+    offset = tl_mcap_writer_offset(w->mcap);
     /* The certification record first: a reader finds it at the chunk start. */
-    rc = tl_msg_encode_frame_input(&w->cdr, frame);
+    rc = tl_msg_encode_frame_input(&w->cdr, frame, &w->enc);
     if (rc == TL_OK)
         rc = tl_mcap_writer_write_message(w->mcap, w->ch[CH_FRAME_INPUT], seq, t, t, w->cdr.buf,
                                           w->cdr.len);
@@ -257,12 +266,12 @@ int tl_log_write_frame_ex(tl_log_writer_t *w, const tl_frame_t *frame, const tl_
         if (rc == TL_OK)
             rc = tl_mcap_writer_write_message(w->mcap, w->ch[CH_POINTS], seq, t, t, w->cdr.buf,
                                               w->cdr.len);
-        if (rc == TL_OK)
-            rc = tl_msg_encode_pose(&w->cdr, t, &frame->pose);
-        if (rc == TL_OK)
-            rc = tl_mcap_writer_write_message(w->mcap, w->ch[CH_POSE], seq, t, t, w->cdr.buf,
-                                              w->cdr.len);
     }
+    if (rc == TL_OK)
+        rc = tl_msg_encode_pose(&w->cdr, t, &frame->pose);
+    if (rc == TL_OK)
+        rc = tl_mcap_writer_write_message(w->mcap, w->ch[CH_POSE], seq, t, t, w->cdr.buf,
+                                          w->cdr.len);
     for (i = 0; rc == TL_OK && i < n_can; i++) {
         rc = tl_msg_encode_can(&w->cdr, &can[i]);
         /* log_time is the frame's, so the chunk's time range stays the frame's;
@@ -284,6 +293,11 @@ int tl_log_write_frame_ex(tl_log_writer_t *w, const tl_frame_t *frame, const tl_
             return mcap_fail(w, rc);
         return fail(w, rc, "encoding a frame: %s", tl_log_strerror(rc));
     }
+    w->last.chunk_bytes = tl_mcap_writer_offset(w->mcap) - offset;
+    w->last.image_bytes = w->enc.last_image_bytes;
+    w->last.points_bytes = w->enc.last_points_bytes;
+    w->last.image_codec = w->enc.image_coded;
+    w->last.points_codec = w->enc.points_coded;
     w->frames++;
     return TL_OK;
 }
@@ -321,6 +335,7 @@ int tl_log_writer_close(tl_log_writer_t *w)
     tl_mcap_writer_free(w->mcap);
     tl_out_abort(&w->out);
     tl_cdr_writer_free(&w->cdr);
+    tl_frame_enc_free(&w->enc);
     free(w);
     return rc;
 }
@@ -332,10 +347,22 @@ void tl_log_writer_abandon(tl_log_writer_t *w)
     tl_mcap_writer_free(w->mcap);
     tl_out_abort(&w->out);
     tl_cdr_writer_free(&w->cdr);
+    tl_frame_enc_free(&w->enc);
     free(w);
 }
 
 uint32_t tl_log_writer_frames(const tl_log_writer_t *w) { return w ? w->frames : 0; }
+
+void tl_log_writer_last_frame(const tl_log_writer_t *w, tl_log_frame_size_t *size)
+{
+    if (!size)
+        return;
+    if (!w) {
+        memset(size, 0, sizeof *size);
+        return;
+    }
+    *size = w->last;
+}
 
 const char *tl_log_writer_error(const tl_log_writer_t *w)
 {

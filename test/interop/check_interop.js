@@ -96,7 +96,7 @@ async function checkInput(dir, expect) {
     const md = meta[0].metadata;
     check(md.get("config.image_width") === String(frames[0].width), "metadata config.image_width");
     check(md.get("TL_MAP_SIZE") === String(expect.map_size), "metadata TL_MAP_SIZE");
-    check(md.get("log_format_version") === "2", "metadata log_format_version");
+    check(md.get("log_format_version") === "3", "metadata log_format_version");
   }
   for (const topic of ["/travlearn/frame_input", "/camera/image", "/stereo/points", "/vehicle/pose"])
     check((byTopic[topic] || []).length === frames.length, `${topic}: ${(byTopic[topic] || []).length} messages`);
@@ -110,11 +110,15 @@ async function checkInput(dir, expect) {
     check(fi.rec.logTime === t, `frame_input ${k}: log time`);
     check(BigInt(fi.msg.t_ns) === t, `frame_input ${k}: t_ns ${fi.msg.t_ns}`);
     check(fi.msg.image_width === f.width && fi.msg.image_height === f.height, `frame_input ${k}: image size`);
-    check(eqBytes(fi.msg.image_rgb8, rgb), `frame_input ${k}: image bytes`);
-    check(fi.msg.points.length === f.points.length, `frame_input ${k}: point count`);
-    fi.msg.points.forEach((p, i) => {
-      const e = f.points[i];
-      check(p.x_mm === e[0] && p.y_mm === e[1] && p.z_mm === e[2] && p.u === e[3] && p.v === e[4] && p.label === e[5],
+    // input.mcap is written raw (codec 0): the bytes as documented in the schema
+    check(fi.msg.image_codec === 0 && eqBytes(fi.msg.image_data, rgb), `frame_input ${k}: image bytes`);
+    check(fi.msg.n_points === f.points.length && fi.msg.points_codec === 0 &&
+      fi.msg.points_data.length === 20 * f.points.length, `frame_input ${k}: point count`);
+    const pv = new DataView(fi.msg.points_data.buffer, fi.msg.points_data.byteOffset, fi.msg.points_data.byteLength);
+    f.points.forEach((e, i) => {
+      const o = 20 * i;
+      check(pv.getInt32(o, true) === e[0] && pv.getInt32(o + 4, true) === e[1] && pv.getInt32(o + 8, true) === e[2] &&
+        pv.getUint16(o + 12, true) === e[3] && pv.getUint16(o + 14, true) === e[4] && pv.getUint8(o + 16) === e[5],
         `frame_input ${k}: point ${i}`);
     });
     check(fi.msg.pose.x_mm === f.pose[0] && fi.msg.pose.y_mm === f.pose[1] && fi.msg.pose.z_mm === f.pose[2] &&
@@ -379,6 +383,26 @@ function checkLayout(byTopic, decoders) {
   return { panels, topics };
 }
 
+// The same frames as a recording writes them (image and points coded where
+// that is smaller): the official reader parses them, and what is not coded
+// is the same.
+async function checkCoded(dir, expect) {
+  const { byTopic, meta } = await openIndexed(path.join(dir, "coded.mcap"));
+  const frames = expect.frames;
+  check(meta.length === 1 && meta[0].metadata.get("log_format_version") === "3", "coded: metadata");
+  check(!byTopic["/camera/image"] && !byTopic["/stereo/points"], "coded: no standard copies by default");
+  check((byTopic["/vehicle/pose"] || []).length === frames.length, "coded: /vehicle/pose");
+  frames.forEach((f, k) => {
+    const fi = byTopic["/travlearn/frame_input"][k].msg;
+    check(fi.image_codec === 0 || fi.image_codec === 1, `coded ${k}: image_codec ${fi.image_codec}`);
+    // (random test points: coding them may not pay, then they stay raw)
+    check((fi.points_codec === 0 && fi.points_data.length === 20 * f.points.length) ||
+      (fi.points_codec === 1 && fi.points_data.length < 20 * f.points.length), `coded ${k}: points_codec ${fi.points_codec}`);
+    check(fi.n_points === f.points.length && BigInt(fi.t_ns) === BigInt(f.t_ns), `coded ${k}: count, time`);
+    check(fi.pose.x_mm === f.pose[0] && fi.pose.heading === f.pose[3], `coded ${k}: pose`);
+  });
+}
+
 async function checkOutput(dir, expect, input) {
   const { byTopic, meta, decoders } = await openIndexed(path.join(dir, "output.mcap"));
   const frames = expect.frames;
@@ -448,6 +472,7 @@ async function main() {
   }
   const expect = JSON.parse(fs.readFileSync(path.join(dir, "expect.json"), "utf8"));
   const input = await checkInput(dir, expect);
+  await checkCoded(dir, expect);
   await checkOutput(dir, expect, input);
   if (failures) {
     console.log(`FAIL: ${failures} of ${checks} checks failed`);

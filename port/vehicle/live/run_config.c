@@ -28,7 +28,7 @@ void tl_run_config_default(tl_run_config_t *c)
     c->gps_wait_ms = 150;
     tl_bumper_layout_default(&c->bumpers.layout);
     c->sync = TL_SYNC_NONE;
-    c->standard_messages = 1;
+    c->standard_messages = 0; /* the log holds each input once */
 }
 
 typedef struct {

@@ -155,9 +155,12 @@ static int open_all(loop_t *L, char *msg, size_t msg_len)
         tl_log_writer_opts_t wo;
         tl_log_meta_t meta;
         memset(&wo, 0, sizeof wo);
+        memset(&meta, 0, sizeof meta);
         wo.fsync_each_frame = c->sync == TL_SYNC_FRAME;
         wo.in_place = 1;
-        wo.no_standard_messages = !c->standard_messages;
+        /* Log format 3 holds each input once, coded; the copies of image and
+         * points for viewers would add them again uncoded. */
+        wo.standard_copies = c->standard_messages;
         wo.attitude = c->have_gps; /* roll and pitch, where the INS sends them */
         meta.source = "travlearn run";
         /* A live log is written in place: a half-written file is a

@@ -134,7 +134,13 @@ START_TEST(test_schema_texts)
         ck_assert_ptr_nonnull(strstr(text, "uint8[] data"));
         free(text);
         ck_assert_int_eq(tl_schema_text(TL_SCHEMA_FRAME_INPUT, &text, &len), TL_OK);
-        ck_assert_ptr_nonnull(strstr(text, "\nMSG: travlearn_msgs/FramePoint\n"));
+        ck_assert_ptr_nonnull(strstr(text, "\nMSG: travlearn_msgs/FramePose\n"));
+        ck_assert_ptr_nonnull(strstr(text, "\nMSG: travlearn_msgs/FrameBump\n"));
+        /* format 3: image and points each with a codec, no FramePoint */
+        ck_assert_ptr_nonnull(strstr(text, "\nuint8 image_codec\nuint8[] image_data\n"));
+        ck_assert_ptr_nonnull(
+            strstr(text, "\nuint32 n_points\nuint8 points_codec\nuint8[] points_data\n"));
+        ck_assert_ptr_null(strstr(text, "FramePoint"));
         ck_assert_ptr_null(strstr(text, "float"));  /* integers only */
         free(text);
     }

@@ -406,7 +406,7 @@ START_TEST(test_frame_input_decoder_bounds)
     memset(&w, 0, sizeof w);
     memset(&store, 0, sizeof store);
     synth_frame(&s, 1, 20, 10, 30);
-    ck_assert_int_eq(tl_msg_encode_frame_input(&w, &s.f), TL_OK);
+    ck_assert_int_eq(tl_msg_encode_frame_input(&w, &s.f, NULL), TL_OK);
     ck_assert_int_eq(tl_msg_decode_frame_input(w.buf, w.len, &store, &f, msg, sizeof msg), TL_OK);
     ck_assert_uint_eq(f.n_points, s.f.n_points);
     /* Every shorter message is refused, naming what is cut. */
@@ -430,7 +430,7 @@ START_TEST(test_frame_input_decoder_bounds)
     w.buf[4 + 9] = 0;
     ck_assert_int_eq(tl_msg_decode_frame_input(w.buf, w.len, &store, &f, msg, sizeof msg),
                      TL_ERR_CORRUPT);
-    ck_assert_ptr_nonnull(strstr(msg, "image_rgb8"));
+    ck_assert_ptr_nonnull(strstr(msg, "image_data"));
     tl_frame_store_free(&store);
     tl_cdr_writer_free(&w);
     synth_free(&s);

@@ -14,6 +14,7 @@
 #include "travlearn/cdr.h"
 #include "travlearn/log.h"
 #include "log_internal.h"
+#include "log_check.h"
 #include "tl_check.h"
 #include "tl_check_tmp.h"
 #include "tl_scenario.h"
@@ -75,7 +76,7 @@ START_TEST(test_recentre_logged_and_replayed)
     ck_assert_int_eq(tl_log_writer_close(w), TL_OK);
 
     ck_assert_int_eq(tl_log_reader_open(&r, path, NULL), TL_OK);
-    ck_assert_str_eq(tl_log_meta_get(r, "log_format_version"), "2");
+    ck_assert_str_eq(tl_log_meta_get(r, "log_format_version"), "3");
     for (k = 0; k < 8; k++) {
         ck_assert_int_eq(tl_log_read_frame(r, &lf), 1);
         ck_assert_int_eq(lf.frame.recentre_x, k == 5 ? 250 : 0);
@@ -97,31 +98,41 @@ START_TEST(test_recentre_logged_and_replayed)
 }
 END_TEST
 
-/* A FrameInput of the current format cut before its re-centre is refused
- * naming it; one of format 1 ends there. */
+/* A FrameInput of format 2 or 3 cut before its re-centre is refused naming
+ * it; one of format 1 ends there (and reads as no re-centre). */
 START_TEST(test_recentre_field_versions)
 {
     tl_cdr_writer_t w;
     tl_frame_store_t store;
     tl_frame_t f, g;
     char msg[256];
+    int version;
     memset(&w, 0, sizeof w);
     memset(&store, 0, sizeof store);
     tl_scn_frame(0, &buf, &f);
     f.recentre_x = -7;
     f.recentre_y = 9;
-    ck_assert_int_eq(tl_msg_encode_frame_input(&w, &f), TL_OK);
-    ck_assert_int_eq(tl_msg_decode_frame_input(w.buf, w.len, &store, &g, msg, sizeof msg), TL_OK);
-    ck_assert_int_eq(g.recentre_x, -7);
-    ck_assert_int_eq(g.recentre_y, 9);
-    ck_assert_int_ne(tl_msg_decode_frame_input(w.buf, w.len - 8, &store, &g, msg, sizeof msg),
-                     TL_OK);
-    ck_assert_msg(strstr(msg, "recentre") != NULL, "%s", msg);
+    for (version = 2; version <= 3; version++) {
+        if (version == 3)
+            ck_assert_int_eq(tl_msg_encode_frame_input(&w, &f, NULL), TL_OK);
+        else
+            encode_frame_input_legacy(&w, &f, 2);
+        store.format_version = version == TL_LOG_FORMAT_VERSION ? 0 : version;
+        ck_assert_int_eq(tl_msg_decode_frame_input(w.buf, w.len, &store, &g, msg, sizeof msg),
+                         TL_OK);
+        ck_assert_int_eq(g.recentre_x, -7);
+        ck_assert_int_eq(g.recentre_y, 9);
+        ck_assert_int_ne(tl_msg_decode_frame_input(w.buf, w.len - 8, &store, &g, msg, sizeof msg),
+                         TL_OK);
+        ck_assert_msg(strstr(msg, "recentre") != NULL, "%s", msg);
+    }
+    encode_frame_input_legacy(&w, &f, 1);
     store.format_version = 1;
-    ck_assert_int_eq(tl_msg_decode_frame_input(w.buf, w.len - 8, &store, &g, msg, sizeof msg),
-                     TL_OK);
+    ck_assert_int_eq(tl_msg_decode_frame_input(w.buf, w.len, &store, &g, msg, sizeof msg), TL_OK);
     ck_assert_int_eq(g.recentre_x, 0);
     ck_assert_int_eq(g.recentre_y, 0);
+    ck_assert_uint_eq(g.n_points, f.n_points);
+    ck_assert(memcmp(g.points, f.points, f.n_points * sizeof(tl_point_t)) == 0);
     tl_frame_store_free(&store);
     tl_cdr_writer_free(&w);
 }

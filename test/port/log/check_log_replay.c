@@ -38,7 +38,7 @@ static void write_scenario_log(const char *path, uint32_t frames, int corrupt_di
     tl_scn_config(&cfg);
     ck_assert_int_eq(tl_init(st, &cfg), TL_OK);
     memset(&opts, 0, sizeof opts);
-    opts.no_standard_messages = !standard;
+    opts.standard_copies = standard;
     memset(&meta, 0, sizeof meta);
     meta.source = "check_log scenario (test/tl_scenario.c)";
     ck_assert_int_eq(tl_log_writer_open(&w, path, &cfg, &meta, &opts), TL_OK);
@@ -342,8 +342,19 @@ static int write_interop(const char *dir)
     cfg.fx_milli = 52500;
     cfg.fy_milli = 51000;
     seq_make(&q, 3, w, h, 12);
-    snprintf(path, sizeof path, "%s/input.mcap", dir);
-    write_seq(path, &q, &cfg, 1);
+    /* input.mcap stores the FrameInput raw (codec 0) so the reader there
+     * can compare its bytes, and the standard copies; coded.mcap the same
+     * frames coded (codec 1 where smaller), as a recording writes them. */
+    {
+        tl_log_writer_opts_t wo;
+        memset(&wo, 0, sizeof wo);
+        wo.standard_copies = 1;
+        wo.raw_frames = 1;
+        snprintf(path, sizeof path, "%s/input.mcap", dir);
+        write_seq_opts(path, &q, &cfg, &wo);
+        snprintf(path, sizeof path, "%s/coded.mcap", dir);
+        write_seq(path, &q, &cfg, 0);
+    }
     snprintf(path, sizeof path, "%s/output.mcap", dir);
     /* With the inputs, so that one file holds the run (replay --with-inputs). */
     ck_assert_int_eq(tl_log_outputs_open(&o, path, &cfg, NULL, &oopts, msg, sizeof msg), TL_OK);
@@ -444,7 +455,7 @@ static int write_interop(const char *dir)
     ck_assert_int_eq(tl_log_outputs_close(o, msg, sizeof msg), TL_OK);
     seq_free(&q);
     free(out);
-    printf("wrote %s/{input.mcap,output.mcap,expect.json}\n", dir);
+    printf("wrote %s/{input.mcap,coded.mcap,output.mcap,expect.json}\n", dir);
     return 0;
 }
 

@@ -60,7 +60,8 @@ START_TEST(test_round_trip)
             if (strcmp(c.topic, "/camera/image") == 0)
                 ck_assert_uint_eq(c.messages, q.n);
         }
-        ck_assert_uint_eq(tl_log_channel_count(r), standard ? 6u : 3u);
+        /* frame input, digest, pose, CAN; and the copies of image and points */
+        ck_assert_uint_eq(tl_log_channel_count(r), standard ? 6u : 4u);
         tl_log_reader_close(r);
     }
     seq_free(&q);
@@ -145,7 +146,7 @@ static void write_with_meta(const char *path, const tl_config_t *cfg, const char
                      TL_OK);
     memset(&cw, 0, sizeof cw);
     synth_frame(&s, 0, cfg->image_width, cfg->image_height, 4);
-    ck_assert_int_eq(tl_msg_encode_frame_input(&cw, &s.f), TL_OK);
+    ck_assert_int_eq(tl_msg_encode_frame_input(&cw, &s.f, NULL), TL_OK);
     ck_assert_int_eq(tl_mcap_writer_write_message(mw, ch, 0, s.f.t_ns, s.f.t_ns, cw.buf, cw.len),
                      TL_MCAP_OK);
     ck_assert_int_eq(tl_mcap_writer_close(mw), TL_MCAP_OK);

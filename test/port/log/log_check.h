@@ -198,19 +198,16 @@ static inline void seq_free(seq_t *q)
     q->n = 0;
 }
 
-static inline void write_seq(const char *path, const seq_t *q, const tl_config_t *cfg,
-                             int standard)
+static inline void write_seq_opts(const char *path, const seq_t *q, const tl_config_t *cfg,
+                                  const tl_log_writer_opts_t *opts)
 {
     tl_log_writer_t *w = NULL;
-    tl_log_writer_opts_t opts;
     tl_log_meta_t meta;
     uint32_t k;
     int rc;
-    memset(&opts, 0, sizeof opts);
-    opts.no_standard_messages = !standard;
     memset(&meta, 0, sizeof meta);
     meta.source = "check_log synthetic";
-    rc = tl_log_writer_open(&w, path, cfg, &meta, &opts);
+    rc = tl_log_writer_open(&w, path, cfg, &meta, opts);
     ck_assert_msg(rc == TL_OK, "open %s: %d %s", path, rc, tl_log_writer_error(w));
     for (k = 0; k < q->n; k++) {
         const synth_t *s = &q->s[k];
@@ -220,6 +217,60 @@ static inline void write_seq(const char *path, const seq_t *q, const tl_config_t
     }
     ck_assert_uint_eq(tl_log_writer_frames(w), q->n);
     ck_assert_int_eq(tl_log_writer_close(w), TL_OK);
+}
+
+static inline void write_seq(const char *path, const seq_t *q, const tl_config_t *cfg,
+                             int standard)
+{
+    tl_log_writer_opts_t opts;
+    memset(&opts, 0, sizeof opts);
+    opts.standard_copies = standard;
+    write_seq_opts(path, q, cfg, &opts);
+}
+
+/* A FrameInput as log formats 1 and 2 wrote it (image_rgb8, FramePoint
+ * records; format 2 ends with the re-centre): the reader must keep reading
+ * them. */
+static inline void encode_frame_input_legacy(tl_cdr_writer_t *w, const tl_frame_t *f,
+                                             int version)
+{
+    uint32_t i, y;
+    tl_cdr_writer_begin(w);
+    tl_cdr_put_u64(w, f->t_ns);
+    tl_cdr_put_u16(w, f->image.width);
+    tl_cdr_put_u16(w, f->image.height);
+    tl_cdr_put_seq_len(w, (size_t)f->image.width * f->image.height * 3u);
+    for (y = 0; y < f->image.height; y++)
+        tl_cdr_put_raw(w, f->image.data + (size_t)y * f->image.stride,
+                       (size_t)f->image.width * 3u);
+    tl_cdr_put_seq_len(w, f->n_points);
+    for (i = 0; i < f->n_points; i++) {
+        const tl_point_t *p = &f->points[i];
+        tl_cdr_put_i32(w, p->x_mm);
+        tl_cdr_put_i32(w, p->y_mm);
+        tl_cdr_put_i32(w, p->z_mm);
+        tl_cdr_put_u16(w, p->u);
+        tl_cdr_put_u16(w, p->v);
+        tl_cdr_put_u8(w, p->label);
+        tl_cdr_put_u8(w, p->patch);
+        tl_cdr_put_raw(w, p->reserved, sizeof p->reserved);
+    }
+    tl_cdr_put_i32(w, f->pose.x_mm);
+    tl_cdr_put_i32(w, f->pose.y_mm);
+    tl_cdr_put_i32(w, f->pose.z_mm);
+    tl_cdr_put_u16(w, f->pose.heading);
+    tl_cdr_put_u16(w, f->pose.reserved);
+    tl_cdr_put_seq_len(w, f->n_bumps);
+    for (i = 0; i < f->n_bumps; i++) {
+        tl_cdr_put_u8(w, f->bumps[i].kind);
+        tl_cdr_put_u8(w, f->bumps[i].side);
+        tl_cdr_put_raw(w, f->bumps[i].reserved, sizeof f->bumps[i].reserved);
+    }
+    if (version >= 2) {
+        tl_cdr_put_i32(w, f->recentre_x);
+        tl_cdr_put_i32(w, f->recentre_y);
+    }
+    ck_assert_int_eq(tl_cdr_writer_status(w), TL_OK);
 }
 
 /* Every byte the core would see, compared. */

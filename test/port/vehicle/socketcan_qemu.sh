@@ -60,11 +60,12 @@ if ! cc "$src/test/port/vehicle/socketcan_vcan.c" "$src/port/vehicle/socketcan.c
     cat "$tmp/cc.log"
     exit 1
 fi
-port_sources=$(ls "$src"/port/common/*.c "$src"/port/mcap/*.c "$src"/port/log/*.c \
-    "$src"/port/vehicle/*.c "$src"/port/vehicle/live/*.c "$src/port/opencv/cv_none.c")
+port_sources=$(ls "$src"/port/common/*.c "$src"/port/mcap/*.c "$src"/port/codec/*.c \
+    "$src"/port/log/*.c "$src"/port/vehicle/*.c "$src"/port/vehicle/live/*.c \
+    "$src/port/opencv/cv_none.c")
 core_sources=$(find "$src/src" -name '*.c')
 # shellcheck disable=SC2086 # lists of files
-if ! cc -I"$src/port/mcap" -I"$src/port/log" -I"$src/port/vehicle" \
+if ! cc -I"$src/port/mcap" -I"$src/port/codec" -I"$src/port/log" -I"$src/port/vehicle" \
         "$src/test/port/vehicle/socketcan_run.c" $port_sources $core_sources -lm \
         -o "$root/bin/socketcan_run" 2>"$tmp/cc.log"; then
     echo "FAIL: building the guest's vehicle loop failed"
