@@ -62,7 +62,8 @@ int tl_cmd_info(int argc, char **argv)
     tl_log_frame_t f;
     tl_log_status_t st;
     info_ctx_t ctx;
-    uint32_t i, n, first_index = 0, last_index = 0, with_digest = 0;
+    uint32_t i, n, first_index = 0, last_index = 0, with_digest = 0, coded = 0;
+    uint64_t chunk_sum = 0, chunk_max = 0, image_sum = 0, points_sum = 0, n_points = 0;
     uint64_t size;
     const char *v;
     char msg[1024];
@@ -97,6 +98,12 @@ int tl_cmd_info(int argc, char **argv)
             first_index = f.index;
         last_index = f.index;
         with_digest += f.has_digest ? 1u : 0u;
+        chunk_sum += f.size.chunk_bytes;
+        chunk_max = f.size.chunk_bytes > chunk_max ? f.size.chunk_bytes : chunk_max;
+        image_sum += f.size.image_bytes;
+        points_sum += f.size.points_bytes;
+        n_points += f.frame.n_points;
+        coded += (f.size.image_codec || f.size.points_codec) ? 1u : 0u;
         n++;
         tl_log_reader_progress(r, &pos, NULL);
         tl_progress_update(&ctx.progress, pos);
@@ -146,6 +153,17 @@ int tl_cmd_info(int argc, char **argv)
                n, first_index, last_index, with_digest);
     else
         printf("frames:      0\n");
+    if (n) {
+        /* What a frame costs: its chunk (every message of the frame), and
+         * in it the FrameInput's image and points as stored. */
+        printf("per frame:   %" PRIu64 " bytes mean (%.2f MB), largest %" PRIu64
+               "; FrameInput image %" PRIu64 " bytes, points %" PRIu64 " bytes (%" PRIu64
+               " points, %.1f bits each); %s\n",
+               chunk_sum / n, (double)chunk_sum / n / 1e6, chunk_max, image_sum / n,
+               points_sum / n, n_points / n,
+               n_points ? 8.0 * (double)points_sum / (double)n_points : 0.0,
+               coded == n ? "coded" : (coded ? "partly coded" : "raw"));
+    }
     if (n) {
         uint64_t span = st.last_t_ns >= st.first_t_ns ? st.last_t_ns - st.first_t_ns : 0;
         printf("time span:   ");
