@@ -328,6 +328,7 @@ int tl_image_decode(const uint8_t *data, size_t len, uint32_t width, uint32_t he
         for (x = 0; x < width; x++) {
             int16_t v[3];
             int32_t raw[3];
+            int interrupted = 0;
             for (p = 0; p < 3u; p++) {
                 raw[p] = tl_img_raw(m, cur[p], up[p], x);
             }
@@ -352,6 +353,7 @@ int tl_image_decode(const uint8_t *data, size_t len, uint32_t width, uint32_t he
                 for (p = 0; p < 3u; p++) {
                     raw[p] = tl_img_raw(m, cur[p], up[p], x);
                 }
+                interrupted = 1;
             }
             for (p = 0; p < 3u; p++) {
                 tl_ls_ctx_t *t;
@@ -367,6 +369,12 @@ int tl_image_decode(const uint8_t *data, size_t len, uint32_t width, uint32_t he
                 v[p] = (int16_t)((pred + sign * e) & 255);
                 cur[p][x + 1u] = v[p];
             }
+            /* The pixel that ends a run differs from the run's (else the
+             * encoder would have made the run longer). */
+            if (interrupted && v[0] == cur[0][x] && v[1] == cur[1][x] && v[2] == cur[2][x]) {
+                bad = 1;
+            }
+            interrupted = 0;
             if (bad) {
                 break;
             }

@@ -169,10 +169,13 @@ static inline void tl_golomb_put(tl_bw_t *w, uint32_t m, uint32_t k, uint32_t wi
     }
 }
 
-/* The inverse; *bad is set when the bits cannot be a code. */
+/* The inverse; *bad is set when the bits cannot be a code, or are not the
+ * code the encoder writes for the value (an escape of a value that has a
+ * short code): every value has one code, so a stream that decodes is the
+ * stream its content encodes to. */
 static inline uint32_t tl_golomb_get(tl_br_t *r, uint32_t k, uint32_t width, int *bad)
 {
-    uint32_t q = tl_br_zeros(r, TL_GOLOMB_ESCAPE);
+    uint32_t q = tl_br_zeros(r, TL_GOLOMB_ESCAPE), m;
     if (q < TL_GOLOMB_ESCAPE) {
         return (q << k) | tl_br_get(r, k);
     }
@@ -180,7 +183,11 @@ static inline uint32_t tl_golomb_get(tl_br_t *r, uint32_t k, uint32_t width, int
         *bad = 1;
         return 0;
     }
-    return tl_br_get(r, width) + 1u;
+    m = tl_br_get(r, width) + 1u;
+    if (m == 0u || (m >> k) < TL_GOLOMB_ESCAPE) {
+        *bad = 1;
+    }
+    return m;
 }
 
 /* Signed to unsigned (0, -1, 1, -2, ... -> 0, 1, 2, 3, ...), on the 32-bit

@@ -460,13 +460,17 @@ int tl_points_decode(const uint8_t *data, size_t len, uint32_t n, tl_point_t *pt
         }
         pts[i].u = (uint16_t)u;
         if (rn >= 2u) {
-            uint32_t uniform = rn >= 3u ? tl_br_get(&r, 1u) : 1u;
+            uint32_t uniform = rn >= 3u ? tl_br_get(&r, 1u) : 1u, varied = 0, first = 0;
             if (uniform) {
                 step += tl_golomb_get_signed(&r, &m.step, &bad);
             }
             for (j = 1; j < rn && !bad; j++) {
                 if (!uniform) {
                     step += tl_golomb_get_signed(&r, &m.du, &bad);
+                    if (j == 1u) {
+                        first = step;
+                    }
+                    varied |= step != first;
                 }
                 u += step;
                 if (u > 0xFFFFu) {
@@ -474,12 +478,18 @@ int tl_points_decode(const uint8_t *data, size_t len, uint32_t n, tl_point_t *pt
                 }
                 pts[i + j].u = (uint16_t)u;
             }
+            /* "not uniform" of a row whose steps are all the same is not
+             * what the encoder writes */
+            if (!uniform && !varied) {
+                bad = 1;
+            }
         }
         for (j = 0; j < rn && !bad; j += left) {
             uint32_t l = label + tl_golomb_get_signed(&r, &m.label, &bad), k;
             left = tl_golomb_get(&r, tl_golomb_k(&m.run), 32u, &bad) + 1u;
             tl_golomb_update(&m.run, left - 1u);
-            if (bad || l > 0xFFu || left == 0u || left > rn - j) {
+            /* runs are maximal: the next run of a row has another label */
+            if (bad || l > 0xFFu || left == 0u || left > rn - j || (j > 0u && l == label)) {
                 bad = 1;
                 break;
             }
@@ -530,6 +540,10 @@ int tl_points_decode(const uint8_t *data, size_t len, uint32_t n, tl_point_t *pt
         i += rn;
     }
     if (!bad && tl_br_finish(&r) != TL_OK) {
+        bad = 1;
+    }
+    /* the flag says some point has reserved bytes: one must */
+    if (!bad && resv && !tl_pts_reserved_any(pts, n)) {
         bad = 1;
     }
     tl_pts_model_free(&m);

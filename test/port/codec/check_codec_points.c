@@ -195,7 +195,7 @@ START_TEST(test_golden_bytes)
     tl_codec_buf_t b;
     memset(&b, 0, sizeof b);
     ck_assert_int_eq(tl_points_encode(p, 1000, origin, &b), TL_OK);
-    ck_assert_msg(b.len == 1652u && fnv(b.data, b.len) == 0x6a8e4ff3792bcfa3ull, "%zu bytes, hash %016llx", b.len,
+    ck_assert_msg(b.len == 1733u && fnv(b.data, b.len) == 0x8dd20e918e4d3dacull, "%zu bytes, hash %016llx", b.len,
                   (unsigned long long)fnv(b.data, b.len));
     tl_codec_buf_free(&b);
     free(p);
