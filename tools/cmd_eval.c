@@ -126,10 +126,7 @@ int tl_cmd_eval(int argc, char **argv)
         return TL_EXIT_USAGE;
     }
     if (models_path) {
-        tl_models_info_t info;
         rc = tl_models_file_read(models_path, &models, &models_len, msg, sizeof msg);
-        if (rc == TL_OK && (rc = tl_models_check(NULL, models, models_len, &info)) != TL_OK)
-            tl_models_explain(rc, &info, models_path, msg, sizeof msg);
         if (rc != TL_OK) {
             fprintf(stderr, "travlearn eval: %s\n", msg);
             free(models);

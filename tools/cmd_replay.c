@@ -174,10 +174,7 @@ int tl_cmd_replay(int argc, char **argv)
         cfg = *tl_log_config(r);
     }
     if (models_path) {
-        tl_models_info_t info;
         rc = tl_models_file_read(models_path, &models, &models_len, msg, sizeof msg);
-        if (rc == TL_OK && (rc = tl_models_check(NULL, models, models_len, &info)) != TL_OK)
-            tl_models_explain(rc, &info, models_path, msg, sizeof msg);
         if (rc != TL_OK) {
             fprintf(stderr, "travlearn replay: %s\n", msg);
             free(models);

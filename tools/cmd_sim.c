@@ -151,11 +151,7 @@ int tl_cmd_sim(int argc, char **argv)
         }
     }
     if (a.models != NULL) {
-        tl_models_info_t info;
         rc = tl_models_file_read(a.models, &models, &models_len, msg, sizeof(msg));
-        if (rc == TL_OK && (rc = tl_models_check(NULL, models, models_len, &info)) != TL_OK) {
-            tl_models_explain(rc, &info, a.models, msg, sizeof(msg));
-        }
         if (rc != TL_OK) {
             fprintf(stderr, "travlearn sim: %s\n", msg);
             goto done;

@@ -167,8 +167,10 @@ int tl_out_fclose(tl_out_t *o, FILE *fp, int ok, char *msg, size_t msg_len);
  * = 512; this build has 256". */
 void tl_models_explain(int err, const tl_models_info_t *info, const char *what, char *msg,
                        size_t msg_len);
-/* Read a model set file (unchecked) into a malloc'd buffer; tl_read_file's
- * errors. */
+/* Read a model set file into a malloc'd buffer and check it
+ * (tl_models_check without a state: everything but the feature
+ * fingerprint, which tl_models_load checks); tl_read_file's errors, or a
+ * TL_ERR_MODELS_* code with tl_models_explain's words (nothing returned). */
 int tl_models_file_read(const char *path, uint8_t **data, size_t *len, char *msg,
                         size_t msg_len);
 /* Read path and tl_models_load it into st (initialised, no frame stepped).

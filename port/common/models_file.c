@@ -78,6 +78,7 @@ void tl_models_explain(int err, const tl_models_info_t *info, const char *what, 
 
 int tl_models_file_read(const char *path, uint8_t **data, size_t *len, char *msg, size_t msg_len)
 {
+    tl_models_info_t info;
     tl_read_opts_t ro;
     char *buf = NULL;
     int rc;
@@ -86,6 +87,12 @@ int tl_models_file_read(const char *path, uint8_t **data, size_t *len, char *msg
     ro.allow_nul = 1;
     ro.what = "model set";
     rc = tl_read_file(path, &ro, &buf, len, msg, msg_len);
+    if (rc == TL_OK && (rc = tl_models_check(NULL, (const uint8_t *)buf, *len, &info)) != TL_OK) {
+        tl_models_explain(rc, &info, path, msg, msg_len);
+        free(buf);
+        buf = NULL;
+        *len = 0;
+    }
     *data = (uint8_t *)buf;
     return rc;
 }

@@ -4,16 +4,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "codec_check.h"
 #include "codec_internal.h"
 #include "tl_check.h"
-
-static uint32_t rng(uint32_t *s)
-{
-    *s ^= *s << 13;
-    *s ^= *s >> 17;
-    *s ^= *s << 5;
-    return *s;
-}
 
 typedef enum { PTS_GRID, PTS_RANDOM, PTS_EXTREMES, PTS_LIDAR } pts_kind_t;
 
@@ -178,15 +171,6 @@ START_TEST(test_arbitrary_bytes)
     }
 }
 END_TEST
-
-static uint64_t fnv(const uint8_t *p, size_t n)
-{
-    uint64_t h = 0xcbf29ce484222325ull;
-    size_t i;
-    for (i = 0; i < n; i++)
-        h = (h ^ p[i]) * 0x100000001b3ull;
-    return h;
-}
 
 START_TEST(test_golden_bytes)
 {
