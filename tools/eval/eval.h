@@ -2,14 +2,15 @@
  * travlearn evaluation: how often the learner agrees with a person, and why
  * it does not (the subject of Shneier et al.'s paper).
  *
- * The evaluation follows the paper's protocol: each log is replayed from an
- * empty model set; at every frame that has ground-truth points, those points
- * are classified with what has been learned so far, i.e. by the output of
- * that frame's tl_step. A point's system class is the class of the
- * classification window that contains its pixel; a point outside the
- * classified region (above the horizon margin, or in the columns/rows the
- * window grid does not cover) is "not classified", as is a window the core
- * left UNKNOWN.
+ * The evaluation follows the paper's protocol: each log is replayed from the
+ * model set its run started from (an empty one unless the log records a
+ * start set; --models replaces it); at every frame that has ground-truth
+ * points, those points are classified with what has been learned so far,
+ * i.e. by the output of that frame's tl_step. A point's system class is the
+ * class of the classification window that contains its pixel; a point
+ * outside the classified region (above the horizon margin, or in the
+ * columns/rows the window grid does not cover) is "not classified", as is a
+ * window the core left UNKNOWN.
  *
  * Class codes: person and system labels both use tl_class_t values
  * (TL_CLASS_UNKNOWN = 0 "U", TL_CLASS_GROUND = 1 "G", TL_CLASS_OBSTACLE = 2

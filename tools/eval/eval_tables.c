@@ -174,7 +174,8 @@ void tl_eval_print_tables(FILE *fp, const tl_eval_run_t *run)
     tl_eval_total(run, &t);
     snprintf(all, sizeof all, "all (%u log%s)", t.logs, t.logs == 1 ? "" : "s");
 
-    fprintf(fp, "\nGround truth against the system, each log replayed from an empty model set\n");
+    fprintf(fp, "\nGround truth against the system, each log replayed from the model set its run\n"
+                "started from (empty unless the log records one; --models replaces it)\n");
     fprintf(fp, "(the person's U labels are not usable: they count in \"GT points\" but not in "
                 "\"usable\")\n");
     fprintf(fp, "%-*s %9s %7s %8s %9s %9s  %s\n", NAME_W, "log", "GT points", "usable", "correct",

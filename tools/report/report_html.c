@@ -271,7 +271,8 @@ int tl_report_html_write_fp(FILE *fp, const tl_eval_run_t *run)
             TL_VERSION_STRING, t.logs, t.logs == 1 ? "" : "s", t.frames, t.gt_frames,
             (unsigned long long)t.gt_rows,
             run->merged ? " Merged from results files: frames and points are not shown." : "");
-    fprintf(fp, "<p class=\"note\">Each log is replayed from an empty model set; at every frame "
+    fprintf(fp, "<p class=\"note\">Each log is replayed from the model set its run started from "
+                "(empty unless the log records one; --models replaces it); at every frame "
                 "with ground truth, its points are classified by that frame's output, i.e. with "
                 "what has been learned so far.</p>\n");
 
