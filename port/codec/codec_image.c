@@ -138,7 +138,7 @@ static inline int32_t tl_img_predict(tl_img_model_t *m, uint32_t p, const int16_
     const int32_t a = cur[x], b = up[x + 1u], c = up[x];
     const int32_t mx = a > b ? a : b, mn = a < b ? a : b;
     int32_t pred = c >= mx ? mn : (c <= mn ? mx : a + b - c);
-    *sign = m->sign[raw];
+    *sign = m->sign[raw] < 0 ? -1 : 1; /* (no signed-char widening) */
     *ctx = &m->ctx[p][m->merged[raw]];
     pred += *sign * (*ctx)->c;
     return pred < 0 ? 0 : (pred > 255 ? 255 : pred);
@@ -374,7 +374,6 @@ int tl_image_decode(const uint8_t *data, size_t len, uint32_t width, uint32_t he
             if (interrupted && v[0] == cur[0][x] && v[1] == cur[1][x] && v[2] == cur[2][x]) {
                 bad = 1;
             }
-            interrupted = 0;
             if (bad) {
                 break;
             }

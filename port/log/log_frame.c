@@ -179,11 +179,13 @@ void tl_frame_store_free(tl_frame_store_t *s)
 static int reserve(void **buf, size_t *cap, size_t n, size_t elem)
 {
     void *nb;
+    size_t bytes;
     if (n <= *cap)
         return TL_OK;
-    if (n > SIZE_MAX / elem)
+    if (elem == 0 || n > SIZE_MAX / elem)
         return TL_ERR_NOMEM;
-    nb = realloc(*buf, n * elem);
+    bytes = n * elem; /* > 0: n > *cap >= 0 (the test says so to the analyzer) */
+    nb = bytes ? realloc(*buf, bytes) : NULL;
     if (!nb)
         return TL_ERR_NOMEM;
     *buf = nb;

@@ -53,7 +53,8 @@
  */
 #include "tl_internal.h"
 
-#define TL_MODELS_MAGIC "TLMODELS"
+/* The file's first 8 bytes, "TLMODELS" (no NUL: bytes, not a string). */
+static const uint8_t tl_models_magic[8] = {'T', 'L', 'M', 'O', 'D', 'E', 'L', 'S'};
 #define TL_MODELS_HEADER 40u
 #define TL_MODELS_SLOT_FIXED 3u                 /* flags, generation */
 #define TL_MODELS_SLOT_COUNTS (5u * 4u + 32u * 4u) /* counts of a slot in use */
@@ -169,7 +170,7 @@ int tl_models_save(const tl_state_t *st, uint8_t *buf, size_t cap, size_t *len)
         return TL_ERR_BUFFER;
     }
     memset(buf, 0, TL_MODELS_HEADER);
-    memcpy(buf, TL_MODELS_MAGIC, 8);
+    memcpy(buf, tl_models_magic, sizeof tl_models_magic);
     tl_put32(buf + 8, TL_MODELS_FORMAT_VERSION);
     tl_put32(buf + 12, TL_MODELS_HEADER);
     tl_put32(buf + 16, TL_MAX_MODELS);
@@ -220,7 +221,7 @@ static int tl_models_parse(const uint8_t *buf, size_t len, tl_models_info_t *inf
     size_t at, total;
     uint32_t i, f, b, used = 0, header;
     info->bytes = len;
-    if (memcmp(buf, TL_MODELS_MAGIC, len < 8u ? len : 8u) != 0) {
+    if (memcmp(buf, tl_models_magic, len < 8u ? len : 8u) != 0) {
         return TL_ERR_MODELS_FORMAT;
     }
     if (len < 16u) {
