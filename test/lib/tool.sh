@@ -21,3 +21,17 @@ skip_unless_golden_capacities() {
         exit 77
     fi
 }
+
+# Checks that count and go on (a script reports $fails at its end):
+# fail TEXT counts one; expect CODE GOT FILE TEXT...: the exit code GOT of
+# the last command is CODE and its output FILE holds every TEXT.
+fails=0
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+expect() {
+    local want=$1 got=$2 out=$3
+    shift 3
+    [ "$got" -eq "$want" ] || fail "exit $got, wanted $want: $(head -c 600 "$out")"
+    for t in "$@"; do
+        grep -qF -- "$t" "$out" || fail "output lacks '$t': $(head -c 600 "$out")"
+    done
+}

@@ -5,17 +5,6 @@ set -u
 . "$(dirname "$0")/../lib/tool.sh"
 skip_unless_golden_capacities
 log=$golden_log
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
-# expect CODE FILE-WITH-OUTPUT TEXT...: the last command's exit code and output
-expect() {
-    local want=$1 got=$2 out=$3
-    shift 3
-    [ "$got" -eq "$want" ] || fail "exit $got, wanted $want: $(head -c 600 "$out")"
-    for t in "$@"; do
-        grep -qF -- "$t" "$out" || fail "output lacks '$t': $(head -c 600 "$out")"
-    done
-}
 
 # Where the frames' chunks end, from info on the intact log is not exposed:
 # cut in the middle of the file, which lands inside some frame.

@@ -7,16 +7,6 @@
 # files with a message that says which.
 set -u
 . "$(dirname "$0")/../lib/tool.sh"
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
-expect() {
-    local want=$1 got=$2 out=$3
-    shift 3
-    [ "$got" -eq "$want" ] || fail "exit $got, wanted $want: $(head -c 600 "$out")"
-    for t in "$@"; do
-        grep -qF -- "$t" "$out" || fail "output lacks '$t': $(head -c 600 "$out")"
-    done
-}
 sim="sim --scenario barrier --frames 12"
 
 run $sim --seed 1 --out "$tmp/run1.mcap" --save-models "$tmp/m1.tlm" >"$tmp/o" 2>&1

@@ -151,27 +151,13 @@ END_TEST
  * FrameInput channel, legacy FrameInputs. */
 static void write_legacy(const char *path, const seq_t *q, const tl_config_t *cfg, int version)
 {
-    tl_mcap_writer_t *mw = NULL;
-    tl_mcap_writer_options_t mo;
-    tl_log_meta_kv_t kv;
+    tl_mcap_writer_t *mw;
     tl_cdr_writer_t cw;
-    char ver[4], err[256];
+    char ver[4];
     uint16_t ch;
     uint32_t k;
-    size_t i;
-    tl_mcap_writer_options_default(&mo);
-    mo.profile = "ros2";
-    ck_assert_int_eq(tl_mcap_writer_open(&mw, path, &mo, err, sizeof err), TL_MCAP_OK);
-    ck_assert_int_eq(tl_log_meta_build(&kv, cfg, NULL, NULL, NULL, 0), TL_OK);
     snprintf(ver, sizeof ver, "%d", version);
-    for (i = 0; i < kv.n; i++)
-        if (strcmp(kv.kv[i].key, "log_format_version") == 0)
-            kv.kv[i].value = ver;
-    tl_log_meta_seal(&kv);
-    ck_assert_int_eq(tl_mcap_writer_write_metadata(mw, "travlearn", kv.kv, kv.n), TL_MCAP_OK);
-    tl_log_meta_free(&kv);
-    ck_assert_int_eq(tl_log_add_channel(mw, TL_SCHEMA_FRAME_INPUT, TL_TOPIC_FRAME_INPUT, &ch),
-                     TL_OK);
+    mw = open_hand_made(path, cfg, "log_format_version", ver, NULL, NULL, &ch);
     memset(&cw, 0, sizeof cw);
     for (k = 0; k < q->n; k++) {
         encode_frame_input_legacy(&cw, &q->s[k].f, version);

@@ -118,32 +118,10 @@ END_TEST
 static void write_with_meta(const char *path, const tl_config_t *cfg, const char *key,
                             const char *value, const char *key2, const char *value2)
 {
-    tl_mcap_writer_t *mw = NULL;
-    tl_mcap_writer_options_t mo;
-    tl_log_meta_kv_t kv;
-    tl_log_meta_t meta;
     tl_cdr_writer_t cw;
     uint16_t ch;
     synth_t s;
-    size_t i;
-    char err[256];
-    tl_mcap_writer_options_default(&mo);
-    mo.profile = "ros2";
-    ck_assert_int_eq(tl_mcap_writer_open(&mw, path, &mo, err, sizeof err), TL_MCAP_OK);
-    memset(&meta, 0, sizeof meta);
-    meta.source = "hand-made";
-    ck_assert_int_eq(tl_log_meta_build(&kv, cfg, &meta, NULL, NULL, 0), TL_OK);
-    for (i = 0; i < kv.n; i++) {
-        if (key && strcmp(kv.kv[i].key, key) == 0)
-            kv.kv[i].value = value;
-        if (key2 && strcmp(kv.kv[i].key, key2) == 0)
-            kv.kv[i].value = value2;
-    }
-    tl_log_meta_seal(&kv);
-    ck_assert_int_eq(tl_mcap_writer_write_metadata(mw, "travlearn", kv.kv, kv.n), TL_MCAP_OK);
-    tl_log_meta_free(&kv);
-    ck_assert_int_eq(tl_log_add_channel(mw, TL_SCHEMA_FRAME_INPUT, TL_TOPIC_FRAME_INPUT, &ch),
-                     TL_OK);
+    tl_mcap_writer_t *mw = open_hand_made(path, cfg, key, value, key2, value2, &ch);
     memset(&cw, 0, sizeof cw);
     synth_frame(&s, 0, cfg->image_width, cfg->image_height, 4);
     ck_assert_int_eq(tl_msg_encode_frame_input(&cw, &s.f, NULL), TL_OK);

@@ -273,6 +273,40 @@ static inline void encode_frame_input_legacy(tl_cdr_writer_t *w, const tl_frame_
     ck_assert_int_eq(tl_cdr_writer_status(w), TL_OK);
 }
 
+/* A hand-made log up to its frames: cfg's metadata with up to two values
+ * replaced (key NULL: none), then the FrameInput channel (*ch). The caller
+ * writes the frames and closes the writer. */
+static inline tl_mcap_writer_t *open_hand_made(const char *path, const tl_config_t *cfg,
+                                               const char *key, const char *value,
+                                               const char *key2, const char *value2,
+                                               uint16_t *ch)
+{
+    tl_mcap_writer_t *mw = NULL;
+    tl_mcap_writer_options_t mo;
+    tl_log_meta_kv_t kv;
+    tl_log_meta_t meta;
+    size_t i;
+    char err[256];
+    tl_mcap_writer_options_default(&mo);
+    mo.profile = "ros2";
+    ck_assert_int_eq(tl_mcap_writer_open(&mw, path, &mo, err, sizeof err), TL_MCAP_OK);
+    memset(&meta, 0, sizeof meta);
+    meta.source = "hand-made";
+    ck_assert_int_eq(tl_log_meta_build(&kv, cfg, &meta, NULL, NULL, 0), TL_OK);
+    for (i = 0; i < kv.n; i++) {
+        if (key && strcmp(kv.kv[i].key, key) == 0)
+            kv.kv[i].value = value;
+        if (key2 && strcmp(kv.kv[i].key, key2) == 0)
+            kv.kv[i].value = value2;
+    }
+    tl_log_meta_seal(&kv);
+    ck_assert_int_eq(tl_mcap_writer_write_metadata(mw, "travlearn", kv.kv, kv.n), TL_MCAP_OK);
+    tl_log_meta_free(&kv);
+    ck_assert_int_eq(tl_log_add_channel(mw, TL_SCHEMA_FRAME_INPUT, TL_TOPIC_FRAME_INPUT, ch),
+                     TL_OK);
+    return mw;
+}
+
 /* Every byte the core would see, compared. */
 static inline void assert_frame_equal(const synth_t *s, const tl_log_frame_t *lf)
 {
