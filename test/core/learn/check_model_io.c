@@ -223,6 +223,16 @@ START_TEST(test_refusals)
 }
 END_TEST
 
+/* The little-endian unsigned integer of n bytes at p. */
+static uint32_t le(const uint8_t *p, unsigned n)
+{
+    uint32_t v = 0;
+    while (n-- > 0u) {
+        v = v << 8 | p[n];
+    }
+    return v;
+}
+
 /* The bytes are fixed by the format, not by this machine: the header of
  * the scenario's set, field by field. */
 START_TEST(test_header_bytes)
@@ -231,14 +241,12 @@ START_TEST(test_header_bytes)
     size_t len = 0;
     ck_assert_int_eq(tl_models_save(a, set_a, sizeof(set_a), &len), TL_OK);
     ck_assert(memcmp(set_a, "TLMODELS\x01\0\0\0\x28\0\0\0", 16) == 0);
-    ck_assert_uint_eq(set_a[16] | (set_a[17] << 8), TL_MAX_MODELS);
+    ck_assert_uint_eq(le(set_a + 16, 2), TL_MAX_MODELS);
     ck_assert_uint_eq(set_a[20], 4);
     ck_assert_uint_eq(set_a[22], 8);
-    ck_assert_uint_eq(set_a[28] | (set_a[29] << 8), a->n_models);
-    ck_assert_uint_eq(set_a[32] | (set_a[33] << 8) | ((uint32_t)set_a[34] << 16), len);
-    ck_assert_uint_eq(tl_models_fingerprint(a), (uint32_t)set_a[24] | (set_a[25] << 8) |
-                                                    ((uint32_t)set_a[26] << 16) |
-                                                    ((uint32_t)set_a[27] << 24));
+    ck_assert_uint_eq(le(set_a + 28, 2), a->n_models);
+    ck_assert_uint_eq(le(set_a + 32, 4), len);
+    ck_assert_uint_eq(tl_models_fingerprint(a), le(set_a + 24, 4));
     free(a);
 }
 END_TEST
