@@ -153,7 +153,7 @@ static void write_legacy(const char *path, const seq_t *q, const tl_config_t *cf
 {
     tl_mcap_writer_t *mw;
     tl_cdr_writer_t cw;
-    char ver[4];
+    char ver[12];
     uint16_t ch;
     uint32_t k;
     snprintf(ver, sizeof ver, "%d", version);
