@@ -79,7 +79,7 @@ END_TEST
  * that got its models by other means. */
 START_TEST(test_restored_digest)
 {
-    tl_state_t *a = learned(), *b = fresh(), *c = fresh();
+    tl_state_t *a = learned(), *b = fresh(), *c = fresh(), *empty = fresh();
     size_t la = 0;
     uint32_t k;
     ck_assert_int_eq(tl_models_save(a, set_a, sizeof(set_a), &la), TL_OK);
@@ -90,7 +90,8 @@ START_TEST(test_restored_digest)
     memcpy(c->search_vec, a->search_vec, sizeof(c->search_vec));
     c->n_models = a->n_models;
     ck_assert(tl_state_digest(b) == tl_state_digest(c));
-    ck_assert(tl_state_digest(b) != tl_state_digest(fresh()));
+    ck_assert(tl_state_digest(b) != tl_state_digest(empty));
+    free(empty);
     for (k = 0; k < 6; k++) {
         tl_frame_t f;
         uint64_t ob;
