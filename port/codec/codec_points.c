@@ -26,7 +26,10 @@
  *         then the row's last u - u_left
  *   label runs until the row's n points are covered: the difference of
  *         the label from the previous run's, then the run length - 1
- *   if flag bit 0, the 3 reserved bytes of every point, 8 bits each
+ *         (runs are maximal: two runs of a row differ in label)
+ *   patch runs, the same way in contexts of their own (the patch is the
+ *         sensor's spacing, usually one value for a row or a frame)
+ *   if flag bit 0, the 2 reserved bytes of every point, 8 bits each
  *   x, y, z of every point: the difference from a prediction made from
  *         the points left of it (L, and LL left of that) in the row and
  *         above it (U at the same u in the previous row, UL at L's u):
@@ -59,7 +62,7 @@
 enum { K_PLANAR = 0, K_LINEAR = 1, K_LEFT = 2, K_UP = 3, K_NONE = 4 };
 
 typedef struct {
-    tl_golomb_t dv, n, u0, step, du, label, run, reserved;
+    tl_golomb_t dv, n, u0, step, du, label, run, patch, patch_run;
     tl_golomb_t xyz[3][TL_PTS_KINDS][TL_PTS_MAG];
     tl_golomb_t major[TL_PTS_KINDS][TL_PTS_MAG], minor[TL_PTS_KINDS][TL_PTS_MAG];
     int have_origin;
@@ -79,7 +82,8 @@ static int tl_pts_model_init(tl_pts_model_t *m, uint32_t n)
     tl_golomb_init(&m->du, 2u);
     tl_golomb_init(&m->label, 2u);
     tl_golomb_init(&m->run, 8u);
-    tl_golomb_init(&m->reserved, 2u);
+    tl_golomb_init(&m->patch, 2u);
+    tl_golomb_init(&m->patch_run, 8u);
     for (c = 0; c < 3u; c++) {
         for (k = 0; k < TL_PTS_KINDS; k++) {
             for (g = 0; g < TL_PTS_MAG; g++) {
@@ -268,15 +272,71 @@ static int tl_pts_reserved_any(const tl_point_t *pts, uint32_t n)
 {
     uint32_t i;
     for (i = 0; i < n; i++) {
-        if (pts[i].reserved[0] | pts[i].reserved[1] | pts[i].reserved[2]) {
+        if (pts[i].reserved[0] | pts[i].reserved[1]) {
             return 1;
         }
     }
     return 0;
 }
 
-/* Bits one point can take at most: 3 coordinates, u, label, run, reserved. */
-#define TL_PTS_MAX_BITS_PER_POINT (8u * (TL_GOLOMB_ESCAPE + 1u + 32u) + 24u)
+/* Bits one point can take at most: 3 coordinates, u, label and patch
+ * with their runs (and slack), reserved. */
+#define TL_PTS_MAX_BITS_PER_POINT (10u * (TL_GOLOMB_ESCAPE + 1u + 32u) + 16u)
+
+/* A point's label (TL_PTS_LABEL) or patch: the byte fields coded as runs. */
+enum { TL_PTS_LABEL = 0, TL_PTS_PATCH = 1 };
+
+static uint8_t *tl_pts_field(tl_point_t *p, int which)
+{
+    return which == TL_PTS_LABEL ? &p->label : &p->patch;
+}
+
+static uint32_t tl_pts_field_of(const tl_point_t *p, int which)
+{
+    return which == TL_PTS_LABEL ? p->label : p->patch;
+}
+
+/* The runs of one field over a row's rn points: per maximal run, the
+ * difference of its value from the previous run's (*last, carried from row
+ * to row) in context val, then its length - 1 in context run. */
+static void tl_pts_put_runs(tl_bw_t *w, tl_golomb_t *val, tl_golomb_t *run,
+                            const tl_point_t *row, uint32_t rn, int which, uint32_t *last)
+{
+    uint32_t j, left;
+    for (j = 0; j < rn; j += left) {
+        uint32_t l = tl_pts_field_of(&row[j], which);
+        left = 1;
+        while (j + left < rn && tl_pts_field_of(&row[j + left], which) == l) {
+            left++;
+        }
+        tl_golomb_put_signed(w, val, l - *last);
+        tl_golomb_put(w, left - 1u, tl_golomb_k(run), 32u);
+        tl_golomb_update(run, left - 1u);
+        *last = l;
+    }
+}
+
+/* tl_pts_put_runs read back into the row; *bad on anything the encoder
+ * would not have written. */
+static void tl_pts_get_runs(tl_br_t *r, tl_golomb_t *val, tl_golomb_t *run, tl_point_t *row,
+                            uint32_t rn, int which, uint32_t *last, int *bad)
+{
+    uint32_t j, left, k;
+    for (j = 0; j < rn && !*bad; j += left) {
+        uint32_t l = *last + tl_golomb_get_signed(r, val, bad);
+        left = tl_golomb_get(r, tl_golomb_k(run), 32u, bad) + 1u;
+        tl_golomb_update(run, left - 1u);
+        /* runs are maximal: the next run of a row has another value */
+        if (*bad || l > 0xFFu || left == 0u || left > rn - j || (j > 0u && l == *last)) {
+            *bad = 1;
+            break;
+        }
+        for (k = 0; k < left; k++) {
+            *tl_pts_field(&row[j + k], which) = (uint8_t)l;
+        }
+        *last = l;
+    }
+}
 
 int tl_points_encode(const tl_point_t *pts, uint32_t n, const int32_t *origin,
                      tl_codec_buf_t *out)
@@ -284,7 +344,7 @@ int tl_points_encode(const tl_point_t *pts, uint32_t n, const int32_t *origin,
     tl_pts_model_t m;
     tl_pts_rows_t rows;
     tl_bw_t w;
-    uint32_t i, prev_v = 0, prev_dv = 0, prev_n = 0, prev_u0 = 0, step = 1, label = 0;
+    uint32_t i, prev_v = 0, prev_dv = 0, prev_n = 0, prev_u0 = 0, step = 1, label = 0, patch = 0;
     int rc, resv;
     if (out == NULL || (n > 0u && pts == NULL)) {
         return TL_ERR_NULL;
@@ -314,7 +374,7 @@ int tl_points_encode(const tl_point_t *pts, uint32_t n, const int32_t *origin,
     memset(&rows, 0, sizeof(rows));
     i = 0;
     while (i < n && rc == TL_OK) {
-        uint32_t rn = 1, j, dv, uniform = 1, left;
+        uint32_t rn = 1, j, dv, uniform = 1;
         while (i + rn < n && pts[i + rn].v == pts[i].v) {
             rn++;
         }
@@ -349,22 +409,12 @@ int tl_points_encode(const tl_point_t *pts, uint32_t n, const int32_t *origin,
                 }
             }
         }
-        for (j = 0; j < rn; j += left) {
-            uint32_t l = pts[i + j].label;
-            left = 1;
-            while (j + left < rn && pts[i + j + left].label == l) {
-                left++;
-            }
-            tl_golomb_put_signed(&w, &m.label, l - label);
-            tl_golomb_put(&w, left - 1u, tl_golomb_k(&m.run), 32u);
-            tl_golomb_update(&m.run, left - 1u);
-            label = l;
-        }
+        tl_pts_put_runs(&w, &m.label, &m.run, pts + i, rn, TL_PTS_LABEL, &label);
+        tl_pts_put_runs(&w, &m.patch, &m.patch_run, pts + i, rn, TL_PTS_PATCH, &patch);
         if (resv) {
             for (j = 0; j < rn; j++) {
                 tl_bw_put(&w, pts[i + j].reserved[0], 8u);
                 tl_bw_put(&w, pts[i + j].reserved[1], 8u);
-                tl_bw_put(&w, pts[i + j].reserved[2], 8u);
             }
         }
         for (j = 0; j < rn; j++) {
@@ -408,7 +458,7 @@ int tl_points_decode(const uint8_t *data, size_t len, uint32_t n, tl_point_t *pt
     tl_pts_model_t m;
     tl_pts_rows_t rows;
     tl_br_t r;
-    uint32_t i, prev_v = 0, prev_dv = 0, prev_n = 0, prev_u0 = 0, step = 1, label = 0;
+    uint32_t i, prev_v = 0, prev_dv = 0, prev_n = 0, prev_u0 = 0, step = 1, label = 0, patch = 0;
     int bad = 0, resv;
     if (data == NULL || (n > 0u && pts == NULL)) {
         tl_msgf(msg, msg_len, "points: NULL data");
@@ -438,7 +488,7 @@ int tl_points_decode(const uint8_t *data, size_t len, uint32_t n, tl_point_t *pt
     memset(&rows, 0, sizeof(rows));
     i = 0;
     while (i < n && !bad) {
-        uint32_t rn, j, v, u, left;
+        uint32_t rn, j, v, u;
         uint32_t dv = prev_dv + tl_golomb_get_signed(&r, &m.dv, &bad);
         rn = prev_n + tl_golomb_get_signed(&r, &m.n, &bad);
         u = prev_u0 + tl_golomb_get_signed(&r, &m.u0, &bad);
@@ -484,25 +534,12 @@ int tl_points_decode(const uint8_t *data, size_t len, uint32_t n, tl_point_t *pt
                 bad = 1;
             }
         }
-        for (j = 0; j < rn && !bad; j += left) {
-            uint32_t l = label + tl_golomb_get_signed(&r, &m.label, &bad), k;
-            left = tl_golomb_get(&r, tl_golomb_k(&m.run), 32u, &bad) + 1u;
-            tl_golomb_update(&m.run, left - 1u);
-            /* runs are maximal: the next run of a row has another label */
-            if (bad || l > 0xFFu || left == 0u || left > rn - j || (j > 0u && l == label)) {
-                bad = 1;
-                break;
-            }
-            for (k = 0; k < left; k++) {
-                pts[i + j + k].label = (uint8_t)l;
-            }
-            label = l;
-        }
+        tl_pts_get_runs(&r, &m.label, &m.run, pts + i, rn, TL_PTS_LABEL, &label, &bad);
+        tl_pts_get_runs(&r, &m.patch, &m.patch_run, pts + i, rn, TL_PTS_PATCH, &patch, &bad);
         if (resv) {
             for (j = 0; j < rn && !bad; j++) {
                 pts[i + j].reserved[0] = (uint8_t)tl_br_get(&r, 8u);
                 pts[i + j].reserved[1] = (uint8_t)tl_br_get(&r, 8u);
-                pts[i + j].reserved[2] = (uint8_t)tl_br_get(&r, 8u);
             }
         }
         for (j = 0; j < rn && !bad; j++) {

@@ -28,6 +28,7 @@ static tl_point_t *make_points(pts_kind_t kind, uint32_t n, uint32_t step, uint3
             q->y_mm = -3000 + (int32_t)(u * 21u);
             q->z_mm = (int32_t)(rng(&s) % 3u) - 1 + (u > 100u ? 400 : 0);
             q->label = (uint8_t)(u > 100u ? TL_LABEL_OBSTACLE : TL_LABEL_GROUND);
+            q->patch = (uint8_t)step; /* a depth image read every step-th pixel */
             break;
         }
         case PTS_RANDOM:
@@ -37,8 +38,9 @@ static tl_point_t *make_points(pts_kind_t kind, uint32_t n, uint32_t step, uint3
             q->u = (uint16_t)rng(&s);
             q->v = (uint16_t)(rng(&s) % 4u);
             q->label = (uint8_t)rng(&s);
+            q->patch = (uint8_t)rng(&s);
             q->reserved[0] = (uint8_t)(i == 3u ? 9u : 0u);
-            q->reserved[2] = (uint8_t)(i % 5u == 1u ? 0xFFu : 0u);
+            q->reserved[1] = (uint8_t)(i % 5u == 1u ? 0xFFu : 0u);
             break;
         case PTS_EXTREMES:
             q->x_mm = (i & 1u) ? INT32_MIN : INT32_MAX;
@@ -47,6 +49,7 @@ static tl_point_t *make_points(pts_kind_t kind, uint32_t n, uint32_t step, uint3
             q->u = (uint16_t)((i & 1u) ? 0xFFFFu : 0u);
             q->v = (uint16_t)((i & 8u) ? 0xFFFFu : 0u);
             q->label = (uint8_t)((i & 16u) ? 255u : 0u);
+            q->patch = (uint8_t)((i & 32u) ? 255u : 0u);
             break;
         default: {
             uint32_t v = 100u + (i / 7u) * 3u + (rng(&s) % 2u);
@@ -56,6 +59,7 @@ static tl_point_t *make_points(pts_kind_t kind, uint32_t n, uint32_t step, uint3
             q->y_mm = -2000 + (int32_t)q->u * 5;
             q->z_mm = (int32_t)(rng(&s) % 100u);
             q->label = (uint8_t)(rng(&s) % 3u);
+            q->patch = (uint8_t)(v < 130u ? 9u : 14u); /* lidar: spacing grows with range */
             break;
         }
         }
@@ -179,7 +183,7 @@ START_TEST(test_golden_bytes)
     tl_codec_buf_t b;
     memset(&b, 0, sizeof b);
     ck_assert_int_eq(tl_points_encode(p, 1000, origin, &b), TL_OK);
-    ck_assert_msg(b.len == 1733u && fnv(b.data, b.len) == 0x8dd20e918e4d3dacull, "%zu bytes, hash %016llx", b.len,
+    ck_assert_msg(b.len == 1750u && fnv(b.data, b.len) == 0x47f6bf1f171f2e12ull, "%zu bytes, hash %016llx", b.len,
                   (unsigned long long)fnv(b.data, b.len));
     tl_codec_buf_free(&b);
     free(p);
