@@ -301,6 +301,7 @@ struct tl_log_reader {
     tl_mcap_record_t stash;
 
     uint32_t next_index;        /* index expected for the next frame */
+    uint32_t last_index;        /* the last frame returned (frames_read > 0) */
     int done;                   /* 0 reading, 1 end, <0 fatal code */
     tl_log_status_t status;
     char msg[1024];

@@ -177,6 +177,26 @@ static int end_chunk(tl_log_reader_t *r)
         reset_chunk(r);
         return 0;
     }
+    if (r->status.frames_read > 0 && r->input_seq <= r->last_index) {
+        /* Frames are numbered in the order they were stepped: a FrameInput
+         * that repeats or goes back was not written by a recorder (a copy
+         * of a chunk, or a damaged sequence field). Replaying it would step
+         * the core twice on one frame. */
+        char what[200];
+        int skip = r->opts.on_corrupt == TL_LOG_ON_CORRUPT_SKIP;
+        snprintf(what, sizeof what,
+                 "FrameInput numbered %lu after frame %lu (frame numbers must increase)",
+                 (unsigned long)r->input_seq, (unsigned long)r->last_index);
+        reset_chunk(r);
+        tl_reader_report_damage(r, TL_ERR_CORRUPT, off, 0, skip, what);
+        if (!skip) {
+            snprintf(r->msg, sizeof r->msg, "%s", r->damage_msg);
+            r->done = TL_ERR_CORRUPT;
+            return TL_ERR_CORRUPT;
+        }
+        return 0;
+    }
+    r->last_index = r->input_seq;
     r->cur.index = r->input_seq;
     r->cur.file_offset = off;
     r->cur.size.chunk_bytes = r->chunk_bytes;

@@ -1,7 +1,7 @@
 /*
  * The log reader on damaged input: truncation at every byte, single and
  * multiple byte flips, a crash mid-write, corrupt chunks in stop and skip
- * mode, arbitrary bytes and the FrameInput decoder's bounds. Nothing it
+ * mode, a repeated frame, arbitrary bytes and the FrameInput decoder's bounds. Nothing it
  * returns may be wrong, and every good frame before the damage is kept.
  */
 #define _POSIX_C_SOURCE 200809L
@@ -361,6 +361,72 @@ START_TEST(test_corrupt_chunk_stop_and_skip)
 }
 END_TEST
 
+START_TEST(test_repeated_frame_refused)
+{
+    /* A chunk copied behind itself (a FrameInput whose number repeats) is
+     * damage, not a second step of the same frame: stop mode ends there
+     * naming it; skip mode drops the copy and keeps every frame once. */
+    seq_t q;
+    tl_config_t cfg;
+    layout_t lay;
+    uint8_t *buf, *dup;
+    size_t len, dup_len, head, copy;
+    tl_log_reader_opts_t opts;
+    tl_log_reader_t *r = NULL;
+    tl_log_frame_t lf;
+    tl_log_status_t st;
+    uint32_t got = 0, last = 0;
+    int rc;
+    make_tmp_dir();
+    small_config(&cfg, 16, 16);
+    seq_make(&q, 5, 16, 16, 10);
+    write_seq(tmp_path("r.mcap"), &q, &cfg, 1);
+    buf = read_file(tmp_path("r.mcap"), &len);
+    log_layout(buf, len, &q, &lay);
+    head = (size_t)lay.chunk_end[1];
+    copy = (size_t)(lay.chunk_end[1] - lay.chunk_start[1]);
+    dup_len = len + copy;
+    dup = (uint8_t *)malloc(dup_len);
+    ck_assert_ptr_nonnull(dup);
+    memcpy(dup, buf, head);
+    memcpy(dup + head, buf + lay.chunk_start[1], copy);
+    memcpy(dup + head + copy, buf + head, len - head);
+
+    memset(&opts, 0, sizeof opts);
+    opts.on_corrupt = TL_LOG_ON_CORRUPT_STOP;
+    ck_assert_int_eq(tl_log_reader_open_mem(&r, dup, dup_len, &opts), TL_OK);
+    while ((rc = tl_log_read_frame(r, &lf)) == 1)
+        assert_frame_equal(&q.s[got++], &lf);
+    ck_assert_int_eq(rc, TL_ERR_CORRUPT);
+    ck_assert_uint_eq(got, 2);
+    ck_assert_msg(strstr(tl_log_reader_error(r), "numbered 1 after frame 1") != NULL, "'%s'",
+                  tl_log_reader_error(r));
+    tl_log_reader_close(r);
+
+    opts.on_corrupt = TL_LOG_ON_CORRUPT_SKIP;
+    got = 0;
+    ck_assert_int_eq(tl_log_reader_open_mem(&r, dup, dup_len, &opts), TL_OK);
+    while ((rc = tl_log_read_frame(r, &lf)) == 1) {
+        if (got > 0)
+            ck_assert_uint_gt(lf.index, last);
+        last = lf.index;
+        assert_frame_equal(&q.s[lf.index], &lf);
+        got++;
+    }
+    ck_assert_int_eq(rc, 0);
+    ck_assert_uint_eq(got, 5);
+    tl_log_reader_status(r, &st);
+    ck_assert_uint_ge(st.damage_reports, 1);
+    ck_assert_uint_eq(st.frames_corrupt, 0);
+    ck_assert(!st.complete);
+    tl_log_reader_close(r);
+    free(dup);
+    free(buf);
+    seq_free(&q);
+    remove_tmp_dir();
+}
+END_TEST
+
 START_TEST(test_arbitrary_bytes)
 {
     /* Random buffers, and random buffers behind a valid magic, never crash
@@ -438,5 +504,6 @@ START_TEST(test_frame_input_decoder_bounds)
 END_TEST
 
 LOG_SUITE("log damage", test_truncation_every_byte, test_byte_flips, test_multi_flips_never_lie,
-          test_crash_leaves_readable_log, test_corrupt_chunk_stop_and_skip, test_arbitrary_bytes,
+          test_crash_leaves_readable_log, test_corrupt_chunk_stop_and_skip,
+          test_repeated_frame_refused, test_arbitrary_bytes,
           test_frame_input_decoder_bounds)
