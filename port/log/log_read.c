@@ -125,11 +125,26 @@ static int take_message(tl_log_reader_t *r, const tl_mcap_record_t *rec)
     return TL_OK;
 }
 
+/* The pending chunk is damaged: drop it and report what (is_frame: a frame
+ * is lost with it). 0 to go on (SKIP mode), else the code (STOP mode). */
+static int drop_chunk(tl_log_reader_t *r, int code, int is_frame, const char *what)
+{
+    uint64_t off = r->chunk_offset;
+    int skip = r->opts.on_corrupt == TL_LOG_ON_CORRUPT_SKIP;
+    reset_chunk(r);
+    tl_reader_report_damage(r, code, off, is_frame, skip, what);
+    if (skip)
+        return 0;
+    snprintf(r->msg, sizeof r->msg, "%s", r->damage_msg);
+    r->done = code;
+    return code;
+}
+
 /* The chunk's last record arrived: 1 if it made a frame, 0 if not, < 0 on
  * a fatal error (STOP mode). */
 static int end_chunk(tl_log_reader_t *r)
 {
-    uint64_t off = r->chunk_offset;
+    char what[sizeof r->frame_msg];
     if (!r->bad_frame && r->have_input && r->unknown_channel_msgs) {
         r->bad_frame = TL_ERR_CORRUPT;
         snprintf(r->frame_msg, sizeof r->frame_msg,
@@ -138,67 +153,40 @@ static int end_chunk(tl_log_reader_t *r)
                  (unsigned long)r->unknown_channel_msgs);
     }
     if (r->bad_frame) {
-        int code = r->bad_frame;
-        int skip = r->opts.on_corrupt == TL_LOG_ON_CORRUPT_SKIP;
-        char what[sizeof r->frame_msg];
         memcpy(what, r->frame_msg, sizeof what);
-        reset_chunk(r);
-        tl_reader_report_damage(r, code, off, 1, skip, what);
-        if (!skip) {
-            snprintf(r->msg, sizeof r->msg, "%s", r->damage_msg);
-            r->done = code;
-            return code;
-        }
-        return 0;
+        return drop_chunk(r, r->bad_frame, 1, what);
     }
     if (!r->have_input) {
         /* In an input log every chunk holds a frame: one without means its
          * FrameInput's Channel or Schema record was lost to damage. */
-        if (r->kind_input || r->unknown_channel_msgs) {
-            char what[200];
-            int skip = r->opts.on_corrupt == TL_LOG_ON_CORRUPT_SKIP;
-            if (r->unknown_channel_msgs)
-                snprintf(what, sizeof what,
-                         "no FrameInput, and %lu messages on channels whose Channel record is "
-                         "missing",
-                         (unsigned long)r->unknown_channel_msgs);
-            else
-                snprintf(what, sizeof what,
-                         "no FrameInput on %s (its Channel or Schema record is damaged?)",
-                         TL_TOPIC_FRAME_INPUT);
+        if (!r->kind_input && !r->unknown_channel_msgs) {
             reset_chunk(r);
-            tl_reader_report_damage(r, TL_ERR_CORRUPT, off, 1, skip, what);
-            if (!skip) {
-                snprintf(r->msg, sizeof r->msg, "%s", r->damage_msg);
-                r->done = TL_ERR_CORRUPT;
-                return TL_ERR_CORRUPT;
-            }
+            return 0;
         }
-        reset_chunk(r);
-        return 0;
+        if (r->unknown_channel_msgs)
+            snprintf(what, sizeof what,
+                     "no FrameInput, and %lu messages on channels whose Channel record is "
+                     "missing",
+                     (unsigned long)r->unknown_channel_msgs);
+        else
+            snprintf(what, sizeof what,
+                     "no FrameInput on %s (its Channel or Schema record is damaged?)",
+                     TL_TOPIC_FRAME_INPUT);
+        return drop_chunk(r, TL_ERR_CORRUPT, 1, what);
     }
     if (r->status.frames_read > 0 && r->input_seq <= r->last_index) {
         /* Frames are numbered in the order they were stepped: a FrameInput
          * that repeats or goes back was not written by a recorder (a copy
          * of a chunk, or a damaged sequence field). Replaying it would step
-         * the core twice on one frame. */
-        char what[200];
-        int skip = r->opts.on_corrupt == TL_LOG_ON_CORRUPT_SKIP;
+         * the core twice on one frame. No frame is lost: it was read. */
         snprintf(what, sizeof what,
                  "FrameInput numbered %lu after frame %lu (frame numbers must increase)",
                  (unsigned long)r->input_seq, (unsigned long)r->last_index);
-        reset_chunk(r);
-        tl_reader_report_damage(r, TL_ERR_CORRUPT, off, 0, skip, what);
-        if (!skip) {
-            snprintf(r->msg, sizeof r->msg, "%s", r->damage_msg);
-            r->done = TL_ERR_CORRUPT;
-            return TL_ERR_CORRUPT;
-        }
-        return 0;
+        return drop_chunk(r, TL_ERR_CORRUPT, 0, what);
     }
     r->last_index = r->input_seq;
     r->cur.index = r->input_seq;
-    r->cur.file_offset = off;
+    r->cur.file_offset = r->chunk_offset;
     r->cur.size.chunk_bytes = r->chunk_bytes;
     r->cur.can = r->n_can ? r->can : NULL;
     r->cur.n_can = r->n_can;
