@@ -189,6 +189,13 @@ int tl_mcap_compression_supported(const char *name);
  * crc = tl_crc32(crc, part, n) for each part. */
 uint32_t tl_crc32(uint32_t crc, const void *data, size_t n);
 
+/* The CRC of A followed by B from crc_a = tl_crc32(0, A), crc_b =
+ * tl_crc32(0, B) and B's length, without reading either (zlib's
+ * crc32_combine; about 2 * log2(len_b) carry-less products of 32 bits).
+ * The reader uses it so that a chunk's records, checked by the chunk's own
+ * CRC, are not read a second time for the data-section CRC. */
+uint32_t tl_crc32_combine(uint32_t crc_a, uint32_t crc_b, uint64_t len_b);
+
 /* ------------------------------------------------------------------------ */
 /* Views into record bytes (no allocation)                                  */
 /* ------------------------------------------------------------------------ */

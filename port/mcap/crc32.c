@@ -394,3 +394,32 @@ uint32_t tl_crc32(uint32_t crc, const void *data, size_t n)
         c = tl_crc32_table[0][(c ^ *p++) & 0xFFu] ^ (c >> 8);
     return ~c;
 }
+
+/* a * b modulo the polynomial, both as reflected 32-bit polynomials (bit
+ * 31 is x^0), as zlib's multmodp. */
+static uint32_t tl_crc32_mulmod(uint32_t a, uint32_t b)
+{
+    uint32_t m = 1u << 31, p = 0;
+    while (m != 0u) {
+        if (a & m)
+            p ^= b;
+        m >>= 1;
+        b = (b & 1u) ? (b >> 1) ^ 0xEDB88320u : b >> 1;
+    }
+    return p;
+}
+
+/* Appending len_b bytes multiplies A's CRC register by x^(8 len_b): the
+ * power by squaring x^8, x^16, ..., then B's CRC added (the pre- and
+ * post-inversions cancel, as in zlib). */
+uint32_t tl_crc32_combine(uint32_t crc_a, uint32_t crc_b, uint64_t len_b)
+{
+    uint32_t sq = 1u << 23, p = 1u << 31; /* x^8 and 1 */
+    uint64_t n;
+    for (n = len_b; n != 0u; n >>= 1) {
+        if (n & 1u)
+            p = tl_crc32_mulmod(sq, p);
+        sq = tl_crc32_mulmod(sq, sq);
+    }
+    return tl_crc32_mulmod(p, crc_a) ^ crc_b;
+}

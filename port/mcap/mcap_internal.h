@@ -216,6 +216,11 @@ int tl_mcap_rd_crc(tl_mcap_reader_t *r, uint64_t off, uint64_t n, uint32_t *crc)
 int tl_mcap_rd_dcrc_to(tl_mcap_reader_t *r, uint64_t off);
 int tl_mcap_rd_dcrc_feed(tl_mcap_reader_t *r, uint64_t off, const uint8_t *prefix,
                          const uint8_t *content, uint64_t len);
+/* The same, with the CRC (from zero) of content's last tail_len bytes
+ * given, so that they are not read again. */
+int tl_mcap_rd_dcrc_feed_tail(tl_mcap_reader_t *r, uint64_t off, const uint8_t *prefix,
+                              const uint8_t *content, uint64_t len, uint64_t tail_len,
+                              uint32_t tail_crc);
 
 /* ---- chunks (mcap_read_chunk.c) ----------------------------------------- */
 /* Check the chunk whose content is [content, content + len) entirely and

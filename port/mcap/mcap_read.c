@@ -207,6 +207,22 @@ static int start(tl_mcap_reader_t *r)
     return TL_MCAP_OK;
 }
 
+
+/* The data-section CRC of a chunk record. An uncompressed chunk's records
+ * are the record's last bytes and tl_mcap_rd_check_chunk has just verified
+ * their CRC against the stored one (verify_crcs), so that CRC is combined
+ * in rather than the records read a second time. */
+static int feed_chunk_dcrc(tl_mcap_reader_t *r, uint64_t x, const uint8_t *pre,
+                           const uint8_t *content, uint64_t len, const tl_mcap_chunk_t *k)
+{
+    if (r->opt.verify_crcs && k->uncompressed_crc != 0 &&
+        tl_mcap_codec_of(k->compression.data, k->compression.len) == TL_MCAP_CODEC_NONE &&
+        k->records.len <= len && k->records.data == content + (len - k->records.len))
+        return tl_mcap_rd_dcrc_feed_tail(r, x, pre, content, len, k->records.len,
+                                         k->uncompressed_crc);
+    return tl_mcap_rd_dcrc_feed(r, x, pre, content, len);
+}
+
 static int next_top(tl_mcap_reader_t *r, tl_mcap_record_t *rec)
 {
     uint8_t pre[TL_MCAP_RECORD_PREFIX];
@@ -334,7 +350,7 @@ static int next_top(tl_mcap_reader_t *r, tl_mcap_record_t *rec)
             return tl_mcap_rd_damage(r, TL_MCAP_ERR_CORRUPT, x, end, 1, 1,
                                      "%s: chunk at byte %llu differs from its ChunkIndex in the "
                                      "summary (times or sizes)", r->name, (unsigned long long)x);
-        rc = tl_mcap_rd_dcrc_feed(r, x, pre, content, len);
+        rc = feed_chunk_dcrc(r, x, pre, content, len, &rec->u.chunk);
         if (rc != TL_MCAP_OK)
             return rc;
         rec->offset = x;

@@ -140,6 +140,16 @@ int tl_mcap_rd_dcrc_to(tl_mcap_reader_t *r, uint64_t off)
 int tl_mcap_rd_dcrc_feed(tl_mcap_reader_t *r, uint64_t off, const uint8_t *prefix,
                          const uint8_t *content, uint64_t len)
 {
+    return tl_mcap_rd_dcrc_feed_tail(r, off, prefix, content, len, 0, 0);
+}
+
+/* The last tail_len bytes of content are not read: their CRC (tail_crc,
+ * from zero) is combined in, so a chunk's records, verified against the
+ * chunk's own CRC, cost one pass instead of two. */
+int tl_mcap_rd_dcrc_feed_tail(tl_mcap_reader_t *r, uint64_t off, const uint8_t *prefix,
+                              const uint8_t *content, uint64_t len, uint64_t tail_len,
+                              uint32_t tail_crc)
+{
     int rc;
     if (!r->opt.verify_crcs || r->seen_data_end)
         return TL_MCAP_OK;
@@ -149,7 +159,9 @@ int tl_mcap_rd_dcrc_feed(tl_mcap_reader_t *r, uint64_t off, const uint8_t *prefi
     if (r->dcrc_pos != off)      /* already covered (cannot happen) */
         return TL_MCAP_OK;
     r->dcrc = tl_crc32(r->dcrc, prefix, TL_MCAP_RECORD_PREFIX);
-    r->dcrc = tl_crc32(r->dcrc, content, (size_t)len);
+    r->dcrc = tl_crc32(r->dcrc, content, (size_t)(len - tail_len));
+    if (tail_len != 0)
+        r->dcrc = tl_crc32_combine(r->dcrc, tail_crc, tail_len);
     r->dcrc_pos = off + TL_MCAP_RECORD_PREFIX + len;
     return TL_MCAP_OK;
 }

@@ -43,6 +43,34 @@ START_TEST(test_crc32)
 }
 END_TEST
 
+/* Combining the CRCs of two parts equals the CRC of the whole, for every
+ * split of a buffer (lengths 0..1000 across all bits of small lengths) and
+ * a chained first part. */
+START_TEST(test_crc32_combine)
+{
+    static uint8_t big[70000];
+    size_t i, n;
+    uint32_t s = 1;
+    for (i = 0; i < sizeof big; i++) {
+        s = s * 1103515245u + 12345u;
+        big[i] = (uint8_t)(s >> 16);
+    }
+    for (n = 0; n <= 1000; n += 37) {
+        for (i = 0; i <= n; i += 1 + n / 7) {
+            uint32_t a = tl_crc32(0, big, i), b = tl_crc32(0, big + i, n - i);
+            ck_assert_uint_eq(tl_crc32_combine(a, b, n - i), tl_crc32(0, big, n));
+            a = tl_crc32(0xDEADBEEFu, big, i);
+            ck_assert_uint_eq(tl_crc32_combine(a, b, n - i), tl_crc32(0xDEADBEEFu, big, n));
+        }
+    }
+    /* a long tail, as a chunk's records */
+    ck_assert_uint_eq(tl_crc32_combine(tl_crc32(0, big, 33), tl_crc32(0, big + 33, sizeof big - 33),
+                                       sizeof big - 33),
+                      tl_crc32(0, big, sizeof big));
+    ck_assert_uint_eq(tl_crc32_combine(0x12345678u, 0, 0), 0x12345678u);
+}
+END_TEST
+
 static void check_roundtrip(int from_file) { check_roundtrip_c(from_file, ""); }
 
 START_TEST(test_roundtrip_memory) { check_roundtrip(0); }
@@ -309,6 +337,7 @@ int main(void)
     TCase *tc;
     tc = mcap_tcase(s, "basic");
     tcase_add_test(tc, test_crc32);
+    tcase_add_test(tc, test_crc32_combine);
     tcase_add_test(tc, test_roundtrip_memory);
     tcase_add_test(tc, test_roundtrip_file);
     tcase_add_test(tc, test_record_fields);
