@@ -118,6 +118,26 @@ void tl_pixel_features(const tl_state_t *st, const tl_image_t *img, uint32_t u, 
 void tl_window_features(const tl_state_t *st, const tl_image_t *img, uint32_t x0, uint32_t y0,
                         uint32_t w, uint32_t h, uint32_t hist[4][8], uint32_t *contrast_sum);
 
+/* ---- window vectors (tl_classify.c) ---- */
+/* Division by a divisor d of at most 65535, exactly, for numerators below
+ * 2^27 (Granlund and Montgomery, Theorem 4.2: m = floor(2^(27+l) / d) + 1
+ * with 2^l >= d gives floor(x / d) = (x * m) >> (27 + l); x * m < 2^55). */
+typedef struct {
+    uint64_t m;
+    uint32_t shift, d;
+} tl_recip_t;
+void tl_recip_init(tl_recip_t *r, uint32_t d);
+static inline uint32_t tl_recip_div(const tl_recip_t *r, uint32_t x)
+{
+    return (uint32_t)(((uint64_t)x * r->m) >> r->shift);
+}
+/* tl_vec_from_counts of a window's counts (h: the 32 counts as
+ * st->win_hist holds them) with its pixel count n's reciprocal: each
+ * histogram of a window sums to n, so its 32 divisions become multiplies
+ * (the same values; a histogram with another sum takes the division). */
+void tl_vec_from_window(const uint16_t h[32], uint32_t contrast_sum, const tl_recip_t *n,
+                        uint16_t vec[TL_VEC_LEN]);
+
 /* ---- window rows (tl_window_rows.c) ---- */
 /* The intensity of image row y into a padded row buffer (buf[0] and
  * buf[width + 1] repeat the edge pixels). */

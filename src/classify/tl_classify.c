@@ -13,21 +13,55 @@
  */
 #include "tl_internal.h"
 
+TL_STATIC_ASSERT(TL_MAX_WINDOW * TL_MAX_WINDOW <= 65535, window_pixels_fit_the_reciprocal);
+
+void tl_recip_init(tl_recip_t *r, uint32_t d)
+{
+    uint32_t l = 0;
+    while (((uint32_t)1 << l) < d) {
+        l++;
+    }
+    r->d = d;
+    r->shift = 27u + l;
+    r->m = ((uint64_t)1 << r->shift) / d + 1u;
+}
+
+void tl_vec_from_window(const uint16_t h[32], uint32_t contrast_sum, const tl_recip_t *n,
+                        uint16_t vec[TL_VEC_LEN])
+{
+    uint32_t f, b;
+    for (f = 0; f < 4u; f++) {
+        uint32_t s = 0;
+        for (b = 0; b < 8u; b++) {
+            s += h[f * 8u + b];
+        }
+        if (s != n->d) {
+            uint32_t hist[4][8];
+            for (b = 0; b < 32u; b++) {
+                hist[b / 8u][b % 8u] = h[b];
+            }
+            tl_vec_from_counts((const uint32_t(*)[8])hist, contrast_sum, vec);
+            return;
+        }
+    }
+    /* (h * 1024 + n / 2) / n as in tl_vec_from_counts: below 2^27 */
+    for (b = 0; b < 32u; b++) {
+        vec[b] = (uint16_t)tl_recip_div(n, (uint32_t)h[b] * TL_Q10_ONE + n->d / 2u);
+    }
+    vec[TL_VEC_CONTRAST] = (uint16_t)(n->d == 0u ? 0u
+        : ((uint64_t)contrast_sum * TL_Q10_ONE + (255u * n->d) / 2u) / (255u * n->d));
+}
+
 /* Match the finished histograms of one window row. */
-static void tl_classify_row(tl_state_t *st, uint32_t r, tl_output_t *out)
+static void tl_classify_row(tl_state_t *st, uint32_t r, const tl_recip_t *n, tl_output_t *out)
 {
     const uint32_t stamp = st->frame + 1u;
-    uint32_t c, f, b;
+    uint32_t c;
     for (c = 0; c < st->win_cols; c++) {
         tl_window_t *win = &out->windows[r * st->win_cols + c];
-        uint32_t hist[4][8], dist;
+        uint32_t dist;
         uint16_t vec[TL_VEC_LEN], id;
-        for (f = 0; f < 4u; f++) {
-            for (b = 0; b < 8u; b++) {
-                hist[f][b] = st->win_hist[c][f * 8u + b];
-            }
-        }
-        tl_vec_from_counts((const uint32_t(*)[8])hist, st->win_contrast[c], vec);
+        tl_vec_from_window(st->win_hist[c], st->win_contrast[c], n, vec);
         id = tl_model_nearest(st, vec, &dist);
         win->flags = 0;
         win->model = id;
@@ -50,6 +84,7 @@ void tl_classify(tl_state_t *st, const tl_image_t *img, tl_output_t *out)
     const uint32_t w = st->cfg.window, h = img->height, cols = st->win_cols;
     uint8_t *up, *mid, *down;
     uint32_t r, y;
+    tl_recip_t n;
     out->window = (uint16_t)w;
     out->win_cols = st->win_cols;
     out->win_rows = st->win_rows;
@@ -57,6 +92,7 @@ void tl_classify(tl_state_t *st, const tl_image_t *img, tl_output_t *out)
     if (st->win_rows == 0u) {
         return;
     }
+    tl_recip_init(&n, w * w);
     /* The ring: rows y - 1, y and y + 1, the image's edge rows repeated. */
     y = st->win_top;
     up = st->luma_ring[0];
@@ -87,6 +123,6 @@ void tl_classify(tl_state_t *st, const tl_image_t *img, tl_output_t *out)
         }
         tl_window_row_end(st, cols, w);
         tl_stage_mark(st, TL_STAGE_MATCH);
-        tl_classify_row(st, r, out);
+        tl_classify_row(st, r, &n, out);
     }
 }

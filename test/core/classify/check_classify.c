@@ -121,5 +121,56 @@ START_TEST(test_feature_switches_change_distance)
 }
 END_TEST
 
+/* The window vector's multiplies by the reciprocal of the pixel count equal
+ * the divisions of tl_vec_from_counts: for every window edge the build
+ * allows and every count a histogram bin can hold (exhaustive), and for
+ * whole vectors, including histograms whose sums differ from the count. */
+START_TEST(test_window_vector_equals_division)
+{
+    uint32_t w, h, i, b, seed = 12345u;
+    for (w = 1; w <= TL_MAX_WINDOW; w++) {
+        const uint32_t n = w * w;
+        tl_recip_t r;
+        tl_recip_init(&r, n);
+        for (h = 0; h <= n; h++) {
+            uint32_t x = h * TL_Q10_ONE + n / 2u;
+            ck_assert_uint_eq(tl_recip_div(&r, x), x / n);
+        }
+    }
+    for (i = 0; i < 20000u; i++) {
+        const uint32_t edge = TL_MIN_WINDOW + i % (TL_MAX_WINDOW - TL_MIN_WINDOW + 1u);
+        const uint32_t n = edge * edge;
+        uint32_t hist[4][8], contrast;
+        uint16_t h16[32], fast[TL_VEC_LEN], ref[TL_VEC_LEN];
+        tl_recip_t r;
+        tl_recip_init(&r, n);
+        /* four histograms of n pixels, spread at random (every tenth
+         * vector one bin off, so the division path runs too) */
+        memset(hist, 0, sizeof(hist));
+        for (b = 0; b < 4u; b++) {
+            uint32_t left = n;
+            while (left > 0u) {
+                uint32_t take;
+                seed = seed * 1103515245u + 12345u;
+                take = 1u + (seed >> 8) % left;
+                hist[b][(seed >> 4) & 7u] += take;
+                left -= take;
+            }
+        }
+        if (i % 10u == 0u) {
+            hist[i % 4u][0] += 1u;
+        }
+        seed = seed * 1103515245u + 12345u;
+        contrast = (seed >> 4) % (255u * n + 1u);
+        for (b = 0; b < 32u; b++) {
+            h16[b] = (uint16_t)hist[b / 8u][b % 8u];
+        }
+        tl_vec_from_window(h16, contrast, &r, fast);
+        tl_vec_from_counts((const uint32_t(*)[8])hist, contrast, ref);
+        ck_assert_mem_eq(fast, ref, sizeof(ref));
+    }
+}
+END_TEST
+
 TL_SUITE("classify", test_learned_appearances_classify, test_no_models_all_unknown,
-         test_feature_switches_change_distance)
+         test_feature_switches_change_distance, test_window_vector_equals_division)
