@@ -20,6 +20,20 @@ tl_add_subsystem(cmds SOURCES ${TL_CMD_SOURCES} INCLUDE_ROOT ${TL_TOOLS_DIR}
 add_executable(travlearn ${CMAKE_CURRENT_SOURCE_DIR}/main.c)
 target_compile_options(travlearn PRIVATE ${TL_WARNINGS})
 target_link_libraries(travlearn PRIVATE travlearn_cmds)
+# OpenCV loaded on first use (port/opencv/cv_lazy.c): the loader's
+# definitions come first, so the linker never pulls OpenCV's wrappers out of
+# libtravlearn_opencv.a, and --as-needed then leaves OpenCV's libraries out
+# of the executable (450 to 600 ms of start-up on every run).
+get_property(tl_cv_lazy GLOBAL PROPERTY TL_OPENCV_LAZY_SOURCE)
+if(tl_cv_lazy)
+  file(RELATIVE_PATH tl_cv_rel ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/travlearn)
+  target_sources(travlearn PRIVATE ${tl_cv_lazy})
+  set_source_files_properties(${tl_cv_lazy} PROPERTIES
+    COMPILE_DEFINITIONS "TL_CV_MODULE_REL=\"${tl_cv_rel}\"")
+  target_link_libraries(travlearn PRIVATE ${CMAKE_DL_LIBS})
+  target_link_options(travlearn PRIVATE "LINKER:--as-needed")
+  add_dependencies(travlearn travlearn_opencv_module)
+endif()
 # ./build/travlearn, as the README runs it.
 set_target_properties(travlearn PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 install(TARGETS travlearn RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,6 +1,7 @@
 # port/opencv: image files, camera capture and video files, and the
 # labelling window (see README.md). The project's two C++ files, or their
-# no-OpenCV twin.
+# no-OpenCV twin; and cv_lazy.c, the command's loader of the two as a
+# module.
 if(TL_WITH_OPENCV)
   set(TL_OPENCV_COMPONENTS core imgproc imgcodecs highgui videoio)
   find_package(OpenCV REQUIRED COMPONENTS ${TL_OPENCV_COMPONENTS})
@@ -29,6 +30,29 @@ if(TL_WITH_OPENCV)
       INTERFACE_INCLUDE_DIRECTORIES "${TL_XCB_INCLUDE_DIRS}")
     target_link_libraries(travlearn_opencv PRIVATE travlearn::xcb)
     set_property(GLOBAL APPEND PROPERTY TL_PORT_SYSTEM_LIBS xcb)
+  endif()
+  # The `travlearn` command loads OpenCV on first use instead of at start-up
+  # (cv_lazy.c, compiled into the command by tools/CMakeLists.txt): the same
+  # two C++ files as a shared module, next to the command in the build tree
+  # and in <libdir>/travlearn when installed. Library users and the tests
+  # link travlearn_opencv as above.
+  if(UNIX AND NOT APPLE)
+    add_library(travlearn_opencv_module MODULE
+      ${CMAKE_CURRENT_SOURCE_DIR}/cv_image.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cv_gui.cpp)
+    set_target_properties(travlearn_opencv_module PROPERTIES OUTPUT_NAME travlearn-opencv
+      PREFIX lib LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+    set_property(TARGET travlearn_common PROPERTY POSITION_INDEPENDENT_CODE ON)
+    target_include_directories(travlearn_opencv_module PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_options(travlearn_opencv_module PRIVATE
+      "$<$<COMPILE_LANGUAGE:CXX>:${TL_CXX_WARNINGS}>")
+    target_link_libraries(travlearn_opencv_module PRIVATE travlearn_common ${tl_opencv_libs})
+    if(TL_XCB_FOUND AND TL_XCB_LIBRARY)
+      target_compile_definitions(travlearn_opencv_module PRIVATE TL_HAVE_XCB=1)
+      target_link_libraries(travlearn_opencv_module PRIVATE travlearn::xcb)
+    endif()
+    install(TARGETS travlearn_opencv_module
+      LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/travlearn)
+    set_property(GLOBAL PROPERTY TL_OPENCV_LAZY_SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/cv_lazy.c)
   endif()
 else()
   tl_add_subsystem(opencv HEADERS image.h USES common
