@@ -254,22 +254,41 @@ static void tl_hash_cells_fields(tl_xxh64_t *x, const tl_state_t *st)
     }
 }
 
+/* The words loaded straight from the cells (tl_le64 compiles to one load
+ * on a little-endian host; the core is built -ffreestanding, where memcpy
+ * is a call), and the hash's lanes kept in locals: x is stored once, not
+ * after every stripe (the cells are read through a character pointer,
+ * which may alias it). */
+static uint64_t tl_le32(const uint8_t *p)
+{
+    return (uint64_t)p[0] | (uint64_t)p[1] << 8 | (uint64_t)p[2] << 16 | (uint64_t)p[3] << 24;
+}
+
 static void tl_hash_cells_memory(tl_xxh64_t *x, const tl_state_t *st)
 {
+    uint64_t v0 = x->v[0], v1 = x->v[1], v2 = x->v[2], v3 = x->v[3];
     uint32_t i;
     for (i = 0; i < TL_MAP_CELLS; i++) {
-        const unsigned char *a = (const unsigned char *)&st->cell_acc[i];
-        const unsigned char *m = (const unsigned char *)&st->cell_map[i];
-        uint64_t w[12];
-        uint32_t last;
-        memcpy(w, a, 80);
-        memcpy(&w[10], m, 8);
-        memcpy(&last, m + 8, 4);
-        w[11] = last;
-        tl_xxh64_stripe(x, w[0], w[1], w[2], w[3]);
-        tl_xxh64_stripe(x, w[4], w[5], w[6], w[7]);
-        tl_xxh64_stripe(x, w[8], w[9], w[10], w[11]);
+        const uint8_t *a = (const uint8_t *)&st->cell_acc[i];
+        const uint8_t *m = (const uint8_t *)&st->cell_map[i];
+        v0 = tl_xxh_round(v0, tl_le64(a));
+        v1 = tl_xxh_round(v1, tl_le64(a + 8));
+        v2 = tl_xxh_round(v2, tl_le64(a + 16));
+        v3 = tl_xxh_round(v3, tl_le64(a + 24));
+        v0 = tl_xxh_round(v0, tl_le64(a + 32));
+        v1 = tl_xxh_round(v1, tl_le64(a + 40));
+        v2 = tl_xxh_round(v2, tl_le64(a + 48));
+        v3 = tl_xxh_round(v3, tl_le64(a + 56));
+        v0 = tl_xxh_round(v0, tl_le64(a + 64));
+        v1 = tl_xxh_round(v1, tl_le64(a + 72));
+        v2 = tl_xxh_round(v2, tl_le64(m));
+        v3 = tl_xxh_round(v3, tl_le32(m + 8));
     }
+    x->v[0] = v0;
+    x->v[1] = v1;
+    x->v[2] = v2;
+    x->v[3] = v3;
+    x->len += (uint64_t)TL_MAP_CELLS * 96u;
 }
 
 /* Either path; exposed so that the test can compare them. */
