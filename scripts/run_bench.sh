@@ -5,6 +5,7 @@
 # cost-grid sink and a log, and prints its per-frame latency (median, max),
 # tl_step's time and the share of the frame period spent outside tl_step.
 #   scripts/run_bench.sh [SECONDS] [TOOL]
+# TL_RUN_CODING=raw records the frames uncoded ([log] coding, docs/vehicle.md).
 set -euo pipefail
 secs=${1:-20}
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -23,6 +24,7 @@ costmap = udp:127.0.0.1:5600
 [log]
 path = bench.mcap
 sync = none
+coding = ${TL_RUN_CODING:-lossless}
 [core]
 image_width = 640
 image_height = 480

@@ -312,6 +312,7 @@ typedef struct {
     tl_sync_policy_t sync;
     uint32_t sync_interval_ms;
     int standard_messages;      /* [log] copies of image and points for viewers (0) */
+    int raw_frames;             /* [log] coding = raw: image and points uncoded (0) */
     uint32_t max_frames;        /* [run] 0: no limit */
     double duration_s;          /* 0: no limit */
 } tl_run_config_t;

@@ -29,6 +29,7 @@ void tl_run_config_default(tl_run_config_t *c)
     tl_bumper_layout_default(&c->bumpers.layout);
     c->sync = TL_SYNC_NONE;
     c->standard_messages = 0; /* the log holds each input once */
+    c->raw_frames = 0;        /* coded losslessly: a third of the bytes */
 }
 
 typedef struct {
@@ -374,6 +375,17 @@ static int set_key(ctx_t *x, tl_run_config_t *c, const char *sec, const char *ke
     }
     if (IS("log", "standard_messages"))
         return yesno(x, sec, key, v, &c->standard_messages);
+    if (IS("log", "coding")) {
+        /* Coding a 1280 x 720 frame costs tens of ms of CPU: a vehicle
+         * computer that cannot spare it at its frame rate records raw. */
+        if (strcmp(v, "lossless") == 0)
+            c->raw_frames = 0;
+        else if (strcmp(v, "raw") == 0)
+            c->raw_frames = 1;
+        else
+            return bad(x, sec, key, "lossless or raw", v);
+        return TL_OK;
+    }
     if (IS("run", "frames"))
         return u32v(x, sec, key, v, 4000000000u, &c->max_frames);
     if (IS("run", "duration_s"))

@@ -161,6 +161,7 @@ static int open_all(loop_t *L, char *msg, size_t msg_len)
         /* Log format 3 holds each input once, coded; the copies of image and
          * points for viewers would add them again uncoded. */
         wo.standard_copies = c->standard_messages;
+        wo.raw_frames = c->raw_frames;
         wo.attitude = c->have_gps; /* roll and pitch, where the INS sends them */
         meta.source = "travlearn run";
         /* A live log is written in place: a half-written file is a

@@ -83,12 +83,13 @@ START_TEST(config_errors_name_line_and_key)
     char msg[512];
     const char *ok = "[camera]\nsource = file:cam.avi # relative\n[bumpers]\n"
                      "source = candump:b.log\nfilters = 0x0B0, 0x18FF0000x\n"
-                     "[log]\npath = out/run.mcap\nsync = frame\n";
+                     "[log]\npath = out/run.mcap\nsync = frame\ncoding = raw\n";
     expect_error("[camera]\nfps = fast\n", "v.cfg:2: [camera] fps: not a number");
     expect_error("[radar]\n", "v.cfg:1: unknown section [radar]");
     expect_error("source = x\n", "v.cfg:1: a setting before any [section]");
     expect_error("[camera]\nsource = webcam\n", "[camera] source: device:DEV, file:VIDEO");
     expect_error("[log]\nsync = sometimes\n", "[log] sync: none, frame or N ms");
+    expect_error("[log]\ncoding = jpeg\n", "[log] coding: lossless or raw");
     expect_error("[sink]\ncostmap = tcp:1\n", "[sink] costmap: unix:PATH or udp:HOST:PORT");
     expect_error("[camera]\nsource = pattern\n[core]\nwindow = 3\n", "v.cfg:4");
     expect_error("[bumpers]\nfilters = 0x900\n", "an id beyond its 11 or 29 bits");
@@ -101,6 +102,7 @@ START_TEST(config_errors_name_line_and_key)
     ck_assert_uint_eq(c.bumpers.n_filters, 2);
     ck_assert(c.bumpers.filters[1].is_extended && c.bumpers.filters[1].mask == 0x1FFFFFFFu);
     ck_assert_int_eq(c.sync, TL_SYNC_FRAME);
+    ck_assert_int_eq(c.raw_frames, 1);
 }
 END_TEST
 
