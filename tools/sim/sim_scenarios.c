@@ -1,12 +1,14 @@
 /*
  * The scenarios, after the tests in the paper (Shneier et al., NIST):
  *   fences   a path through woods with two orange plastic-mesh fences
- *            across it; the vehicle bumps each, backs off and goes round;
+ *            across it; the vehicle bumps each, backs off and goes round
+ *            (both within the README's 300-frame runs);
  *   barrier  an open field, an artificial barrier with dense bushes on one
  *            side; the vehicle bumps the barrier and goes round the other;
  *   desert   dry ground whose vegetation has little colour contrast with
  *            it, a mowed path with side paths; one side path ends in a bush;
- *   posts    thin posts scattered in a field; a slalom, then one post hit.
+ *   posts    wooden posts and stakes near a slalom through a field, thin
+ *            white and metal posts farther out; then one post hit.
  * Layouts are fixed per scenario (so the route makes sense); the seed
  * scatters trees, bushes and posts, changes the light, the GPS error and
  * every texture.
@@ -28,7 +30,7 @@ static const tl_sim_scenario_info_t tl_sim_scenarios[] = {
     {"fences", "a path through woods with two orange plastic-mesh fences across it"},
     {"barrier", "an open field, an artificial barrier and dense bushes"},
     {"desert", "dry ground, vegetation of low colour contrast, a mowed path with side paths"},
-    {"posts", "thin posts scattered in a field"},
+    {"posts", "wooden posts and stakes, thin white and metal posts in a field"},
 };
 #define TL_SIM_N_SCENARIOS (sizeof(tl_sim_scenarios) / sizeof(tl_sim_scenarios[0]))
 
@@ -315,50 +317,51 @@ static double tl_sim_heading_of(double x0, double y0, double x1, double y1)
 
 static int tl_sim_build_fences(tl_sim_world_t *w, tl_sim_rng_t *rng, char *msg, size_t msg_len)
 {
-    static const double path[] = {-8, 0, 0, 0, 6, 0.4, 14, 1.4, 22, 1.0, 27, -0.4, 35, -1.0, 48, 0.0};
+    /* The fences stand 5 m and 12.5 m along the path (at 0.8 m/s both are
+     * reached within 300 frames: the README's runs), across the segments
+     * (0, 0)-(8, 0.6) and (8, 0.6)-(20, 0.8). */
+    static const double path[] = {-8, 0, 0, 0, 8, 0.6, 20, 0.8, 27, -0.4, 35, -1.0, 48, 0.0};
     const double bf = (double)w->cfg.bumper_forward_mm * 0.001;
     tl_sim_route_t *r = &w->route;
     tl_sim_trace_t tr;
     tl_sim_scatter_t sp;
-    double h1 = tl_sim_heading_of(6, 0.4, 14, 1.4), h2 = tl_sim_heading_of(27, -0.4, 35, -1.0);
-    double f1x = 6 + 0.5 * 8, f1y = 0.4 + 0.5 * 1.0, f2x = 27 + 0.45 * 8, f2y = -0.4 - 0.45 * 0.6;
+    double h1 = tl_sim_heading_of(0, 0, 8, 0.6), h2 = tl_sim_heading_of(8, 0.6, 20, 0.8);
     double c1 = tl_sim_cos(h1), s1 = tl_sim_sin(h1), c2 = tl_sim_cos(h2), s2 = tl_sim_sin(h2);
+    double f1x = 5.0 * c1, f1y = 5.0 * s1, f2x = 8.0 + 4.5 * c2, f2y = 0.6 + 4.5 * s2;
     int rc;
 
     w->terrain.base = TL_SIM_MAT_LITTER;
     w->terrain.alt = TL_SIM_MAT_GRASS;
     w->terrain.alt_scale = 6.0;
     w->terrain.alt_threshold = 0.15;
-    tl_sim_add_path(w, path, 8, 1.0, TL_SIM_MAT_DIRT, TL_SIM_MAT_GRASS, 1.0);
+    tl_sim_add_path(w, path, 7, 1.0, TL_SIM_MAT_DIRT, TL_SIM_MAT_GRASS, 1.0);
     w->backdrop.dist = 55.0;
     w->backdrop.base = 9.0;
     w->backdrop.amp = 5.0;
     w->light.ambient = 0.5;
 
-    /* Route: along the path to fence 1, bump, back off, round its left
-     * end, on to fence 2, bump, back off, round its right end, on. */
-    tl_sim_route_start(r, 0.0, 0.0, 0.0);
-    tl_sim_follow(r, path, 2, 2);
-    tl_sim_route_face(r, h1);
-    tl_sim_route_move(r, 4.0 - bf, TL_SIM_SPEED);
+    /* Route: along the path into fence 1, bump, back off, round its left
+     * end close by, back to the path, into fence 2, bump, back off, round
+     * its right end, on along the path. */
+    tl_sim_route_start(r, 0.0, 0.0, h1);
+    tl_sim_route_move(r, 5.0 - bf, TL_SIM_SPEED);
     tl_sim_route_wait(r, 1.0);
-    tl_sim_route_move(r, -1.5, TL_SIM_BACK_SPEED);
-    tl_sim_route_goto(r, f1x - 1.2 * c1 - 3.4 * s1, f1y - 1.2 * s1 + 3.4 * c1, TL_SIM_SPEED);
-    tl_sim_route_goto(r, f1x + 1.2 * c1 - 3.4 * s1, f1y + 1.2 * s1 + 3.4 * c1, TL_SIM_SPEED);
-    tl_sim_route_goto(r, f1x + 3.0 * c1, f1y + 3.0 * s1, TL_SIM_SPEED);
-    tl_sim_follow(r, path, 3, 5);
+    tl_sim_route_move(r, -1.0, TL_SIM_BACK_SPEED);
+    tl_sim_route_goto(r, f1x - 0.8 * c1 - 2.1 * s1, f1y - 0.8 * s1 + 2.1 * c1, TL_SIM_SPEED);
+    tl_sim_route_goto(r, f1x + 0.8 * c1 - 2.1 * s1, f1y + 0.8 * s1 + 2.1 * c1, TL_SIM_SPEED);
+    tl_sim_route_goto(r, 8.0, 0.6, TL_SIM_SPEED);
     tl_sim_route_face(r, h2);
-    tl_sim_route_move(r, 0.45 * sqrt(64.0 + 0.36) - bf, TL_SIM_SPEED);
+    tl_sim_route_move(r, 4.5 - bf, TL_SIM_SPEED);
     tl_sim_route_wait(r, 1.0);
-    tl_sim_route_move(r, -1.5, TL_SIM_BACK_SPEED);
-    tl_sim_route_goto(r, f2x - 1.2 * c2 + 3.4 * s2, f2y - 1.2 * s2 - 3.4 * c2, TL_SIM_SPEED);
-    tl_sim_route_goto(r, f2x + 1.2 * c2 + 3.4 * s2, f2y + 1.2 * s2 - 3.4 * c2, TL_SIM_SPEED);
+    tl_sim_route_move(r, -1.0, TL_SIM_BACK_SPEED);
+    tl_sim_route_goto(r, f2x - 0.8 * c2 + 2.1 * s2, f2y - 0.8 * s2 - 2.1 * c2, TL_SIM_SPEED);
+    tl_sim_route_goto(r, f2x + 0.8 * c2 + 2.1 * s2, f2y + 0.8 * s2 - 2.1 * c2, TL_SIM_SPEED);
     tl_sim_route_goto(r, f2x + 3.0 * c2, f2y + 3.0 * s2, TL_SIM_SPEED);
-    tl_sim_route_goto(r, 38.0, -0.8, TL_SIM_SPEED);
+    tl_sim_follow(r, path, 3, 5);
 
-    rc = tl_sim_add_fence(w, rng, f1x, f1y, h1, 2.5, 3.5, msg, msg_len);
+    rc = tl_sim_add_fence(w, rng, f1x, f1y, h1, 1.5, 3.5, msg, msg_len);
     if (rc == TL_OK) {
-        rc = tl_sim_add_fence(w, rng, f2x, f2y, h2, 3.5, 2.5, msg, msg_len);
+        rc = tl_sim_add_fence(w, rng, f2x, f2y, h2, 3.5, 1.5, msg, msg_len);
     }
     if (rc != TL_OK || (rc = tl_sim_trace(w, &tr)) != TL_OK) {
         return rc;
@@ -509,10 +512,15 @@ static int tl_sim_build_desert(tl_sim_world_t *w, tl_sim_rng_t *rng, char *msg, 
     m[TL_SIM_MAT_MOWED].rgb[2] = 118;
     m[TL_SIM_MAT_MOWED].stripe_amp = 0.045;
     m[TL_SIM_MAT_MOWED].stripe_width = 0.5;
-    m[TL_SIM_MAT_BUSH].rgb[0] = 142;
-    m[TL_SIM_MAT_BUSH].rgb[1] = 138;
-    m[TL_SIM_MAT_BUSH].rgb[2] = 100;
-    m[TL_SIM_MAT_BUSH].hue_amp = 0.06;
+    /* Sage-like brush of the dry grass's own hue (the same R/G and G/B) and
+     * nearly its brightness: colour alone cannot tell them apart, their
+     * texture (leaf clusters and the gaps between them) and contrast can
+     * (the paper's desert test; the ablation shows it). */
+    m[TL_SIM_MAT_BUSH].rgb[0] = 158;
+    m[TL_SIM_MAT_BUSH].rgb[1] = 143;
+    m[TL_SIM_MAT_BUSH].rgb[2] = 104;
+    m[TL_SIM_MAT_BUSH].hue_amp = 0.03;
+    m[TL_SIM_MAT_BUSH].speckle_amp = 0.30;
     m[TL_SIM_MAT_BUSH].dark_frac = 0.22;
     w->light.sky_horizon[0] = 214;
     w->light.sky_horizon[1] = 214;
@@ -574,6 +582,16 @@ static int tl_sim_build_desert(tl_sim_world_t *w, tl_sim_rng_t *rng, char *msg, 
     sp.spacing = 0.6;
     sp.mat = TL_SIM_MAT_BUSH;
     rc = tl_sim_scatter(w, rng, &tr, TL_SIM_SCATTER_BUSH, &sp, 80, msg, msg_len);
+    /* Brush lines the paths too, where the camera sees it near enough for
+     * its texture to show. */
+    sp.x0 = -2.0;
+    sp.x1 = 46.0;
+    sp.y0 = -5.0;
+    sp.y1 = 7.0;
+    sp.spacing = 0.4;
+    if (rc == TL_OK) {
+        rc = tl_sim_scatter(w, rng, &tr, TL_SIM_SCATTER_BUSH, &sp, 40, msg, msg_len);
+    }
     tl_sim_trace_free(&tr);
     return rc;
 }
@@ -631,7 +649,32 @@ static int tl_sim_build_posts(tl_sim_world_t *w, tl_sim_rng_t *rng, char *msg, s
         return rc;
     }
     memset(&sp, 0, sizeof(sp));
+    /* Wooden posts along the slalom, near enough for the stereo to see and
+     * label them (so the learner can learn what a post looks like), and
+     * waist-high stakes of the same wood, a window or two in the image at
+     * 4 to 8 m: a post found in a single window among ground is what
+     * singleton removal erases (the paper's Test 10). Before these, no post
+     * was ever classified obstacle. */
     sp.x0 = 2.0;
+    sp.x1 = 36.0;
+    sp.y0 = -6.0;
+    sp.y1 = 6.0;
+    sp.spacing = 0.8;
+    sp.r0 = 0.09;
+    sp.r1 = 0.14;
+    sp.z0 = 1.0;
+    sp.z1 = 1.4;
+    sp.mat = TL_SIM_MAT_WOOD;
+    rc = tl_sim_scatter(w, rng, &tr, TL_SIM_SCATTER_POST, &sp, 24, msg, msg_len);
+    sp.spacing = 0.6;
+    sp.r0 = 0.12;
+    sp.r1 = 0.18;
+    sp.z0 = 0.7;
+    sp.z1 = 0.9;
+    if (rc == TL_OK) {
+        rc = tl_sim_scatter(w, rng, &tr, TL_SIM_SCATTER_POST, &sp, 50, msg, msg_len);
+    }
+    /* Thin white and metal posts, farther out. */
     sp.x1 = 40.0;
     sp.y0 = -9.0;
     sp.y1 = 9.0;
@@ -641,14 +684,8 @@ static int tl_sim_build_posts(tl_sim_world_t *w, tl_sim_rng_t *rng, char *msg, s
     sp.z0 = 1.0;
     sp.z1 = 1.5;
     sp.mat = TL_SIM_MAT_PVC;
-    rc = tl_sim_scatter(w, rng, &tr, TL_SIM_SCATTER_POST, &sp, 14, msg, msg_len);
-    sp.r0 = 0.05;
-    sp.r1 = 0.08;
-    sp.z0 = 0.8;
-    sp.z1 = 1.2;
-    sp.mat = TL_SIM_MAT_WOOD;
     if (rc == TL_OK) {
-        rc = tl_sim_scatter(w, rng, &tr, TL_SIM_SCATTER_POST, &sp, 14, msg, msg_len);
+        rc = tl_sim_scatter(w, rng, &tr, TL_SIM_SCATTER_POST, &sp, 10, msg, msg_len);
     }
     sp.r0 = 0.022;
     sp.r1 = 0.03;
@@ -656,7 +693,7 @@ static int tl_sim_build_posts(tl_sim_world_t *w, tl_sim_rng_t *rng, char *msg, s
     sp.z1 = 1.4;
     sp.mat = TL_SIM_MAT_METAL;
     if (rc == TL_OK) {
-        rc = tl_sim_scatter(w, rng, &tr, TL_SIM_SCATTER_POST, &sp, 10, msg, msg_len);
+        rc = tl_sim_scatter(w, rng, &tr, TL_SIM_SCATTER_POST, &sp, 8, msg, msg_len);
     }
     sp.y0 = -25.0;
     sp.y1 = 25.0;

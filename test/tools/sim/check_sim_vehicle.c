@@ -4,15 +4,22 @@
  */
 #include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "sim_fixtures.h"
 
 /* ---- vehicle -------------------------------------------------------------- */
 
+/* The frames of the README's runs (scripts/measure_figures.sh): both fences
+ * of `fences` and the barrier of `barrier` are bumped within them. */
+#define README_FRAMES 300u
+
 /* The route meets the obstacles it should: the fences scenario bumps both
  * fences head-on (all three thirds of the bumper, IR first), the others
- * their barrier, bush or post. Bump events are exactly the rising edges of
- * the contact levels the bumper CAN frame carries. */
+ * their barrier, bush or post (fences and barrier within the README's
+ * runs). Bump events
+ * are exactly the rising edges of the contact levels the bumper CAN frame
+ * carries. */
 START_TEST(test_bumps)
 {
     const uint32_t want_phys[N_SCENARIOS] = {2, 1, 1, 1};
@@ -21,6 +28,7 @@ START_TEST(test_bumps)
         tl_sim_world_t *w = make_world(scenarios[s], 11, 64, 48);
         tl_sim_frame_t f;
         uint32_t n = tl_sim_world_route_frames(w), k, phys = 0, ir = 0, first_ir = 0, first_phys = 0;
+        uint32_t last_phys = 0;
         uint8_t prev = 0;
         make_frame(w, &f);
         for (k = 0; k < n; k++) {
@@ -42,6 +50,7 @@ START_TEST(test_bumps)
                 if (f.bumps[i].kind == TL_BUMP_PHYSICAL && f.bumps[i].side == TL_SIDE_CENTER) {
                     phys++;
                     first_phys = first_phys ? first_phys : k;
+                    last_phys = k;
                 }
                 if (f.bumps[i].kind == TL_BUMP_IR && f.bumps[i].side == TL_SIDE_CENTER) {
                     ir++;
@@ -54,6 +63,10 @@ START_TEST(test_bumps)
         ck_assert_msg(phys == want_phys[s], "%s: %u physical centre bumps", scenarios[s], phys);
         ck_assert_uint_eq(ir, want_phys[s]);
         ck_assert_uint_lt(first_ir, first_phys);
+        if (strcmp(scenarios[s], "fences") == 0 || strcmp(scenarios[s], "barrier") == 0) {
+            ck_assert_msg(last_phys < README_FRAMES,
+                          "%s: a bump at frame %u, after the README's runs", scenarios[s], last_phys);
+        }
         tl_sim_frame_free(&f);
         tl_sim_world_free(w);
     }
