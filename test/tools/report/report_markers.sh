@@ -105,10 +105,13 @@ for (const m of dom.marks) {
     for (let y = y0; y <= y1; y++)
         for (let x = x0; x <= x1; x++) {
             const p = A.at(x, y), q = B.at(x, y);
+            // Dark around the marker: its halo, or a background already as
+            // dark as the halo (dark canopy under a hatched unknown window),
+            // where the halo is drawn but cannot change the pixels.
+            if (Math.max(p[0], p[1], p[2]) < 70 && (dist(p, q) >= 60 || Math.max(q[0], q[1], q[2]) < 70)) dark++;
             if (dist(p, q) < 60) continue;
             changed++;
             if (dist(p, c) < 90) coloured++;
-            if (Math.max(p[0], p[1], p[2]) < 70) dark++;
         }
     const crowded = dom.marks.some((o) => o !== m && o.frame === m.frame && overlaps(o, m));
     const s = (byOutcome[m.outcome] = byOutcome[m.outcome] || { n: 0, ok: 0 });
