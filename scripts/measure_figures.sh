@@ -5,7 +5,8 @@
 #  1. the real development frames (scripts/devdata_eval.sh): per folder and
 #     in total, agreement with the person's labels, the majority baseline,
 #     the points above it and obstacle recall;
-#  2. the simulator's four scenarios (seed 1, FRAMES frames) at each SIZE,
+#  2. the simulator's four scenarios (seed 1, FRAMES frames, 300 by default:
+#     every route's bumps, both fences in `fences`, happen within them) at each SIZE,
 #     from the library's defaults (tools/sim overrides none of the
 #     learner's settings), with the same columns.
 #
@@ -20,7 +21,7 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=$root/build
 out=
-frames=200
+frames=300
 sizes="320x240 1280x720"
 scenarios="fences barrier desert posts"
 devdata=1
@@ -36,7 +37,7 @@ while [ $# -gt 0 ]; do
         --no-devdata) devdata=0; shift ;;
         --no-sim) sim=0; shift ;;
         --keep) keep=1; shift ;;
-        -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
+        -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
         *) echo "measure_figures.sh: unknown option $1" >&2; exit 2 ;;
     esac
 done
