@@ -92,7 +92,9 @@ quit_key() {
     done
 }
 wait_exit() { # expected status
-    for _ in $(seq 200); do kill -0 "$LABEL_PID" 2>/dev/null || break; sleep 0.1; done
+    # 60 s: under AddressSanitizer on a loaded 2-core machine noticing a
+    # destroyed window has taken over 20 s (the check is that it quits)
+    for _ in $(seq 600); do kill -0 "$LABEL_PID" 2>/dev/null || break; sleep 0.1; done
     kill -0 "$LABEL_PID" 2>/dev/null && fail "travlearn label did not quit"
     wait "$LABEL_PID"; local st=$?
     LABEL_PID=
