@@ -106,17 +106,22 @@ typedef struct {
 
 /* Which pixels become points. */
 typedef struct {
-    uint32_t step;              /* every step-th column and row; 0: the
-                                   importers pick tl_depth_auto_step */
+    uint32_t step;              /* every step-th column and row; 0: each
+                                   frame's tl_depth_auto_step */
     double min_depth_m;         /* closer is ignored (0: keep all) */
     double max_depth_m;         /* farther is ignored (0: no limit) */
 } tl_depth_opts_t;
 
-/* The default step samples any image as densely as every pixel of a
- * 320-pixel-wide one (1 at 320x240, 2 at 640x480, 4 at 1280x720): about
- * 77k points a frame, enough for the learner's 73-point cells out to a few
- * metres, without making high-resolution logs huge. */
-uint32_t tl_depth_auto_step(uint32_t width);
+/* The default step follows the density of the range data, frame by frame:
+ * the smallest step that keeps at most TL_DEPTH_AUTO_BUDGET of the frame's
+ * valid depth pixels (within opts' depth range). Dense stereo keeps about
+ * as many points as every pixel of a 320 x 240 image (step 1 at 320x240, 2
+ * at 640x480, 4 at 1280x720), which the learner's cells need out to a few
+ * metres without making high-resolution logs huge; sparse lidar (a few per
+ * cent of the pixels) keeps every return, since each one is a measurement
+ * a fixed step would throw away. */
+#define TL_DEPTH_AUTO_BUDGET 76800u
+uint32_t tl_depth_auto_step(const tl_depth_view_t *d, const tl_depth_opts_t *o);
 /* Depth beyond this is treated as invalid whatever the options say: it
  * keeps every coordinate far inside int32 millimetres. */
 #define TL_DEPTH_HARD_MAX_M 1000.0

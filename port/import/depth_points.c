@@ -251,10 +251,23 @@ void tl_mount_to_config(const tl_mount_t *m, tl_config_t *cfg)
 
 /* ---- depth images ------------------------------------------------------ */
 
-uint32_t tl_depth_auto_step(uint32_t width)
+uint32_t tl_depth_auto_step(const tl_depth_view_t *d, const tl_depth_opts_t *o)
 {
-    uint32_t s = (width + 160u) / 320u; /* rounded */
-    return s < 1u ? 1u : s;
+    double min_m = o->min_depth_m > 0.0 ? o->min_depth_m : 0.0;
+    double max_m = o->max_depth_m > 0.0 ? o->max_depth_m : TL_DEPTH_HARD_MAX_M;
+    uint64_t valid = 0;
+    uint32_t u, v, s = 1;
+    for (v = 0; v < d->height; v++) {
+        for (u = 0; u < d->width; u++) {
+            double z = tl_depth_at(d, u, v);
+            valid += z > 0.0 && z >= min_m && z <= max_m;
+        }
+    }
+    /* The smallest step whose share of the returns fits the budget. */
+    while ((uint64_t)s * s * TL_DEPTH_AUTO_BUDGET < valid) {
+        s++;
+    }
+    return s;
 }
 
 void tl_depth_opts_default(tl_depth_opts_t *o)
@@ -371,7 +384,7 @@ int tl_depth_to_points(const tl_depth_view_t *d, const tl_config_t *cfg, const t
                       (unsigned)d->kind, (unsigned)d->stride);
         return TL_ERR_STRIDE;
     }
-    step = opts->step == 0 ? 1u : opts->step;
+    step = opts->step == 0 ? tl_depth_auto_step(d, opts) : opts->step;
     off = step / 2u;
     if (tl_depth_max_points(d->width, d->height, step) > max_pts) {
         tl_msgf(msg, msg_len, "point buffer too small");

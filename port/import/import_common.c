@@ -94,13 +94,11 @@ int tl_import_sink_open(tl_import_sink_t *s, const tl_import_common_t *c, const 
     }
     s->cfg = *cfg;
     s->depth = c->depth;
-    if (s->depth.step == 0) {
-        s->depth.step = tl_depth_auto_step(cfg->image_width);
-    }
     s->res = res;
     s->info = c->info;
     s->verbose = c->verbose;
     s->out_path = c->out_path;
+    /* Step 0 (automatic) may keep every pixel of a sparse frame. */
     s->max_pts = tl_depth_max_points(cfg->image_width, cfg->image_height, s->depth.step);
     s->pts = (tl_point_t *)malloc((size_t)(s->max_pts ? s->max_pts : 1) * sizeof *s->pts);
     s->lab = (tl_labeler_t *)malloc(sizeof *s->lab);

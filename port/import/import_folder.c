@@ -660,10 +660,17 @@ int tl_import_folder(const tl_import_folder_opts_t *o, tl_import_result_t *res, 
         sink_open = 1;
     }
     if (info != NULL) {
+        char step_text[96];
+        if (sink.depth.step == 0) {
+            snprintf(step_text, sizeof step_text, "by its density (at most %u points a frame)",
+                     (unsigned)TL_DEPTH_AUTO_BUDGET);
+        } else {
+            snprintf(step_text, sizeof step_text, "every %u px", (unsigned)sink.depth.step);
+        }
         fprintf(info, "import: %lu frame(s) of %ux%u from %s, fx %.3f fy %.3f cx %.3f cy %.3f px "
-                "(ROS convention), depth sampled every %u px (--step)\n",
+                "(ROS convention), depth sampled %s (--step)\n",
                 (unsigned long)n, (unsigned)cfg.image_width, (unsigned)cfg.image_height, o->dir,
-                ci.fx, ci.fy, ci.cx, ci.cy, (unsigned)sink.depth.step);
+                ci.fx, ci.fy, ci.cx, ci.cy, step_text);
     }
     for (i = 0; i < n; i++) {
         tl_img_t color, depth;

@@ -402,8 +402,9 @@ static const tl_cli_opt_t import_opts[TL_IMPORT_N_OPTS] = {
                       .help = "folder: time of the first frame then, in seconds",
                       .dflt = "0"},
     [TL_IMPORT_STEP] = {.name = "step", .kind = TL_CLI_UINT, .arg = "N", .umin = 1, .umax = 256,
-                        .help = "use every N-th pixel's depth in each direction (default:\n"
-                                "width / 320 rounded, at least 1: 1 at 320x240, 4 at 1280x720)"},
+                        .help = "use every N-th pixel's depth in each direction (default: by\n"
+                                "each frame's density, at most 76800 points: dense 4 at 1280x720,\n"
+                                "sparse lidar every return)"},
     [TL_IMPORT_MIN_DEPTH] = {.name = "min-depth", .kind = TL_CLI_NUMBER, .arg = "M",
                              .dmin = 0.0, .dmax = 1e6,
                              .help = "ignore depth closer than M metres"},

@@ -281,6 +281,47 @@ START_TEST(test_depth_points)
 }
 END_TEST
 
+/* The automatic step follows the density of the returns: a dense 1280 x 720
+ * depth image is read every 4th pixel (at most TL_DEPTH_AUTO_BUDGET points),
+ * a sparse one (lidar: 1 pixel in 64) keeps every return. */
+START_TEST(test_depth_auto_step)
+{
+    static uint16_t img[1280 * 720];
+    tl_depth_view_t d;
+    tl_depth_opts_t o;
+    uint32_t i;
+    memset(&d, 0, sizeof d);
+    d.width = 1280;
+    d.height = 720;
+    d.stride = 2560;
+    d.kind = TL_DEPTH_U16;
+    d.units_per_metre = 1000.0;
+    d.data = (const uint8_t *)img;
+    tl_depth_opts_default(&o);
+    ck_assert_uint_eq(o.step, 0);
+    for (i = 0; i < 1280u * 720u; i++)
+        img[i] = 5000;
+    ck_assert_uint_eq(tl_depth_auto_step(&d, &o), 4);
+    d.width = 640; /* the top-left 640 x 720: 460800 returns */
+    ck_assert_uint_eq(tl_depth_auto_step(&d, &o), 3);
+    d.width = 320;
+    d.height = 240;
+    ck_assert_uint_eq(tl_depth_auto_step(&d, &o), 1);
+    d.width = 1280;
+    d.height = 720;
+    for (i = 0; i < 1280u * 720u; i++)
+        img[i] = (uint16_t)(i % 64u == 0 ? 5000 : 0);
+    ck_assert_uint_eq(tl_depth_auto_step(&d, &o), 1);
+    /* Returns outside the depth range do not count. */
+    for (i = 0; i < 1280u * 720u; i++)
+        img[i] = (uint16_t)(i % 64u == 0 ? 5000 : 900);
+    o.min_depth_m = 1.0;
+    ck_assert_uint_eq(tl_depth_auto_step(&d, &o), 1);
+    o.min_depth_m = 0.0;
+    ck_assert_uint_eq(tl_depth_auto_step(&d, &o), 4);
+}
+END_TEST
+
 START_TEST(test_ground_fit_fails_clearly)
 {
     /* A wall: no ground below the camera. */
@@ -556,6 +597,6 @@ START_TEST(test_socketcan)
 END_TEST
 
 IMPORT_SUITE("blocks", 0, 120, test_numbers_and_angles, test_camera_info_formats,
-             test_camera_info_errors, test_mount_and_transform, test_depth_points,
+             test_camera_info_errors, test_mount_and_transform, test_depth_points, test_depth_auto_step,
              test_ground_fit_fails_clearly, test_pose_csv, test_candump_lines,
              test_bumper_layout_and_mapping, test_socketcan)
