@@ -30,7 +30,7 @@ void tl_config_default(tl_config_t *cfg)
      * 1.0, then flattened (see README, "Tuning"). */
     cfg->match_distance = 1048576;
     cfg->obstacle_ratio_q16 = 32768; /* 0.5 */
-    cfg->window = 16;
+    cfg->window = 0; /* automatic: 0.1 radian, tl_config_window */
     /* The whole image: the one margin that means the same at every
      * resolution and field of view. The paper classifies every window (tree
      * crowns and fences above the horizon too); windows whose rays miss the
@@ -56,6 +56,24 @@ void tl_config_default(tl_config_t *cfg)
     cfg->label_obstacle_height_mm = 300;
     cfg->label_min_height_mm = 100;
     cfg->label_cell_spread_mm = 250;
+}
+
+uint16_t tl_config_window(const tl_config_t *cfg)
+{
+    int64_t w;
+    if (cfg == NULL) {
+        return 0;
+    }
+    if (cfg->window != 0u) {
+        return cfg->window;
+    }
+    /* 0.1 radian at the centre: fx / 10 pixels, rounded. */
+    w = ((int64_t)cfg->fx_milli + 5000) / 10000;
+    w = w > (int64_t)TL_MAX_WINDOW ? (int64_t)TL_MAX_WINDOW : w;
+    w = w > (int64_t)cfg->image_width ? (int64_t)cfg->image_width : w;
+    w = w > (int64_t)cfg->image_height ? (int64_t)cfg->image_height : w;
+    w = w < (int64_t)TL_MIN_WINDOW ? (int64_t)TL_MIN_WINDOW : w;
+    return (uint16_t)w;
 }
 
 static int tl_in(int64_t v, int64_t lo, int64_t hi)
@@ -93,7 +111,7 @@ int tl_config_check(const tl_config_t *cfg, const char **field)
     TL_CHECK(tl_in(cfg->purity_permille, 501, 1000), "purity_permille");
     TL_CHECK(cfg->obstacle_ratio_q16 >= 1u && cfg->obstacle_ratio_q16 <= TL_Q16_ONE,
              "obstacle_ratio_q16");
-    TL_CHECK(tl_in(cfg->window, TL_MIN_WINDOW, TL_MAX_WINDOW), "window");
+    TL_CHECK(cfg->window == 0u || tl_in(cfg->window, TL_MIN_WINDOW, TL_MAX_WINDOW), "window");
     TL_CHECK(cfg->window <= cfg->image_width && cfg->window <= cfg->image_height, "window");
     /* A margin beyond the image just means all of it. */
     TL_CHECK(tl_in(cfg->horizon_margin_px, -TL_MAX_IMAGE_H, TL_MAX_IMAGE_H), "horizon_margin_px");

@@ -70,9 +70,10 @@ extern "C" {
 #ifndef TL_MAX_WINDOW
 #define TL_MAX_WINDOW 64           /* largest classification window edge */
 #endif
-/* Flat-ground samples per window edge: each window is projected to the map
- * at TL_PROJ_SAMPLES x TL_PROJ_SAMPLES points so near windows cover every
- * cell they span. */
+/* Flat-ground samples per window edge: each window's outline meets the
+ * ground at TL_PROJ_SAMPLES x TL_PROJ_SAMPLES points, corners and edges
+ * included; the projection fills the ground between them, so the number
+ * only sets how closely a window's footprint follows the perspective. */
 #ifndef TL_PROJ_SAMPLES
 #define TL_PROJ_SAMPLES 4
 #endif
@@ -108,8 +109,8 @@ extern "C" {
 #if TL_MIN_WINDOW < 4 || TL_MIN_WINDOW > TL_MAX_WINDOW || TL_MAX_WINDOW > 256
 #error "need 4 <= TL_MIN_WINDOW <= TL_MAX_WINDOW <= 256"
 #endif
-#if TL_PROJ_SAMPLES < 1 || TL_PROJ_SAMPLES > 8
-#error "TL_PROJ_SAMPLES must be within 1..8"
+#if TL_PROJ_SAMPLES < 2 || TL_PROJ_SAMPLES > 8
+#error "TL_PROJ_SAMPLES must be within 2..8"
 #endif
 /* Windows whose ground samples are computed once, at tl_init (64 bytes
  * each); the rest are computed every frame, with the same result. Memory
@@ -260,7 +261,12 @@ typedef struct {
      * ratio decides OBSTACLE (>= obstacle_ratio_q16) or GROUND. */
     uint32_t match_distance;
     uint32_t obstacle_ratio_q16;
-    uint16_t window;                /* window edge in pixels, TL_MIN_WINDOW..TL_MAX_WINDOW */
+    /* Window edge in pixels, TL_MIN_WINDOW..TL_MAX_WINDOW; 0 (the default):
+     * the edge that spans 0.1 radian (about 5.7 degrees) at the image
+     * centre, fx / 10 rounded (16 px for a 320-wide 90 degree camera, 64 at
+     * 1280), so a window covers the same angle at every resolution
+     * (tl_config_window). */
+    uint16_t window;
     int16_t horizon_margin_px;      /* rows classified above the horizon (default: all) */
     uint8_t remove_singletons;      /* 0 or 1 */
     uint8_t reserved0;
@@ -290,6 +296,11 @@ typedef struct {
 /* Fill a config with the documented defaults (a 320 x 240 camera, 90 degree
  * horizontal field of view, 1.0 m high, pitched 10 degrees down). */
 void tl_config_default(tl_config_t *cfg);
+
+/* The classification window edge cfg means in pixels: cfg->window, or for 0
+ * the automatic edge (round(fx / 10), within TL_MIN_WINDOW..TL_MAX_WINDOW
+ * and the image). 0 for a NULL cfg. */
+uint16_t tl_config_window(const tl_config_t *cfg);
 
 /* Check a config. Returns TL_OK or TL_ERR_CONFIG; on error *field (when
  * field is not NULL) names the offending field, e.g. "window". */
@@ -454,7 +465,9 @@ typedef struct {
      * sums it (src/learn/tl_search.c); derived, not digested. */
     uint16_t search_vec[TL_MAX_MODELS][TL_SEARCH_LEN];
 
-    /* Derived from the config at tl_init (not digested). */
+    /* Derived from the config at tl_init (not digested): the window edge
+     * (tl_config_window) and the window grid. */
+    uint16_t win_edge;
     uint16_t win_cols, win_rows, win_top;
     uint8_t chroma_bin[256 * 256];  /* a | b << 8 -> bin of a/b */
     uint8_t lbp_bin[256];

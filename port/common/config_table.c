@@ -49,7 +49,10 @@ const tl_config_field_t tl_config_fields[] = {
     F(obstacle_ratio_q16, TL_CFG_U32, "obstacle_ratio", TL_UNIT_Q16,
       "A model whose obstacle ratio N_obstacle / (N_ground + N_obstacle) is at least this "
       "classifies its windows as obstacle, else as ground."),
-    F(window, TL_CFG_U16, "window", TL_UNIT_PX, "Edge of the square classification windows."),
+    F(window, TL_CFG_U16, "window", TL_UNIT_PX,
+      "Edge of the square classification windows; 0 (the default): the edge that spans 0.1 "
+      "radian, fx / 10 (16 px for a 320-wide 90 degree camera, 64 px at 1280), the same angle "
+      "at every resolution."),
     F(horizon_margin_px, TL_CFG_I16, "horizon_margin", TL_UNIT_PX,
       "Image rows classified above the horizon (trees, fences); negative: fewer below it. The "
       "default, 720 (at least the image height), classifies the whole image at every "

@@ -389,13 +389,26 @@ int tl_config_field_range(const tl_config_t *cfg, const tl_config_field_t *f, in
 int tl_config_field_range_text(const tl_config_t *cfg, const tl_config_field_t *f, char *buf,
                                size_t len)
 {
-    int64_t lo, hi;
-    char a[48], b[48];
+    int64_t lo, hi, next = 0, v;
+    char a[48], b[48], z[48];
+    tl_config_t work;
     if (tl_config_field_range(cfg, f, &lo, &hi) != 0)
         value_domain(f, &lo, &hi);
     if (f->unit == TL_UNIT_FLAG)
         return snprintf(buf, len, "0 or 1");
-    tl_config_format_raw(f, lo, a, sizeof a);
+    /* A special value below a gap (window: 0 automatic, then 8 .. 64):
+     * "0 or 8 .. 64". */
+    memcpy(&work, cfg, sizeof work);
+    if (hi > lo + 1 && accepted(&work, f, lo) && !accepted(&work, f, lo + 1)) {
+        for (v = lo + 2; v <= hi && v <= lo + 256; v++) {
+            if (accepted(&work, f, v)) {
+                next = v;
+                break;
+            }
+        }
+    }
+    tl_config_format_raw(f, lo, z, sizeof z);
+    tl_config_format_raw(f, next != 0 ? next : lo, a, sizeof a);
     tl_config_format_raw(f, hi, b, sizeof b);
     /* "0.001 m .. 10 m" reads worse than "0.001 .. 10 m". */
     {
@@ -403,6 +416,11 @@ int tl_config_field_range_text(const tl_config_t *cfg, const tl_config_field_t *
         size_t n = strlen(a), ul = strlen(u);
         if (ul && n > ul + 1 && strcmp(a + n - ul, u) == 0)
             a[n - ul - 1] = '\0';
+        n = strlen(z);
+        if (next != 0 && ul && n > ul + 1 && strcmp(z + n - ul, u) == 0)
+            z[n - ul - 1] = '\0';
     }
+    if (next != 0)
+        return snprintf(buf, len, "%s or %s .. %s", z, a, b);
     return snprintf(buf, len, "%s .. %s", a, b);
 }

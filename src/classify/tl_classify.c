@@ -1,5 +1,5 @@
 /*
- * Classification from the colour image alone. Windows of cfg.window pixels
+ * Classification from the colour image alone. Windows of st->win_edge pixels
  * tile the image from the bottom row up to cfg.horizon_margin_px above the
  * horizon (tl_ground_init lays out the grid). Each window's feature vector
  * is matched to the nearest model; within match_distance it takes the
@@ -81,7 +81,7 @@ static void tl_classify_row(tl_state_t *st, uint32_t r, const tl_recip_t *n, tl_
 
 void tl_classify(tl_state_t *st, const tl_image_t *img, tl_output_t *out)
 {
-    const uint32_t w = st->cfg.window, h = img->height, cols = st->win_cols;
+    const uint32_t w = st->win_edge, h = img->height, cols = st->win_cols;
     uint8_t *up, *mid, *down;
     uint32_t r, y;
     tl_recip_t n;

@@ -1,17 +1,29 @@
 /*
  * The flat-ground assumption: a classified window is taken to lie on the
  * plane of the wheels, so the pinhole model and the camera mounting give
- * where it is. Each window is projected at TL_PROJ_SAMPLES x TL_PROJ_SAMPLES
- * points spread over it: the vehicle-frame ground position of each (in cm),
- * or "none" for rays that miss the ground or land beyond max_range_mm. It
- * depends on the config only, so tl_ground_init computes it once for the
- * first TL_GROUND_CACHE_WINDOWS windows of the grid (every window of the
- * usual configs); windows beyond that (very fine grids on large images) are
- * computed per frame by the same function, so the result is the same either
- * way and the state stays small. Per frame only a rotation by the heading
- * remains.
+ * where it is. Each window's outline meets the ground at TL_PROJ_SAMPLES x
+ * TL_PROJ_SAMPLES points spread evenly over it, its corners and edges
+ * included (so neighbouring windows share their edges): the vehicle-frame
+ * ground position of each (in cm), "none" for rays that miss the ground,
+ * and for rays that land beyond max_range_mm the point where they cross it
+ * (so a footprint stops at the range). It depends on the config only, so
+ * tl_ground_init computes it once for the first TL_GROUND_CACHE_WINDOWS
+ * windows of the grid (every window of the usual configs); windows beyond
+ * that (very fine grids on large images) are computed per frame by the same
+ * function, so the result is the same either way and the state stays small.
  *
- * Ray of pixel centre (u + 0.5, v + 0.5), in Q16:
+ * Per frame, tl_ground_project writes each classified window into the map:
+ *  - GROUND (and any class but OBSTACLE) lies flat: every quadrilateral
+ *    between four neighbouring samples is filled at steps of at most half a
+ *    cell, so every cell under the window is reached however far it is (no
+ *    unknown bands between the windows of a far row);
+ *  - OBSTACLE stands upright at its base, as in the paper: a window and the
+ *    obstacle windows above it in its column (one upright thing in the
+ *    image) all land on the line where the lowest of them meets the ground,
+ *    its bottom edge, instead of being smeared over the ground behind it (a
+ *    tree crown above the horizon lands at its trunk).
+ *
+ * Ray of pixel point (u, v) (pixel centres at u + 0.5), in Q16:
  *   camera frame (x right, y down, z forward): ((u - cx) / fx, (v - cy) / fy, 1)
  *   vehicle frame before mounting: (X, Y, Z) = (z, -x, -y)
  *   roll (right side down positive) about X, then pitch (down positive)
@@ -79,19 +91,55 @@ static uint32_t tl_horizon_row(const tl_config_t *cfg)
     return best;
 }
 
+/* The integer square root (floor). */
+static int64_t tl_isqrt64(int64_t v)
+{
+    int64_t x = 0, b = (int64_t)1 << 62;
+    while (b > v) {
+        b >>= 2;
+    }
+    while (b != 0) {
+        if (v >= x + b) {
+            v -= x + b;
+            x = (x >> 1) + b;
+        } else {
+            x >>= 1;
+        }
+        b >>= 2;
+    }
+    return x;
+}
+
+/* The point where ray r, followed from the camera down to the ground,
+ * is max_range_mm from the vehicle's origin in the ground plane: the
+ * ground point scaled back toward the camera's foot, by the ratio of the
+ * ranges (measured from the camera's foot, within a cell of the exact
+ * circle for any mounting offset the config allows). */
+static void tl_ground_clip(const tl_config_t *cfg, tl_ray_t r, int64_t *fwd, int64_t *left)
+{
+    const int64_t hx = (r.x * 1000) / 65536, hy = (r.y * 1000) / 65536; /* per mille */
+    const int64_t h = tl_isqrt64(hx * hx + hy * hy);
+    if (h == 0) {
+        return;
+    }
+    /* 1 cm short, so rounding never lands beyond the range */
+    *fwd = cfg->cam_forward_mm + ((int64_t)cfg->max_range_mm - 10) * hx / h;
+    *left = cfg->cam_left_mm + ((int64_t)cfg->max_range_mm - 10) * hy / h;
+}
+
 void tl_ground_samples(const tl_state_t *st, uint32_t i, int16_t fwd_cm[TL_PROJ_N2],
                        int16_t left_cm[TL_PROJ_N2])
 {
     const tl_config_t *cfg = &st->cfg;
-    const uint32_t w = cfg->window, n = TL_PROJ_SAMPLES;
+    const uint32_t w = st->win_edge, n = TL_PROJ_SAMPLES;
     const int64_t range2 = (int64_t)cfg->max_range_mm * cfg->max_range_mm;
     const uint32_t x0 = (i % st->win_cols) * w, y0 = st->win_top + (i / st->win_cols) * w;
     uint32_t si, sj;
     for (sj = 0; sj < n; sj++) {
         for (si = 0; si < n; si++) {
-            /* Sample centres at (2k + 1) / 2n of the window. */
-            int64_t um = (int64_t)x0 * 1000 + (int64_t)(2u * si + 1u) * w * 1000 / (2u * n);
-            int64_t vm = (int64_t)y0 * 1000 + (int64_t)(2u * sj + 1u) * w * 1000 / (2u * n);
+            /* Samples at k / (n - 1) of the window: its edges included. */
+            int64_t um = (int64_t)x0 * 1000 + (int64_t)si * w * 1000 / (n - 1u);
+            int64_t vm = (int64_t)y0 * 1000 + (int64_t)sj * w * 1000 / (n - 1u);
             tl_ray_t r = tl_pixel_ray(cfg, um, vm);
             uint32_t k = sj * n + si;
             int64_t fwd, left;
@@ -103,7 +151,9 @@ void tl_ground_samples(const tl_state_t *st, uint32_t i, int16_t fwd_cm[TL_PROJ_
             fwd = cfg->cam_forward_mm + (cfg->cam_height_mm * r.x) / (-r.z);
             left = cfg->cam_left_mm + (cfg->cam_height_mm * r.y) / (-r.z);
             if (fwd * fwd + left * left > range2) {
-                continue;
+                /* Beyond max_range: where its ray crosses max_range, so the
+                 * window's footprint reaches the range and stops there. */
+                tl_ground_clip(cfg, r, &fwd, &left);
             }
             fwd_cm[k] = tl_cm(fwd);
             left_cm[k] = tl_cm(left);
@@ -114,7 +164,7 @@ void tl_ground_samples(const tl_state_t *st, uint32_t i, int16_t fwd_cm[TL_PROJ_
 void tl_ground_init(tl_state_t *st)
 {
     const tl_config_t *cfg = &st->cfg;
-    const uint32_t w = cfg->window;
+    const uint32_t w = tl_config_window(cfg);
     int32_t top = (int32_t)tl_horizon_row(cfg) - cfg->horizon_margin_px;
     uint32_t rows, i, n;
     if (top < 0) {
@@ -124,6 +174,7 @@ void tl_ground_init(tl_state_t *st)
         top = (int32_t)cfg->image_height;
     }
     rows = (cfg->image_height - (uint32_t)top) / w;
+    st->win_edge = (uint16_t)w;
     st->win_rows = (uint16_t)rows;
     st->win_cols = (uint16_t)(cfg->image_width / w);
     st->win_top = (uint16_t)(cfg->image_height - rows * w);
@@ -134,51 +185,192 @@ void tl_ground_init(tl_state_t *st)
     }
 }
 
-/* Write a window's class into the cells its samples land in. A cell
- * classified more than once in a frame keeps the worst (highest) ratio. */
-void tl_ground_project(tl_state_t *st, const tl_pose_t *pose, tl_output_t *out)
-{
-    const uint32_t stamp = st->frame + 1u, n = (uint32_t)st->win_rows * st->win_cols;
-    const int64_t cos_h = tl_cos_q16(pose->heading), sin_h = tl_sin_q16(pose->heading);
+/* What one frame's projection needs at every point it writes. */
+typedef struct {
+    tl_state_t *st;
+    const tl_pose_t *pose;
+    int64_t cos_h, sin_h;
     tl_map_locator_t loc;
-    uint32_t i, k;
-    tl_map_locator(st, &loc);
-    for (i = 0; i < n; i++) {
-        tl_window_t *win = &out->windows[i];
-        int16_t fwd_buf[TL_PROJ_N2], left_buf[TL_PROJ_N2];
-        const int16_t *fwd, *left;
-        if (win->cls == TL_CLASS_UNKNOWN) {
+    uint32_t stamp;
+    int64_t range_cm2;          /* samples this far (squared, cm) were clipped to the range */
+} tl_proj_t;
+
+/* Write window win into the cell under world point (x, y) mm. A cell
+ * classified more than once in a frame keeps the worst (highest) ratio. */
+static void tl_proj_point(tl_proj_t *p, tl_window_t *win, int32_t x, int32_t y)
+{
+    tl_state_t *st = p->st;
+    const int32_t idx = tl_map_locate(&p->loc, x, y);
+    tl_cell_map_t *c;
+    if (idx < 0) {
+        return;
+    }
+    win->flags |= TL_WIN_PROJECTED;
+    c = &st->cell_map[idx];
+    if (c->seen != p->stamp || win->obstacle_ratio > (c->flags & TL_CELL_RATIO_MASK)) {
+        c->seen = p->stamp;
+        c->flags = (c->flags & ~TL_CELL_RATIO_MASK) | win->obstacle_ratio;
+        c->seen_model = win->model;
+        c->seen_gen = win->model < TL_MAX_MODELS ? st->models[win->model].gen : 0;
+        st->cell_cost[idx] = tl_cell_cost(&st->cfg, c);
+    }
+}
+
+static int32_t tl_abs32(int32_t v)
+{
+    return v < 0 ? -v : v;
+}
+
+/* Steps that keep consecutive points of the world segment a..b within half
+ * a cell of each other along both map axes: then a quadrilateral filled at
+ * such steps reaches every cell that lies in it. */
+static int32_t tl_proj_steps(const int32_t a[2], const int32_t b[2])
+{
+    const int32_t half = TL_CELL_MM / 2 > 0 ? TL_CELL_MM / 2 : 1;
+    const int32_t dx = tl_abs32(b[0] - a[0]), dy = tl_abs32(b[1] - a[1]);
+    const int32_t d = dx > dy ? dx : dy;
+    return d > 0 ? (d + half - 1) / half : 1;
+}
+
+/* The world quadrilateral q[0] q[1] (near edge), q[2] q[3] (far edge),
+ * bilinear, filled at half-cell steps. */
+static void tl_proj_quad(tl_proj_t *p, tl_window_t *win, const int32_t q[4][2])
+{
+    int32_t ns = tl_proj_steps(q[0], q[1]), nt = tl_proj_steps(q[0], q[2]);
+    int32_t a, b, t;
+    t = tl_proj_steps(q[2], q[3]);
+    ns = t > ns ? t : ns;
+    t = tl_proj_steps(q[1], q[3]);
+    nt = t > nt ? t : nt;
+    for (a = 0; a <= ns; a++) {
+        const int32_t nx = q[0][0] + (q[1][0] - q[0][0]) * a / ns;
+        const int32_t ny = q[0][1] + (q[1][1] - q[0][1]) * a / ns;
+        const int32_t fx = q[2][0] + (q[3][0] - q[2][0]) * a / ns;
+        const int32_t fy = q[2][1] + (q[3][1] - q[2][1]) * a / ns;
+        for (b = 0; b <= nt; b++) {
+            tl_proj_point(p, win, nx + (fx - nx) * b / nt, ny + (fy - ny) * b / nt);
+        }
+    }
+}
+
+/* The ground samples of window i in the world (mm), first..last (row-major
+ * sample indices); ok[k] 0 for a sample without ground, 2 for one clipped
+ * to the range. */
+static void tl_window_world(tl_proj_t *p, uint32_t i, uint32_t first, uint32_t last,
+                            int32_t xy[TL_PROJ_N2][2], uint8_t ok[TL_PROJ_N2])
+{
+    const tl_state_t *st = p->st;
+    int16_t fb[TL_PROJ_N2], lb[TL_PROJ_N2];
+    const int16_t *fwd = fb, *left = lb;
+    uint32_t k;
+    if (i < st->ground_cached) {
+        fwd = st->ground_fwd_cm[i];
+        left = st->ground_left_cm[i];
+    } else {
+        tl_ground_samples(st, i, fb, lb);
+    }
+    for (k = first; k <= last; k++) {
+        const int32_t f = fwd[k], l = left[k];
+        if (f == TL_GROUND_NONE) {
+            ok[k] = 0;
             continue;
         }
-        if (i < st->ground_cached) {
-            fwd = st->ground_fwd_cm[i];
-            left = st->ground_left_cm[i];
-        } else {
-            tl_ground_samples(st, i, fwd_buf, left_buf);
-            fwd = fwd_buf;
-            left = left_buf;
+        ok[k] = (int64_t)f * f + (int64_t)l * l >= p->range_cm2 ? 2u : 1u;
+        tl_vehicle_to_world_cs(p->pose, p->cos_h, p->sin_h, f * 10, l * 10, &xy[k][0],
+                               &xy[k][1]);
+    }
+}
+
+/* A flat window: each quadrilateral of four neighbouring samples that all
+ * meet the ground (unless all four were clipped to the range: a sliver of
+ * its arc, nothing to write). */
+static void tl_proj_flat(tl_proj_t *p, tl_window_t *win, uint32_t i)
+{
+    const uint32_t n = TL_PROJ_SAMPLES;
+    int32_t xy[TL_PROJ_N2][2];
+    uint8_t ok[TL_PROJ_N2];
+    uint32_t si, sj;
+    tl_window_world(p, i, 0, TL_PROJ_N2 - 1u, xy, ok);
+    for (sj = 0; sj + 1u < n; sj++) {
+        for (si = 0; si + 1u < n; si++) {
+            /* near edge (the lower sample row) first */
+            const uint32_t k[4] = {(sj + 1u) * n + si, (sj + 1u) * n + si + 1u, sj * n + si,
+                                   sj * n + si + 1u};
+            int32_t q[4][2];
+            uint32_t c, clipped = 0;
+            for (c = 0; c < 4u; c++) {
+                if (ok[k[c]] == 0u) {
+                    break;
+                }
+                clipped += ok[k[c]] == 2u;
+                q[c][0] = xy[k[c]][0];
+                q[c][1] = xy[k[c]][1];
+            }
+            if (c == 4u && clipped < 4u) {
+                tl_proj_quad(p, win, (const int32_t(*)[2])q);
+            }
         }
-        for (k = 0; k < TL_PROJ_N2; k++) {
-            int32_t x, y, idx;
-            tl_cell_map_t *c;
-            if (fwd[k] == TL_GROUND_NONE) {
+    }
+}
+
+/* An upright window: the bottom edge of its base window, point to point. */
+static void tl_proj_upright(tl_proj_t *p, tl_window_t *win, uint32_t base)
+{
+    const uint32_t n = TL_PROJ_SAMPLES, row = (n - 1u) * n;
+    int32_t xy[TL_PROJ_N2][2];
+    uint8_t ok[TL_PROJ_N2];
+    uint32_t si;
+    tl_window_world(p, base, row, TL_PROJ_N2 - 1u, xy, ok);
+    for (si = row; si + 1u < TL_PROJ_N2; si++) {
+        int32_t s, ns;
+        if (ok[si] == 0u || ok[si + 1u] == 0u) {
+            continue;
+        }
+        ns = tl_proj_steps(xy[si], xy[si + 1u]);
+        for (s = 0; s <= ns; s++) {
+            tl_proj_point(p, win, xy[si][0] + (xy[si + 1u][0] - xy[si][0]) * s / ns,
+                          xy[si][1] + (xy[si + 1u][1] - xy[si][1]) * s / ns);
+        }
+    }
+}
+
+void tl_ground_project(tl_state_t *st, const tl_pose_t *pose, tl_output_t *out)
+{
+    const uint32_t cols = st->win_cols;
+    /* Per column, the row of the base (lowest window) of the obstacle run
+     * the window row below belongs to, or UINT16_MAX (16 bits: the stack). */
+    uint16_t base[TL_MAX_WIN_COLS];
+    tl_proj_t p;
+    uint32_t r, c;
+    p.st = st;
+    p.pose = pose;
+    p.cos_h = tl_cos_q16(pose->heading);
+    p.sin_h = tl_sin_q16(pose->heading);
+    p.stamp = st->frame + 1u;
+    {
+        const int64_t rc = st->cfg.max_range_mm / 10 - 2;
+        p.range_cm2 = rc * rc;
+    }
+    tl_map_locator(st, &p.loc);
+    for (c = 0; c < cols; c++) {
+        base[c] = UINT16_MAX;
+    }
+    /* Bottom row first, so each obstacle window knows its run's base. */
+    for (r = st->win_rows; r-- > 0u;) {
+        for (c = 0; c < cols; c++) {
+            const uint32_t i = r * cols + c;
+            tl_window_t *win = &out->windows[i];
+            if (win->cls != TL_CLASS_OBSTACLE) {
+                base[c] = UINT16_MAX;
+                if (win->cls != TL_CLASS_UNKNOWN) {
+                    tl_proj_flat(&p, win, i);
+                }
                 continue;
             }
-            tl_vehicle_to_world_cs(pose, cos_h, sin_h, (int32_t)fwd[k] * 10, (int32_t)left[k] * 10,
-                                   &x, &y);
-            idx = tl_map_locate(&loc, x, y);
-            if (idx < 0) {
-                continue;
+            if (base[c] == UINT16_MAX) {
+                base[c] = (uint16_t)r;
             }
-            win->flags |= TL_WIN_PROJECTED;
-            c = &st->cell_map[idx];
-            if (c->seen != stamp || win->obstacle_ratio > (c->flags & TL_CELL_RATIO_MASK)) {
-                c->seen = stamp;
-                c->flags = (c->flags & ~TL_CELL_RATIO_MASK) | win->obstacle_ratio;
-                c->seen_model = win->model;
-                c->seen_gen = win->model < TL_MAX_MODELS ? st->models[win->model].gen : 0;
-                st->cell_cost[idx] = tl_cell_cost(&st->cfg, c);
-            }
+            tl_proj_upright(&p, win, (uint32_t)base[c] * cols + c);
         }
     }
 }

@@ -96,7 +96,7 @@ static void tl_learn_pixel(const tl_state_t *st, const tl_image_t *img, tl_cell_
 static uint32_t tl_learn_patch(const tl_state_t *st, const tl_image_t *img, tl_cell_acc_t *c,
                                uint32_t u, uint32_t v, uint32_t k)
 {
-    const uint32_t kk = k < st->cfg.window ? k : st->cfg.window;
+    const uint32_t kk = k < st->win_edge ? k : st->win_edge;
     const uint32_t n = kk < TL_PATCH_SAMPLES ? kk : TL_PATCH_SAMPLES;
     const int32_t half = (int32_t)(kk / 2u);
     uint32_t i, j, taken = 0;

@@ -11,7 +11,23 @@ START_TEST(test_default_is_valid)
     ck_assert_ptr_null(field);
     ck_assert_uint_eq(c.min_points, 73);
     ck_assert_uint_eq(c.purity_permille, 950);
-    ck_assert_uint_eq(c.window, 16);
+    ck_assert_uint_eq(c.window, 0);
+    /* The automatic edge spans 0.1 radian: fx / 10, rounded, clamped. */
+    ck_assert_uint_eq(tl_config_window(&c), 16);
+    c.image_width = 1280;
+    c.image_height = 720;
+    c.fx_milli = 640000;
+    ck_assert_uint_eq(tl_config_window(&c), 64);
+    c.fx_milli = 721538; /* KITTI: 72 px, beyond TL_MAX_WINDOW */
+    ck_assert_uint_eq(tl_config_window(&c), TL_MAX_WINDOW < 72 ? TL_MAX_WINDOW : 72);
+    c.fx_milli = 30000;
+    ck_assert_uint_eq(tl_config_window(&c), TL_MIN_WINDOW);
+    c.fx_milli = 640000;
+    c.image_height = 40;
+    ck_assert_uint_eq(tl_config_window(&c), 40);
+    c.window = 24;
+    ck_assert_uint_eq(tl_config_window(&c), 24);
+    ck_assert_uint_eq(tl_config_window(NULL), 0);
 }
 END_TEST
 

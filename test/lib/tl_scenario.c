@@ -27,6 +27,9 @@ void tl_scn_config(tl_config_t *cfg)
     cfg->fy_milli = 80000;
     cfg->cx_milli = 80000;
     cfg->cy_milli = 60000;
+    /* 16 px windows (the automatic edge would be 8 at fx 80): the
+     * scenario's painted blocks are laid out on them. */
+    cfg->window = 16;
 }
 
 void tl_scn_paint(uint8_t *rgb, uint32_t w, uint32_t h, uint32_t x0, uint32_t y0, uint32_t x1,

@@ -76,11 +76,12 @@ fi
 # ---- issue 13 defect 7: replay --verify on a damaged log ----
 cp "$L" "$tmp/flip.mcap"
 printf '\xff' | dd of="$tmp/flip.mcap" bs=1 seek=$((size / 2)) conv=notrunc status=none
+# (the golden log, format 3: the middle byte is in frame 4's chunk)
 run replay "$tmp/flip.mcap" --verify >"$tmp/o" 2>&1; rc=$?
-expect 3 "verified 3 frames: digests equal the log's" "reading stopped at byte"
+expect 3 "verified 4 frames: digests equal the log's" "reading stopped at byte"
 run replay "$tmp/flip.mcap" --verify --on-corrupt skip >"$tmp/o" 2>&1; rc=$?
-expect 3 "verified 3 frames: digests equal the log's" \
-    "not verified: 4 frames after frame 3, which was lost (a damaged chunk, skipped)" \
+expect 3 "verified 4 frames: digests equal the log's" \
+    "not verified: 3 frames after frame 4, which was lost (a damaged chunk, skipped)" \
     "replayed 7 frames"
 lacks "digests differ" "verify failed"
 

@@ -367,7 +367,7 @@ int tl_eval_add_log(tl_eval_run_t *run, const char *log_path, const char *gt_pat
     lg->recovered = lf.recovered;
     snprintf(lg->log_path, sizeof lg->log_path, "%s", log_path);
     snprintf(lg->gt_path, sizeof lg->gt_path, "%s", gt_path);
-    lg->window = base.window;
+    lg->window = tl_config_window(&base);
     lg->gt_rows = gt.n;
 
     /* One scored point per pixel: the first row there; other labellers'

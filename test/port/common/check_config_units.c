@@ -153,9 +153,9 @@ START_TEST(test_config_file_in_units)
                  "10 deg)");
     /* Out of the type, then out of tl_config_check: the range in units. */
     expect_parse("\nwindow = 70000\n", &cfg, TL_ERR_INPUT,
-                 "u.cfg:2: key 'window': bad value '70000': out of range (allowed 8 .. 64 px)");
+                 "u.cfg:2: key 'window': bad value '70000': out of range (allowed 0 or 8 .. 64 px)");
     expect_parse("window = 3\n", &cfg, TL_ERR_CONFIG,
-                 "u.cfg:1: key 'window': 3 px is out of range, allowed 8 .. 64 px");
+                 "u.cfg:1: key 'window': 3 px is out of range, allowed 0 or 8 .. 64 px");
     expect_parse("window = 3\n", &cfg, TL_ERR_CONFIG, "invalid in field 'window'");
     expect_parse("cam_pitch = 85 deg\n", &cfg, TL_ERR_CONFIG,
                  "key 'cam_pitch': 85 deg is out of range, allowed -79.997 .. 79.997 deg");
@@ -167,7 +167,7 @@ START_TEST(test_config_file_in_units)
                  "4095.999999)");
     /* The range depends on the other settings: window within the image. */
     expect_parse("image_width = 32\nimage_height = 24\nwindow = 32\n", &cfg, TL_ERR_CONFIG,
-                 "u.cfg:3: key 'window': 32 px is out of range, allowed 8 .. 24 px");
+                 "u.cfg:3: key 'window': 32 px is out of range, allowed 0 or 8 .. 24 px");
     /* A field the file did not set, made invalid by one it did. */
     expect_parse("image_height = 10\n", &cfg, TL_ERR_CONFIG, "u.cfg:1: key 'image_height'");
     /* Raw integer names are refused with the key to use. */
@@ -279,7 +279,7 @@ START_TEST(test_ranges_from_the_core)
     ck_assert_int_eq(lo, -14563);
     ck_assert_int_eq(hi, 14563);
     ck_assert_int_eq(tl_config_field_range(&def, field("window"), &lo, &hi), 0);
-    ck_assert_int_eq(lo, TL_MIN_WINDOW);
+    ck_assert_int_eq(lo, 0); /* 0: the automatic edge (1 .. TL_MIN_WINDOW - 1 are refused) */
     ck_assert_int_eq(hi, TL_MAX_WINDOW);
     ck_assert_int_eq(tl_config_field_range(&def, field("cam_height"), &lo, &hi), 0);
     ck_assert_int_eq(lo, 1);

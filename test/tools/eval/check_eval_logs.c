@@ -167,7 +167,7 @@ START_TEST(test_log_end_to_end)
     ck_assert_uint_eq(lg->gt_frames, 8);
     ck_assert_uint_eq(lg->gt_rows, 8 * 20 + 6);
     ck_assert_uint_eq(lg->extra_rows, 6);
-    ck_assert_uint_eq(lg->window, cfg.window);
+    ck_assert_uint_eq(lg->window, tl_config_window(&cfg));
     ck_assert_uint_eq(run.n_points, 8 * 20);
     /* the counts are what a hand lookup in the replayed windows gives */
     ck_assert_mem_eq(lg->counts.m, o.m, sizeof o.m);

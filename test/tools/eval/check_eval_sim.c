@@ -74,9 +74,9 @@ START_TEST(test_sim_perfect_ground_truth)
         memset(&f, 0, sizeof f);
         ck_assert_int_eq(tl_sim_frame_alloc(w, &f, msg, sizeof msg), TL_OK);
         ck_assert_int_eq(tl_init(st, tl_sim_world_config(w)), TL_OK);
-        grid_x1 = (uint32_t)st->win_cols * st->cfg.window;
+        grid_x1 = (uint32_t)st->win_cols * st->win_edge;
         grid_y0 = st->win_top;
-        grid_y1 = st->win_top + (uint32_t)st->win_rows * st->cfg.window;
+        grid_y1 = st->win_top + (uint32_t)st->win_rows * st->win_edge;
         memset(&set, 0, sizeof set);
         ck_assert_int_eq(tl_gt_read_file(gt, NULL, &set, msg, sizeof msg), TL_OK);
         ck_assert_uint_eq(set.n, SIM_FRAMES * SIM_GT_POINTS);

@@ -22,7 +22,7 @@ START_TEST(test_camera_matches_core_projection)
         tl_sim_world_t *w = make_world("posts", 3, sizes[z][0], sizes[z][1]);
         tl_state_t *st = tl_check_state(tl_sim_world_config(w));
         const tl_config_t *cfg = tl_sim_world_config(w);
-        const uint32_t n = TL_PROJ_SAMPLES, win = cfg->window;
+        const uint32_t n = TL_PROJ_SAMPLES, win = tl_config_window(cfg);
         tl_sim_camera_t cam;
         tl_sim_vpose_t pose;
         uint32_t i, checked = 0;
@@ -39,13 +39,16 @@ START_TEST(test_camera_matches_core_projection)
             for (sj = 0; sj < n; sj++) {
                 for (si = 0; si < n; si++) {
                     uint32_t k = sj * n + si;
-                    double u = (double)x0 + (double)(2u * si + 1u) * win / (2.0 * n);
-                    double v = (double)y0 + (double)(2u * sj + 1u) * win / (2.0 * n);
+                    /* samples at k / (n - 1) of the window, edges included */
+                    double u = (double)x0 + (double)si * win / (double)(n - 1u);
+                    double v = (double)y0 + (double)sj * win / (double)(n - 1u);
                     double d[3], t, fwd, left, ef, el;
                     int16_t gf[TL_PROJ_SAMPLES * TL_PROJ_SAMPLES], gl[TL_PROJ_SAMPLES * TL_PROJ_SAMPLES];
                     tl_ground_samples(st, i, gf, gl);
-                    if (gf[k] == INT16_MIN) {
-                        continue;
+                    if (gf[k] == INT16_MIN ||
+                        (int32_t)gf[k] * gf[k] + (int32_t)gl[k] * gl[k] >=
+                            (cfg->max_range_mm / 10 - 3) * (cfg->max_range_mm / 10 - 3)) {
+                        continue; /* no ground, or clipped to max_range */
                     }
                     /* tl_sim_pixel_ray takes pixel indices (centre at +0.5). */
                     tl_sim_pixel_ray(&cam, u - 0.5, v - 0.5, d);
