@@ -281,6 +281,18 @@ START_TEST(test_depth_points)
 }
 END_TEST
 
+/* A w x h depth view of millimetres, rows packed. */
+static void u16_view(tl_depth_view_t *d, const uint16_t *img, uint32_t w, uint32_t h)
+{
+    memset(d, 0, sizeof *d);
+    d->width = w;
+    d->height = h;
+    d->stride = w * 2u;
+    d->kind = TL_DEPTH_U16;
+    d->units_per_metre = 1000.0;
+    d->data = (const uint8_t *)img;
+}
+
 /* The automatic step follows the density of the returns: a dense 1280 x 720
  * depth image is read every 4th pixel (at most TL_DEPTH_AUTO_BUDGET points),
  * a sparse one (lidar: 1 pixel in 64) keeps every return. */
@@ -290,13 +302,7 @@ START_TEST(test_depth_auto_step)
     tl_depth_view_t d;
     tl_depth_opts_t o;
     uint32_t i;
-    memset(&d, 0, sizeof d);
-    d.width = 1280;
-    d.height = 720;
-    d.stride = 2560;
-    d.kind = TL_DEPTH_U16;
-    d.units_per_metre = 1000.0;
-    d.data = (const uint8_t *)img;
+    u16_view(&d, img, 1280, 720);
     tl_depth_opts_default(&o);
     ck_assert_uint_eq(o.step, 0);
     for (i = 0; i < 1280u * 720u; i++)
@@ -337,13 +343,7 @@ START_TEST(test_ground_fit_fails_clearly)
     tl_config_default(&cfg);
     cfg.image_width = 64;
     cfg.image_height = 48;
-    memset(&d, 0, sizeof d);
-    d.width = 64;
-    d.height = 48;
-    d.stride = 128;
-    d.kind = TL_DEPTH_U16;
-    d.units_per_metre = 1000.0;
-    d.data = (const uint8_t *)wall;
+    u16_view(&d, wall, 64, 48);
     ck_assert_int_eq(tl_ground_fit(&d, 1, &cfg, NULL, &fit, msg, sizeof msg), TL_ERR_INPUT);
     ck_assert_ptr_nonnull(strstr(msg, "--mount"));
     memset(wall, 0, sizeof wall);
