@@ -98,6 +98,19 @@ static int yesno(ctx_t *x, const char *sec, const char *key, const char *v, int 
     return TL_OK;
 }
 
+/* One of two words: 0 for the first, 1 for the second. */
+static int either(ctx_t *x, const char *sec, const char *key, const char *v, const char *first,
+                  const char *second, int *out)
+{
+    char why[64];
+    if (strcmp(v, first) == 0 || strcmp(v, second) == 0) {
+        *out = strcmp(v, second) == 0;
+        return TL_OK;
+    }
+    snprintf(why, sizeof why, "%s or %s", first, second);
+    return bad(x, sec, key, why, v);
+}
+
 /* KIND:REST for an OpenCV capture. */
 static int capture_source(ctx_t *x, const char *sec, const char *key, const char *v,
                           tl_capture_kind_t *kind, char *out, size_t cap)
@@ -252,13 +265,8 @@ static int set_key(ctx_t *x, tl_run_config_t *c, const char *sec, const char *ke
     }
     if (IS("gps", "baud"))
         return u32v(x, sec, key, v, 4000000u, &c->gps.baud);
-    if (IS("gps", "clock")) {
-        if (strcmp(v, "receive") == 0 || strcmp(v, "utc") == 0)
-            c->gps.utc_clock = strcmp(v, "utc") == 0;
-        else
-            return bad(x, sec, key, "receive or utc", v);
-        return TL_OK;
-    }
+    if (IS("gps", "clock"))
+        return either(x, sec, key, v, "receive", "utc", &c->gps.utc_clock);
     if (IS("gps", "latency_ms")) {
         rc = number(x, sec, key, v, -10000, 10000, &d);
         c->gps.latency_ms = (int32_t)d;
@@ -340,13 +348,8 @@ static int set_key(ctx_t *x, tl_run_config_t *c, const char *sec, const char *ke
     }
     if (IS("bumpers", "filters"))
         return can_filters(x, v, &c->bumpers);
-    if (IS("bumpers", "candump_time")) {
-        if (strcmp(v, "shift") == 0 || strcmp(v, "as_is") == 0)
-            c->bumpers.candump_as_is = strcmp(v, "as_is") == 0;
-        else
-            return bad(x, sec, key, "shift or as_is", v);
-        return TL_OK;
-    }
+    if (IS("bumpers", "candump_time"))
+        return either(x, sec, key, v, "shift", "as_is", &c->bumpers.candump_as_is);
     if (IS("sink", "costmap"))
         return dgram_source(x, sec, key, v, 0, c->sink_addr, sizeof c->sink_addr);
     if (IS("log", "path"))
@@ -375,17 +378,10 @@ static int set_key(ctx_t *x, tl_run_config_t *c, const char *sec, const char *ke
     }
     if (IS("log", "standard_messages"))
         return yesno(x, sec, key, v, &c->standard_messages);
-    if (IS("log", "coding")) {
-        /* Coding a 1280 x 720 frame costs tens of ms of CPU: a vehicle
-         * computer that cannot spare it at its frame rate records raw. */
-        if (strcmp(v, "lossless") == 0)
-            c->raw_frames = 0;
-        else if (strcmp(v, "raw") == 0)
-            c->raw_frames = 1;
-        else
-            return bad(x, sec, key, "lossless or raw", v);
-        return TL_OK;
-    }
+    /* Coding a 1280 x 720 frame costs tens of ms of CPU: a vehicle
+     * computer that cannot spare it at its frame rate records raw. */
+    if (IS("log", "coding"))
+        return either(x, sec, key, v, "lossless", "raw", &c->raw_frames);
     if (IS("run", "frames"))
         return u32v(x, sec, key, v, 4000000000u, &c->max_frames);
     if (IS("run", "duration_s"))

@@ -90,6 +90,8 @@ START_TEST(config_errors_name_line_and_key)
     expect_error("[camera]\nsource = webcam\n", "[camera] source: device:DEV, file:VIDEO");
     expect_error("[log]\nsync = sometimes\n", "[log] sync: none, frame or N ms");
     expect_error("[log]\ncoding = jpeg\n", "[log] coding: lossless or raw");
+    expect_error("[gps]\nclock = gps\n", "[gps] clock: receive or utc ('gps')");
+    expect_error("[bumpers]\ncandump_time = late\n", "[bumpers] candump_time: shift or as_is");
     expect_error("[sink]\ncostmap = tcp:1\n", "[sink] costmap: unix:PATH or udp:HOST:PORT");
     expect_error("[camera]\nsource = pattern\n[core]\nwindow = 3\n", "v.cfg:4");
     expect_error("[bumpers]\nfilters = 0x900\n", "an id beyond its 11 or 29 bits");
