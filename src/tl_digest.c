@@ -73,19 +73,12 @@ static void tl_xxh64_stripe(tl_xxh64_t *x, uint64_t a, uint64_t b, uint64_t c, u
     x->len += 32u;
 }
 
-static uint64_t tl_le64(const uint8_t *p)
-{
-    return (uint64_t)p[0] | (uint64_t)p[1] << 8 | (uint64_t)p[2] << 16 | (uint64_t)p[3] << 24 |
-           (uint64_t)p[4] << 32 | (uint64_t)p[5] << 40 | (uint64_t)p[6] << 48 |
-           (uint64_t)p[7] << 56;
-}
-
 void tl_xxh64_stripes(tl_xxh64_t *x, const uint8_t *p, size_t n)
 {
     size_t i;
     for (i = 0; i + 32u <= n; i += 32u) {
-        tl_xxh64_stripe(x, tl_le64(p + i), tl_le64(p + i + 8u), tl_le64(p + i + 16u),
-                        tl_le64(p + i + 24u));
+        tl_xxh64_stripe(x, tl_get_le64(p + i), tl_get_le64(p + i + 8u), tl_get_le64(p + i + 16u),
+                        tl_get_le64(p + i + 24u));
     }
 }
 
@@ -254,16 +247,11 @@ static void tl_hash_cells_fields(tl_xxh64_t *x, const tl_state_t *st)
     }
 }
 
-/* The words loaded straight from the cells (tl_le64 compiles to one load
+/* The words loaded straight from the cells (tl_get_le64 compiles to one load
  * on a little-endian host; the core is built -ffreestanding, where memcpy
  * is a call), and the hash's lanes kept in locals: x is stored once, not
  * after every stripe (the cells are read through a character pointer,
  * which may alias it). */
-static uint64_t tl_le32(const uint8_t *p)
-{
-    return (uint64_t)p[0] | (uint64_t)p[1] << 8 | (uint64_t)p[2] << 16 | (uint64_t)p[3] << 24;
-}
-
 static void tl_hash_cells_memory(tl_xxh64_t *x, const tl_state_t *st)
 {
     uint64_t v0 = x->v[0], v1 = x->v[1], v2 = x->v[2], v3 = x->v[3];
@@ -271,18 +259,18 @@ static void tl_hash_cells_memory(tl_xxh64_t *x, const tl_state_t *st)
     for (i = 0; i < TL_MAP_CELLS; i++) {
         const uint8_t *a = (const uint8_t *)&st->cell_acc[i];
         const uint8_t *m = (const uint8_t *)&st->cell_map[i];
-        v0 = tl_xxh_round(v0, tl_le64(a));
-        v1 = tl_xxh_round(v1, tl_le64(a + 8));
-        v2 = tl_xxh_round(v2, tl_le64(a + 16));
-        v3 = tl_xxh_round(v3, tl_le64(a + 24));
-        v0 = tl_xxh_round(v0, tl_le64(a + 32));
-        v1 = tl_xxh_round(v1, tl_le64(a + 40));
-        v2 = tl_xxh_round(v2, tl_le64(a + 48));
-        v3 = tl_xxh_round(v3, tl_le64(a + 56));
-        v0 = tl_xxh_round(v0, tl_le64(a + 64));
-        v1 = tl_xxh_round(v1, tl_le64(a + 72));
-        v2 = tl_xxh_round(v2, tl_le64(m));
-        v3 = tl_xxh_round(v3, tl_le32(m + 8));
+        v0 = tl_xxh_round(v0, tl_get_le64(a));
+        v1 = tl_xxh_round(v1, tl_get_le64(a + 8));
+        v2 = tl_xxh_round(v2, tl_get_le64(a + 16));
+        v3 = tl_xxh_round(v3, tl_get_le64(a + 24));
+        v0 = tl_xxh_round(v0, tl_get_le64(a + 32));
+        v1 = tl_xxh_round(v1, tl_get_le64(a + 40));
+        v2 = tl_xxh_round(v2, tl_get_le64(a + 48));
+        v3 = tl_xxh_round(v3, tl_get_le64(a + 56));
+        v0 = tl_xxh_round(v0, tl_get_le64(a + 64));
+        v1 = tl_xxh_round(v1, tl_get_le64(a + 72));
+        v2 = tl_xxh_round(v2, tl_get_le64(m));
+        v3 = tl_xxh_round(v3, tl_get_le32(m + 8));
     }
     x->v[0] = v0;
     x->v[1] = v1;

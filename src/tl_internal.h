@@ -96,6 +96,44 @@ static inline int32_t tl_map_locate(const tl_map_locator_t *loc, int32_t x_mm, i
     return (int32_t)(py * (uint32_t)TL_MAP_SIZE + px);
 }
 
+/* A pixel's intensity from its RGB: (77 R + 150 G + 29 B) >> 8 (BT.601
+ * luma, 0..255), the one definition learning and classification share. */
+static inline uint32_t tl_luma_rgb(const uint8_t *p)
+{
+    return (77u * p[0] + 150u * p[1] + 29u * p[2]) >> 8;
+}
+
+/* Little-endian bytes, whatever the host: the canonical serialisations
+ * (the state digest's input, saved model sets) read and write through
+ * these. gcc and clang turn each into one load or store on a
+ * little-endian host. */
+static inline uint32_t tl_get_le16(const uint8_t *p)
+{
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8;
+}
+
+static inline uint32_t tl_get_le32(const uint8_t *p)
+{
+    return tl_get_le16(p) | tl_get_le16(p + 2) << 16;
+}
+
+static inline uint64_t tl_get_le64(const uint8_t *p)
+{
+    return (uint64_t)tl_get_le32(p) | (uint64_t)tl_get_le32(p + 4) << 32;
+}
+
+static inline void tl_put_le16(uint8_t *p, uint32_t v)
+{
+    p[0] = (uint8_t)(v & 0xFFu);
+    p[1] = (uint8_t)((v >> 8) & 0xFFu);
+}
+
+static inline void tl_put_le32(uint8_t *p, uint32_t v)
+{
+    tl_put_le16(p, v & 0xFFFFu);
+    tl_put_le16(p + 2, v >> 16);
+}
+
 /* ---- features (tl_features.c) ---- */
 void tl_features_init(tl_state_t *st);
 /* The exact colour-ratio bin of (a, b) (the definition; tables hold it). */

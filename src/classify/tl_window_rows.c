@@ -22,11 +22,6 @@
 TL_STATIC_ASSERT(TL_MAX_WINDOW * TL_MAX_WINDOW <= 65535, window_counts_fit_uint16);
 TL_STATIC_ASSERT(TL_MAX_WINDOW * 255 <= 65535, column_contrast_fits_uint16);
 
-static uint8_t tl_luma_of(const uint8_t *p)
-{
-    return (uint8_t)((77u * p[0] + 150u * p[1] + 29u * p[2]) >> 8);
-}
-
 /* One loop for every target: aarch64 vectorises it (ld3 reads the
  * interleaved channels), x86's SSE2 cannot, and there gcc unrolling it
  * four times saves a third of its instructions. */
@@ -38,7 +33,7 @@ void tl_luma_row(const tl_image_t *img, uint32_t y, uint8_t *buf)
     size_t x;
     TL_UNROLL4
     for (x = 0; x < width; x++) {
-        out[x] = tl_luma_of(p + 3u * x);
+        out[x] = (uint8_t)tl_luma_rgb(p + 3u * x);
     }
     buf[0] = buf[1];
     buf[width + 1u] = buf[width];

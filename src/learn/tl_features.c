@@ -79,11 +79,6 @@ void tl_features_init(tl_state_t *st)
     }
 }
 
-static uint32_t tl_luma(const uint8_t *p)
-{
-    return (77u * p[0] + 150u * p[1] + 29u * p[2]) >> 8;
-}
-
 /* The features of a pixel from its RGB, its intensity c and its eight
  * neighbours' intensities n (clockwise from the top-left). */
 static void tl_pixel_finish(const tl_state_t *st, const uint8_t *rgb, uint32_t c,
@@ -111,24 +106,24 @@ void tl_pixel_features(const tl_state_t *st, const tl_image_t *img, uint32_t u, 
     static const int8_t du[8] = {-1, 0, 1, 1, 1, 0, -1, -1};
     static const int8_t dv[8] = {-1, -1, -1, 0, 1, 1, 1, 0};
     const uint8_t *rgb = img->data + (size_t)v * img->stride + (size_t)u * 3u;
-    uint32_t c = tl_luma(rgb), i;
+    uint32_t c = tl_luma_rgb(rgb), i;
     uint32_t n[8];
     if (u > 0u && v > 0u && u + 1u < img->width && v + 1u < img->height) {
         const size_t s = img->stride;
-        n[0] = tl_luma(rgb - s - 3u);
-        n[1] = tl_luma(rgb - s);
-        n[2] = tl_luma(rgb - s + 3u);
-        n[3] = tl_luma(rgb + 3u);
-        n[4] = tl_luma(rgb + s + 3u);
-        n[5] = tl_luma(rgb + s);
-        n[6] = tl_luma(rgb + s - 3u);
-        n[7] = tl_luma(rgb - 3u);
+        n[0] = tl_luma_rgb(rgb - s - 3u);
+        n[1] = tl_luma_rgb(rgb - s);
+        n[2] = tl_luma_rgb(rgb - s + 3u);
+        n[3] = tl_luma_rgb(rgb + 3u);
+        n[4] = tl_luma_rgb(rgb + s + 3u);
+        n[5] = tl_luma_rgb(rgb + s);
+        n[6] = tl_luma_rgb(rgb + s - 3u);
+        n[7] = tl_luma_rgb(rgb - 3u);
     } else {
         for (i = 0; i < 8u; i++) {
             int32_t x = (int32_t)u + du[i], y = (int32_t)v + dv[i];
             x = x < 0 ? 0 : (x >= (int32_t)img->width ? (int32_t)img->width - 1 : x);
             y = y < 0 ? 0 : (y >= (int32_t)img->height ? (int32_t)img->height - 1 : y);
-            n[i] = tl_luma(img->data + (size_t)y * img->stride + (size_t)x * 3u);
+            n[i] = tl_luma_rgb(img->data + (size_t)y * img->stride + (size_t)x * 3u);
         }
     }
     tl_pixel_finish(st, rgb, c, n, pf);

@@ -29,11 +29,6 @@ static void tl_cell_make_room(tl_cell_acc_t *c)
     c->n_obstacle = (uint16_t)(c->n_obstacle >> 1);
 }
 
-static uint32_t tl_luma_px(const uint8_t *p)
-{
-    return (77u * p[0] + 150u * p[1] + 29u * p[2]) >> 8;
-}
-
 static uint32_t tl_max_u32(uint32_t a, uint32_t b)
 {
     return a > b ? a : b;
@@ -51,9 +46,9 @@ static void tl_learn_interior(const tl_state_t *st, tl_cell_acc_t *c, const uint
                               size_t stride)
 {
     const uint8_t *up = rgb - stride, *down = rgb + stride;
-    const uint32_t n0 = tl_luma_px(up - 3), n1 = tl_luma_px(up), n2 = tl_luma_px(up + 3);
-    const uint32_t n7 = tl_luma_px(rgb - 3), m = tl_luma_px(rgb), n3 = tl_luma_px(rgb + 3);
-    const uint32_t n6 = tl_luma_px(down - 3), n5 = tl_luma_px(down), n4 = tl_luma_px(down + 3);
+    const uint32_t n0 = tl_luma_rgb(up - 3), n1 = tl_luma_rgb(up), n2 = tl_luma_rgb(up + 3);
+    const uint32_t n7 = tl_luma_rgb(rgb - 3), m = tl_luma_rgb(rgb), n3 = tl_luma_rgb(rgb + 3);
+    const uint32_t n6 = tl_luma_rgb(down - 3), n5 = tl_luma_rgb(down), n4 = tl_luma_rgb(down + 3);
     const uint32_t code = (uint32_t)(n0 >= m) | (uint32_t)(n1 >= m) << 1 |
                           (uint32_t)(n2 >= m) << 2 | (uint32_t)(n3 >= m) << 3 |
                           (uint32_t)(n4 >= m) << 4 | (uint32_t)(n5 >= m) << 5 |
@@ -88,6 +83,16 @@ static void tl_learn_pixel(const tl_state_t *st, const tl_image_t *img, tl_cell_
     }
 }
 
+/* Room in cell c for `samples` more pixels: counts stay within 16 bits and
+ * the contrast sum (at most 255 a pixel) within 32. */
+static void tl_learn_room(tl_cell_acc_t *c, uint32_t samples)
+{
+    if ((uint32_t)c->n_ground + c->n_obstacle + samples > 0xFFFFu ||
+        c->contrast_sum > 0xFFFFFFFFu - 256u * samples) {
+        tl_cell_make_room(c);
+    }
+}
+
 /* A point's patch of k x k pixels centred on (u, v), k clipped to the
  * window edge: n x n samples (n = min(k, TL_PATCH_SAMPLES)) at the centres
  * of an n x n split of the patch, those off the image skipped. Returns the
@@ -100,10 +105,7 @@ static uint32_t tl_learn_patch(const tl_state_t *st, const tl_image_t *img, tl_c
     const uint32_t n = kk < TL_PATCH_SAMPLES ? kk : TL_PATCH_SAMPLES;
     const int32_t half = (int32_t)(kk / 2u);
     uint32_t i, j, taken = 0;
-    if ((uint32_t)c->n_ground + c->n_obstacle + n * n > 0xFFFFu ||
-        c->contrast_sum > 0xFFFFFFFFu - 256u * n * n) {
-        tl_cell_make_room(c);
-    }
+    tl_learn_room(c, n * n);
     for (j = 0; j < n; j++) {
         const int32_t y = (int32_t)v - half + (int32_t)((2u * j + 1u) * kk / (2u * n));
         if (y < 0 || y >= (int32_t)img->height) {
@@ -161,10 +163,7 @@ void tl_learn_points(tl_state_t *st, const tl_frame_t *f, tl_output_t *out)
             touched[n_touched++] = (tl_cell_index_t)idx;
         }
         if (p->patch <= 1u) {
-            if ((uint32_t)c->n_ground + c->n_obstacle >= 0xFFFFu ||
-                c->contrast_sum >= 0xFFFFFF00u) {
-                tl_cell_make_room(c);
-            }
+            tl_learn_room(c, 1u);
             tl_learn_pixel(st, img, c, u, v);
             samples = 1u;
         } else {

@@ -69,28 +69,6 @@ TL_STATIC_ASSERT(sizeof(tl_model_t) == (32u + 6u) * 4u + 4u + 34u * 2u,
                  tl_model_t_changed_update_tl_model_io_c);
 TL_STATIC_ASSERT(TL_MAX_MODELS <= 65535, model_ids_fit_u16);
 
-static void tl_put16(uint8_t *p, uint32_t v)
-{
-    p[0] = (uint8_t)(v & 0xFFu);
-    p[1] = (uint8_t)((v >> 8) & 0xFFu);
-}
-
-static void tl_put32(uint8_t *p, uint32_t v)
-{
-    tl_put16(p, v & 0xFFFFu);
-    tl_put16(p + 2, v >> 16);
-}
-
-static uint32_t tl_get16(const uint8_t *p)
-{
-    return (uint32_t)p[0] | ((uint32_t)p[1] << 8);
-}
-
-static uint32_t tl_get32(const uint8_t *p)
-{
-    return tl_get16(p) | (tl_get16(p + 2) << 16);
-}
-
 /* CRC-32, reflected polynomial 0xEDB88320, bit by bit: a set is a few tens
  * of kilobytes, read once per run, so no table is worth its 1 KiB. */
 static uint32_t tl_crc32_update(uint32_t crc, const uint8_t *p, size_t n)
@@ -171,37 +149,37 @@ int tl_models_save(const tl_state_t *st, uint8_t *buf, size_t cap, size_t *len)
     }
     memset(buf, 0, TL_MODELS_HEADER);
     memcpy(buf, tl_models_magic, sizeof tl_models_magic);
-    tl_put32(buf + 8, TL_MODELS_FORMAT_VERSION);
-    tl_put32(buf + 12, TL_MODELS_HEADER);
-    tl_put32(buf + 16, TL_MAX_MODELS);
-    tl_put16(buf + 20, 4u);
-    tl_put16(buf + 22, 8u);
-    tl_put32(buf + 24, tl_models_fingerprint(st));
-    tl_put16(buf + 28, st->n_models);
-    tl_put32(buf + 32, (uint32_t)need);
+    tl_put_le32(buf + 8, TL_MODELS_FORMAT_VERSION);
+    tl_put_le32(buf + 12, TL_MODELS_HEADER);
+    tl_put_le32(buf + 16, TL_MAX_MODELS);
+    tl_put_le16(buf + 20, 4u);
+    tl_put_le16(buf + 22, 8u);
+    tl_put_le32(buf + 24, tl_models_fingerprint(st));
+    tl_put_le16(buf + 28, st->n_models);
+    tl_put_le32(buf + 32, (uint32_t)need);
     at = TL_MODELS_HEADER;
     for (i = 0; i < TL_MAX_MODELS; i++) {
         const tl_model_t *m = &st->models[i];
         buf[at] = m->used ? 1u : 0u;
-        tl_put16(buf + at + 1, m->gen);
+        tl_put_le16(buf + at + 1, m->gen);
         at += TL_MODELS_SLOT_FIXED;
         if (!m->used) {
             continue;
         }
-        tl_put32(buf + at, m->last_used);
-        tl_put32(buf + at + 4, m->n_points);
-        tl_put32(buf + at + 8, m->n_ground);
-        tl_put32(buf + at + 12, m->n_obstacle);
-        tl_put32(buf + at + 16, m->contrast_sum);
+        tl_put_le32(buf + at, m->last_used);
+        tl_put_le32(buf + at + 4, m->n_points);
+        tl_put_le32(buf + at + 8, m->n_ground);
+        tl_put_le32(buf + at + 12, m->n_obstacle);
+        tl_put_le32(buf + at + 16, m->contrast_sum);
         at += 20u;
         for (f = 0; f < 4u; f++) {
             for (b = 0; b < 8u; b++) {
-                tl_put32(buf + at, m->hist[f][b]);
+                tl_put_le32(buf + at, m->hist[f][b]);
                 at += 4u;
             }
         }
     }
-    tl_put32(buf + at, tl_crc32_update(0, buf, at));
+    tl_put_le32(buf + at, tl_crc32_update(0, buf, at));
     *len = at + TL_MODELS_CRC_SIZE;
     return TL_OK;
 }
@@ -227,22 +205,22 @@ static int tl_models_parse(const uint8_t *buf, size_t len, tl_models_info_t *inf
     if (len < 16u) {
         return TL_ERR_MODELS_TRUNCATED;
     }
-    info->version = tl_get32(buf + 8);
-    header = tl_get32(buf + 12);
+    info->version = tl_get_le32(buf + 8);
+    header = tl_get_le32(buf + 12);
     if (info->version != TL_MODELS_FORMAT_VERSION) {
         return TL_ERR_MODELS_VERSION;
     }
     if (len < TL_MODELS_HEADER) {
         return TL_ERR_MODELS_TRUNCATED;
     }
-    info->slots = tl_get32(buf + 16);
-    info->hists = tl_get16(buf + 20);
-    info->bins = tl_get16(buf + 22);
-    info->fingerprint = tl_get32(buf + 24);
-    info->n_models = tl_get16(buf + 28);
-    total = tl_get32(buf + 32);
+    info->slots = tl_get_le32(buf + 16);
+    info->hists = tl_get_le16(buf + 20);
+    info->bins = tl_get_le16(buf + 22);
+    info->fingerprint = tl_get_le32(buf + 24);
+    info->n_models = tl_get_le16(buf + 28);
+    total = tl_get_le32(buf + 32);
     info->bytes = total;
-    if (header != TL_MODELS_HEADER || tl_get16(buf + 30) != 0u || tl_get32(buf + 36) != 0u) {
+    if (header != TL_MODELS_HEADER || tl_get_le16(buf + 30) != 0u || tl_get_le32(buf + 36) != 0u) {
         return TL_ERR_MODELS_CORRUPT;
     }
     if (len < total) {
@@ -251,7 +229,7 @@ static int tl_models_parse(const uint8_t *buf, size_t len, tl_models_info_t *inf
     if (len > total || total < TL_MODELS_HEADER + TL_MODELS_CRC_SIZE) {
         return TL_ERR_MODELS_CORRUPT;
     }
-    info->crc_stored = tl_get32(buf + total - TL_MODELS_CRC_SIZE);
+    info->crc_stored = tl_get_le32(buf + total - TL_MODELS_CRC_SIZE);
     info->crc_computed = tl_crc32_update(0, buf, total - TL_MODELS_CRC_SIZE);
     if (info->crc_stored != info->crc_computed) {
         return TL_ERR_MODELS_CORRUPT;
@@ -276,7 +254,7 @@ static int tl_models_parse(const uint8_t *buf, size_t len, tl_models_info_t *inf
             return TL_ERR_MODELS_CORRUPT;
         }
         if (into != NULL) {
-            into[i].gen = (uint16_t)tl_get16(buf + at + 1);
+            into[i].gen = (uint16_t)tl_get_le16(buf + at + 1);
             into[i].used = (uint8_t)flags;
         }
         at += TL_MODELS_SLOT_FIXED;
@@ -289,7 +267,7 @@ static int tl_models_parse(const uint8_t *buf, size_t len, tl_models_info_t *inf
             return TL_ERR_MODELS_CORRUPT;
         }
         for (f = 0; f < 5u; f++) {
-            v[f] = tl_get32(buf + at + 4u * f);
+            v[f] = tl_get_le32(buf + at + 4u * f);
         }
         /* Learning keeps counts below the limit (halving before they
          * would pass it): a larger one could overflow once more is added. */
@@ -301,7 +279,7 @@ static int tl_models_parse(const uint8_t *buf, size_t len, tl_models_info_t *inf
         at += 20u;
         for (f = 0; f < 4u; f++) {
             for (b = 0; b < 8u; b++) {
-                uint32_t c = tl_get32(buf + at);
+                uint32_t c = tl_get_le32(buf + at);
                 if (c >= TL_MODEL_COUNT_LIMIT) {
                     info->bad_slot = i;
                     return TL_ERR_MODELS_CORRUPT;
