@@ -41,7 +41,7 @@ endif()
 
 # Warnings for every C target of the project (core, port, tools, tests).
 set(TL_WARNINGS -Wall -Wextra -Wpedantic -Wconversion -Wshadow)
-# The two C++ files of port/opencv wrap OpenCV, whose headers come in as system headers.
+# The one C++ file, port/opencv/cv_opencv.cpp, wraps OpenCV, whose headers come in as system headers.
 set(TL_CXX_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
 if(TL_WERROR)
   list(APPEND TL_WARNINGS -Werror)

@@ -104,7 +104,7 @@ if(TL_BUILD_PORT)
     string(APPEND TL_PC_LIBS " -ltravlearn_${sub}")
   endforeach()
   if(TL_WITH_OPENCV)
-    # The five OpenCV libraries cv_image.cpp uses (opencv4.pc would bring
+    # The five OpenCV libraries cv_opencv.cpp uses (opencv4.pc would bring
     # every module); their headers are not needed: image.h is plain C.
     foreach(cv IN LISTS TL_OPENCV_COMPONENTS)
       string(APPEND TL_PC_LIBS " -lopencv_${cv}")
@@ -115,7 +115,7 @@ if(TL_BUILD_PORT)
   endforeach()
   string(APPEND TL_PC_LIBS " -ltravlearn")   # the core again, after what uses it
   if(TL_WITH_OPENCV)
-    string(APPEND TL_PC_LIBS " -lstdc++")    # cv_image.cpp, for C programs
+    string(APPEND TL_PC_LIBS " -lstdc++")    # cv_opencv.cpp, for C programs
   endif()
   if(TL_LIBM)
     string(APPEND TL_PC_LIBS " -lm")

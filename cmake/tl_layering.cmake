@@ -15,8 +15,10 @@
 #     reached through an include root (tools/), under the same rule;
 #   - "x.h", a header inside its own subsystem's folders.
 # Anything else, and any "../", is an error naming the file, the line, the
-# header and its owner. Exits non-zero (FATAL_ERROR) on any violation.
+# header and its owner; so is an OpenCV header or a C++ file anywhere but
+# port/opencv/cv_opencv.cpp. Exits non-zero (FATAL_ERROR) on any violation.
 cmake_minimum_required(VERSION 3.18)
+set(TL_OPENCV_CXX "port/opencv/cv_opencv.cpp")
 
 if(NOT TL_MANIFEST OR NOT EXISTS "${TL_MANIFEST}")
   message(FATAL_ERROR "tl_layering: TL_MANIFEST=<file> is required")
@@ -80,6 +82,12 @@ foreach(l IN LISTS TL_LAYERS)
     endif()
     math(EXPR checked "${checked} + 1")
     file(RELATIVE_PATH shown ${TL_SOURCE_ROOT} ${f})
+    # OpenCV has no C API: every call to it is in one C++ file, which
+    # exports plain C functions (port/opencv/README.md).
+    if(f MATCHES "\\.cpp$" AND NOT shown STREQUAL "${TL_OPENCV_CXX}")
+      message("layering: ${shown}: a C++ file; the project's one C++ file is ${TL_OPENCV_CXX}")
+      math(EXPR violations "${violations} + 1")
+    endif()
     get_filename_component(fdir ${f} DIRECTORY)
     file(STRINGS ${f} lines REGEX "^[ \t]*#[ \t]*include")
     # Line numbers: file(STRINGS) drops them, so find each line again.
@@ -93,6 +101,10 @@ foreach(l IN LISTS TL_LAYERS)
       set(where "${shown}:${lineno}")
       if(line MATCHES "#[ \t]*include[ \t]*<([^>]+)>")
         set(sys ${CMAKE_MATCH_1})
+        if(sys MATCHES "^opencv2?/" AND NOT shown STREQUAL "${TL_OPENCV_CXX}")
+          message("layering: ${where}: <${sys}>: OpenCV is included only by ${TL_OPENCV_CXX}")
+          math(EXPR violations "${violations} + 1")
+        endif()
         if(DEFINED TL_LAYER_${l}_SYSTEM AND NOT sys IN_LIST TL_LAYER_${l}_SYSTEM)
           message("layering: ${where}: '${l}' may include only <${TL_LAYER_${l}_SYSTEM}> of the system headers, not <${sys}>")
           math(EXPR violations "${violations} + 1")

@@ -8,7 +8,7 @@
  * so that eval can compare the person with it). The points and the file
  * are tools/label/ (label.h); this file is the window and its keys.
  *
- * The window (port/opencv/cv_gui.cpp) never covers the judged pixel: a
+ * The window (port/opencv/gui_render.c) never covers the judged pixel: a
  * crosshair with a gap points at it, and a zoom inset shows its
  * neighbourhood pixel by pixel. Closing the window ends the session as q
  * does: every record is on disk as soon as it is made. The options and the

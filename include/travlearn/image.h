@@ -3,9 +3,10 @@
  * capture and video files, and the labelling window.
  *
  * OpenCV 4 has no C API (its C headers need C++11 and the imgcodecs C API
- * is gone), so port/opencv/cv_image.cpp (image files, capture, video) and cv_gui.cpp (the
- * window) are the only C++ files of the project: they export the plain C
- * functions below and catch every exception. A build without OpenCV
+ * is gone), so every OpenCV call is in port/opencv/cv_opencv.cpp, the only
+ * C++ file of the project, which exports plain C functions and catches every
+ * exception; the functions below are plain C on it (img_file.c, gui_render.c,
+ * gui_window.c). A build without OpenCV
  * (TL_WITH_OPENCV=OFF) links port/opencv/cv_none.c instead, whose functions
  * fail with a message.
  */

@@ -1,13 +1,13 @@
 /*
  * The image.h functions for the `travlearn` command: OpenCV loaded on first
- * use, from the module libtravlearn-opencv.so (cv_image.cpp and cv_gui.cpp
- * built as a shared module), not at start-up.
+ * use, from the module libtravlearn-opencv.so (port/opencv's sources built
+ * as a shared module), not at start-up.
  *
  * Why: linked into the command, OpenCV brings in some 250 shared libraries
  * whose loading and relocation took 450 to 600 ms of every run, even of the
  * commands that never touch an image (replay, info, eval); without it a
  * run starts in about 20 to 40 ms. The command's executable compiles this
- * file in, so the linker never pulls cv_image.o and cv_gui.o out of
+ * file in, so the linker never pulls the objects that define them out of
  * libtravlearn_opencv.a, and links with --as-needed, so OpenCV is not among
  * its libraries (test/tools/cmd/opencv_lazy.sh checks both). Library users
  * and the tests link libtravlearn_opencv.a itself, as before.

@@ -75,6 +75,16 @@ make_tree "$tmp/unowned"
 printf '#include "travlearn/nobody.h"\n' >> "$tmp/unowned/mid/b.c"
 expect fail "a public header no subsystem owns" "$tmp/unowned" "owned by no subsystem"
 
+make_tree "$tmp/cxx"
+printf 'int x;\n' > "$tmp/cxx/mid/e.cpp"
+expect fail "a C++ file other than port/opencv/cv_opencv.cpp" "$tmp/cxx" \
+    "mid/e.cpp: a C++ file; the project's one C++ file is port/opencv/cv_opencv.cpp"
+
+make_tree "$tmp/opencv"
+printf '#include <opencv2/core.hpp>\n' >> "$tmp/opencv/high/c.c"
+expect fail "OpenCV included outside port/opencv/cv_opencv.cpp" "$tmp/opencv" \
+    "high/c.c:3: <opencv2/core.hpp>: OpenCV is included only by"
+
 make_tree "$tmp/cycle"
 sed -i 's/set(TL_LAYER_low_USES "")/set(TL_LAYER_low_USES "high")/' "$tmp/cycle/layers.cmake"
 expect fail "layers that use each other in a circle" "$tmp/cycle" "uses itself"

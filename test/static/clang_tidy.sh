@@ -17,8 +17,8 @@ fi
 cd "$src" || exit 1
 out=$(mktemp)
 trap 'rm -f "$out"' EXIT
-# Only files this build compiles (port/opencv/cv_image.cpp and cv_none.c
-# are alternatives: one of them is in the build).
+# Only files this build compiles (port/opencv's C files on cv_opencv.cpp
+# and cv_none.c are alternatives: one of them is in the build).
 files=()
 for f in src/*.c src/*/*.c port/*/*.c tools/*.c tools/*/*.c; do
     if grep -q "\"file\": \"[^\"]*/$f\"" "$build/compile_commands.json" ||

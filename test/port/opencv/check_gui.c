@@ -1,5 +1,5 @@
 /*
- * The labelling window's image (tl_gui_render, port/opencv/cv_gui.cpp),
+ * The labelling window's image (tl_gui_render, port/opencv/gui_render.c),
  * drawn without a display: at every image size the judged pixel stays
  * visible. In the frame, no drawn pixel falls in the gap box around it (the
  * box equals the unmarked frame there), and the crosshair found by its
@@ -285,9 +285,35 @@ START_TEST(test_no_focus_and_bad_input)
     ck_assert_int_eq(tl_gui_render(&gray, &v, &out, &lay, msg, sizeof msg), TL_ERR_UNSUPPORTED);
     ck_assert_ptr_nonnull(strstr(msg, "RGB8"));
     ck_assert_ptr_null(out.data);
+    gray = img;
+    gray.stride = 3u * 32u - 1u;
+    ck_assert_int_eq(tl_gui_render(&gray, &v, &out, &lay, msg, sizeof msg), TL_ERR_INPUT);
+    ck_assert_ptr_nonnull(strstr(msg, "stride"));
+    tl_img_free(&img);
+}
+END_TEST
+
+/* help and info may be NULL (image.h): no text band, no panel text. The
+ * window once read the help text without looking (a crash). */
+START_TEST(test_no_text)
+{
+    tl_img_t img = noise_img(64, 48), out, with;
+    tl_gui_view_t v;
+    tl_gui_layout_t lay;
+    char msg[256];
+    view_init(&v, 10, 10);
+    ck_assert_int_eq(tl_gui_render(&img, &v, &with, &lay, msg, sizeof msg), TL_OK);
+    v.help = NULL;
+    v.info = NULL;
+    ck_assert_int_eq(tl_gui_render(&img, &v, &out, &lay, msg, sizeof msg), TL_OK);
+    ck_assert_uint_eq(out.width, with.width);
+    ck_assert_uint_lt(out.height, with.height); /* no help band */
+    check_focus(&img, 10, 10);
+    tl_img_free(&out);
+    tl_img_free(&with);
     tl_img_free(&img);
 }
 END_TEST
 
 TL_SUITE("gui", test_focus_visible_at_every_size, test_post_edge_at_1280x720,
-         test_no_focus_and_bad_input)
+         test_no_focus_and_bad_input, test_no_text)

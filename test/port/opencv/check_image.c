@@ -1,5 +1,5 @@
 /*
- * Image I/O of the port layer (port/opencv/cv_image.cpp): PNG round trips in
+ * Image I/O of the port layer (port/opencv/img_file.c on cv_opencv.cpp): PNG round trips in
  * every supported layout, in-memory PNG/JPEG encoding, JPEG decoding with the RGB channel order, the
  * size limit enforced from the header before any pixel is decoded, and
  * corrupt, truncated, missing and wrong-kind files named clearly. The
