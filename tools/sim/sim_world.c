@@ -83,9 +83,9 @@ static void tl_sim_world_defaults(tl_sim_world_t *w)
     w->wobble_period[1] = tl_sim_rng_range(&rng, 2.0, 4.0);
     w->wobble_phase[0] = tl_sim_rng_unit(&rng);
     w->wobble_phase[1] = tl_sim_rng_unit(&rng);
-    /* Stereo: 12 cm baseline, 0.15 px disparity noise (0.8 m at 10 m with
-     * a 160 px focal length), 1% mismatches, 6% dropouts, 70% dropouts
-     * where the image is flat. */
+    /* Stereo: 12 cm baseline, 0.15 cells of disparity noise (a cell is a
+     * pixel of a 320 px wide image, 1/160 radian: 0.8 m at 10 m), 1%
+     * mismatches, 6% dropouts, 70% dropouts where the image is flat. */
     w->baseline = 0.12;
     w->disp_sigma = 0.15;
     w->outlier_rate = 0.01;

@@ -30,6 +30,9 @@
  *    tl_sim_world_point_step() pixels): depth noise grows with range
  *    squared (disparity noise), outliers, holes where the image has no
  *    texture plus random dropouts, foreground fattening at depth edges,
+ *    a mesh fence's depth wherever the mesh dominates the matching window
+ *    (none where it is mixed with what lies behind), all measured over
+ *    angles so that every resolution sees the same points, and
  *    nothing beyond TL_SIM_STEREO_MAX_RANGE_MM. Points are placed in ENU
  *    through the nominal mounting and the *recorded* pose (as a vehicle
  *    would), then labelled by the core's tl_label_points;
