@@ -651,10 +651,15 @@ static int tl_sim_build_posts(tl_sim_world_t *w, tl_sim_rng_t *rng, char *msg, s
     memset(&sp, 0, sizeof(sp));
     /* Wooden posts along the slalom, near enough for the stereo to see and
      * label them (so the learner can learn what a post looks like), and
-     * waist-high stakes of the same wood, a window or two in the image at
-     * 4 to 8 m: a post found in a single window among ground is what
-     * singleton removal erases (the paper's Test 10). Before these, no post
-     * was ever classified obstacle. */
+     * waist-high stakes of the same wood. A found post of that height
+     * spans two or more window rows (the window is 0.1 radian), so
+     * singleton removal never touched one. Hence also knee-high stakes,
+     * 0.4 to 0.5 m: their top lies below the horizon with ground behind
+     * it, and at 3 to 6 m one stake is about one window, so a found stake
+     * can be a single obstacle window among ground, which singleton
+     * removal erases (the paper's Test 10: 123 of the 3679 windows found
+     * on them in 300 frames at 320 x 240, seed 1). They stand 0.3 to 0.4 m
+     * wide, so their inside is wider than the truth's boundary margin. */
     sp.x0 = 2.0;
     sp.x1 = 36.0;
     sp.y0 = -6.0;
@@ -673,6 +678,13 @@ static int tl_sim_build_posts(tl_sim_world_t *w, tl_sim_rng_t *rng, char *msg, s
     sp.z1 = 0.9;
     if (rc == TL_OK) {
         rc = tl_sim_scatter(w, rng, &tr, TL_SIM_SCATTER_POST, &sp, 50, msg, msg_len);
+    }
+    sp.r0 = 0.15;
+    sp.r1 = 0.2;
+    sp.z0 = 0.4;
+    sp.z1 = 0.5;
+    if (rc == TL_OK) {
+        rc = tl_sim_scatter(w, rng, &tr, TL_SIM_SCATTER_POST, &sp, 150, msg, msg_len);
     }
     /* Thin white and metal posts, farther out. */
     sp.x1 = 40.0;
