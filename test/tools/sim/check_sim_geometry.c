@@ -4,6 +4,7 @@
  * what the stereo points hit, and the truth image.
  */
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 
 #include "sim_fixtures.h"
@@ -75,17 +76,21 @@ END_TEST
 
 /* The core's labeller on the simulated stereo points agrees with what the
  * points really hit: ground points are GROUND, obstacle points mostly
- * OBSTACLE (low points at an obstacle's foot, range noise and pose error
- * make a detector err a little, as a real one does). */
+ * OBSTACLE (range noise and pose error make a detector err a little, as a
+ * real one does). An obstacle point measured at most label_min_height_mm
+ * above the wheel plane is GROUND by the labeller's definition (an
+ * obstacle's foot): those are counted apart, and must stay a minority (the
+ * lowest 10 cm are a fifth of a knee-high stake in posts). */
 START_TEST(test_labels_agree_with_geometry)
 {
     size_t s;
-    uint64_t tot_gg = 0, tot_g = 0, tot_oo = 0, tot_o = 0;
+    uint64_t tot_gg = 0, tot_g = 0, tot_oo = 0, tot_o = 0, tot_foot = 0;
     for (s = 0; s < N_SCENARIOS; s++) {
         tl_sim_world_t *w = make_world(scenarios[s], 5, 320, 240);
+        const int32_t floor_mm = tl_sim_world_config(w)->label_min_height_mm;
         tl_sim_frame_t f;
         uint32_t n = tl_sim_world_route_frames(w), k;
-        uint64_t gg = 0, g = 0, oo = 0, o = 0;
+        uint64_t gg = 0, g = 0, oo = 0, o = 0, foot = 0;
         make_frame(w, &f);
         for (k = 0; k < n; k += n / 12u) {
             uint32_t i;
@@ -95,6 +100,8 @@ START_TEST(test_labels_agree_with_geometry)
                 if (f.point_source[i] == TL_SIM_CLASS_GROUND) {
                     g++;
                     gg += f.points[i].label == TL_LABEL_GROUND;
+                } else if (f.points[i].z_mm - f.pose.z_mm <= floor_mm) {
+                    foot++;
                 } else {
                     o++;
                     oo += f.points[i].label == TL_LABEL_OBSTACLE;
@@ -106,11 +113,16 @@ START_TEST(test_labels_agree_with_geometry)
         if (o >= 200u) {
             ck_assert_msg(oo * 100u >= o * 85u, "%s: %llu of %llu obstacle points OBSTACLE",
                           scenarios[s], (unsigned long long)oo, (unsigned long long)o);
+            ck_assert_msg(foot * 4u <= o + foot, "%s: %llu of %llu obstacle points at the foot",
+                          scenarios[s], (unsigned long long)foot, (unsigned long long)(o + foot));
         }
+        printf("%s: %llu of %llu obstacle points OBSTACLE, %llu at the foot\n", scenarios[s],
+               (unsigned long long)oo, (unsigned long long)o, (unsigned long long)foot);
         tot_gg += gg;
         tot_g += g;
         tot_oo += oo;
         tot_o += o;
+        tot_foot += foot;
         tl_sim_frame_free(&f);
         tl_sim_world_free(w);
     }
@@ -118,6 +130,8 @@ START_TEST(test_labels_agree_with_geometry)
                   (unsigned long long)tot_oo, (unsigned long long)tot_o);
     ck_assert_msg(tot_gg * 1000u >= tot_g * 995u, "%llu of %llu ground points GROUND",
                   (unsigned long long)tot_gg, (unsigned long long)tot_g);
+    ck_assert_msg(tot_foot * 10u <= tot_o + tot_foot, "%llu of %llu obstacle points at the foot",
+                  (unsigned long long)tot_foot, (unsigned long long)(tot_o + tot_foot));
     ck_assert_uint_gt(tot_o, 2000u);
     ck_assert_uint_gt(tot_g, 20000u);
 }
