@@ -16,31 +16,12 @@
 # test test/tools/barrier_runs.sh asserts).
 set -euo pipefail
 
-root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-build=$root/build
-out=
+name=barrier_runs.sh
+help_lines=2,17
 frames=300
 size=320x240
 points=4
-check=0
-while [ $# -gt 0 ]; do
-    case $1 in
-        --build) build=$2; shift 2 ;;
-        --out) out=$2; shift 2 ;;
-        --frames) frames=$2; shift 2 ;;
-        --size) size=$2; shift 2 ;;
-        --gt-points) points=$2; shift 2 ;;
-        --check) check=1; shift ;;
-        -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
-        *) echo "barrier_runs.sh: unknown option $1" >&2; exit 2 ;;
-    esac
-done
-tool=${TL_TOOL:-$build/travlearn}
-[ -x "$tool" ] || { echo "barrier_runs.sh: no $tool (build first, or --build DIR)" >&2; exit 2; }
-[ -n "$out" ] || out=$(mktemp -d "${TMPDIR:-/tmp}/tl_barrier.XXXXXX")
-mkdir -p "$out"
-# shellcheck disable=SC2086
-run() { ${TL_EMULATOR:-} "$tool" "$@"; }
+. "$(dirname "${BASH_SOURCE[0]}")/sim_runs.sh"
 
 sim="sim --scenario barrier --frames $frames --size $size --gt-points $points -q"
 run $sim --seed 1 --out "$out/run1.mcap" --gt "$out/gt1.csv" --save-models "$out/run1.tlm" \
@@ -51,13 +32,9 @@ run $sim --seed 2 --out "$out/run2_empty.mcap" --gt "$out/gt2e.csv" \
     >"$out/sim2e.txt" 2>&1 || { cat "$out/sim2e.txt" >&2; exit 1; }
 cmp -s "$out/gt2.csv" "$out/gt2e.csv" || { echo "barrier_runs.sh: run 2's truth differs" >&2; exit 1; }
 
-# NAME usable %correct majority %baseline above O-recall, from eval's
-# "Against chance" table (its per-log row).
 score() {
     run eval "$1" "$2" >"$out/$3.eval.txt" 2>/dev/null || { cat "$out/$3.eval.txt" >&2; exit 1; }
-    awk -v n="$4" '/^Against chance/ {on = 1; next}
-        on && /^log / {getline; printf "%-22s %7s %9s %8s %10s %8s %8s\n", n, $2, $3, $4, $5, $6, $9; exit}' \
-        "$out/$3.eval.txt"
+    chance_row "$out/$3.eval.txt" "$4"
 }
 echo "== barrier, $frames frames at $size: run 1 learns, run 2 starts from what run 1 saved"
 printf "%-22s %7s %9s %8s %10s %8s %8s\n" run usable "% correct" majority "% baseline" above "O recall"

@@ -16,31 +16,12 @@
 # test/tools/posts_singletons.sh asserts).
 set -euo pipefail
 
-root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-build=$root/build
-out=
+name=posts_singletons.sh
+help_lines=2,16
 frames=300
 size=320x240
 points=40
-check=0
-while [ $# -gt 0 ]; do
-    case $1 in
-        --build) build=$2; shift 2 ;;
-        --out) out=$2; shift 2 ;;
-        --frames) frames=$2; shift 2 ;;
-        --size) size=$2; shift 2 ;;
-        --gt-points) points=$2; shift 2 ;;
-        --check) check=1; shift ;;
-        -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
-        *) echo "posts_singletons.sh: unknown option $1" >&2; exit 2 ;;
-    esac
-done
-tool=${TL_TOOL:-$build/travlearn}
-[ -x "$tool" ] || { echo "posts_singletons.sh: no $tool (build first, or --build DIR)" >&2; exit 2; }
-[ -n "$out" ] || out=$(mktemp -d "${TMPDIR:-/tmp}/tl_posts.XXXXXX")
-mkdir -p "$out"
-# shellcheck disable=SC2086
-run() { ${TL_EMULATOR:-} "$tool" "$@"; }
+. "$(dirname "${BASH_SOURCE[0]}")/sim_runs.sh"
 
 run sim --scenario posts --seed 1 --frames "$frames" --size "$size" --gt-points "$points" -q \
     --out "$out/posts.mcap" --gt "$out/gt.csv" >"$out/sim.txt" 2>&1 || { cat "$out/sim.txt" >&2; exit 1; }
@@ -50,15 +31,10 @@ run eval "$out/posts.mcap" "$out/gt.csv" --out "$out/off.csv" >"$out/off.eval.tx
 run eval "$out/posts.mcap" "$out/gt.csv" --config "$out/singletons.conf" --out "$out/on.csv" \
     >"$out/on.eval.txt" 2>/dev/null || { cat "$out/on.eval.txt" >&2; exit 1; }
 
-# The per-log "Against chance" row: usable %correct majority %baseline above O-recall.
-score() {
-    awk -v n="$2" '/^Against chance/ {on = 1; next}
-        on && /^log / {getline; printf "%-26s %7s %9s %8s %10s %8s %8s\n", n, $2, $3, $4, $5, $6, $9; exit}' "$1"
-}
 echo "== posts, $frames frames at $size, $points ground-truth points a frame: singleton removal off and on"
 printf "%-26s %7s %9s %8s %10s %8s %8s\n" run usable "% correct" majority "% baseline" above "O recall"
-score "$out/off.eval.txt" "singleton removal off"
-score "$out/on.eval.txt" "singleton removal on"
+chance_row "$out/off.eval.txt" "singleton removal off" 26
+chance_row "$out/on.eval.txt" "singleton removal on" 26
 # Both --out files list the same points in the same order (frame, x, y,
 # label, labeler, system, ...): count the changed system labels.
 changes=$(paste -d, "$out/off.csv" "$out/on.csv" | awk -F, -v half=0 '
