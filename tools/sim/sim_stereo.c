@@ -198,13 +198,12 @@ int tl_sim_render_points(const tl_sim_world_t *w, uint32_t k, const tl_sim_camer
     const double fv[3] = {cp, 0.0, -sp};
     const double off[3] = {(double)cfg->cam_forward_mm * 0.001, (double)cfg->cam_left_mm * 0.001,
                            (double)cfg->cam_height_mm * 0.001};
-    /* Matching-window cell in pixels: 1 at 320 wide, 4 at 1280. */
-    const int32_t cell = (int32_t)tl_sim_floor(cam->fx * TL_SIM_MATCH_CELL_RAD + 0.5) > 0
-                             ? (int32_t)tl_sim_floor(cam->fx * TL_SIM_MATCH_CELL_RAD + 0.5)
-                             : 1;
-    /* disp_sigma is in cells, so the range noise is a property of the
-     * stereo rig, not of the image's resolution. */
+    /* A cell in pixels: 1 at 320 wide, 4 at 1280 (at least 1). disp_sigma
+     * is in cells, so the range noise is the stereo rig's, whatever the
+     * image's resolution. */
     const double px_per_cell = cam->fx * TL_SIM_MATCH_CELL_RAD;
+    const int64_t cell_px = tl_sim_floor(px_per_cell + 0.5);
+    const int32_t cell = cell_px > 0 ? (int32_t)cell_px : 1;
     uint32_t u, v, n = 0;
     for (v = step / 2u; v < H; v += step) {
         for (u = step / 2u; u < W; u += step) {
