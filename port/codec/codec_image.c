@@ -59,9 +59,13 @@ typedef struct {
     tl_ls_ctx_t ctx[3][TL_IMG_CTX];
     tl_golomb_t run;
     int16_t quant[3][511];      /* gradient + 255 -> its share of the raw index */
-    uint16_t merged[TL_IMG_RAW]; /* raw -> context 0..364 */
-    int8_t sign[TL_IMG_RAW];    /* raw -> the sign the merging took off */
+    /* raw -> 2 * context (0..364) + 1 if the merging took a minus sign off */
+    uint16_t merged[TL_IMG_RAW];
     int16_t *rows;              /* 3 planes x 2 rows x (width + 2) */
+    /* 3 planes x width: TL_IMG_FLAT + the shares of d - b and b - c in the
+     * raw index, for the whole row at once (they depend on the row above
+     * only); the sample then adds the share of c - a. */
+    int16_t *upq;
     uint32_t width;
 } tl_img_model_t;
 
@@ -90,12 +94,21 @@ static int tl_img_model_init(tl_img_model_t *m, uint32_t width)
     for (i = 0; i < (uint32_t)TL_IMG_RAW; i++) {
         int32_t q1 = (int32_t)(i / 81u) - 4, q2 = (int32_t)(i / 9u % 9u) - 4, q3 = (int32_t)(i % 9u) - 4;
         int32_t sg = (q1 < 0 || (q1 == 0 && (q2 < 0 || (q2 == 0 && q3 < 0)))) ? -1 : 1;
-        m->merged[i] = (uint16_t)(81 * sg * q1 + 9 * sg * q2 + sg * q3);
-        m->sign[i] = (int8_t)sg;
+        m->merged[i] = (uint16_t)(2 * (81 * sg * q1 + 9 * sg * q2 + sg * q3) + (sg < 0));
     }
     m->width = width;
     m->rows = (int16_t *)calloc((size_t)6u * (width + 2u), sizeof(int16_t));
-    return m->rows != NULL ? TL_OK : TL_ERR_NOMEM;
+    m->upq = (int16_t *)malloc((size_t)3u * (width + 1u) * sizeof(int16_t));
+    return m->rows != NULL && m->upq != NULL ? TL_OK : TL_ERR_NOMEM;
+}
+
+static void tl_img_model_free(tl_img_model_t *m)
+{
+    if (m != NULL) {
+        free(m->rows);
+        free(m->upq);
+        free(m);
+    }
 }
 
 static int16_t *tl_img_row(const tl_img_model_t *m, uint32_t plane, uint32_t y)
@@ -103,12 +116,16 @@ static int16_t *tl_img_row(const tl_img_model_t *m, uint32_t plane, uint32_t y)
     return m->rows + ((size_t)plane * 2u + (y & 1u)) * (m->width + 2u);
 }
 
-/* Before row y: the padding of the row above and of this row. */
-static void tl_img_row_begin(const tl_img_model_t *m, uint32_t y, int16_t *cur[3],
-                             int16_t *up[3])
+/* Before row y: the padding of the row above and of this row, and the
+ * row above's part of every sample's raw neighbourhood index. */
+static void tl_img_row_begin(tl_img_model_t *m, uint32_t y, int16_t *cur[3], int16_t *up[3],
+                             const int16_t *upq[3])
 {
-    uint32_t p;
+    uint32_t p, x;
     for (p = 0; p < 3u; p++) {
+        int16_t *restrict q = m->upq + (size_t)p * (m->width + 1u);
+        const int16_t *restrict q0 = m->quant[0], *restrict q1 = m->quant[1];
+        const int16_t *restrict u;
         cur[p] = tl_img_row(m, p, y);
         up[p] = tl_img_row(m, p, y + 1u);
         if (y == 0u) {
@@ -117,40 +134,55 @@ static void tl_img_row_begin(const tl_img_model_t *m, uint32_t y, int16_t *cur[3
         up[p][0] = up[p][1];
         up[p][m->width + 1u] = up[p][m->width];
         cur[p][0] = up[p][1];
+        u = up[p];
+        for (x = 0; x < m->width; x++) {
+            /* b = u[x + 1], c = u[x], d = u[x + 2] */
+            q[x] = (int16_t)(TL_IMG_FLAT + q0[u[x + 2u] - u[x + 1u] + 255] +
+                             q1[u[x + 1u] - u[x] + 255]);
+        }
+        upq[p] = q;
     }
 }
 
-/* The raw neighbourhood index of the sample at x of a plane. */
-static inline int32_t tl_img_raw(const tl_img_model_t *m, const int16_t *cur, const int16_t *up,
-                                 uint32_t x)
+/* A decoded row's samples (from index 1 of the planes' rows) as RGB. */
+static void tl_img_row_rgb(int16_t *const cur[3], uint32_t width, uint8_t *restrict row)
 {
-    const int32_t a = cur[x], b = up[x + 1u], c = up[x], d = up[x + 2u];
-    return TL_IMG_FLAT + m->quant[0][d - b + 255] + m->quant[1][b - c + 255] +
-           m->quant[2][c - a + 255];
+    const int16_t *restrict g = cur[0] + 1, *restrict rg = cur[1] + 1, *restrict bg = cur[2] + 1;
+    uint32_t x;
+    for (x = 0; x < width; x++) {
+        row[3u * x] = (uint8_t)(rg[x] + g[x] - 128);
+        row[3u * x + 1u] = (uint8_t)g[x];
+        row[3u * x + 2u] = (uint8_t)(bg[x] + g[x] - 128);
+    }
 }
 
-/* Regular-mode context, sign and prediction of the sample at x whose raw
- * neighbourhood index is raw. */
-static inline int32_t tl_img_predict(tl_img_model_t *m, uint32_t p, const int16_t *cur,
-                                     const int16_t *up, uint32_t x, int32_t raw,
-                                     tl_ls_ctx_t **ctx, int32_t *sign)
+/* The median edge detector. */
+static inline int32_t tl_img_med(int32_t a, int32_t b, int32_t c)
 {
-    const int32_t a = cur[x], b = up[x + 1u], c = up[x];
     const int32_t mx = a > b ? a : b, mn = a < b ? a : b;
-    int32_t pred = c >= mx ? mn : (c <= mn ? mx : a + b - c);
-    *sign = m->sign[raw] < 0 ? -1 : 1; /* (no signed-char widening) */
-    *ctx = &m->ctx[p][m->merged[raw]];
-    pred += *sign * (*ctx)->c;
-    return pred < 0 ? 0 : (pred > 255 ? 255 : pred);
+    return c >= mx ? mn : (c <= mn ? mx : a + b - c);
 }
 
 static inline uint32_t tl_img_k(const tl_ls_ctx_t *t)
 {
-    uint32_t k = 0;
-    while ((t->n << k) < t->a) {
-        k++;
+    const uint32_t n = (uint32_t)t->n, a = (uint32_t)t->a;
+    uint32_t k;
+    if (n >= a) {
+        return 0;
     }
-    return k;
+#if defined(__GNUC__)
+    k = (uint32_t)(__builtin_clz(n) - __builtin_clz(a));
+#else
+    for (k = 0; (a >> k) > 1u; k++) {
+    }
+    {
+        uint32_t kn;
+        for (kn = 0; (n >> kn) > 1u; kn++) {
+        }
+        k -= kn;
+    }
+#endif
+    return k + ((n << k) < a ? 1u : 0u);
 }
 
 static inline uint32_t tl_img_map(int32_t e, uint32_t k, const tl_ls_ctx_t *t)
@@ -216,18 +248,89 @@ static inline int32_t tl_img_mod_error(int32_t e)
     return e;
 }
 
+/* The regular-mode context of a sample and its corrected prediction, from
+ * its raw neighbourhood index; *neg says the context's sign is minus. */
+static inline int32_t tl_img_predict(tl_img_model_t *m, tl_ls_ctx_t *ctx, int32_t a, int32_t b,
+                                     int32_t c, int32_t raw, tl_ls_ctx_t **t, int32_t *neg)
+{
+    const uint32_t cs = m->merged[raw];
+    int32_t pred = tl_img_med(a, b, c);
+    *t = &ctx[cs >> 1];
+    *neg = (int32_t)(cs & 1u);
+    pred += *neg ? -(*t)->c : (*t)->c;
+    return pred < 0 ? 0 : (pred > 255 ? 255 : pred);
+}
+
+/* Regular mode, one sample v of a plane with contexts ctx. */
+static inline void tl_img_put_sample(tl_img_model_t *m, tl_ls_ctx_t *ctx, tl_bw_t *w, int32_t a,
+                                     int32_t b, int32_t c, int32_t raw, int32_t v)
+{
+    tl_ls_ctx_t *t;
+    int32_t neg, pred = tl_img_predict(m, ctx, a, b, c, raw, &t, &neg);
+    int32_t e = tl_img_mod_error(neg ? pred - v : v - pred);
+    uint32_t k = tl_img_k(t);
+    tl_golomb_put(w, tl_img_map(e, k, t), k, 8u);
+    tl_img_update(t, e);
+}
+
+/* tl_golomb_get(r, k, 8, bad) with the common case (a quotient under
+ * TL_GOLOMB_ESCAPE) read from one refill: the same bits, the same result. */
+static inline uint32_t tl_img_golomb_get(tl_br_t *r, uint32_t k, int *bad)
+{
+    uint32_t z, len, v;
+    if (r->n < 32u) {
+        tl_br_refill(r);
+    }
+    /* n >= 32: the first 24 bits are the stream's; a one among them is
+     * found by clz, whatever lies below n. */
+    z = r->acc != 0u ? tl_clz64(r->acc) : 64u;
+    if (z >= TL_GOLOMB_ESCAPE) {
+        return tl_golomb_get(r, k, 8u, bad);
+    }
+    len = z + 1u + k;
+    if (len > r->n) {
+        tl_br_refill(r);
+    }
+    v = (z << k) | (uint32_t)(((r->acc << (z + 1u)) >> 1) >> (63u - k));
+    r->acc <<= len;
+    r->n -= len;
+    return v;
+}
+
+/* The inverse: the sample's value 0..255; *bad set when the code cannot be
+ * one the encoder writes. */
+static inline int32_t tl_img_get_sample(tl_img_model_t *m, tl_ls_ctx_t *ctx, tl_br_t *r, int32_t a,
+                                        int32_t b, int32_t c, int32_t raw, int *bad)
+{
+    tl_ls_ctx_t *t;
+    int32_t neg, pred = tl_img_predict(m, ctx, a, b, c, raw, &t, &neg);
+    uint32_t k = tl_img_k(t);
+    uint32_t mv = tl_img_golomb_get(r, k, bad);
+    int32_t e;
+    if (mv > 255u) {
+        *bad = 1;
+    }
+    e = tl_img_unmap(mv, k, t);
+    tl_img_update(t, e);
+    return (pred + (neg ? -e : e)) & 255;
+}
+
+/* The raw neighbourhood index of a sample: the row above's part q and
+ * the share of c - a. */
+#define TL_IMG_RAW_AT(m, q, c, a) ((int32_t)(q) + (m)->quant[2][(c) - (a) + 255])
+
 int tl_image_encode(const tl_image_t *img, tl_codec_buf_t *out)
 {
     tl_img_model_t *m;
     tl_bw_t w;
-    uint32_t x, y, p;
+    uint32_t x, y;
     int rc = TL_OK;
     if (img == NULL || out == NULL || (img->data == NULL && img->width && img->height)) {
         return TL_ERR_NULL;
     }
-    m = (tl_img_model_t *)malloc(sizeof(*m));
+    m = (tl_img_model_t *)calloc(1u, sizeof(*m));
     if (m == NULL || tl_img_model_init(m, img->width) != TL_OK) {
-        free(m);
+        tl_img_model_free(m);
         return TL_ERR_NOMEM;
     }
     tl_bw_init(&w, out, 0);
@@ -238,25 +341,31 @@ int tl_image_encode(const tl_image_t *img, tl_codec_buf_t *out)
     for (y = 0; y < img->height && rc == TL_OK; y++) {
         const uint8_t *row = img->data + (size_t)y * img->stride;
         int16_t *cur[3], *up[3];
+        const int16_t *upq[3];
+        int32_t a0, a1, a2;
         /* worst case: every sample escaped (24 + 8 bits), one run code */
         rc = tl_bw_reserve(&w, (size_t)img->width * 3u * 32u + 64u);
         if (rc != TL_OK) {
             break;
         }
-        tl_img_row_begin(m, y, cur, up);
+        tl_img_row_begin(m, y, cur, up, upq);
+        a0 = cur[0][0];
+        a1 = cur[1][0];
+        a2 = cur[2][0];
         for (x = 0; x < img->width; x++) {
             const uint8_t *px = row + (size_t)x * 3u;
-            int16_t v[3];
-            int32_t raw[3];
-            for (p = 0; p < 3u; p++) {
-                raw[p] = tl_img_raw(m, cur[p], up[p], x);
-            }
-            if (raw[0] == TL_IMG_FLAT && raw[1] == TL_IMG_FLAT && raw[2] == TL_IMG_FLAT) {
+            int32_t c0 = up[0][x], c1 = up[1][x], c2 = up[2][x];
+            int32_t b0 = up[0][x + 1u], b1 = up[1][x + 1u], b2 = up[2][x + 1u];
+            int32_t raw0 = TL_IMG_RAW_AT(m, upq[0][x], c0, a0);
+            int32_t raw1 = TL_IMG_RAW_AT(m, upq[1][x], c1, a1);
+            int32_t raw2 = TL_IMG_RAW_AT(m, upq[2][x], c2, a2);
+            int32_t v0, v1, v2;
+            if (raw0 == TL_IMG_FLAT && raw1 == TL_IMG_FLAT && raw2 == TL_IMG_FLAT) {
                 uint32_t r = 0, k = tl_golomb_k(&m->run);
                 while (x + r < img->width) {
                     const uint8_t *q = row + (size_t)(x + r) * 3u;
-                    if (q[1] != cur[0][x] || ((q[0] - q[1] + 128) & 255) != cur[1][x] ||
-                        ((q[2] - q[1] + 128) & 255) != cur[2][x]) {
+                    if (q[1] != a0 || ((q[0] - q[1] + 128) & 255) != a1 ||
+                        ((q[2] - q[1] + 128) & 255) != a2) {
                         break;
                     }
                     r++;
@@ -264,37 +373,42 @@ int tl_image_encode(const tl_image_t *img, tl_codec_buf_t *out)
                 tl_golomb_put(&w, r, k, 16u);
                 tl_golomb_update(&m->run, r);
                 for (; r > 0u; r--, x++) {
-                    for (p = 0; p < 3u; p++) {
-                        cur[p][x + 1u] = cur[p][x];
-                    }
+                    cur[0][x + 1u] = (int16_t)a0;
+                    cur[1][x + 1u] = (int16_t)a1;
+                    cur[2][x + 1u] = (int16_t)a2;
                 }
                 if (x == img->width) {
                     break;
                 }
                 px = row + (size_t)x * 3u;
-                for (p = 0; p < 3u; p++) {
-                    raw[p] = tl_img_raw(m, cur[p], up[p], x);
-                }
+                c0 = up[0][x];
+                c1 = up[1][x];
+                c2 = up[2][x];
+                b0 = up[0][x + 1u];
+                b1 = up[1][x + 1u];
+                b2 = up[2][x + 1u];
+                raw0 = TL_IMG_RAW_AT(m, upq[0][x], c0, a0);
+                raw1 = TL_IMG_RAW_AT(m, upq[1][x], c1, a1);
+                raw2 = TL_IMG_RAW_AT(m, upq[2][x], c2, a2);
             }
-            v[0] = px[1];
-            v[1] = (int16_t)((px[0] - px[1] + 128) & 255);
-            v[2] = (int16_t)((px[2] - px[1] + 128) & 255);
-            for (p = 0; p < 3u; p++) {
-                tl_ls_ctx_t *t;
-                int32_t sign, pred = tl_img_predict(m, p, cur[p], up[p], x, raw[p], &t, &sign);
-                int32_t e = tl_img_mod_error(sign * (v[p] - pred));
-                uint32_t k = tl_img_k(t);
-                tl_golomb_put(&w, tl_img_map(e, k, t), k, 8u);
-                tl_img_update(t, e);
-                cur[p][x + 1u] = v[p];
-            }
+            v0 = px[1];
+            v1 = (px[0] - px[1] + 128) & 255;
+            v2 = (px[2] - px[1] + 128) & 255;
+            tl_img_put_sample(m, m->ctx[0], &w, a0, b0, c0, raw0, v0);
+            tl_img_put_sample(m, m->ctx[1], &w, a1, b1, c1, raw1, v1);
+            tl_img_put_sample(m, m->ctx[2], &w, a2, b2, c2, raw2, v2);
+            cur[0][x + 1u] = (int16_t)v0;
+            cur[1][x + 1u] = (int16_t)v1;
+            cur[2][x + 1u] = (int16_t)v2;
+            a0 = v0;
+            a1 = v1;
+            a2 = v2;
         }
     }
     if (rc == TL_OK) {
         tl_bw_finish(&w);
     }
-    free(m->rows);
-    free(m);
+    tl_img_model_free(m);
     return rc;
 }
 
@@ -303,7 +417,7 @@ int tl_image_decode(const uint8_t *data, size_t len, uint32_t width, uint32_t he
 {
     tl_img_model_t *m;
     tl_br_t r;
-    uint32_t x, y, p;
+    uint32_t x, y;
     int rc = TL_OK, bad = 0;
     if (data == NULL || (rgb == NULL && width && height)) {
         tl_msgf(msg, msg_len, "image: NULL data");
@@ -314,9 +428,9 @@ int tl_image_decode(const uint8_t *data, size_t len, uint32_t width, uint32_t he
                 len ? (unsigned)data[0] : 0u, (unsigned)TL_IMG_FORMAT);
         return len ? TL_ERR_UNSUPPORTED : TL_ERR_CORRUPT;
     }
-    m = (tl_img_model_t *)malloc(sizeof(*m));
+    m = (tl_img_model_t *)calloc(1u, sizeof(*m));
     if (m == NULL || tl_img_model_init(m, width) != TL_OK) {
-        free(m);
+        tl_img_model_free(m);
         tl_msgf(msg, msg_len, "image: out of memory");
         return TL_ERR_NOMEM;
     }
@@ -324,15 +438,21 @@ int tl_image_decode(const uint8_t *data, size_t len, uint32_t width, uint32_t he
     for (y = 0; y < height && !bad; y++) {
         uint8_t *row = rgb + (size_t)y * width * 3u;
         int16_t *cur[3], *up[3];
-        tl_img_row_begin(m, y, cur, up);
+        const int16_t *upq[3];
+        int32_t a0, a1, a2;
+        tl_img_row_begin(m, y, cur, up, upq);
+        a0 = cur[0][0];
+        a1 = cur[1][0];
+        a2 = cur[2][0];
         for (x = 0; x < width; x++) {
-            int16_t v[3];
-            int32_t raw[3];
+            int32_t c0 = up[0][x], c1 = up[1][x], c2 = up[2][x];
+            int32_t b0 = up[0][x + 1u], b1 = up[1][x + 1u], b2 = up[2][x + 1u];
+            int32_t raw0 = TL_IMG_RAW_AT(m, upq[0][x], c0, a0);
+            int32_t raw1 = TL_IMG_RAW_AT(m, upq[1][x], c1, a1);
+            int32_t raw2 = TL_IMG_RAW_AT(m, upq[2][x], c2, a2);
+            int32_t v0, v1, v2;
             int interrupted = 0;
-            for (p = 0; p < 3u; p++) {
-                raw[p] = tl_img_raw(m, cur[p], up[p], x);
-            }
-            if (raw[0] == TL_IMG_FLAT && raw[1] == TL_IMG_FLAT && raw[2] == TL_IMG_FLAT) {
+            if (raw0 == TL_IMG_FLAT && raw1 == TL_IMG_FLAT && raw2 == TL_IMG_FLAT) {
                 uint32_t run = tl_golomb_get(&r, tl_golomb_k(&m->run), 16u, &bad);
                 if (bad || run > width - x) {
                     bad = 1;
@@ -340,46 +460,47 @@ int tl_image_decode(const uint8_t *data, size_t len, uint32_t width, uint32_t he
                 }
                 tl_golomb_update(&m->run, run);
                 for (; run > 0u; run--, x++) {
-                    for (p = 0; p < 3u; p++) {
-                        cur[p][x + 1u] = cur[p][x];
-                    }
-                    row[3u * x] = (uint8_t)(cur[1][x + 1u] + cur[0][x + 1u] - 128);
-                    row[3u * x + 1u] = (uint8_t)cur[0][x + 1u];
-                    row[3u * x + 2u] = (uint8_t)(cur[2][x + 1u] + cur[0][x + 1u] - 128);
+                    cur[0][x + 1u] = (int16_t)a0;
+                    cur[1][x + 1u] = (int16_t)a1;
+                    cur[2][x + 1u] = (int16_t)a2;
                 }
                 if (x == width) {
                     break;
                 }
-                for (p = 0; p < 3u; p++) {
-                    raw[p] = tl_img_raw(m, cur[p], up[p], x);
-                }
+                c0 = up[0][x];
+                c1 = up[1][x];
+                c2 = up[2][x];
+                b0 = up[0][x + 1u];
+                b1 = up[1][x + 1u];
+                b2 = up[2][x + 1u];
+                raw0 = TL_IMG_RAW_AT(m, upq[0][x], c0, a0);
+                raw1 = TL_IMG_RAW_AT(m, upq[1][x], c1, a1);
+                raw2 = TL_IMG_RAW_AT(m, upq[2][x], c2, a2);
                 interrupted = 1;
             }
-            for (p = 0; p < 3u; p++) {
-                tl_ls_ctx_t *t;
-                int32_t sign, pred = tl_img_predict(m, p, cur[p], up[p], x, raw[p], &t, &sign);
-                uint32_t k = tl_img_k(t);
-                uint32_t mv = tl_golomb_get(&r, k, 8u, &bad);
-                int32_t e;
-                if (mv > 255u) {
-                    bad = 1;
-                }
-                e = tl_img_unmap(mv, k, t);
-                tl_img_update(t, e);
-                v[p] = (int16_t)((pred + sign * e) & 255);
-                cur[p][x + 1u] = v[p];
-            }
+            v0 = tl_img_get_sample(m, m->ctx[0], &r, a0, b0, c0, raw0, &bad);
+            v1 = tl_img_get_sample(m, m->ctx[1], &r, a1, b1, c1, raw1, &bad);
+            v2 = tl_img_get_sample(m, m->ctx[2], &r, a2, b2, c2, raw2, &bad);
             /* The pixel that ends a run differs from the run's (else the
              * encoder would have made the run longer). */
-            if (interrupted && v[0] == cur[0][x] && v[1] == cur[1][x] && v[2] == cur[2][x]) {
+            if (interrupted && v0 == a0 && v1 == a1 && v2 == a2) {
                 bad = 1;
             }
             if (bad) {
                 break;
             }
-            row[3u * x] = (uint8_t)(v[1] + v[0] - 128);
-            row[3u * x + 1u] = (uint8_t)v[0];
-            row[3u * x + 2u] = (uint8_t)(v[2] + v[0] - 128);
+            cur[0][x + 1u] = (int16_t)v0;
+            cur[1][x + 1u] = (int16_t)v1;
+            cur[2][x + 1u] = (int16_t)v2;
+            a0 = v0;
+            a1 = v1;
+            a2 = v2;
+        }
+        /* The row's pixels, once it is decoded: byte stores inside the loop
+         * above could alias the model and the reader, which would then be
+         * reloaded at every sample. */
+        if (!bad) {
+            tl_img_row_rgb(cur, width, row);
         }
         if (r.overrun > 8u) {
             bad = 1; /* far past the end: stop early */
@@ -392,7 +513,6 @@ int tl_image_decode(const uint8_t *data, size_t len, uint32_t width, uint32_t he
                 (unsigned long)(y < height ? y : height));
         rc = TL_ERR_CORRUPT;
     }
-    free(m->rows);
-    free(m);
+    tl_img_model_free(m);
     return rc;
 }

@@ -70,8 +70,24 @@ void tl_br_init(tl_br_t *r, const uint8_t *data, size_t len);
  * its padding is zero, else TL_ERR_CORRUPT. */
 int tl_br_finish(const tl_br_t *r);
 
+/* Fill acc to 57..64 valid bits (called with n <= 56). Away from the end
+ * the next 8 bytes are loaded at once and the whole bytes that fit are
+ * taken; the bits of the next byte that land below n are that byte's own
+ * bits, so OR-ing it in again later changes nothing. Near the end, a byte
+ * at a time, counting the bytes past the end (read as zero). */
 static inline void tl_br_refill(tl_br_t *r)
 {
+    if (r->end - r->p >= 8) {
+        const uint8_t *p = r->p;
+        uint64_t w = (uint64_t)p[0] << 56 | (uint64_t)p[1] << 48 | (uint64_t)p[2] << 40 |
+                     (uint64_t)p[3] << 32 | (uint64_t)p[4] << 24 | (uint64_t)p[5] << 16 |
+                     (uint64_t)p[6] << 8 | (uint64_t)p[7];
+        uint32_t bytes = (64u - r->n) >> 3;
+        r->acc |= w >> r->n;
+        r->p += bytes;
+        r->n += bytes * 8u;
+        return;
+    }
     while (r->n <= 56u) {
         uint64_t byte = 0;
         if (r->p < r->end) {
@@ -99,6 +115,20 @@ static inline uint32_t tl_br_get(tl_br_t *r, uint32_t nbits)
     return v;
 }
 
+/* Leading zero bits of v != 0. */
+static inline uint32_t tl_clz64(uint64_t v)
+{
+#if defined(__GNUC__)
+    return (uint32_t)__builtin_clzll(v);
+#else
+    uint32_t z;
+    for (z = 0; !(v >> 63); z++) {
+        v <<= 1;
+    }
+    return z;
+#endif
+}
+
 /* Zero bits before the next one bit, reading at most max + 1 bits: max + 1
  * means there were more zeros than any encoder writes. max < 56. */
 static inline uint32_t tl_br_zeros(tl_br_t *r, uint32_t max)
@@ -108,12 +138,7 @@ static inline uint32_t tl_br_zeros(tl_br_t *r, uint32_t max)
         tl_br_refill(r);
     }
     /* The refill leaves at least 57 bits, so the first max + 1 are real. */
-#if defined(__GNUC__)
-    z = r->acc != 0u ? (uint32_t)__builtin_clzll(r->acc) : 64u;
-#else
-    for (z = 0; z < 64u && !((r->acc << z) >> 63); z++) {
-    }
-#endif
+    z = r->acc != 0u ? tl_clz64(r->acc) : 64u;
     if (z > max) {
         z = max + 1u;
         r->acc <<= z;
