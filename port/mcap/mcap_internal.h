@@ -351,6 +351,10 @@ int tl_mcap_wr_fail(tl_mcap_writer_t *w, int code, const char *fmt, ...);
 /* Write all n bytes (a checked write() loop), adding them to w->crc.
  * Returns TL_MCAP_OK or the writer's (sticky) error. */
 int tl_mcap_wr_write(tl_mcap_writer_t *w, const void *data, size_t n);
+/* The same for bytes whose CRC-32 the caller already has (a chunk's
+ * uncompressed records): w->crc gets it by tl_crc32_combine instead of a
+ * second pass over the bytes. */
+int tl_mcap_wr_write_crc(tl_mcap_writer_t *w, const void *data, size_t n, uint32_t crc);
 /* Write b, or fail with TL_MCAP_ERR_NOMEM if building it ran out. */
 int tl_mcap_wr_write_buf(tl_mcap_writer_t *w, tl_wbuf_t *b);
 /* fdatasync (files that cannot be synced pass). */

@@ -464,7 +464,10 @@ int tl_mcap_writer_flush_chunk(tl_mcap_writer_t *w)
     }
 
     rc = tl_mcap_wr_write(w, hdr, hb.len);
-    if (rc == TL_MCAP_OK)
+    /* Uncompressed, the stored bytes are the records: their CRC is known. */
+    if (rc == TL_MCAP_OK && stored == w->chunk.p)
+        rc = tl_mcap_wr_write_crc(w, stored, (size_t)stored_len, records_crc);
+    else if (rc == TL_MCAP_OK)
         rc = tl_mcap_wr_write(w, stored, (size_t)stored_len);
     free(packed);
     if (rc == TL_MCAP_OK)

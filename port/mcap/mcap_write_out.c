@@ -223,13 +223,11 @@ static int io_fail(tl_mcap_writer_t *w, int rc, const char *msg, const char *wha
                            (unsigned long long)w->offset);
 }
 
-int tl_mcap_wr_write(tl_mcap_writer_t *w, const void *data, size_t n)
+/* The write itself; the caller has added the bytes to w->crc. */
+static int wr_write_raw(tl_mcap_writer_t *w, const void *data, size_t n)
 {
     char msg[sizeof w->errmsg];
     int rc;
-    if (w->err)
-        return w->err;
-    w->crc = tl_crc32(w->crc, data, n);
     if (n == 0)
         return TL_MCAP_OK;
     msg[0] = '\0';
@@ -238,6 +236,22 @@ int tl_mcap_wr_write(tl_mcap_writer_t *w, const void *data, size_t n)
         return io_fail(w, rc, msg, "write");
     w->offset += (uint64_t)n;
     return TL_MCAP_OK;
+}
+
+int tl_mcap_wr_write(tl_mcap_writer_t *w, const void *data, size_t n)
+{
+    if (w->err)
+        return w->err;
+    w->crc = tl_crc32(w->crc, data, n);
+    return wr_write_raw(w, data, n);
+}
+
+int tl_mcap_wr_write_crc(tl_mcap_writer_t *w, const void *data, size_t n, uint32_t crc)
+{
+    if (w->err)
+        return w->err;
+    w->crc = tl_crc32_combine(w->crc, crc, (uint64_t)n);
+    return wr_write_raw(w, data, n);
 }
 
 int tl_mcap_wr_write_buf(tl_mcap_writer_t *w, tl_wbuf_t *b)
