@@ -9,15 +9,14 @@
  *  - Images (RGB8): planes G, R - G, B - G; each sample predicted by the
  *    median edge detector of LOCO-I / JPEG-LS from its left, upper and
  *    upper-left neighbours, corrected by the mean error of its context;
- *    the residual coded by an adaptive binary range coder whose contexts
- *    are the local gradient activity (and, for R - G and B - G, the size
- *    of the G residual at the same pixel).
+ *    the residual coded by adaptive Golomb-Rice codes (JPEG-LS's) whose
+ *    contexts are the local gradients; flat areas as runs.
  *  - Range points (tl_point_t lists, in any order): each point's pixel
  *    from the previous point (rows of a depth image cost almost nothing),
  *    its label from its neighbours' labels, and its x, y, z from the
  *    points left of and above it in the image (linear along the row or
  *    planar over the row above, whichever predicted the previous point
- *    better), the residuals range-coded.
+ *    better), the residuals coded by adaptive Golomb-Rice codes.
  *
  * The stream formats are documented in the .c files; a stream starts with
  * a one-byte format version, so a later codec can read older streams.

@@ -124,7 +124,7 @@ static void tl_img_row_begin(tl_img_model_t *m, uint32_t y, int16_t *cur[3], int
     uint32_t p, x;
     for (p = 0; p < 3u; p++) {
         int16_t *restrict q = m->upq + (size_t)p * (m->width + 1u);
-        const int16_t *restrict q0 = m->quant[0], *restrict q1 = m->quant[1];
+        const int16_t *restrict q2 = m->quant[2];
         const int16_t *restrict u;
         cur[p] = tl_img_row(m, p, y);
         up[p] = tl_img_row(m, p, y + 1u);
@@ -135,10 +135,14 @@ static void tl_img_row_begin(tl_img_model_t *m, uint32_t y, int16_t *cur[3], int
         up[p][m->width + 1u] = up[p][m->width];
         cur[p][0] = up[p][1];
         u = up[p];
+        /* b = u[x + 1], c = u[x], d = u[x + 2]: d - b at x is b - c at
+         * x + 1, so each step of the row is quantised once (to -4..4), then
+         * q[x] = 81 q(d - b) + 9 q(b - c), in place. */
+        for (x = 0; x <= m->width; x++) {
+            q[x] = q2[u[x + 1u] - u[x] + 255];
+        }
         for (x = 0; x < m->width; x++) {
-            /* b = u[x + 1], c = u[x], d = u[x + 2] */
-            q[x] = (int16_t)(TL_IMG_FLAT + q0[u[x + 2u] - u[x + 1u] + 255] +
-                             q1[u[x + 1u] - u[x] + 255]);
+            q[x] = (int16_t)(TL_IMG_FLAT + 81 * q[x + 1u] + 9 * q[x]);
         }
         upq[p] = q;
     }
