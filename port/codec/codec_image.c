@@ -323,6 +323,49 @@ static inline int32_t tl_img_get_sample(tl_img_model_t *m, tl_ls_ctx_t *ctx, tl_
  * the share of c - a. */
 #define TL_IMG_RAW_AT(m, q, c, a) ((int32_t)(q) + (m)->quant[2][(c) - (a) + 255])
 
+/* A pixel's neighbours in the three planes (a left, b above, c above
+ * left) and its raw neighbourhood indexes; a local, kept in registers. */
+typedef struct {
+    int32_t a0, a1, a2, b0, b1, b2, c0, c1, c2, raw0, raw1, raw2;
+} tl_img_nb_t;
+
+/* The neighbours of pixel x from the row above (a0..a2 are set); 1 when
+ * all three planes are flat there (run mode). */
+static inline int tl_img_nb_at(const tl_img_model_t *m, int16_t *const up[3],
+                               const int16_t *const upq[3], uint32_t x, tl_img_nb_t *n)
+{
+    n->c0 = up[0][x];
+    n->c1 = up[1][x];
+    n->c2 = up[2][x];
+    n->b0 = up[0][x + 1u];
+    n->b1 = up[1][x + 1u];
+    n->b2 = up[2][x + 1u];
+    n->raw0 = TL_IMG_RAW_AT(m, upq[0][x], n->c0, n->a0);
+    n->raw1 = TL_IMG_RAW_AT(m, upq[1][x], n->c1, n->a1);
+    n->raw2 = TL_IMG_RAW_AT(m, upq[2][x], n->c2, n->a2);
+    return n->raw0 == TL_IMG_FLAT && n->raw1 == TL_IMG_FLAT && n->raw2 == TL_IMG_FLAT;
+}
+
+/* Pixel x's samples into the planes' rows; they are the next pixel's a. */
+static inline void tl_img_nb_set(int16_t *const cur[3], uint32_t x, tl_img_nb_t *n, int32_t v0,
+                                 int32_t v1, int32_t v2)
+{
+    cur[0][x + 1u] = (int16_t)v0;
+    cur[1][x + 1u] = (int16_t)v1;
+    cur[2][x + 1u] = (int16_t)v2;
+    n->a0 = v0;
+    n->a1 = v1;
+    n->a2 = v2;
+}
+
+/* A run of r pixels from x: each repeats the left one. */
+static inline void tl_img_nb_run(int16_t *const cur[3], uint32_t x, uint32_t r, tl_img_nb_t *n)
+{
+    for (; r > 0u; r--, x++) {
+        tl_img_nb_set(cur, x, n, n->a0, n->a1, n->a2);
+    }
+}
+
 int tl_image_encode(const tl_image_t *img, tl_codec_buf_t *out)
 {
     tl_img_model_t *m;
@@ -346,67 +389,46 @@ int tl_image_encode(const tl_image_t *img, tl_codec_buf_t *out)
         const uint8_t *row = img->data + (size_t)y * img->stride;
         int16_t *cur[3], *up[3];
         const int16_t *upq[3];
-        int32_t a0, a1, a2;
+        tl_img_nb_t n;
         /* worst case: every sample escaped (24 + 8 bits), one run code */
         rc = tl_bw_reserve(&w, (size_t)img->width * 3u * 32u + 64u);
         if (rc != TL_OK) {
             break;
         }
         tl_img_row_begin(m, y, cur, up, upq);
-        a0 = cur[0][0];
-        a1 = cur[1][0];
-        a2 = cur[2][0];
+        n.a0 = cur[0][0];
+        n.a1 = cur[1][0];
+        n.a2 = cur[2][0];
         for (x = 0; x < img->width; x++) {
             const uint8_t *px = row + (size_t)x * 3u;
-            int32_t c0 = up[0][x], c1 = up[1][x], c2 = up[2][x];
-            int32_t b0 = up[0][x + 1u], b1 = up[1][x + 1u], b2 = up[2][x + 1u];
-            int32_t raw0 = TL_IMG_RAW_AT(m, upq[0][x], c0, a0);
-            int32_t raw1 = TL_IMG_RAW_AT(m, upq[1][x], c1, a1);
-            int32_t raw2 = TL_IMG_RAW_AT(m, upq[2][x], c2, a2);
-            int32_t v0, v1, v2;
-            if (raw0 == TL_IMG_FLAT && raw1 == TL_IMG_FLAT && raw2 == TL_IMG_FLAT) {
+            if (tl_img_nb_at(m, up, upq, x, &n)) {
                 uint32_t r = 0, k = tl_golomb_k(&m->run);
                 while (x + r < img->width) {
                     const uint8_t *q = row + (size_t)(x + r) * 3u;
-                    if (q[1] != a0 || ((q[0] - q[1] + 128) & 255) != a1 ||
-                        ((q[2] - q[1] + 128) & 255) != a2) {
+                    if (q[1] != n.a0 || ((q[0] - q[1] + 128) & 255) != n.a1 ||
+                        ((q[2] - q[1] + 128) & 255) != n.a2) {
                         break;
                     }
                     r++;
                 }
                 tl_golomb_put(&w, r, k, 16u);
                 tl_golomb_update(&m->run, r);
-                for (; r > 0u; r--, x++) {
-                    cur[0][x + 1u] = (int16_t)a0;
-                    cur[1][x + 1u] = (int16_t)a1;
-                    cur[2][x + 1u] = (int16_t)a2;
-                }
+                tl_img_nb_run(cur, x, r, &n);
+                x += r;
                 if (x == img->width) {
                     break;
                 }
                 px = row + (size_t)x * 3u;
-                c0 = up[0][x];
-                c1 = up[1][x];
-                c2 = up[2][x];
-                b0 = up[0][x + 1u];
-                b1 = up[1][x + 1u];
-                b2 = up[2][x + 1u];
-                raw0 = TL_IMG_RAW_AT(m, upq[0][x], c0, a0);
-                raw1 = TL_IMG_RAW_AT(m, upq[1][x], c1, a1);
-                raw2 = TL_IMG_RAW_AT(m, upq[2][x], c2, a2);
+                (void)tl_img_nb_at(m, up, upq, x, &n);
             }
-            v0 = px[1];
-            v1 = (px[0] - px[1] + 128) & 255;
-            v2 = (px[2] - px[1] + 128) & 255;
-            tl_img_put_sample(m, m->ctx[0], &w, a0, b0, c0, raw0, v0);
-            tl_img_put_sample(m, m->ctx[1], &w, a1, b1, c1, raw1, v1);
-            tl_img_put_sample(m, m->ctx[2], &w, a2, b2, c2, raw2, v2);
-            cur[0][x + 1u] = (int16_t)v0;
-            cur[1][x + 1u] = (int16_t)v1;
-            cur[2][x + 1u] = (int16_t)v2;
-            a0 = v0;
-            a1 = v1;
-            a2 = v2;
+            {
+                const int32_t v0 = px[1], v1 = (px[0] - px[1] + 128) & 255,
+                              v2 = (px[2] - px[1] + 128) & 255;
+                tl_img_put_sample(m, m->ctx[0], &w, n.a0, n.b0, n.c0, n.raw0, v0);
+                tl_img_put_sample(m, m->ctx[1], &w, n.a1, n.b1, n.c1, n.raw1, v1);
+                tl_img_put_sample(m, m->ctx[2], &w, n.a2, n.b2, n.c2, n.raw2, v2);
+                tl_img_nb_set(cur, x, &n, v0, v1, v2);
+            }
         }
     }
     if (rc == TL_OK) {
@@ -443,62 +465,41 @@ int tl_image_decode(const uint8_t *data, size_t len, uint32_t width, uint32_t he
         uint8_t *row = rgb + (size_t)y * width * 3u;
         int16_t *cur[3], *up[3];
         const int16_t *upq[3];
-        int32_t a0, a1, a2;
+        tl_img_nb_t n;
         tl_img_row_begin(m, y, cur, up, upq);
-        a0 = cur[0][0];
-        a1 = cur[1][0];
-        a2 = cur[2][0];
+        n.a0 = cur[0][0];
+        n.a1 = cur[1][0];
+        n.a2 = cur[2][0];
         for (x = 0; x < width; x++) {
-            int32_t c0 = up[0][x], c1 = up[1][x], c2 = up[2][x];
-            int32_t b0 = up[0][x + 1u], b1 = up[1][x + 1u], b2 = up[2][x + 1u];
-            int32_t raw0 = TL_IMG_RAW_AT(m, upq[0][x], c0, a0);
-            int32_t raw1 = TL_IMG_RAW_AT(m, upq[1][x], c1, a1);
-            int32_t raw2 = TL_IMG_RAW_AT(m, upq[2][x], c2, a2);
             int32_t v0, v1, v2;
             int interrupted = 0;
-            if (raw0 == TL_IMG_FLAT && raw1 == TL_IMG_FLAT && raw2 == TL_IMG_FLAT) {
+            if (tl_img_nb_at(m, up, upq, x, &n)) {
                 uint32_t run = tl_golomb_get(&r, tl_golomb_k(&m->run), 16u, &bad);
                 if (bad || run > width - x) {
                     bad = 1;
                     break;
                 }
                 tl_golomb_update(&m->run, run);
-                for (; run > 0u; run--, x++) {
-                    cur[0][x + 1u] = (int16_t)a0;
-                    cur[1][x + 1u] = (int16_t)a1;
-                    cur[2][x + 1u] = (int16_t)a2;
-                }
+                tl_img_nb_run(cur, x, run, &n);
+                x += run;
                 if (x == width) {
                     break;
                 }
-                c0 = up[0][x];
-                c1 = up[1][x];
-                c2 = up[2][x];
-                b0 = up[0][x + 1u];
-                b1 = up[1][x + 1u];
-                b2 = up[2][x + 1u];
-                raw0 = TL_IMG_RAW_AT(m, upq[0][x], c0, a0);
-                raw1 = TL_IMG_RAW_AT(m, upq[1][x], c1, a1);
-                raw2 = TL_IMG_RAW_AT(m, upq[2][x], c2, a2);
+                (void)tl_img_nb_at(m, up, upq, x, &n);
                 interrupted = 1;
             }
-            v0 = tl_img_get_sample(m, m->ctx[0], &r, a0, b0, c0, raw0, &bad);
-            v1 = tl_img_get_sample(m, m->ctx[1], &r, a1, b1, c1, raw1, &bad);
-            v2 = tl_img_get_sample(m, m->ctx[2], &r, a2, b2, c2, raw2, &bad);
+            v0 = tl_img_get_sample(m, m->ctx[0], &r, n.a0, n.b0, n.c0, n.raw0, &bad);
+            v1 = tl_img_get_sample(m, m->ctx[1], &r, n.a1, n.b1, n.c1, n.raw1, &bad);
+            v2 = tl_img_get_sample(m, m->ctx[2], &r, n.a2, n.b2, n.c2, n.raw2, &bad);
             /* The pixel that ends a run differs from the run's (else the
              * encoder would have made the run longer). */
-            if (interrupted && v0 == a0 && v1 == a1 && v2 == a2) {
+            if (interrupted && v0 == n.a0 && v1 == n.a1 && v2 == n.a2) {
                 bad = 1;
             }
             if (bad) {
                 break;
             }
-            cur[0][x + 1u] = (int16_t)v0;
-            cur[1][x + 1u] = (int16_t)v1;
-            cur[2][x + 1u] = (int16_t)v2;
-            a0 = v0;
-            a1 = v1;
-            a2 = v2;
+            tl_img_nb_set(cur, x, &n, v0, v1, v2);
         }
         /* The row's pixels, once it is decoded: byte stores inside the loop
          * above could alias the model and the reader, which would then be
