@@ -189,12 +189,15 @@ void tl_window_rows_init(tl_state_t *st);
 void tl_row_texture(tl_state_t *st, const uint8_t *up, const uint8_t *mid, const uint8_t *down,
                     uint32_t width);
 /* Add row y's pixels to the counts of windows 0..cols-1 of edge w (after
- * tl_row_texture of the same row). */
+ * tl_row_texture of the same row); window c starts at column c * w, or
+ * img->width - w when that would pass the image's right edge. */
 void tl_row_accumulate(tl_state_t *st, const tl_image_t *img, uint32_t y, uint32_t cols,
                        uint32_t w);
 /* End a window row: each window's histograms (the two copies summed) and
- * its contrast sum (from the column sums); the counts are left zero. */
-void tl_window_row_end(tl_state_t *st, uint32_t cols, uint32_t w);
+ * its contrast sum (from the column sums of its w columns, the last ending
+ * at width at most); the counts and the first width column sums are left
+ * zero. */
+void tl_window_row_end(tl_state_t *st, uint32_t cols, uint32_t w, uint32_t width);
 
 /* ---- models (tl_model.c; tl_model_io.c saves and restores them) ---- */
 /* Model counts are halved before they would pass this, so sums of a model
@@ -267,6 +270,8 @@ static inline void tl_stage_mark(const tl_state_t *st, tl_stage_t s)
 }
 
 /* ---- classification (tl_classify.c, tl_smooth.c) ---- */
+/* The top-left pixel of window i of st's grid (tl_window_origin's rule). */
+void tl_grid_origin(const tl_state_t *st, uint32_t i, uint32_t *x0, uint32_t *y0);
 void tl_classify(tl_state_t *st, const tl_image_t *img, tl_output_t *out);
 void tl_smooth_singletons(tl_output_t *out);
 

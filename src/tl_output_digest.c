@@ -44,6 +44,8 @@ uint64_t tl_output_digest(const tl_output_t *out)
     h = tl_fnv_u16(h, out->win_cols);
     h = tl_fnv_u16(h, out->win_rows);
     h = tl_fnv_u16(h, out->win_top);
+    h = tl_fnv_u16(h, out->image_width);
+    h = tl_fnv_u16(h, out->image_height);
     n = (uint32_t)out->win_cols * out->win_rows;
     for (i = 0; i < n && i < TL_MAX_WINDOWS; i++) {
         const tl_window_t *w = &out->windows[i];

@@ -82,8 +82,10 @@ extern "C" {
 /* The map's edge in millimetres: re-centres move the world by whole ones. */
 #define TL_MAP_EXTENT_MM ((int32_t)TL_MAP_SIZE * (int32_t)TL_CELL_MM)
 #define TL_SEARCH_LEN 40           /* a model's search row: 33 elements, zero padded */
-#define TL_MAX_WIN_COLS (TL_MAX_IMAGE_W / TL_MIN_WINDOW)
-#define TL_MAX_WIN_ROWS (TL_MAX_IMAGE_H / TL_MIN_WINDOW)
+/* Rounded up: where the image is not a whole number of windows, one more
+ * column (row) is placed against its right (top) edge (tl_window_origin). */
+#define TL_MAX_WIN_COLS ((TL_MAX_IMAGE_W + TL_MIN_WINDOW - 1) / TL_MIN_WINDOW)
+#define TL_MAX_WIN_ROWS ((TL_MAX_IMAGE_H + TL_MIN_WINDOW - 1) / TL_MIN_WINDOW)
 #define TL_MAX_WINDOWS (TL_MAX_WIN_COLS * TL_MAX_WIN_ROWS)
 
 /* The documented memory budget for tl_state_t; a static assert in the core
@@ -339,8 +341,15 @@ typedef struct {
     uint64_t t_ns;
 
     /* Classification: a grid of win_cols x win_rows windows of `window`
-     * pixels; row 0 is the top row, whose top pixel row is win_top. */
+     * pixels over the image_width x image_height frame; row 0 is the top
+     * row, whose top pixel row is win_top. Columns tile the image from the
+     * left and rows from the bottom; where the width (or the height from
+     * win_top down) is not a whole number of windows, the last column is
+     * placed against the right edge and the top row at win_top, each
+     * overlapping its neighbour, so that every pixel from win_top down lies
+     * in a window (tl_window_origin, tl_window_at). */
     uint16_t window, win_cols, win_rows, win_top;
+    uint16_t image_width, image_height;
     tl_window_t windows[TL_MAX_WINDOWS];
 
     /* Planner cost grid: TL_MAP_SIZE x TL_MAP_SIZE nav2 values, row-major,
@@ -364,6 +373,16 @@ typedef struct {
     uint8_t map_cleared;        /* 1 when the pose jumped farther than the map */
     uint8_t reserved[3];
 } tl_output_t;
+
+/* The top-left pixel of window i (row-major) of out's grid: column
+ * min(c * window, image_width - window), row max(win_top, image_height -
+ * (win_rows - r) * window). Both 0 for a NULL out or a window outside it. */
+void tl_window_origin(const tl_output_t *out, uint32_t i, uint32_t *x0, uint32_t *y0);
+/* The window pixel (x, y) is scored by: the grid's tiling (x / window from
+ * the left, rows counted up from the bottom), the overlapping last column
+ * and top row taking what lies beyond the others. Its index, or -1 when
+ * the pixel lies above win_top, outside the image or there is no grid. */
+int32_t tl_window_at(const tl_output_t *out, uint32_t x, uint32_t y);
 
 /* ------------------------------------------------------------------------ */
 /* State (internal: fields may change between versions; use the functions)  */

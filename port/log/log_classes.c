@@ -9,23 +9,15 @@
 
 void tl_class_ids_image(const tl_output_t *out, uint32_t width, uint32_t height, uint8_t *ids)
 {
-    uint32_t win = out->window, cols = out->win_cols, rows = out->win_rows, r, c, y;
+    uint32_t y, x;
     memset(ids, TL_CLASS_IMAGE_NONE, (size_t)width * height);
-    if (win == 0 || (uint64_t)cols * rows > TL_MAX_WINDOWS)
-        return;
-    for (r = 0; r < rows; r++) {
-        uint32_t y0 = (uint32_t)out->win_top + r * win;
-        for (c = 0; c < cols; c++) {
-            uint32_t x0 = c * win, x1 = x0 + win;
-            uint8_t cls = out->windows[r * cols + c].cls;
-            if (x0 >= width)
-                continue;
-            if (x1 > width)
-                x1 = width;
-            for (y = y0; y < y0 + win && y < height; y++)
-                memset(ids + (size_t)y * width + x0, cls, x1 - x0);
+    /* each pixel the class of the window that scores it (tl_window_at) */
+    for (y = 0; y < height; y++)
+        for (x = 0; x < width; x++) {
+            int32_t i = tl_window_at(out, x, y);
+            if (i >= 0)
+                ids[(size_t)y * width + x] = out->windows[i].cls;
         }
-    }
 }
 
 void tl_class_colors_image(const uint8_t *ids, size_t n, uint8_t *rgb)

@@ -19,36 +19,29 @@ static const uint8_t tint_obstacle[3] = {255, 0, 255};
 void tl_classified_image(const tl_image_t *img, const tl_output_t *out, uint8_t *dst)
 {
     size_t row = (size_t)img->width * 3u;
-    uint32_t y, cols, rows, win, r, c;
+    uint32_t y;
 
     for (y = 0; y < img->height; y++)
         memcpy(dst + y * row, img->data + y * (size_t)img->stride, row);
-    win = out->window;
-    cols = out->win_cols;
-    rows = out->win_rows;
-    if (win == 0 || (uint64_t)cols * rows > TL_MAX_WINDOWS)
-        return;
-    for (r = 0; r < rows; r++) {
-        uint32_t y0 = (uint32_t)out->win_top + r * win;
-        for (c = 0; c < cols; c++) {
-            const tl_window_t *wd = &out->windows[r * cols + c];
+    /* each pixel tinted by the window that scores it (tl_window_at) */
+    for (y = 0; y < img->height; y++) {
+        uint8_t *p = dst + y * row;
+        uint32_t x;
+        for (x = 0; x < img->width; x++, p += 3) {
+            int32_t i = tl_window_at(out, x, y);
             const uint8_t *tint;
-            uint32_t x0 = c * win, yy, xx;
-            if (wd->cls == TL_CLASS_GROUND)
+            if (i < 0)
+                continue;
+            if (out->windows[i].cls == TL_CLASS_GROUND)
                 tint = tint_ground;
-            else if (wd->cls == TL_CLASS_OBSTACLE)
+            else if (out->windows[i].cls == TL_CLASS_OBSTACLE)
                 tint = tint_obstacle;
             else
                 continue; /* unknown: the camera image as it was */
-            for (yy = y0; yy < y0 + win && yy < img->height; yy++) {
-                uint8_t *p = dst + yy * row + (size_t)x0 * 3u;
-                for (xx = x0; xx < x0 + win && xx < img->width; xx++, p += 3) {
-                    /* Half camera, half colour: the terrain stays visible. */
-                    p[0] = (uint8_t)((p[0] + tint[0] + 1u) / 2u);
-                    p[1] = (uint8_t)((p[1] + tint[1] + 1u) / 2u);
-                    p[2] = (uint8_t)((p[2] + tint[2] + 1u) / 2u);
-                }
-            }
+            /* Half camera, half colour: the terrain stays visible. */
+            p[0] = (uint8_t)((p[0] + tint[0] + 1u) / 2u);
+            p[1] = (uint8_t)((p[1] + tint[1] + 1u) / 2u);
+            p[2] = (uint8_t)((p[2] + tint[2] + 1u) / 2u);
         }
     }
 }

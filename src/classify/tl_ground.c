@@ -133,8 +133,8 @@ void tl_ground_samples(const tl_state_t *st, uint32_t i, int16_t fwd_cm[TL_PROJ_
     const tl_config_t *cfg = &st->cfg;
     const uint32_t w = st->win_edge, n = TL_PROJ_SAMPLES;
     const int64_t range2 = (int64_t)cfg->max_range_mm * cfg->max_range_mm;
-    const uint32_t x0 = (i % st->win_cols) * w, y0 = st->win_top + (i / st->win_cols) * w;
-    uint32_t si, sj;
+    uint32_t x0, y0, si, sj;
+    tl_grid_origin(st, i, &x0, &y0);
     for (sj = 0; sj < n; sj++) {
         for (si = 0; si < n; si++) {
             /* Samples at k / (n - 1) of the window: its edges included. */
@@ -173,11 +173,18 @@ void tl_ground_init(tl_state_t *st)
     if (top > (int32_t)cfg->image_height) {
         top = (int32_t)cfg->image_height;
     }
-    rows = (cfg->image_height - (uint32_t)top) / w;
+    /* Every pixel from the top margin down lies in a window: rows tile up
+     * from the bottom and a last, overlapping one starts at the margin (or
+     * ends at the bottom, when less than a window is left); columns tile
+     * from the left and the last one ends at the right edge
+     * (tl_grid_origin). */
+    rows = (cfg->image_height - (uint32_t)top + w - 1u) / w;
     st->win_edge = (uint16_t)w;
     st->win_rows = (uint16_t)rows;
-    st->win_cols = (uint16_t)(cfg->image_width / w);
-    st->win_top = (uint16_t)(cfg->image_height - rows * w);
+    st->win_cols = (uint16_t)((cfg->image_width + w - 1u) / w);
+    st->win_top = (uint16_t)(rows == 0u ? cfg->image_height
+                             : ((uint32_t)top < cfg->image_height - w ? (uint32_t)top
+                                                                       : cfg->image_height - w));
     n = (uint32_t)st->win_rows * st->win_cols;
     st->ground_cached = (uint16_t)(n < TL_GROUND_CACHE_WINDOWS ? n : TL_GROUND_CACHE_WINDOWS);
     for (i = 0; i < st->ground_cached; i++) {

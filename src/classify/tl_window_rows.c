@@ -96,7 +96,9 @@ void tl_row_accumulate(tl_state_t *st, const tl_image_t *img, uint32_t y, uint32
     for (c = 0; c < cols; c++) {
         uint16_t *h0 = st->win_acc[0][c], *h1 = st->win_acc[1][c];
         uint16_t *j0 = h0 + TL_ACC_JOINT, *j1 = h1 + TL_ACC_JOINT;
-        const size_t x0 = (size_t)c * w, x1 = x0 + w;
+        /* the last column ends at the image's right edge (tl_grid_origin) */
+        const size_t x0 = (size_t)c * w + w <= img->width ? (size_t)c * w : (size_t)img->width - w;
+        const size_t x1 = x0 + w;
         size_t x;
         TL_UNROLL2
         for (x = x0; x + 2u <= x1; x += 2u) {
@@ -130,7 +132,7 @@ void tl_window_rows_init(tl_state_t *st)
  * (sums over LBP) and the LBP histogram (sums over intensity), and each
  * window's contrast from its columns; the counts are cleared for the next
  * window row. */
-void tl_window_row_end(tl_state_t *st, uint32_t cols, uint32_t w)
+void tl_window_row_end(tl_state_t *st, uint32_t cols, uint32_t w, uint32_t width)
 {
     uint16_t *colsum = st->col_contrast;
     uint32_t c, x, k, i, l;
@@ -161,10 +163,12 @@ void tl_window_row_end(tl_state_t *st, uint32_t cols, uint32_t w)
         for (l = 0; l < 8u; l++) {
             h[24u + l] = lbp[l];
         }
-        for (x = c * w; x < (c + 1u) * w; x++) {
+        /* the last column may overlap the one before: cleared below */
+        x = c * w + w <= width ? c * w : width - w;
+        for (k = x + w; x < k; x++) {
             s += colsum[x];
-            colsum[x] = 0;
         }
         st->win_contrast[c] = s;
     }
+    memset(colsum, 0, (size_t)width * sizeof(colsum[0]));
 }

@@ -182,15 +182,20 @@ int tl_cohen_kappa(const uint64_t *m, unsigned k, double *kappa, double *po)
 
 int32_t tl_eval_window_index(const tl_output_t *out, uint32_t x, uint32_t y)
 {
-    uint32_t c, r;
-    if (out->window == 0 || y < out->win_top)
-        return -1;
-    c = x / out->window;
-    r = (y - out->win_top) / out->window;
-    if (c >= out->win_cols || r >= out->win_rows ||
-        (uint32_t)out->win_cols * out->win_rows > TL_MAX_WINDOWS)
-        return -1;
-    return (int32_t)(r * out->win_cols + c);
+    return tl_window_at(out, x, y);
+}
+
+/* The pixels window (r, c) scores (tl_window_at): its tile of the grid,
+ * the last column and the top row only beyond their neighbours. */
+static void score_rect(const tl_output_t *out, uint32_t r, uint32_t c, double *x0, double *y0,
+                       double *x1, double *y1)
+{
+    const double w = (double)out->window;
+    double top = (double)out->image_height - (double)(out->win_rows - r) * w;
+    *x0 = (double)c * w;
+    *x1 = c + 1u < out->win_cols ? (double)(c + 1u) * w : (double)out->image_width;
+    *y0 = top > (double)out->win_top ? top : (double)out->win_top;
+    *y1 = top + w;
 }
 
 /* Distance from (px, py) to the axis-aligned segment from (x0, y0) to
@@ -212,7 +217,6 @@ tl_bd_status_t tl_eval_boundary_distance(const tl_output_t *out, uint32_t x, uin
                                          double *px)
 {
     uint32_t c, r, cols = out->win_cols, rows = out->win_rows;
-    double w = (double)out->window, top = (double)out->win_top;
     double qx = (double)x + 0.5, qy = (double)y + 0.5, best = -1.0;
     *px = 0.0;
     if (tl_eval_window_index(out, x, y) < 0)
@@ -222,16 +226,15 @@ tl_bd_status_t tl_eval_boundary_distance(const tl_output_t *out, uint32_t x, uin
     for (r = 0; r < rows; r++) {
         for (c = 0; c < cols; c++) {
             uint8_t here = out->windows[r * cols + c].cls;
-            double d;
+            double x0, y0, x1, y1, d;
+            score_rect(out, r, c, &x0, &y0, &x1, &y1);
             if (c + 1 < cols && is_pair(here, out->windows[r * cols + c + 1].cls)) {
-                double ex = (double)(c + 1) * w, ey = top + (double)r * w;
-                d = seg_distance(qx, qy, ex, ey, ex, ey + w);
+                d = seg_distance(qx, qy, x1, y0, x1, y1);
                 if (best < 0.0 || d < best)
                     best = d;
             }
             if (r + 1 < rows && is_pair(here, out->windows[(r + 1) * cols + c].cls)) {
-                double ex = (double)c * w, ey = top + (double)(r + 1) * w;
-                d = seg_distance(qx, qy, ex, ey, ex + w, ey);
+                d = seg_distance(qx, qy, x0, y1, x1, y1);
                 if (best < 0.0 || d < best)
                     best = d;
             }

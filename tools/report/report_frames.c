@@ -228,8 +228,15 @@ static void put_frame(FILE *fp, const tl_eval_run_t *run, const tl_eval_snapshot
             uint32_t end = c + 1;
             while (end < s->win_cols && s->cls[(size_t)r * s->win_cols + end] == cls)
                 end++;
-            fprintf(fp, "<rect x=\"%u\" y=\"%u\" width=\"%u\" height=\"%u\" ", c * s->window,
-                    s->win_top + r * s->window, (end - c) * s->window, s->window);
+            {
+                /* the pixels each window scores (tl_window_at): the last
+                 * column and the top row only beyond their neighbours */
+                uint32_t x1 = end < s->win_cols ? end * s->window : s->width;
+                uint32_t y1 = s->height - (s->win_rows - 1u - r) * s->window;
+                uint32_t y0 = y1 - s->window > s->win_top ? y1 - s->window : s->win_top;
+                fprintf(fp, "<rect x=\"%u\" y=\"%u\" width=\"%u\" height=\"%u\" ",
+                        c * s->window, y0, x1 - c * s->window, y1 - y0);
+            }
             if (cls == TL_CLASS_GROUND || cls == TL_CLASS_OBSTACLE)
                 fprintf(fp, "fill=\"%s\" fill-opacity=\"0.45\"/>",
                         cls == TL_CLASS_GROUND ? TL_REPORT_GROUND : TL_REPORT_OBSTACLE);
@@ -241,8 +248,8 @@ static void put_frame(FILE *fp, const tl_eval_run_t *run, const tl_eval_snapshot
     /* outside the classified grid: darkened (its points are not classified) */
     fprintf(fp, "</g>\n<path fill=\"#000000\" fill-opacity=\"0.4\" fill-rule=\"evenodd\" "
                 "d=\"M0 0H%uV%uH0Z M0 %uH%uV%uH0Z\"/>\n<g>",
-            s->width, s->height, s->win_top, (uint32_t)s->win_cols * s->window,
-            s->win_top + (uint32_t)s->win_rows * s->window);
+            s->width, s->height, s->win_top, s->win_cols ? s->width : 0u,
+            s->win_rows ? s->height : s->win_top);
     for (i = 0; i < run->n_points; i++) {
         const tl_eval_point_t *p = &run->points[i];
         if (p->log == s->log && p->frame == s->frame)

@@ -9,9 +9,9 @@ static tl_output_t out;
 
 static const tl_window_t *tl_win_at(const tl_output_t *o, uint32_t x, uint32_t y)
 {
-    uint32_t c = x / o->window, r = (y - o->win_top) / o->window;
-    ck_assert_uint_ge(y, o->win_top);
-    return &o->windows[r * o->win_cols + c];
+    int32_t i = tl_window_at(o, x, y);
+    ck_assert_int_ge(i, 0);
+    return &o->windows[i];
 }
 
 START_TEST(test_learned_appearances_classify)

@@ -37,11 +37,12 @@ START_TEST(test_window_grid_from_horizon)
     tl_config_default(&cfg);
     /* 320 x 240, fy 160, pitch 10 deg: horizon at 120 - 160 tan(10) = 91.8,
      * so row 92 is the first to see the ground; margin 32 -> rows from 60
-     * down: (240 - 60) / 16 = 11 rows, the top one at 240 - 176 = 64 */
+     * down: 11 whole rows from 64 and one more, overlapping, at 60 so that
+     * the 4 rows left above them are covered too */
     cfg.horizon_margin_px = 32;
     st = tl_check_state(&cfg);
-    ck_assert_uint_eq(st->win_rows, 11);
-    ck_assert_uint_eq(st->win_top, 64);
+    ck_assert_uint_eq(st->win_rows, 12);
+    ck_assert_uint_eq(st->win_top, 60);
     free(st);
 }
 END_TEST
@@ -55,8 +56,10 @@ START_TEST(test_ground_distances)
     cfg.cam_pitch = 0;           /* level camera, 1 m high, fy = 160 */
     cfg.horizon_margin_px = 0;
     st = tl_check_state(&cfg);
-    /* horizon at row 120: rows 120..239 are classified */
-    ck_assert_uint_eq(st->win_top, 128);
+    /* horizon at row 120: rows 120..239 are classified (7 whole window
+     * rows from 128 up, and an overlapping top row at 120) */
+    ck_assert_uint_eq(st->win_top, 120);
+    ck_assert_uint_eq(st->win_rows, 8);
     last_row = st->win_rows - 1u;
     /* bottom window of the centre column, its first sample at its top-left
      * corner, image point (160.0, 224.0): 104 px below the centre, on the

@@ -66,7 +66,7 @@ static void fp_stream_window_row(tl_state_t *st, const tl_image_t *img, uint32_t
         tl_row_texture(st, luma[0], luma[1], luma[2], cols * w);
         tl_row_accumulate(st, img, y, cols, w);
     }
-    tl_window_row_end(st, cols, w);
+    tl_window_row_end(st, cols, w, cols * w);
 }
 
 START_TEST(test_row_streaming_equals_reference)

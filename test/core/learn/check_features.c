@@ -136,7 +136,7 @@ START_TEST(test_streaming_equals_reference)
         tl_row_texture(st, luma[0], luma[1], luma[2], 16);
         tl_row_accumulate(st, &img, y, 2, 8); /* two 8-wide windows */
     }
-    tl_window_row_end(st, 2, 8);
+    tl_window_row_end(st, 2, 8, 16);
     tl_window_features(st, &img, 0, 0, 8, 16, hist, &csum);
     for (f = 0; f < 4u; f++) {
         for (b = 0; b < 8u; b++) {

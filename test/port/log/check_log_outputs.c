@@ -346,21 +346,25 @@ START_TEST(test_class_images)
     tl_output_t *out = (tl_output_t *)calloc(1, sizeof *out);
     uint8_t ids[37 * 21], rgb[37 * 21 * 3];
     ck_assert_ptr_nonnull(out);
-    /* 37 x 21 with 8-pixel windows: 4 columns (a 5-pixel remainder), 2 rows
-     * from row 5 (the rows above and the last 0 are no window). */
+    /* 37 x 21 with 8-pixel windows from row 5: 5 columns (the last at
+     * x 29..36, over the 5-pixel remainder) and 2 rows (the lower at 13..20,
+     * the top one at 5..12); the rows above 5 are no window. */
     out->window = 8;
-    out->win_cols = 4;
+    out->win_cols = 5;
     out->win_rows = 2;
     out->win_top = 5;
+    out->image_width = 37;
+    out->image_height = 21;
     out->windows[0].cls = TL_CLASS_GROUND;
     out->windows[3].cls = TL_CLASS_OBSTACLE;
-    out->windows[5].cls = TL_CLASS_UNKNOWN;
+    out->windows[4].cls = TL_CLASS_GROUND;
+    out->windows[6].cls = TL_CLASS_UNKNOWN;
     tl_class_ids_image(out, 37, 21, ids);
     ck_assert_uint_eq(ids[0], TL_CLASS_IMAGE_NONE);            /* above the grid */
     ck_assert_uint_eq(ids[5 * 37 + 0], TL_CLASS_GROUND);
     ck_assert_uint_eq(ids[12 * 37 + 7], TL_CLASS_GROUND);
     ck_assert_uint_eq(ids[5 * 37 + 31], TL_CLASS_OBSTACLE);
-    ck_assert_uint_eq(ids[5 * 37 + 32], TL_CLASS_IMAGE_NONE);  /* right remainder */
+    ck_assert_uint_eq(ids[5 * 37 + 32], TL_CLASS_GROUND);      /* the last column */
     ck_assert_uint_eq(ids[13 * 37 + 10], TL_CLASS_UNKNOWN);
     ck_assert_uint_eq(ids[20 * 37 + 10], TL_CLASS_UNKNOWN);
     tl_class_colors_image(ids, sizeof ids, rgb);

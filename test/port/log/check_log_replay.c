@@ -199,6 +199,8 @@ START_TEST(test_classified_image)
     out->win_cols = 5;
     out->win_rows = 2;
     out->win_top = 4;
+    out->image_width = 40;
+    out->image_height = 20;
     out->windows[0].cls = TL_CLASS_GROUND;   /* x 0..7, y 4..11 */
     out->windows[6].cls = TL_CLASS_OBSTACLE; /* x 8..15, y 12..19 */
     tl_classified_image(&img, out, dst);
@@ -417,7 +419,9 @@ static int write_interop(const char *dir)
         out->window = 8;
         out->win_cols = (uint16_t)(w / 8);
         out->win_rows = 3;
-        out->win_top = 5;
+        out->win_top = 8; /* the three rows end at the bottom, as the core lays them */
+        out->image_width = w;
+        out->image_height = h;
         for (i = 0; i < (uint32_t)out->win_cols * out->win_rows; i++)
             out->windows[i].cls = (uint8_t)((i + k) % 3u);
         out->n_models = (uint16_t)(10 + k);

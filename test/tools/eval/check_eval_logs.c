@@ -92,10 +92,18 @@ static int oracle_step(void *ctx, const tl_log_replay_step_t *s)
             uint32_t x = e2e_xs[i], y = e2e_ys[j], best = 5;
             int person = tl_eval_class_from_letter(e2e_person(k, x, y));
             uint8_t sys = TL_CLASS_UNKNOWN, range = 0;
-            if (y >= out->win_top && x / out->window < out->win_cols &&
-                (y - out->win_top) / out->window < out->win_rows)
-                sys = out->windows[(y - out->win_top) / out->window * out->win_cols +
-                                   x / out->window].cls;
+            {
+                /* by hand: columns tile from the left (the last one takes
+                 * the rest of the width), rows up from the bottom (the top
+                 * one from win_top) */
+                uint32_t c = x / out->window, up = (out->image_height - 1u - y) / out->window;
+                if (c >= out->win_cols)
+                    c = out->win_cols - 1u;
+                if (up >= out->win_rows)
+                    up = out->win_rows - 1u;
+                if (y >= out->win_top && y < out->image_height && x < out->image_width)
+                    sys = out->windows[(out->win_rows - 1u - up) * out->win_cols + c].cls;
+            }
             o->m[person][sys]++;
             for (n = 0; n < f->n_points; n++) {
                 const tl_point_t *p = &f->points[n];

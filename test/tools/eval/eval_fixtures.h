@@ -32,6 +32,9 @@ static inline void set_grid(tl_output_t *o, uint16_t window, uint16_t top,
     o->win_top = top;
     o->win_rows = n_rows;
     o->win_cols = (uint16_t)strlen(rows[0]);
+    /* an image the grid tiles exactly */
+    o->image_width = (uint16_t)(o->win_cols * window);
+    o->image_height = (uint16_t)(top + n_rows * window);
     for (r = 0; r < n_rows; r++)
         for (c = 0; c < o->win_cols; c++) {
             tl_window_t *w = &o->windows[r * o->win_cols + c];

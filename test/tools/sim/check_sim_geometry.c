@@ -35,8 +35,8 @@ START_TEST(test_camera_matches_core_projection)
         ck_assert_uint_eq(cfg->image_width, sizes[z][0]);
         ck_assert_uint_eq(cfg->image_height, sizes[z][1]);
         for (i = 0; i < (uint32_t)st->win_rows * st->win_cols; i++) {
-            uint32_t x0 = (i % st->win_cols) * win, y0 = st->win_top + (i / st->win_cols) * win;
-            uint32_t si, sj;
+            uint32_t x0, y0, si, sj;
+            tl_grid_origin(st, i, &x0, &y0);
             for (sj = 0; sj < n; sj++) {
                 for (si = 0; si < n; si++) {
                     uint32_t k = sj * n + si;
