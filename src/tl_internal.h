@@ -66,10 +66,19 @@ int tl_map_scroll(tl_state_t *st, const tl_pose_t *pose);
  * stays within int32, else -1 (and nothing changes). */
 int tl_map_recentre(tl_state_t *st, int32_t kx, int32_t ky);
 
-/* tl_cell_map_t.flags */
+/* tl_cell_map_t.flags: the ratio of frame `seen` (its worst window), the
+ * experience bits, then the evidence of the frames before it (tl_fuse.c):
+ * their fused obstacle ratio in 1/255 and how many there were (up to 7). */
 #define TL_CELL_RATIO_MASK 0x1FFFFu
 #define TL_CELL_TRAVERSED (1u << 17)
 #define TL_CELL_BUMPED (1u << 18)
+#define TL_CELL_EVIDENCE_SHIFT 19
+#define TL_CELL_EVIDENCE_MASK (0xFFu << TL_CELL_EVIDENCE_SHIFT)
+#define TL_CELL_FRAMES_SHIFT 27
+#define TL_CELL_FRAMES_MAX 7u
+#define TL_CELL_FRAMES_MASK (TL_CELL_FRAMES_MAX << TL_CELL_FRAMES_SHIFT)
+/* Frames the fused ratio follows: the newest weighs at least 1 / this. */
+#define TL_FUSE_FRAMES 4u
 
 /* tl_map_index_mm for many points under one map position: the map's
  * south-west corner in mm and its physical column and row. Unsigned
@@ -290,6 +299,20 @@ uint8_t tl_nav2_cost(const tl_config_t *cfg, uint32_t ratio_q16);
 /* The planner cost of one cell; st->cell_cost holds it for every cell and
  * must be updated wherever bumped, seen or seen_ratio change. */
 uint8_t tl_cell_cost(const tl_config_t *cfg, const tl_cell_map_t *c);
+/* Both kept layers of cell idx, st->cell_cost and st->cell_conf, from its
+ * fields (after any change of them). */
+void tl_cell_refresh(tl_state_t *st, uint32_t idx);
+
+/* ---- evidence over frames (tl_fuse.c) ---- */
+/* The cell's obstacle ratio fused over the frames that classified it (Q16):
+ * the ratio of the frames before `seen` and that of frame `seen`. */
+uint32_t tl_cell_fused_ratio(const tl_cell_map_t *c);
+/* The cell's confidence, 0..100 (core.h, tl_output_t.confidence). */
+uint8_t tl_cell_confidence(const tl_cell_map_t *c);
+/* Frame `stamp` classifies the cell with ratio (its worst window so far in
+ * that frame wins): the first time in a frame, the frames before are fused
+ * into the evidence. */
+void tl_cell_observe(tl_cell_map_t *c, uint32_t stamp, uint32_t ratio);
 void tl_costmap_write(const tl_state_t *st, tl_output_t *out);
 
 /* ---- digests (tl_digest.c) ---- */

@@ -65,6 +65,7 @@ void tl_cell_clear(tl_state_t *st, uint32_t idx)
     m->seen_model = TL_NO_MODEL;
     m->seen_gen = 0;
     st->cell_cost[idx] = TL_COST_UNKNOWN;
+    st->cell_conf[idx] = 0;
 }
 
 void tl_cell_view(const tl_state_t *st, uint32_t idx, tl_cell_t *out)
@@ -82,10 +83,12 @@ void tl_cell_view(const tl_state_t *st, uint32_t idx, tl_cell_t *out)
     out->touched = a->touched;
     out->seen = m->seen;
     out->seen_ratio = m->flags & TL_CELL_RATIO_MASK;
+    out->fused_ratio = m->seen != 0u ? tl_cell_fused_ratio(m) : 0u;
     out->traversed = (uint8_t)((m->flags & TL_CELL_TRAVERSED) != 0u);
     out->bumped = (uint8_t)((m->flags & TL_CELL_BUMPED) != 0u);
-    out->reserved[0] = 0;
-    out->reserved[1] = 0;
+    out->frames = (uint8_t)(m->seen == 0u ? 0u
+                            : ((m->flags & TL_CELL_FRAMES_MASK) >> TL_CELL_FRAMES_SHIFT) + 1u);
+    out->confidence = tl_cell_confidence(m);
 }
 
 void tl_map_clear_all(tl_state_t *st)

@@ -60,6 +60,9 @@ uint64_t tl_output_digest(const tl_output_t *out)
     for (i = 0; i < TL_MAP_CELLS; i++) {
         h = tl_fnv_u8(h, out->cost[i]);
     }
+    for (i = 0; i < TL_MAP_CELLS; i++) {
+        h = tl_fnv_u8(h, out->confidence[i]);
+    }
     h = tl_fnv_u32(h, out->points_used);
     h = tl_fnv_u32(h, out->points_unlabelled);
     h = tl_fnv_u32(h, out->points_off_image);

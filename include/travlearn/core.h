@@ -116,9 +116,12 @@ extern "C" {
 #endif
 /* Windows whose ground samples are computed once, at tl_init (64 bytes
  * each); the rest are computed every frame, with the same result. Memory
- * against time only: not a capacity logs record. */
+ * against time only: not a capacity logs record. 1536 covers every grid of
+ * the default 0.1 radian window up to 1280 x 720 (240 windows) and 16 px
+ * windows at 640 x 480 (1200); it was 2048 until the map's confidence layer
+ * (40 kB) needed the room within TL_STATE_BUDGET_BYTES. */
 #ifndef TL_GROUND_CACHE_WINDOWS
-#define TL_GROUND_CACHE_WINDOWS 2048
+#define TL_GROUND_CACHE_WINDOWS 1536
 #endif
 #if TL_GROUND_CACHE_WINDOWS < 1 || TL_GROUND_CACHE_WINDOWS > 65535
 #error "TL_GROUND_CACHE_WINDOWS must be within 1..65535"
@@ -358,6 +361,15 @@ typedef struct {
      * of cell (0, 0). */
     int32_t origin_x_mm, origin_y_mm;
     uint8_t cost[TL_MAP_CELLS];
+    /* How sure each cell of the cost grid is, 0..100, in the same layout.
+     * A cell fuses every frame that classified it (the cost is from its
+     * obstacle ratio averaged over about the last 4 such frames, so one
+     * contrary frame does not undo three that agree); confidence is
+     * 100 * |2 F - 1| * min(frames, 4) / 4 for the fused ratio F over the
+     * frames it comes from: 0 where nothing was classified or the frames
+     * disagree evenly, 25 for one frame of a pure model, 100 for four or
+     * more that agree, and for bumped cells. */
+    uint8_t confidence[TL_MAP_CELLS];
 
     /* What happened in this step. */
     uint32_t points_used;
@@ -405,10 +417,12 @@ typedef struct {
     uint16_t seen_model, seen_gen; /* model the classifier last saw here */
     uint32_t touched;           /* frame+1 of the last point (0 = never) */
     uint32_t seen;              /* frame+1 of the last classification */
-    uint32_t seen_ratio;        /* Q16 obstacle ratio classified here */
+    uint32_t seen_ratio;        /* Q16 obstacle ratio of the last frame that classified it */
+    uint32_t fused_ratio;       /* Q16 obstacle ratio fused over those frames (the cost's) */
     uint8_t traversed;          /* driven over since it entered the map */
     uint8_t bumped;             /* a bumper hit here: lethal */
-    uint8_t reserved[2];
+    uint8_t frames;             /* frames that classified it (saturates at 8) */
+    uint8_t confidence;         /* 0..100, as tl_output_t.confidence */
 } tl_cell_t;
 
 /* The part of a cell that learning from points reads and writes (80 bytes,
@@ -424,7 +438,9 @@ typedef struct {
 /* The part that classification, experience and the cost map use (12 bytes:
  * the whole map's worth is 480 kB, so projecting windows stays in cache).
  * flags holds seen_ratio (bits 0..16: a Q16 ratio is at most 65536), then
- * traversed (bit 17) and bumped (bit 18). */
+ * traversed (bit 17) and bumped (bit 18), then the evidence of the frames
+ * before `seen`: their fused ratio in 1/255 (bits 19..26) and their number,
+ * up to 7 (bits 27..29) (src/classify/tl_fuse.c). */
 typedef struct {
     uint32_t seen;
     uint32_t flags;
@@ -517,6 +533,7 @@ typedef struct {
     /* Planner cost of each physical cell, kept up to date wherever a cell's
      * bumped, seen or seen_ratio changes, so the output is a copy. */
     uint8_t cell_cost[TL_MAP_CELLS];
+    uint8_t cell_conf[TL_MAP_CELLS];    /* and its confidence, the same way */
     /* The cells this frame's points went to, in the order of their first
      * point (the order cells become models in). */
     tl_cell_index_t touched_list[TL_MAP_CELLS];

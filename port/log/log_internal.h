@@ -52,6 +52,8 @@
 #define TL_TOPIC_CAMERA_INFO "/camera/camera_info"     /* beside /camera/image */
 #define TL_TOPIC_OUT_CAMERA_INFO "/travlearn/camera_info" /* beside the output images */
 #define TL_TOPIC_COSTMAP_RAW "/travlearn/costmap_raw"  /* nav2's name for the Costmap */
+#define TL_TOPIC_CONFIDENCE "/travlearn/confidence"    /* OccupancyGrid, 0..100 */
+#define TL_TOPIC_CONFIDENCE_RAW "/travlearn/confidence_raw" /* nav2_msgs Costmap, 0..100 */
 #define TL_TOPIC_CLASS_IDS "/travlearn/class_ids"
 #define TL_TOPIC_CLASS_COLORS "/travlearn/class_colors"
 
@@ -351,6 +353,15 @@ int8_t tl_cost_to_occupancy(uint8_t cost);
  * a nav2_msgs Costmap (the costs themselves, 0..255), both in map. */
 int tl_msg_encode_costmap(tl_cdr_writer_t *w, const tl_output_t *out);
 int tl_msg_encode_costmap_raw(tl_cdr_writer_t *w, const tl_output_t *out);
+/* Each cell's confidence (tl_output_t.confidence, 0..100) where its cost is
+ * known; unknown cells are -1 (occupancy) or 255. dst: TL_MAP_CELLS. */
+void tl_confidence_values(const tl_output_t *out, int occupancy, uint8_t *dst);
+/* The confidence as an OccupancyGrid (its 0..100 are occupancy's range: a
+ * map viewer shows it as is) and as a nav2_msgs Costmap (layer
+ * "travlearn_confidence"), both beside the cost grids; scratch holds
+ * TL_MAP_CELLS bytes. */
+int tl_msg_encode_confidence(tl_cdr_writer_t *w, const tl_output_t *out, uint8_t *scratch);
+int tl_msg_encode_confidence_raw(tl_cdr_writer_t *w, const tl_output_t *out, uint8_t *scratch);
 
 /* ---- frames of reference (log_tf.c) ----------------------------------------- */
 /* The camera mount as the rotation of the camera body in base_link: pitch

@@ -2,7 +2,7 @@
  * The planner's cost grid in nav2's forms: the OccupancyGrid (nav2's cost
  * -> occupancy table), the nav2_msgs Costmap (the costs themselves) and a
  * map_server map (PGM + YAML) that loads back to the OccupancyGrid's
- * values.
+ * values; and each cell's confidence (0..100) as a grid of each kind.
  *
  * Why mode raw for the map: map_server's trinary mode keeps only free,
  * occupied and unknown, and its scale mode needs an alpha channel for
@@ -35,7 +35,9 @@ int8_t tl_cost_to_occupancy(uint8_t cost)
 
 static float resolution_m(void) { return (float)((double)TL_CELL_MM / 1000.0); }
 
-int tl_msg_encode_costmap(tl_cdr_writer_t *w, const tl_output_t *out)
+/* An OccupancyGrid of the map (values already translated, or NULL: the
+ * cost grid through nav2's table). */
+static int encode_grid(tl_cdr_writer_t *w, const tl_output_t *out, const uint8_t *values)
 {
     uint8_t *dst;
     uint32_t i;
@@ -52,25 +54,57 @@ int tl_msg_encode_costmap(tl_cdr_writer_t *w, const tl_output_t *out)
     dst = tl_cdr_put_space(w, TL_MAP_CELLS);
     if (dst)
         for (i = 0; i < TL_MAP_CELLS; i++)
-            dst[i] = (uint8_t)tl_cost_to_occupancy(out->cost[i]);
+            dst[i] = values ? values[i] : (uint8_t)tl_cost_to_occupancy(out->cost[i]);
     return tl_cdr_writer_status(w);
 }
 
-int tl_msg_encode_costmap_raw(tl_cdr_writer_t *w, const tl_output_t *out)
+/* A nav2_msgs Costmap of the map: the bytes as they are. */
+static int encode_costmap(tl_cdr_writer_t *w, const tl_output_t *out, const char *layer,
+                          const uint8_t *values)
 {
     tl_cdr_writer_begin(w);
     tl_msg_put_header(w, out->t_ns, TL_FRAME_ID_WORLD);
     /* CostmapMetaData */
     tl_msg_put_stamp(w, out->t_ns);                     /* map_load_time */
     tl_msg_put_stamp(w, out->t_ns);                     /* update_time */
-    tl_cdr_put_string(w, "travlearn");                  /* layer */
+    tl_cdr_put_string(w, layer);                        /* layer */
     tl_cdr_put_f32(w, resolution_m());
     tl_cdr_put_u32(w, TL_MAP_SIZE);                     /* size_x */
     tl_cdr_put_u32(w, TL_MAP_SIZE);                     /* size_y */
     tl_msg_put_pose(w, tl_mm_to_m(out->origin_x_mm), tl_mm_to_m(out->origin_y_mm), 0.0, identity);
-    /* The core's nav2 costs as they are, in the same layout. */
-    tl_cdr_put_bytes(w, out->cost, TL_MAP_CELLS);
+    tl_cdr_put_bytes(w, values, TL_MAP_CELLS);
     return tl_cdr_writer_status(w);
+}
+
+int tl_msg_encode_costmap(tl_cdr_writer_t *w, const tl_output_t *out)
+{
+    return encode_grid(w, out, NULL);
+}
+
+int tl_msg_encode_costmap_raw(tl_cdr_writer_t *w, const tl_output_t *out)
+{
+    /* The core's nav2 costs as they are, in the same layout. */
+    return encode_costmap(w, out, "travlearn", out->cost);
+}
+
+void tl_confidence_values(const tl_output_t *out, int occupancy, uint8_t *dst)
+{
+    uint32_t i;
+    for (i = 0; i < TL_MAP_CELLS; i++)
+        dst[i] = out->cost[i] == TL_COST_UNKNOWN ? (occupancy ? (uint8_t)(int8_t)-1 : 255u)
+                                                  : out->confidence[i];
+}
+
+int tl_msg_encode_confidence(tl_cdr_writer_t *w, const tl_output_t *out, uint8_t *scratch)
+{
+    tl_confidence_values(out, 1, scratch);
+    return encode_grid(w, out, scratch);
+}
+
+int tl_msg_encode_confidence_raw(tl_cdr_writer_t *w, const tl_output_t *out, uint8_t *scratch)
+{
+    tl_confidence_values(out, 0, scratch);
+    return encode_costmap(w, out, "travlearn_confidence", scratch);
 }
 
 /* ---- map_server map ------------------------------------------------------------ */

@@ -49,7 +49,8 @@ void tl_classified_image(const tl_image_t *img, const tl_output_t *out, uint8_t 
 /* The channels of an output log, in the order each frame writes them. The
  * last ones (OC_IN_*) only with inputs. */
 enum {
-    OC_TF_STATIC, OC_TF, OC_CAMERA_INFO, OC_COSTMAP, OC_COSTMAP_RAW, OC_CLASSIFIED,
+    OC_TF_STATIC, OC_TF, OC_CAMERA_INFO, OC_COSTMAP, OC_COSTMAP_RAW, OC_CONFIDENCE,
+    OC_CONFIDENCE_RAW, OC_CLASSIFIED,
     OC_CLASS_IDS, OC_CLASS_COLORS, OC_STATS, OC_DIGEST,
     OC_IN_IMAGE, OC_IN_CAMERA_INFO, OC_IN_POINTS, OC_IN_POSE, OC_IN_CAN,
     OC_COUNT
@@ -65,6 +66,8 @@ static const struct {
     {TL_SCHEMA_CAMERA_INFO, TL_TOPIC_OUT_CAMERA_INFO},
     {TL_SCHEMA_OCCUPANCY_GRID, TL_TOPIC_COSTMAP},
     {TL_SCHEMA_COSTMAP, TL_TOPIC_COSTMAP_RAW},
+    {TL_SCHEMA_OCCUPANCY_GRID, TL_TOPIC_CONFIDENCE},
+    {TL_SCHEMA_COSTMAP, TL_TOPIC_CONFIDENCE_RAW},
     {TL_SCHEMA_IMAGE, TL_TOPIC_CLASSIFIED},
     {TL_SCHEMA_IMAGE, TL_TOPIC_CLASS_IDS},
     {TL_SCHEMA_IMAGE, TL_TOPIC_CLASS_COLORS},
@@ -84,8 +87,8 @@ struct tl_log_outputs {
     uint16_t ch[OC_COUNT];
     int n_channels;             /* OC_FIRST_INPUT, or OC_COUNT with inputs */
     tl_config_t cfg;            /* for the mount (/tf_static) and CameraInfo */
-    uint8_t *rgb, *ids;
-    size_t rgb_cap, ids_cap;
+    uint8_t *rgb, *ids, *grid;
+    size_t rgb_cap, ids_cap, grid_cap;
     uint32_t frames;
     int err;
     char msg[512];
@@ -238,6 +241,13 @@ int tl_log_outputs_write(tl_log_outputs_t *o, const tl_log_frame_t *in, const tl
         rc = put(o, tl_msg_encode_costmap(&o->cdr, out), OC_COSTMAP, seq, t, t);
     if (rc == TL_OK)
         rc = put(o, tl_msg_encode_costmap_raw(&o->cdr, out), OC_COSTMAP_RAW, seq, t, t);
+    if (rc == TL_OK && grow(&o->grid, &o->grid_cap, TL_MAP_CELLS) != TL_OK)
+        rc = TL_ERR_NOMEM;
+    if (rc == TL_OK)
+        rc = put(o, tl_msg_encode_confidence(&o->cdr, out, o->grid), OC_CONFIDENCE, seq, t, t);
+    if (rc == TL_OK)
+        rc = put(o, tl_msg_encode_confidence_raw(&o->cdr, out, o->grid), OC_CONFIDENCE_RAW, seq,
+                 t, t);
 
     npx = (size_t)image->width * image->height;
     if (rc == TL_OK && (grow(&o->rgb, &o->rgb_cap, npx * 3u) != TL_OK ||
@@ -317,6 +327,7 @@ void tl_log_outputs_abandon(tl_log_outputs_t *o)
     tl_cdr_writer_free(&o->cdr);
     free(o->rgb);
     free(o->ids);
+    free(o->grid);
     free(o);
 }
 

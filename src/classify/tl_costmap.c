@@ -2,6 +2,8 @@
  * Planner output in ROS nav2 costmap values: 0 free .. 252 for obstacle
  * ratios below lethal_ratio_q16 (ratio * 253 / 65536), 254 lethal at or
  * above it and in bumped cells, 255 unknown where nothing was classified.
+ * The ratio is the cell's, fused over the frames that classified it
+ * (tl_fuse.c), and beside each cost goes its confidence.
  * 253 (inscribed) is never produced: inflation is the planner's job.
  */
 #include "tl_internal.h"
@@ -23,8 +25,13 @@ uint8_t tl_cell_cost(const tl_config_t *cfg, const tl_cell_map_t *c)
     if (c->flags & TL_CELL_BUMPED) {
         return TL_COST_LETHAL;
     }
-    return c->seen != 0u ? tl_nav2_cost(cfg, c->flags & TL_CELL_RATIO_MASK)
-                         : (uint8_t)TL_COST_UNKNOWN;
+    return c->seen != 0u ? tl_nav2_cost(cfg, tl_cell_fused_ratio(c)) : (uint8_t)TL_COST_UNKNOWN;
+}
+
+void tl_cell_refresh(tl_state_t *st, uint32_t idx)
+{
+    st->cell_cost[idx] = tl_cell_cost(&st->cfg, &st->cell_map[idx]);
+    st->cell_conf[idx] = tl_cell_confidence(&st->cell_map[idx]);
 }
 
 /* The costs are kept per physical cell (st->cell_cost), so the output is
@@ -38,9 +45,13 @@ void tl_costmap_write(const tl_state_t *st, tl_output_t *out)
     out->origin_x_mm = wx0 * TL_CELL_MM;
     out->origin_y_mm = wy0 * TL_CELL_MM;
     for (iy = 0; iy < (int32_t)TL_MAP_SIZE; iy++) {
-        const uint8_t *row = &st->cell_cost[tl_map_wrap(wy0 + iy) * TL_MAP_SIZE];
+        const uint32_t src = tl_map_wrap(wy0 + iy) * TL_MAP_SIZE;
+        const uint8_t *row = &st->cell_cost[src], *conf = &st->cell_conf[src];
         uint8_t *dst = &out->cost[(uint32_t)iy * TL_MAP_SIZE];
+        uint8_t *cdst = &out->confidence[(uint32_t)iy * TL_MAP_SIZE];
         memcpy(dst, row + px0, TL_MAP_SIZE - px0);
         memcpy(dst + (TL_MAP_SIZE - px0), row, px0);
+        memcpy(cdst, conf + px0, TL_MAP_SIZE - px0);
+        memcpy(cdst + (TL_MAP_SIZE - px0), conf, px0);
     }
 }

@@ -202,8 +202,9 @@ typedef struct {
     int64_t range_cm2;          /* samples this far (squared, cm) were clipped to the range */
 } tl_proj_t;
 
-/* Write window win into the cell under world point (x, y) mm. A cell
- * classified more than once in a frame keeps the worst (highest) ratio. */
+/* Write window win into the cell under world point (x, y) mm: the cell
+ * fuses it with its earlier frames (tl_fuse.c); a cell classified more than
+ * once in a frame takes the worst (highest) ratio of the frame. */
 static void tl_proj_point(tl_proj_t *p, tl_window_t *win, int32_t x, int32_t y)
 {
     tl_state_t *st = p->st;
@@ -215,11 +216,10 @@ static void tl_proj_point(tl_proj_t *p, tl_window_t *win, int32_t x, int32_t y)
     win->flags |= TL_WIN_PROJECTED;
     c = &st->cell_map[idx];
     if (c->seen != p->stamp || win->obstacle_ratio > (c->flags & TL_CELL_RATIO_MASK)) {
-        c->seen = p->stamp;
-        c->flags = (c->flags & ~TL_CELL_RATIO_MASK) | win->obstacle_ratio;
+        tl_cell_observe(c, p->stamp, win->obstacle_ratio);
         c->seen_model = win->model;
         c->seen_gen = win->model < TL_MAX_MODELS ? st->models[win->model].gen : 0;
-        st->cell_cost[idx] = tl_cell_cost(&st->cfg, c);
+        tl_cell_refresh(st, (uint32_t)idx);
     }
 }
 

@@ -72,7 +72,7 @@ static void tl_bump(tl_state_t *st, const tl_pose_t *pose, const tl_bump_t *b, t
         return;
     }
     st->cell_map[idx].flags |= TL_CELL_BUMPED;
-    st->cell_cost[idx] = TL_COST_LETHAL;
+    tl_cell_refresh(st, (uint32_t)idx); /* lethal, confidence 100 */
     out->bumps_applied++;
     tl_model_experience(st, tl_cell_model(st, (uint32_t)idx), 0, st->cfg.bump_weight);
 }

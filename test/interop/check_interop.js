@@ -189,6 +189,8 @@ const OUTPUT_SCHEMAS = {
   "/travlearn/camera_info": "sensor_msgs/msg/CameraInfo",
   "/travlearn/costmap": "nav_msgs/msg/OccupancyGrid",
   "/travlearn/costmap_raw": "nav2_msgs/msg/Costmap",
+  "/travlearn/confidence": "nav_msgs/msg/OccupancyGrid",
+  "/travlearn/confidence_raw": "nav2_msgs/msg/Costmap",
   "/travlearn/classified": "sensor_msgs/msg/Image",
   "/travlearn/class_ids": "sensor_msgs/msg/Image",
   "/travlearn/class_colors": "sensor_msgs/msg/Image",
@@ -408,7 +410,8 @@ async function checkOutput(dir, expect, input) {
   const frames = expect.frames;
   const n = expect.map_size;
   check(meta.length === 1 && meta[0].metadata.get("log_kind") === "replay_output", "output: metadata log_kind");
-  for (const topic of ["/tf", "/travlearn/camera_info", "/travlearn/costmap", "/travlearn/costmap_raw", "/travlearn/classified",
+  for (const topic of ["/tf", "/travlearn/camera_info", "/travlearn/costmap", "/travlearn/costmap_raw",
+    "/travlearn/confidence", "/travlearn/confidence_raw", "/travlearn/classified",
     "/travlearn/class_ids", "/travlearn/class_colors", "/travlearn/stats", "/travlearn/digest",
     "/camera/image", "/camera/camera_info", "/stereo/points", "/vehicle/pose"])
     check((byTopic[topic] || []).length === frames.length, `${topic}: ${(byTopic[topic] || []).length} messages`);

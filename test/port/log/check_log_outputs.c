@@ -428,7 +428,7 @@ START_TEST(test_with_inputs_reads_back)
     tl_log_reader_status(r, &st);
     ck_assert(st.complete);
     ck_assert_uint_eq(st.damage_reports, 0);
-    ck_assert_uint_eq(tl_log_channel_count(r), 15);
+    ck_assert_uint_eq(tl_log_channel_count(r), 17); /* with the two confidence grids */
     for (i = 0; i < tl_log_channel_count(r); i++) {
         tl_log_channel_info_t c;
         ck_assert_int_eq(tl_log_channel_get(r, i, &c), TL_OK);
@@ -445,5 +445,33 @@ START_TEST(test_with_inputs_reads_back)
 }
 END_TEST
 
+/* The confidence grids: each cell's 0..100 where its cost is known, the
+ * unknown ones -1 in the OccupancyGrid and 255 in the Costmap. */
+START_TEST(test_confidence_values)
+{
+    tl_output_t *out = (tl_output_t *)calloc(1, sizeof *out);
+    static uint8_t occ[TL_MAP_CELLS], raw[TL_MAP_CELLS];
+    ck_assert_ptr_nonnull(out);
+    memset(out->cost, TL_COST_UNKNOWN, sizeof out->cost);
+    out->cost[0] = 0;
+    out->confidence[0] = 75;
+    out->cost[1] = TL_COST_LETHAL;
+    out->confidence[1] = 100;
+    out->cost[2] = 120;
+    out->confidence[2] = 0;
+    tl_confidence_values(out, 1, occ);
+    tl_confidence_values(out, 0, raw);
+    ck_assert_uint_eq(occ[0], 75);
+    ck_assert_uint_eq(occ[1], 100);
+    ck_assert_uint_eq(occ[2], 0);
+    ck_assert_int_eq((int8_t)occ[3], -1);
+    ck_assert_uint_eq(raw[0], 75);
+    ck_assert_uint_eq(raw[3], 255);
+    ck_assert_uint_eq(raw[TL_MAP_CELLS - 1u], 255);
+    free(out);
+}
+END_TEST
+
 LOG_SUITE("log outputs", test_map_server_loads_the_grid, test_map_server_rules,
-          test_class_images, test_mount_quaternion, test_with_inputs_reads_back)
+          test_class_images, test_mount_quaternion, test_with_inputs_reads_back,
+          test_confidence_values)

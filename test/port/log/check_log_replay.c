@@ -283,7 +283,7 @@ START_TEST(test_outputs_deterministic)
         ck_assert_int_eq(tl_log_read_frame(r, &lf), 0);
         tl_log_reader_status(r, &s);
         ck_assert(s.complete);
-        ck_assert_uint_eq(tl_log_channel_count(r), 10); /* outputs only: no input channels */
+        ck_assert_uint_eq(tl_log_channel_count(r), 12); /* outputs only (with the confidence grids) */
         tl_log_reader_close(r);
     }
     free(a);
