@@ -15,8 +15,10 @@
  *    position only, so equal states always list their cells alike): the 32
  *    histogram counts (u16, histogram by histogram), contrast_sum (u32),
  *    n_ground, n_obstacle (u16), touched (u32), model, model_gen (u16),
- *    seen (u32), seen_ratio + traversed * 2^17 + bumped * 2^18 (u32: a
- *    ratio is at most 65536), seen_model, seen_gen (u16);
+ *    seen (u32), seen_ratio + traversed * 2^17 + bumped * 2^18 + the
+ *    evidence of earlier frames * 2^19 + their count * 2^27 (u32: a ratio
+ *    is at most 65536; tl_cell_map_t.flags as it is), seen_model, seen_gen
+ *    (u16);
  *  - one record per model slot: used (u8), gen (u16) and, for a used slot,
  *    its 32 counts, contrast_sum, n_points, n_ground, n_obstacle,
  *    obstacle_ratio, last_used (u32) and its 33 vector elements (u16).

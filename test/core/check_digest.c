@@ -129,7 +129,10 @@ static uint64_t dg_reference_digest(const tl_state_t *st)
         dg_put(&b, cell.model, 2);
         dg_put(&b, cell.model_gen, 2);
         dg_put(&b, cell.seen, 4);
-        dg_put(&b, cell.seen_ratio + cell.traversed * 131072u + cell.bumped * 262144u, 4);
+        /* the evidence of earlier frames (tl_fuse.c) is in the same word */
+        dg_put(&b, cell.seen_ratio + cell.traversed * 131072u + cell.bumped * 262144u +
+                       (st->cell_map[i].flags & (TL_CELL_EVIDENCE_MASK | TL_CELL_FRAMES_MASK)),
+               4);
         dg_put(&b, cell.seen_model, 2);
         dg_put(&b, cell.seen_gen, 2);
         dg_pad(&b);
