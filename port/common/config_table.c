@@ -58,7 +58,8 @@ const tl_config_field_t tl_config_fields[] = {
       "default, 720 (at least the image height), classifies the whole image at every "
       "resolution."),
     F(remove_singletons, TL_CFG_U8, "remove_singletons", TL_UNIT_FLAG,
-      "1: a classified window that no neighbour shares the class of becomes unknown."),
+      "1: a classified window whose every neighbour (at least 3, none unknown) has the other "
+      "class takes their class and mean obstacle ratio (TL_WIN_SMOOTHED)."),
     F(reserved0, TL_CFG_U8, NULL, TL_UNIT_NONE, "Reserved, 0."),
     F(w_color, TL_CFG_U16, "w_color", TL_UNIT_W256,
       "Weight of the colour histograms (R/G and G/B) in the feature distance; 0 switches them "
