@@ -82,7 +82,8 @@ const char *cv_depth_name(int depth)
 }
 
 /* The exception a primitive caught, as a code and a message after `what`
- * (which may be empty). Called from within a catch block only. */
+ * (which may be empty; msg may be NULL: the code alone). Called from within
+ * a catch block only. */
 int caught(const char *what, int code, char *msg, size_t msg_len)
 {
     const char *sep = what[0] != '\0' ? ": " : "";
@@ -233,10 +234,8 @@ int tl_cv_resize_area(const tl_img_t *src, tl_img_t *dst)
          * place as long as the size and type already match */
         cv::resize(s, d, d.size(), 0, 0, cv::INTER_AREA);
         return d.data == dst->data ? TL_OK : TL_ERR_INPUT;
-    } catch (const std::bad_alloc &) {
-        return TL_ERR_NOMEM;
     } catch (...) {
-        return TL_ERR_UNSUPPORTED;
+        return caught("", TL_ERR_UNSUPPORTED, NULL, 0);
     }
 }
 
@@ -249,10 +248,8 @@ int tl_cv_circle(tl_img_t *img, int cx, int cy, int radius, uint32_t rgb, int th
         }
         cv::circle(m, cv::Point(cx, cy), radius, rgb_scalar(rgb), thickness, cv::LINE_8);
         return TL_OK;
-    } catch (const std::bad_alloc &) {
-        return TL_ERR_NOMEM;
     } catch (...) {
-        return TL_ERR_UNSUPPORTED;
+        return caught("", TL_ERR_UNSUPPORTED, NULL, 0);
     }
 }
 
@@ -266,10 +263,8 @@ int tl_cv_text(tl_img_t *img, const char *line, int x, int y, uint32_t rgb)
         cv::putText(m, line, cv::Point(x, y), cv::FONT_HERSHEY_SIMPLEX, 0.45, rgb_scalar(rgb), 1,
                     cv::LINE_8);
         return TL_OK;
-    } catch (const std::bad_alloc &) {
-        return TL_ERR_NOMEM;
     } catch (...) {
-        return TL_ERR_UNSUPPORTED;
+        return caught("", TL_ERR_UNSUPPORTED, NULL, 0);
     }
 }
 
@@ -293,10 +288,8 @@ int tl_cv_window_show(const char *title, const tl_img_t *rgb)
         cv::cvtColor(m, bgr, cv::COLOR_RGB2BGR);
         cv::imshow(title, bgr);
         return TL_OK;
-    } catch (const std::bad_alloc &) {
-        return TL_ERR_NOMEM;
     } catch (...) {
-        return TL_ERR_UNSUPPORTED;
+        return caught("", TL_ERR_UNSUPPORTED, NULL, 0);
     }
 }
 

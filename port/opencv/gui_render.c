@@ -476,7 +476,8 @@ int tl_gui_render(const tl_img_t *rgb, const tl_gui_view_t *view, tl_img_t *out,
         return rc;
     }
     panel_w = g.S + 2 * MARGIN > PANEL_MIN_W ? g.S + 2 * MARGIN : PANEL_MIN_W;
-    band = count_lines(view->help) ? count_lines(view->help) * BAND_LINE_H + 4 : 0;
+    band = count_lines(view->help);
+    band = band ? band * BAND_LINE_H + 4 : 0;
     memset(&canvas, 0, sizeof canvas);
     canvas.width = g.dw + (uint32_t)panel_w;
     canvas.height = (uint32_t)(g.body_h + band);
