@@ -45,6 +45,10 @@
  * (intensity, LBP) bins from TL_ACC_JOINT. */
 #define TL_ACC_JOINT 16
 
+/* ---- integer maths (tl_trig.c) ---- */
+/* The integer square root (floor) of v >= 0. */
+int64_t tl_isqrt64(int64_t v);
+
 /* ---- map (tl_map.c) ---- */
 int32_t tl_floor_div(int32_t a, int32_t b);
 /* World cell coordinate to its physical row or column (w mod N). */

@@ -116,3 +116,22 @@ uint16_t tl_atan2(int32_t y, int32_t x)
     }
     return (uint16_t)(((angle + 128u) >> 8) & 0xFFFFu);
 }
+
+/* The integer square root (floor) of v >= 0, bit by bit. */
+int64_t tl_isqrt64(int64_t v)
+{
+    int64_t x = 0, b = (int64_t)1 << 62;
+    while (b > v) {
+        b >>= 2;
+    }
+    while (b != 0) {
+        if (v >= x + b) {
+            v -= x + b;
+            x = (x >> 1) + b;
+        } else {
+            x >>= 1;
+        }
+        b >>= 2;
+    }
+    return x;
+}

@@ -91,25 +91,6 @@ static uint32_t tl_horizon_row(const tl_config_t *cfg)
     return best;
 }
 
-/* The integer square root (floor). */
-static int64_t tl_isqrt64(int64_t v)
-{
-    int64_t x = 0, b = (int64_t)1 << 62;
-    while (b > v) {
-        b >>= 2;
-    }
-    while (b != 0) {
-        if (v >= x + b) {
-            v -= x + b;
-            x = (x >> 1) + b;
-        } else {
-            x >>= 1;
-        }
-        b >>= 2;
-    }
-    return x;
-}
-
 /* The point where ray r, followed from the camera down to the ground,
  * is max_range_mm from the vehicle's origin in the ground plane: the
  * ground point scaled back toward the camera's foot, by the ratio of the
