@@ -56,6 +56,12 @@ void tl_config_default(tl_config_t *cfg)
     cfg->label_obstacle_height_mm = 300;
     cfg->label_min_height_mm = 100;
     cfg->label_cell_spread_mm = 250;
+    /* 1 m, about the vehicle's length: ground that near is taken as the
+     * ground under an obstacle. 0.3 (17 degrees): about the steepest slope
+     * a small field robot drives up; steeper rises are not ground. Both
+     * physical, the same for any sensor. */
+    cfg->label_ground_radius_mm = 1000;
+    cfg->label_ground_slope_permille = 300;
 }
 
 uint16_t tl_config_window(const tl_config_t *cfg)
@@ -135,6 +141,8 @@ int tl_config_check(const tl_config_t *cfg, const char **field)
     TL_CHECK(tl_in(cfg->label_obstacle_height_mm, 0, 10000), "label_obstacle_height_mm");
     TL_CHECK(tl_in(cfg->label_min_height_mm, 0, 10000), "label_min_height_mm");
     TL_CHECK(tl_in(cfg->label_cell_spread_mm, 0, 10000), "label_cell_spread_mm");
+    TL_CHECK(tl_in(cfg->label_ground_radius_mm, 0, 5000), "label_ground_radius_mm");
+    TL_CHECK(tl_in(cfg->label_ground_slope_permille, 0, 10000), "label_ground_slope_permille");
 #undef TL_CHECK
     if (bad != NULL) {
         if (field != NULL) {

@@ -169,6 +169,10 @@ static void tl_rec_config(tl_record_t *r, const tl_config_t *c)
     tl_rec_put(r, (uint32_t)c->label_obstacle_height_mm, 4);
     tl_rec_put(r, (uint32_t)c->label_min_height_mm, 4);
     tl_rec_put(r, (uint32_t)c->label_cell_spread_mm, 4);
+    /* label_ground_radius_mm and label_ground_slope_permille are not
+     * hashed: the labeller runs before the core (its labels are in the
+     * points), so they never reach the state, and logs written before they
+     * existed keep their recorded digests. */
 }
 
 static void tl_rec_model(tl_record_t *r, const tl_model_t *m)

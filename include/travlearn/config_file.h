@@ -80,7 +80,7 @@ typedef struct {
 /* Every field of tl_config_t, in declaration order (reserved ones too, so
  * the table covers every byte the state digest sees): TL_CONFIG_FIELD_COUNT
  * entries. */
-#define TL_CONFIG_FIELD_COUNT 35
+#define TL_CONFIG_FIELD_COUNT 37
 extern const tl_config_field_t tl_config_fields[];
 extern const size_t tl_config_field_count;
 
@@ -96,6 +96,11 @@ int64_t tl_config_field_get(const tl_config_t *cfg, const tl_config_field_t *f);
 /* The values a type holds: its C type's range (an ANGLE: -32768..65535,
  * negatives wrapping to the binary angle). */
 void tl_config_type_range(tl_config_type_t t, int64_t *lo, int64_t *hi);
+/* Fields added after logs were first written (the labeller's ground
+ * settings): 1 and *v the value that reproduces what a log without the
+ * field did (a reader fills it in), else 0: every other field must be in a
+ * log. */
+int tl_config_field_absent(const tl_config_field_t *f, int64_t *v);
 /* Set a field; TL_ERR_INPUT (cfg unchanged) when v does not fit its type
  * (an ANGLE takes -32768..65535, negatives wrapping). */
 int tl_config_field_set(tl_config_t *cfg, const tl_config_field_t *f, int64_t v);

@@ -292,10 +292,13 @@ typedef struct {
     uint32_t lethal_ratio_q16;
     int32_t max_range_mm;           /* windows project no farther than this */
 
-    /* Geometric labeller (tl_label_points). */
-    int32_t label_obstacle_height_mm;   /* above the wheel plane: obstacle */
+    /* Geometric labeller (tl_label_points). Heights are above the local
+     * ground: see the labeller's section at the end of this header. */
+    int32_t label_obstacle_height_mm;   /* above the local ground: obstacle */
     int32_t label_min_height_mm;        /* above this and in a tall cell: obstacle */
     int32_t label_cell_spread_mm;       /* a cell this tall (max z - min z) is an obstacle cell */
+    int32_t label_ground_radius_mm;     /* ground cells this near carry a cell that is not one (0: off) */
+    int32_t label_ground_slope_permille; /* the steepest ground, mm of rise per m */
 } tl_config_t;
 
 /* Fill a config with the documented defaults (a 320 x 240 camera, 90 degree
@@ -637,15 +640,38 @@ uint32_t tl_models_fingerprint(const tl_state_t *st);
 /* Geometric obstacle labeller                                              */
 /* ------------------------------------------------------------------------ */
 
-/* For users without a stereo obstacle detector. A point is OBSTACLE when it
- * is more than label_obstacle_height_mm above the wheel plane (the pose's z),
- * or more than label_min_height_mm above it in a cell whose points span more
- * than label_cell_spread_mm in height; every other point is GROUND. The
- * labeller keeps its per-cell scratch in a caller-owned tl_labeler_t. */
+/* For users without a stereo obstacle detector. The frame's points are
+ * binned into cells (TL_CELL_MM, a grid of TL_MAP_SIZE centred on the pose);
+ * a cell whose points span more than label_cell_spread_mm in height is tall.
+ * Heights are measured from the local ground:
+ *  - a cell that is not tall and whose lowest point is at most
+ *    label_obstacle_height_mm above the wheel plane (the pose's z) is a
+ *    ground cell, and so, repeatedly, is a cell that is not tall next to a
+ *    ground cell (one of the eight around it) whose lowest point is no more
+ *    than label_ground_slope_permille times their distance above that
+ *    cell's: ground that rises gently stays ground however high it climbs,
+ *    a step stops it. A ground cell's ground is its lowest point;
+ *  - any other cell stands on the mean lowest point of the ground cells
+ *    within label_ground_radius_mm (a trunk, bush or tree line on a slope,
+ *    the side of a vehicle whose base is hidden), or on the wheel plane where
+ *    there is none (no points near). label_ground_radius_mm = 0: the wheel
+ *    plane everywhere.
+ * A point is OBSTACLE when it is more than label_obstacle_height_mm above
+ * its cell's ground, or more than label_min_height_mm above it in a tall
+ * cell (crowns and overhangs above ground points are obstacles, the ground
+ * points below them stay GROUND); every other point is GROUND. A point
+ * outside the grid is labelled by its height above the wheel plane alone.
+ * Integer only, deterministic; the per-cell scratch is the caller-owned
+ * tl_labeler_t (tl_labeler_init once). */
 typedef struct {
     int16_t zmin_cm[TL_MAP_CELLS];
     int16_t zmax_cm[TL_MAP_CELLS];
-    uint32_t stamp[TL_MAP_CELLS];
+    int16_t ground_cm[TL_MAP_CELLS];    /* local ground, once per cell and call */
+    uint32_t stamp[TL_MAP_CELLS];       /* == calls: the cell has points this call */
+    uint32_t astamp[TL_MAP_CELLS];      /* == calls: a ground cell this call */
+    uint32_t gstamp[TL_MAP_CELLS];      /* == calls: ground_cm is this call's */
+    uint32_t queue[TL_MAP_CELLS];       /* ground cells still to grow from */
+    uint32_t n_queued;
     uint32_t calls;
 } tl_labeler_t;
 

@@ -88,11 +88,19 @@ const tl_config_field_t tl_config_fields[] = {
     F(max_range_mm, TL_CFG_I32, "max_range", TL_UNIT_LENGTH_MM,
       "Classified windows are projected into the map no farther than this."),
     F(label_obstacle_height_mm, TL_CFG_I32, "label_obstacle_height", TL_UNIT_LENGTH_MM,
-      "Geometric labeller: a point this high above the wheel plane is an obstacle."),
+      "Geometric labeller: a point this high above the local ground is an obstacle (a step "
+      "the wheels cannot climb)."),
     F(label_min_height_mm, TL_CFG_I32, "label_min_height", TL_UNIT_LENGTH_MM,
       "Geometric labeller: a point above this height in a tall cell is an obstacle."),
     F(label_cell_spread_mm, TL_CFG_I32, "label_cell_spread", TL_UNIT_LENGTH_MM,
       "Geometric labeller: a cell whose points span this much height is a tall cell."),
+    F(label_ground_radius_mm, TL_CFG_I32, "label_ground_radius", TL_UNIT_LENGTH_MM,
+      "Geometric labeller: a cell that is not ground stands on the mean ground of the ground "
+      "cells this near (else on the wheel plane); 0: the wheel plane everywhere (the labeller "
+      "before this setting)."),
+    F(label_ground_slope_permille, TL_CFG_I32, "label_ground_slope", TL_UNIT_PERMILLE,
+      "Geometric labeller: the steepest ground, rise over run (0.3: 30 cm per m, 17 degrees); "
+      "ground grows into a neighbouring cell that rises no more than this."),
 };
 const size_t tl_config_field_count = sizeof tl_config_fields / sizeof tl_config_fields[0];
 /* Callers size per-field arrays with TL_CONFIG_FIELD_COUNT. */
@@ -173,6 +181,18 @@ void tl_config_type_range(tl_config_type_t t, int64_t *lo, int64_t *hi)
     }
     *lo = 0;
     *hi = -1;
+}
+
+int tl_config_field_absent(const tl_config_field_t *f, int64_t *v)
+{
+    /* label_ground_radius 0: the local ground is the wheel plane, as the
+     * labeller that wrote such a log measured heights (the slope is then
+     * unused). */
+    if (f == NULL || (strcmp(f->name, "label_ground_radius_mm") != 0 &&
+                      strcmp(f->name, "label_ground_slope_permille") != 0))
+        return 0;
+    *v = 0;
+    return 1;
 }
 
 int tl_config_field_set(tl_config_t *cfg, const tl_config_field_t *f, int64_t v)

@@ -126,9 +126,12 @@ int tl_reader_take_meta(tl_log_reader_t *r, const tl_mcap_metadata_t *m, uint64_
     for (i = 0; i < tl_config_field_count && r->cfg_rc == TL_OK; i++) {
         char key[96];
         const char *val;
+        int64_t absent;
         snprintf(key, sizeof key, "%s%s", TL_META_CONFIG_PREFIX, tl_config_fields[i].name);
         val = tl_log_meta_get(r, key);
-        if (!val) {
+        if (!val && tl_config_field_absent(&tl_config_fields[i], &absent)) {
+            (void)tl_config_field_set(&r->cfg, &tl_config_fields[i], absent);
+        } else if (!val) {
             r->cfg_rc = TL_ERR_FORMAT;
             snprintf(r->cfg_msg, sizeof r->cfg_msg, "the log's config lacks field '%s'",
                      tl_config_fields[i].name);

@@ -10,9 +10,10 @@
  * label_obstacle_height_mm (nothing tuned), the plane fitted to the
  * folder's first five depth images as the importer fits its mounting.
  *
- * It prints both figures per folder and in total (today's, for the learner
- * engineer to improve against) and checks the scoring itself: every point
- * is found in the import, and the figures are the counts' ratios.
+ * It prints both figures per folder and in total, checks the scoring
+ * itself (every point is found in the import, and the figures are the
+ * counts' ratios) and that the labeller agrees with the person at least as
+ * often as the plane fit, and on at least 90% of the points.
  */
 #define _POSIX_C_SOURCE 200809L
 #include "devdata_check.h"
@@ -198,6 +199,15 @@ START_TEST(test_labeller_against_person)
     ck_assert_uint_eq(total.plane_agree, total.plane_m[1][1] + total.plane_m[2][2]);
     ck_assert_uint_eq(total.lab_m[1][1] + total.lab_m[1][2] + total.lab_m[2][1] +
                           total.lab_m[2][2], n);
+    /* The labeller is at least as good as the plane fit on the same
+     * points (issue 9), and keeps the 90% it reached (93.4%, 141 of 151,
+     * when heights became heights above the local ground; 141 before too:
+     * the 10 it misses are ground-level returns beside an obstacle and far
+     * ground behind one, which no height rule calls obstacle). */
+    ck_assert_msg(total.lab_agree >= total.plane_agree, "labeller %u < plane fit %u of %u",
+                  total.lab_agree, total.plane_agree, total.n);
+    ck_assert_msg(total.lab_agree * 10u >= total.n * 9u, "labeller %u of %u, under 90%%",
+                  total.lab_agree, total.n);
     free(rows);
 }
 END_TEST
