@@ -645,8 +645,8 @@ uint32_t tl_models_fingerprint(const tl_state_t *st);
  * a cell whose points span more than label_cell_spread_mm in height is tall.
  * Heights are measured from the local ground:
  *  - a cell that is not tall and whose lowest point is at most
- *    label_obstacle_height_mm above the wheel plane (the pose's z) is a
- *    ground cell, and so, repeatedly, is a cell that is not tall next to a
+ *    label_min_height_mm above the wheel plane (the pose's z) is a ground
+ *    cell, and so, repeatedly, is a cell that is not tall next to a
  *    ground cell (one of the eight around it) whose lowest point is no more
  *    than label_ground_slope_permille times their distance above that
  *    cell's: ground that rises gently stays ground however high it climbs,

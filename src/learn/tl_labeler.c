@@ -7,9 +7,10 @@
  *  1. each cell of a grid centred on the vehicle records its lowest and
  *     highest point (relative to the wheel plane, in cm); a cell whose
  *     points span more than label_cell_spread_mm is tall;
- *  2. ground cells: the cells not tall whose lowest point is within
- *     label_obstacle_height_mm of the wheel plane (or below it) are ground,
- *     and so is every cell not tall next to a ground cell whose lowest point
+ *  2. ground cells: the cells not tall whose lowest point is no higher than
+ *     label_min_height_mm above the wheel plane (a low obstacle's height:
+ *     anything higher might be the foot of one) are ground, and so is
+ *     every cell not tall next to a ground cell whose lowest point
  *     rises above that one's by no more than the steepest slope
  *     (label_ground_slope_permille) over their distance, again and again: a
  *     ramp or a hill stays ground however high it climbs, a step stops it.
@@ -74,7 +75,7 @@ static void tl_lab_accept(tl_labeler_t *lab, uint32_t idx)
 }
 
 /* Step 2: grow the ground from the seeds (cells not tall whose lowest
- * point is no higher than label_obstacle_height_mm above the wheel plane,
+ * point is no higher than label_min_height_mm above the wheel plane,
  * queued by the caller) to each neighbouring cell (the eight around) that
  * is not tall and whose lowest point rises above the ground cell's by no
  * more than the steepest slope allows over their distance: ground that
@@ -175,7 +176,7 @@ int tl_label_points(tl_labeler_t *lab, const tl_config_t *cfg, const tl_pose_t *
             int32_t idx = tl_lab_index(pose, &points[i]);
             if (idx >= 0 && lab->astamp[idx] != lab->calls &&
                 !tl_lab_tall(lab, cfg, (uint32_t)idx) &&
-                (int32_t)lab->zmin_cm[idx] * 10 <= cfg->label_obstacle_height_mm) {
+                (int32_t)lab->zmin_cm[idx] * 10 <= cfg->label_min_height_mm) {
                 tl_lab_accept(lab, (uint32_t)idx);
             }
         }

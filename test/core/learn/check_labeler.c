@@ -228,8 +228,8 @@ START_TEST(test_nothing_near)
 {
     /* Cells with no ground cell near stand on the wheel plane: a lone flat
      * patch 400 mm up is an obstacle, one 200 mm up or 500 mm down is
-     * ground, a lone post from 400 mm up is an obstacle; a patch 400 mm up
-     * next to ground at 200 mm is ground (a 200 mm step). */
+     * ground, a lone post from 400 mm up is an obstacle; the patch 400 mm
+     * up beside ground 100 mm up stands 300 mm above it: ground. */
     tl_config_t cfg;
     tl_pose_t pose;
     tl_point_t p[6];
@@ -246,7 +246,8 @@ START_TEST(test_nothing_near)
     ck_assert_int_eq(tl_label_points(&lab, &cfg, &pose, p, 6), TL_OK);
     for (i = 0; i < 6; i++)
         ck_assert_uint_eq(p[i].label, (i == 2 || i == 3) ? TL_LABEL_GROUND : TL_LABEL_OBSTACLE);
-    p[2] = tl_pt(5800, 0, 200);     /* ground at 200 mm, the next cell */
+    p[1] = tl_pt(6050, 50, 390);
+    p[2] = tl_pt(5800, 0, 100);     /* ground 100 mm up, the next cell */
     ck_assert_int_eq(tl_label_points(&lab, &cfg, &pose, p, 3), TL_OK);
     for (i = 0; i < 3; i++)
         ck_assert_uint_eq(p[i].label, TL_LABEL_GROUND);
