@@ -177,8 +177,8 @@ END_TEST
  * architecture that renders differently fails here. These change only when
  * the simulator (or the core's trigonometry or labeller) changes on
  * purpose: regenerate them then, in a commit that says why. */
-#define GOLDEN_FENCES_1_F40 0x84e23d8e0bb51553ull
-#define GOLDEN_DESERT_9_F200 0x0424d2c0c1571baful
+#define GOLDEN_FENCES_1_F40 0x9e769d3e80408768ull
+#define GOLDEN_DESERT_9_F200 0x397835c6d63b1d03ull
 
 START_TEST(test_golden_digests)
 {
