@@ -1,6 +1,6 @@
 /*
  * travlearn codecs (port/codec/): lossless compression of what the core
- * consumes, for the log's FrameInput (log format 3).
+ * consumes, for the log's FrameInput (log formats 3 and 4).
  *
  * Both codecs are integer-only and self-contained (no zlib, zstd or other
  * library): the same input gives the same bytes on every compiler and
@@ -8,9 +8,11 @@
  *
  *  - Images (RGB8): planes G, R - G, B - G; each sample predicted by the
  *    median edge detector of LOCO-I / JPEG-LS from its left, upper and
- *    upper-left neighbours, corrected by the mean error of its context;
- *    the residual coded by adaptive Golomb-Rice codes (JPEG-LS's) whose
- *    contexts are the local gradients; flat areas as runs.
+ *    upper-left neighbours. Stream format 2 codes the residuals with
+ *    static canonical Huffman tables, eight a plane chosen by the local
+ *    activity, their code lengths sent first; format 1 (log format 3)
+ *    corrects the prediction by the mean error of its context and codes
+ *    it by adaptive Golomb-Rice codes (JPEG-LS's), flat areas as runs.
  *  - Range points (tl_point_t lists, in any order): each point's pixel
  *    from the previous point (rows of a depth image cost almost nothing),
  *    its label from its neighbours' labels, and its x, y, z from the
@@ -48,11 +50,20 @@ void tl_codec_buf_free(tl_codec_buf_t *b);
 
 /* ---- images ------------------------------------------------------------- */
 
+/* Image stream formats: 1 JPEG-LS (log format 3), 2 static Huffman
+ * tables (log format 4; a table lookup a sample to decode). */
+#define TL_IMAGE_FORMAT 2u
+
 /* Encode a width x height RGB8 view (rows `stride` bytes apart) into out
- * (replacing its content). TL_OK, TL_ERR_NULL, TL_ERR_NOMEM. */
+ * (replacing its content), in stream format TL_IMAGE_FORMAT. TL_OK,
+ * TL_ERR_NULL, TL_ERR_NOMEM. */
 int tl_image_encode(const tl_image_t *img, tl_codec_buf_t *out);
-/* Decode into rgb (width * height * 3 bytes, rows packed). TL_OK, or
- * TL_ERR_CORRUPT / TL_ERR_UNSUPPORTED / TL_ERR_NOMEM with msg saying why. */
+/* The same in stream format 1 or 2 (older logs' and tests' streams);
+ * TL_ERR_UNSUPPORTED for another. */
+int tl_image_encode_format(const tl_image_t *img, uint32_t format, tl_codec_buf_t *out);
+/* Decode a stream of either format into rgb (width * height * 3 bytes,
+ * rows packed). TL_OK, or TL_ERR_CORRUPT / TL_ERR_UNSUPPORTED /
+ * TL_ERR_NOMEM with msg saying why. */
 int tl_image_decode(const uint8_t *data, size_t len, uint32_t width, uint32_t height,
                     uint8_t *rgb, char *msg, size_t msg_len);
 

@@ -45,12 +45,15 @@
 extern "C" {
 #endif
 
-/* 3: FrameInput holds the image and the points each with a codec (raw, or
+/* 4: the image in FrameInput is coded with image stream format 2 (static
+ * Huffman tables: a table lookup a sample to decode, several times faster
+ * to read than format 3's JPEG-LS, about as small); the rest as in 3.
+ * 3: FrameInput holds the image and the points each with a codec (raw, or
  * the lossless codecs of port/codec: about a third of the raw size), and
  * the standard copies of image and points are optional (off by default).
  * 2: FrameInput ends with the frame's re-centre (recentre_x/y).
- * Version 1 and 2 logs are still read. */
-#define TL_LOG_FORMAT_VERSION 3
+ * Version 1 to 3 logs are still read. */
+#define TL_LOG_FORMAT_VERSION 4
 
 /* Limits of one frame in a log, tied to the compiled capacities, so that a
  * log this build writes is always one it reads, and a crafted file cannot

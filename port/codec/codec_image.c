@@ -40,7 +40,7 @@
 
 #include "codec_internal.h"
 
-#define TL_IMG_FORMAT 1u
+#define TL_IMG_FORMAT TL_IMAGE_FORMAT_LOCO
 #define TL_IMG_CTX 365u
 #define TL_IMG_T1 3
 #define TL_IMG_T2 7
@@ -158,13 +158,6 @@ static void tl_img_row_rgb(int16_t *const cur[3], uint32_t width, uint8_t *restr
         row[3u * x + 1u] = (uint8_t)g[x];
         row[3u * x + 2u] = (uint8_t)(bg[x] + g[x] - 128);
     }
-}
-
-/* The median edge detector. */
-static inline int32_t tl_img_med(int32_t a, int32_t b, int32_t c)
-{
-    const int32_t mx = a > b ? a : b, mn = a < b ? a : b;
-    return c >= mx ? mn : (c <= mn ? mx : a + b - c);
 }
 
 static inline uint32_t tl_img_k(const tl_ls_ctx_t *t)
@@ -366,7 +359,7 @@ static inline void tl_img_nb_run(int16_t *const cur[3], uint32_t x, uint32_t r, 
     }
 }
 
-int tl_image_encode(const tl_image_t *img, tl_codec_buf_t *out)
+int tl_image_encode_loco(const tl_image_t *img, tl_codec_buf_t *out)
 {
     tl_img_model_t *m;
     tl_bw_t w;
@@ -438,8 +431,8 @@ int tl_image_encode(const tl_image_t *img, tl_codec_buf_t *out)
     return rc;
 }
 
-int tl_image_decode(const uint8_t *data, size_t len, uint32_t width, uint32_t height,
-                    uint8_t *rgb, char *msg, size_t msg_len)
+int tl_image_decode_loco(const uint8_t *data, size_t len, uint32_t width, uint32_t height,
+                         uint8_t *rgb, char *msg, size_t msg_len)
 {
     tl_img_model_t *m;
     tl_br_t r;

@@ -3,6 +3,8 @@
  *
  * codec_bits.c    output buffers, the bit writer's end, the bit reader's start
  * codec_image.c   tl_image_encode / tl_image_decode
+ * codec_image_huff.c  image stream format 2 (tl_image_encode's, Huffman)
+ * codec_huff.c    static canonical Huffman codes (lengths, tables, headers)
  * codec_points.c  tl_points_encode / tl_points_decode
  *
  * Both codecs write bits most significant first and code their values
@@ -241,5 +243,54 @@ static inline uint32_t tl_golomb_get_signed(tl_br_t *r, tl_golomb_t *g, int *bad
     tl_golomb_update(g, m > 0x00FFFFFFu ? 0x00FFFFFFu : m);
     return tl_unzigzag(m);
 }
+
+/* ---- static canonical Huffman codes (codec_huff.c) ------------------------ */
+#define TL_HUFF_SYMBOLS 256u
+/* The longest code: a decoder looks a code up in 2^12 entries. */
+#define TL_HUFF_MAX_LEN 12u
+/* A lookup entry: symbol << 8 | code length (0 for a table of one symbol,
+ * which codes it in no bits); TL_HUFF_INVALID where no code starts. */
+#define TL_HUFF_INVALID 0x0010u
+
+/* The code lengths (0: absent) of symbols with these counts: Huffman's,
+ * flattened until none is longer than TL_HUFF_MAX_LEN; one symbol alone
+ * gets length 1 (and is coded in no bits). A function of the counts only:
+ * the decoder re-derives them to check the stream. */
+void tl_huff_lengths(const uint32_t *count, uint8_t *len);
+/* How many symbols have a code. */
+uint32_t tl_huff_used(const uint8_t *len);
+/* Canonical codes (by length, then by symbol) of valid lengths. */
+void tl_huff_codes(const uint8_t *len, uint16_t *code);
+/* The 2^TL_HUFF_MAX_LEN-entry lookup of lengths with at least one code;
+ * TL_ERR_CORRUPT when they over-fill the code space. */
+int tl_huff_table(const uint8_t *len, uint16_t *table);
+/* The 256 lengths in the stream (codec_huff.c says how), at most 8 + 6 x
+ * 256 bits; the inverse gives TL_ERR_CORRUPT for bits the encoder never
+ * writes. */
+void tl_huff_put_lengths(tl_bw_t *w, const uint8_t *len);
+int tl_huff_get_lengths(tl_br_t *r, uint8_t *len);
+
+/* ---- the images' shared parts ----------------------------------------------- */
+#define TL_IMAGE_FORMAT_LOCO 1u
+#define TL_IMAGE_FORMAT_HUFF 2u
+
+/* The median edge detector of LOCO-I: a left, b above, c above-left
+ * (min(a, b) if c >= max(a, b), max(a, b) if c <= min(a, b), else
+ * a + b - c: a + b less c clamped to [min, max], which compiles to
+ * conditional moves). */
+static inline int32_t tl_img_med(int32_t a, int32_t b, int32_t c)
+{
+    const int32_t mx = a > b ? a : b, mn = a < b ? a : b;
+    const int32_t lo = c > mn ? c : mn;
+    return a + b - (lo < mx ? lo : mx);
+}
+
+/* Stream format 1 (codec_image.c) and 2 (codec_image_huff.c). */
+int tl_image_encode_loco(const tl_image_t *img, tl_codec_buf_t *out);
+int tl_image_decode_loco(const uint8_t *data, size_t len, uint32_t width, uint32_t height,
+                         uint8_t *rgb, char *msg, size_t msg_len);
+int tl_image_encode_huff(const tl_image_t *img, tl_codec_buf_t *out);
+int tl_image_decode_huff(const uint8_t *data, size_t len, uint32_t width, uint32_t height,
+                         uint8_t *rgb, char *msg, size_t msg_len);
 
 #endif /* TRAVLEARN_CODEC_INTERNAL_H */

@@ -1,6 +1,6 @@
 /*
  * The certification record: the FrameInput message, the exact tl_frame_t a
- * step consumed. Written in log format 3; read in formats 1, 2 and 3.
+ * step consumed. Written in log format 4; read in formats 1 to 4.
  *
  *   format 1, 2: the image as image_rgb8 (raw), the points as FramePoint
  *                records (20 bytes each); format 1 has no re-centre
@@ -9,6 +9,9 @@
  *                port/codec (codec.h), which hold a 1280 x 720 frame in
  *                about a third of its raw size. The writer codes both and
  *                keeps raw where coding would not be smaller.
+ *   format 4:    as 3, the coded image in image stream format 2 (static
+ *                Huffman tables) instead of 1 (JPEG-LS): each log format
+ *                holds only its own image stream, as its writer wrote.
  *
  * Field order follows the definition in log_schema.c exactly.
  */
@@ -271,9 +274,9 @@ static int decode_v12_image_points(tl_cdr_reader_t *r, tl_frame_store_t *store, 
     return TL_OK;
 }
 
-/* Format 3: each with its codec. */
+/* Formats 3 and 4: each with its codec. */
 static int decode_v3_image_points(tl_cdr_reader_t *r, tl_frame_store_t *store, tl_frame_t *out,
-                                  char *msg, size_t msg_len)
+                                  int version, char *msg, size_t msg_len)
 {
     uint32_t expect = (uint32_t)out->image.width * out->image.height * 3u, len, n;
     const uint8_t *p;
@@ -295,6 +298,12 @@ static int decode_v3_image_points(tl_cdr_reader_t *r, tl_frame_store_t *store, t
             memcpy(store->image, p, len);
     } else {
         char why[300];
+        const unsigned want = version >= 4 ? 2u : 1u;
+        if (len > 0 && p[0] != want) {
+            tl_msgf(msg, msg_len, "%s: image_data is image stream format %u, log format %d holds %u",
+                    what, (unsigned)p[0], version, want);
+            return TL_ERR_CORRUPT;
+        }
         rc = tl_image_decode(p, len, out->image.width, out->image.height, store->image, why,
                              sizeof why);
         if (rc != TL_OK) {
@@ -370,7 +379,7 @@ int tl_msg_decode_frame_input(const uint8_t *data, size_t len, tl_frame_store_t 
     }
     out->image.stride = (uint32_t)out->image.width * 3u;
     out->image.data = store->image;
-    rc = version >= 3 ? decode_v3_image_points(&r, store, out, msg, msg_len)
+    rc = version >= 3 ? decode_v3_image_points(&r, store, out, version, msg, msg_len)
                       : decode_v12_image_points(&r, store, out, msg, msg_len);
     if (rc != TL_OK)
         return rc;

@@ -26,7 +26,7 @@
 /* Changing any of these changes the log format: bump TL_LOG_FORMAT_VERSION. */
 static const char def_travlearn_frame_input[] =
     "# The exact input of one tl_step call (travlearn/core.h tl_frame_t),\n"
-    "# log format 3. Integers only: replay feeds these values back bit for bit.\n"
+    "# log format 4. Integers only: replay feeds these values back bit for bit.\n"
     "# The MCAP message sequence is the 0-based frame index.\n"
     "\n"
     "uint64 t_ns                 # frame time, nanoseconds\n"
@@ -34,8 +34,10 @@ static const char def_travlearn_frame_input[] =
     "# Colour image, RGB8: image_width * image_height * 3 bytes, rows packed,\n"
     "# top row first, stored in image_data as image_codec says:\n"
     "#   0 raw: those bytes as they are\n"
-    "#   1 travlearn lossless (LOCO-I / JPEG-LS on G, R-G, B-G; the stream\n"
-    "#     format is documented in port/codec/codec_image.c)\n"
+    "#   1 travlearn lossless, G, R-G, B-G predicted as in LOCO-I; the\n"
+    "#     stream's first byte is its format: 2 (log format 4) static\n"
+    "#     Huffman tables, port/codec/codec_image_huff.c; 1 (log format 3)\n"
+    "#     JPEG-LS, port/codec/codec_image.c\n"
     "uint16 image_width\n"
     "uint16 image_height\n"
     "uint8 image_codec\n"

@@ -1,6 +1,7 @@
 /*
  * Fuzz target for the log's codecs (port/codec): the first byte picks the
- * image or the points decoder and the next give the size they expect; the
+ * image (both stream formats, by the stream's own first byte) or the
+ * points decoder and the next give the size they expect; the
  * rest is the coded stream. Whatever the bytes, a decoder returns TL_OK or
  * an error and never reads or writes out of bounds; a stream that decodes
  * must be the one the encoder makes of what it decoded to (the codes are
@@ -33,16 +34,19 @@ static void tl_fz_image(const uint8_t *data, size_t size, uint32_t w, uint32_t h
         img.height = (uint16_t)h;
         img.stride = w * 3u;
         img.data = rgb;
-        if (tl_image_encode(&img, &b) != TL_OK || b.len != size || memcmp(b.data, data, size) != 0)
+        /* in the stream's own format (1 or 2) */
+        if (tl_image_encode_format(&img, data[0], &b) != TL_OK || b.len != size ||
+            memcmp(b.data, data, size) != 0)
             tl_fz_fail();
     }
-    /* the bytes as pixels: encode, decode, compare */
+    /* the bytes as pixels: encode, decode, compare (in the format the
+     * size's parity picks) */
     if (size >= (size_t)w * h * 3u && w * h > 0u) {
         img.width = (uint16_t)w;
         img.height = (uint16_t)h;
         img.stride = w * 3u;
         img.data = data;
-        if (tl_image_encode(&img, &b) != TL_OK ||
+        if (tl_image_encode_format(&img, 1u + (uint32_t)(size & 1u), &b) != TL_OK ||
             tl_image_decode(b.data, b.len, w, h, back, msg, sizeof msg) != TL_OK ||
             memcmp(back, data, (size_t)w * h * 3u) != 0)
             tl_fz_fail();

@@ -1,7 +1,9 @@
 /*
- * Log formats: format 3 (this build's) stores each input once, coded
+ * Log formats: format 4 (this build's) stores each input once, coded
  * losslessly where that is smaller; logs of formats 1 and 2 (raw image and
- * FramePoint records) are still read; a later format is refused by name;
+ * FramePoint records) and 3 (the image in JPEG-LS) are still read, and
+ * each format holds only its own image stream; a later format is refused
+ * by name;
  * the writer's options (raw frames, standard copies, zstd chunks) all read
  * back the same frames; the sizes the writer and reader report agree.
  */
@@ -147,7 +149,7 @@ START_TEST(test_sizes_reported)
 }
 END_TEST
 
-/* A log as formats 1 and 2 wrote it: metadata with that version, the
+/* A log as formats 1 to 3 wrote it: metadata with that version, the
  * FrameInput channel, legacy FrameInputs. */
 static void write_legacy(const char *path, const seq_t *q, const tl_config_t *cfg, int version)
 {
@@ -170,7 +172,7 @@ static void write_legacy(const char *path, const seq_t *q, const tl_config_t *cf
     tl_cdr_writer_free(&cw);
 }
 
-START_TEST(test_reads_formats_1_and_2)
+START_TEST(test_reads_formats_1_to_3)
 {
     const uint16_t w = 40, h = 30;
     tl_log_reader_t *r = NULL;
@@ -182,7 +184,7 @@ START_TEST(test_reads_formats_1_and_2)
     make_tmp_dir();
     small_config(&cfg, w, h);
     seq_make(&q, 5, w, h, 25);
-    for (version = 1; version <= 2; version++) {
+    for (version = 1; version <= 3; version++) {
         write_legacy(tmp_path("old.mcap"), &q, &cfg, version);
         ck_assert_int_eq(tl_log_reader_open(&r, tmp_path("old.mcap"), NULL), TL_OK);
         for (k = 0; k < q.n; k++) {
@@ -197,8 +199,9 @@ START_TEST(test_reads_formats_1_and_2)
             expect.has_digest = 0;
             assert_frame_equal(&expect, &lf);
             ck_assert_int_eq(lf.frame.recentre_x, version == 1 ? 0 : q.s[k].f.recentre_x);
-            ck_assert_uint_eq(lf.size.image_codec, 0);
-            ck_assert_uint_eq(lf.size.image_bytes, (uint64_t)w * h * 3u);
+            ck_assert_uint_eq(lf.size.image_codec, version == 3);
+            if (version < 3)
+                ck_assert_uint_eq(lf.size.image_bytes, (uint64_t)w * h * 3u);
         }
         ck_assert_int_eq(tl_log_read_frame(r, &lf), 0);
         tl_log_reader_close(r);
@@ -206,7 +209,7 @@ START_TEST(test_reads_formats_1_and_2)
     /* a later format is refused by name */
     write_legacy(tmp_path("new.mcap"), &q, &cfg, TL_LOG_FORMAT_VERSION + 1);
     ck_assert_int_eq(tl_log_reader_open(&r, tmp_path("new.mcap"), NULL), TL_ERR_UNSUPPORTED);
-    ck_assert_ptr_nonnull(strstr(tl_log_reader_error(r), "reads versions 1 to 3"));
+    ck_assert_ptr_nonnull(strstr(tl_log_reader_error(r), "reads versions 1 to 4"));
     tl_log_reader_close(r);
     seq_free(&q);
     remove_tmp_dir();
@@ -229,18 +232,25 @@ START_TEST(test_bad_coded_image)
     camera_like(&s, 0, w, h);
     ck_assert_int_eq(tl_msg_encode_frame_input(&cw, &s.f, NULL), TL_OK);
     /* after t_ns (8), the size (4) and the image codec (1): the data's
-     * length and the codec's own format byte, 1 */
+     * length and the codec's own format byte, 2 */
     ck_assert_uint_eq(cw.buf[4 + 12], 1);
-    ck_assert_uint_eq(cw.buf[4 + 13 + 3 + 4], 1);
+    ck_assert_uint_eq(cw.buf[4 + 13 + 3 + 4], 2);
     for (i = 4 + 13 + 3 + 4 + 40; i < 4 + 13 + 3 + 4 + 60; i++) {
         cw.buf[i] ^= 0x5Au;
         if (tl_msg_decode_frame_input(cw.buf, cw.len, &store, &f, msg, sizeof msg) != TL_OK) {
-            ck_assert_ptr_nonnull(strstr(msg, "FrameInput: image: the coded data is damaged"));
+            ck_assert_ptr_nonnull(strstr(msg, "FrameInput: image: "));
+            ck_assert_ptr_nonnull(strstr(msg, "damaged"));
             found++;
         }
         cw.buf[i] ^= 0x5Au;
     }
     ck_assert_uint_gt(found, 0);
+    /* a format 3 image stream in a format 4 log: not what its writer wrote */
+    cw.buf[4 + 13 + 3 + 4] = 1;
+    ck_assert_int_eq(tl_msg_decode_frame_input(cw.buf, cw.len, &store, &f, msg, sizeof msg),
+                     TL_ERR_CORRUPT);
+    ck_assert_ptr_nonnull(strstr(msg, "image stream format 1, log format 4 holds 2"));
+    cw.buf[4 + 13 + 3 + 4] = 2;
     cw.buf[4 + 12] = 7;
     ck_assert_int_eq(tl_msg_decode_frame_input(cw.buf, cw.len, &store, &f, msg, sizeof msg),
                      TL_ERR_UNSUPPORTED);
@@ -251,5 +261,5 @@ START_TEST(test_bad_coded_image)
 }
 END_TEST
 
-LOG_SUITE("log formats", test_writer_options, test_sizes_reported, test_reads_formats_1_and_2,
+LOG_SUITE("log formats", test_writer_options, test_sizes_reported, test_reads_formats_1_to_3,
           test_bad_coded_image)

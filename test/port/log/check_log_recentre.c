@@ -76,7 +76,7 @@ START_TEST(test_recentre_logged_and_replayed)
     ck_assert_int_eq(tl_log_writer_close(w), TL_OK);
 
     ck_assert_int_eq(tl_log_reader_open(&r, path, NULL), TL_OK);
-    ck_assert_str_eq(tl_log_meta_get(r, "log_format_version"), "3");
+    ck_assert_str_eq(tl_log_meta_get(r, "log_format_version"), "4");
     for (k = 0; k < 8; k++) {
         ck_assert_int_eq(tl_log_read_frame(r, &lf), 1);
         ck_assert_int_eq(lf.frame.recentre_x, k == 5 ? 250 : 0);
@@ -98,8 +98,8 @@ START_TEST(test_recentre_logged_and_replayed)
 }
 END_TEST
 
-/* A FrameInput of format 2 or 3 cut before its re-centre is refused naming
- * it; one of format 1 ends there (and reads as no re-centre). */
+/* A FrameInput of format 2, 3 or 4 cut before its re-centre is refused
+ * naming it; one of format 1 ends there (and reads as no re-centre). */
 START_TEST(test_recentre_field_versions)
 {
     tl_cdr_writer_t w;
@@ -112,11 +112,11 @@ START_TEST(test_recentre_field_versions)
     tl_scn_frame(0, &buf, &f);
     f.recentre_x = -7;
     f.recentre_y = 9;
-    for (version = 2; version <= 3; version++) {
-        if (version == 3)
+    for (version = 2; version <= TL_LOG_FORMAT_VERSION; version++) {
+        if (version == TL_LOG_FORMAT_VERSION)
             ck_assert_int_eq(tl_msg_encode_frame_input(&w, &f, NULL), TL_OK);
         else
-            encode_frame_input_legacy(&w, &f, 2);
+            encode_frame_input_legacy(&w, &f, version);
         store.format_version = version == TL_LOG_FORMAT_VERSION ? 0 : version;
         ck_assert_int_eq(tl_msg_decode_frame_input(w.buf, w.len, &store, &g, msg, sizeof msg),
                          TL_OK);

@@ -19,6 +19,7 @@
 #include "log_internal.h"
 #include "tl_check.h"
 #include "travlearn/cdr.h"
+#include "travlearn/codec.h"
 #include "travlearn/config_file.h"
 #include "travlearn/core.h"
 #include "travlearn/log.h"
@@ -228,9 +229,24 @@ static inline void write_seq(const char *path, const seq_t *q, const tl_config_t
     write_seq_opts(path, q, cfg, &opts);
 }
 
-/* A FrameInput as log formats 1 and 2 wrote it (image_rgb8, FramePoint
- * records; format 2 ends with the re-centre): the reader must keep reading
- * them. */
+/* Format 3's coded image and points (image stream format 1, JPEG-LS). */
+static inline void encode_coded_v3(tl_cdr_writer_t *w, const tl_frame_t *f)
+{
+    tl_codec_buf_t b;
+    memset(&b, 0, sizeof b);
+    ck_assert_int_eq(tl_image_encode_format(&f->image, 1u, &b), TL_OK);
+    tl_cdr_put_u8(w, 1);
+    tl_cdr_put_bytes(w, b.data, b.len);
+    tl_cdr_put_u32(w, f->n_points);
+    ck_assert_int_eq(tl_points_encode(f->points, f->n_points, NULL, &b), TL_OK);
+    tl_cdr_put_u8(w, 1);
+    tl_cdr_put_bytes(w, b.data, b.len);
+    tl_codec_buf_free(&b);
+}
+
+/* A FrameInput as log formats 1 to 3 wrote it (1, 2: image_rgb8,
+ * FramePoint records; format 2 ends with the re-centre; 3: both coded, the
+ * image in stream format 1): the reader must keep reading them. */
 static inline void encode_frame_input_legacy(tl_cdr_writer_t *w, const tl_frame_t *f,
                                              int version)
 {
@@ -239,12 +255,16 @@ static inline void encode_frame_input_legacy(tl_cdr_writer_t *w, const tl_frame_
     tl_cdr_put_u64(w, f->t_ns);
     tl_cdr_put_u16(w, f->image.width);
     tl_cdr_put_u16(w, f->image.height);
-    tl_cdr_put_seq_len(w, (size_t)f->image.width * f->image.height * 3u);
-    for (y = 0; y < f->image.height; y++)
+    if (version == 3)
+        encode_coded_v3(w, f);
+    else
+        tl_cdr_put_seq_len(w, (size_t)f->image.width * f->image.height * 3u);
+    for (y = 0; y < f->image.height && version < 3; y++)
         tl_cdr_put_raw(w, f->image.data + (size_t)y * f->image.stride,
                        (size_t)f->image.width * 3u);
-    tl_cdr_put_seq_len(w, f->n_points);
-    for (i = 0; i < f->n_points; i++) {
+    if (version < 3)
+        tl_cdr_put_seq_len(w, f->n_points);
+    for (i = 0; i < f->n_points && version < 3; i++) {
         const tl_point_t *p = &f->points[i];
         tl_cdr_put_i32(w, p->x_mm);
         tl_cdr_put_i32(w, p->y_mm);
