@@ -10,10 +10,12 @@
  * the first column is the sample above (a = c = b), d right of the last
  * column is b. Each sample's residual e = (x - MED(a, b, c)) mod 256 is
  * coded with one of eight static Huffman tables of its plane, chosen by
- * the local activity |d - b| + |b - c| + |c - a|:
- *     0, 1-2, 3-5, 6-9, 10-15, 16-26, 27-48, 49 and more
+ * the activity of the row above, |d - b| + |b - c|:
+ *     0, 1, 2-3, 4-6, 7-10, 11-17, 18-32, 33 and more
  * (busy areas have wide residuals, smooth ones narrow: the tables follow
- * the image instead of adapting sample by sample).
+ * the image instead of adapting sample by sample; leaving the left
+ * neighbour out of the choice costs 1.6% on a real frame and keeps it off
+ * the decoder's serial path).
  *
  * Stream: one byte 2 (the format), then bits, most significant first,
  * padded with zeros to a whole byte:
@@ -33,27 +35,31 @@
 
 #define TL_HIMG_CLASSES 8u
 #define TL_HIMG_TABLES (3u * TL_HIMG_CLASSES)
-#define TL_HIMG_ACT_MAX 766u /* 3 x 255 + 1 */
+#define TL_HIMG_ACT_MAX 511u /* 2 x 255 + 1 */
 #define TL_HIMG_LOOKUP (1u << TL_HUFF_MAX_LEN)
 
-/* What both directions keep: two rows of the three planes and the row
- * above's part of the activity. */
+/* What both directions keep: two rows of the three planes, interleaved
+ * (sample p of pixel x at 3 (x + 1) + p; pixel -1 and pixel w are the
+ * padding), and the row above's activity of every sample. Interleaved, a
+ * pixel needs one pointer per row, not one per plane and row: the decoder's
+ * loop then keeps everything in registers. */
 typedef struct {
-    int16_t *rows;              /* 3 planes x 2 rows x (width + 2) */
-    uint16_t *upact;            /* 3 planes x width: |d - b| + |b - c| */
+    int16_t *rows;              /* 2 rows x (width + 2) x 3 */
+    uint16_t *upact;            /* width x 3: |d - b| + |b - c| */
     uint32_t width;
-    /* activity -> the class's table index: plane * 8 + class, times the
-     * lookup size (the decoder's table offset; the encoder shifts it back) */
-    uint16_t cls[TL_HIMG_ACT_MAX];
+    /* plane p's activity at [p][...] -> its table: plane * 8 + class,
+     * times the lookup size (the decoder's table offset; the encoder
+     * shifts it back) */
+    uint16_t cls[3][TL_HIMG_ACT_MAX];
     uint32_t hist[TL_HIMG_TABLES][TL_HUFF_SYMBOLS];
     uint8_t len[TL_HIMG_TABLES][TL_HUFF_SYMBOLS];
 } tl_himg_t;
 
 static tl_himg_t *tl_himg_new(uint32_t width)
 {
-    static const uint16_t bound[TL_HIMG_CLASSES - 1u] = {1, 3, 6, 10, 16, 27, 49};
+    static const uint16_t bound[TL_HIMG_CLASSES - 1u] = {1, 2, 4, 7, 11, 18, 33};
     tl_himg_t *m = (tl_himg_t *)calloc(1u, sizeof(*m));
-    uint32_t i, c = 0;
+    uint32_t i, p, c = 0;
     if (m == NULL) {
         return NULL;
     }
@@ -70,7 +76,9 @@ static tl_himg_t *tl_himg_new(uint32_t width)
         while (c < TL_HIMG_CLASSES - 1u && i >= bound[c]) {
             c++;
         }
-        m->cls[i] = (uint16_t)(c * TL_HIMG_LOOKUP);
+        for (p = 0; p < 3u; p++) {
+            m->cls[p][i] = (uint16_t)((p * TL_HIMG_CLASSES + c) * TL_HIMG_LOOKUP);
+        }
     }
     return m;
 }
@@ -84,50 +92,36 @@ static void tl_himg_free(tl_himg_t *m)
     }
 }
 
-/* |d - b| + |b - c| along a row above u (padded), for every x. */
-static void tl_himg_act_row(const int16_t *restrict u, uint16_t *restrict q, size_t w)
+/* |d - b| + |b - c| of the n = 3 w samples of a padded interleaved row
+ * above u (c at u[i], b at u[i + 3], d at u[i + 6]). */
+static void tl_himg_act_row(const int16_t *restrict u, uint16_t *restrict q, size_t n)
 {
-    size_t x; /* not uint32_t: its wrap-around keeps gcc from vectorising */
-    for (x = 0; x < w; x++) {
+    size_t i; /* not uint32_t: its wrap-around keeps gcc from vectorising */
+    for (i = 0; i < n; i++) {
         /* in 16 bits (samples are 0..255), so that it vectorises as such */
-        const int16_t db = (int16_t)(u[x + 2u] - u[x + 1u]), bc = (int16_t)(u[x + 1u] - u[x]);
+        const int16_t db = (int16_t)(u[i + 6u] - u[i + 3u]), bc = (int16_t)(u[i + 3u] - u[i]);
         const int16_t adb = (int16_t)(db < 0 ? -db : db), abc = (int16_t)(bc < 0 ? -bc : bc);
-        q[x] = (uint16_t)(adb + abc);
+        q[i] = (uint16_t)(adb + abc);
     }
 }
 
-/* Before row y: the rows' padding and each plane's row-above activity. */
-static void tl_himg_row_begin(tl_himg_t *m, uint32_t y, int16_t *cur[3], const int16_t *up[3],
-                              const uint16_t *act[3])
+/* Before row y: the rows' padding and the row-above activity. */
+static void tl_himg_row_begin(tl_himg_t *m, uint32_t y, int16_t **cur, const int16_t **up)
 {
-    const uint32_t w = m->width;
+    const size_t w = m->width, stride = 3u * (w + 2u);
+    int16_t *u = m->rows + ((y + 1u) & 1u) * stride, *c = m->rows + (y & 1u) * stride;
     uint32_t p;
-    for (p = 0; p < 3u; p++) {
-        int16_t *u = m->rows + ((size_t)p * 2u + ((y + 1u) & 1u)) * (w + 2u);
-        uint16_t *q = m->upact + (size_t)p * (w + 1u);
-        cur[p] = m->rows + ((size_t)p * 2u + (y & 1u)) * (w + 2u);
-        if (y == 0u) {
-            memset(u, 0, (w + 2u) * sizeof(int16_t));
-        }
-        u[0] = u[1];
-        u[w + 1u] = u[w];
-        cur[p][0] = u[1];
-        tl_himg_act_row(u, q, w);
-        up[p] = u;
-        act[p] = q;
+    if (y == 0u) {
+        memset(u, 0, stride * sizeof(int16_t));
     }
-}
-
-/* Plane p's sample at x: the table offset of its class (through *t) and
- * its prediction, from the rows. */
-static inline int32_t tl_himg_predict(const tl_himg_t *m, int16_t *const cur[3],
-                                      const int16_t *const up[3], const uint16_t *const act[3],
-                                      uint32_t p, uint32_t x, uint32_t *t)
-{
-    const int32_t a = cur[p][x], b = up[p][x + 1u], c = up[p][x];
-    *t = (uint32_t)m->cls[act[p][x] + (uint32_t)(c < a ? a - c : c - a)] +
-         p * TL_HIMG_CLASSES * TL_HIMG_LOOKUP;
-    return tl_img_med(a, b, c);
+    for (p = 0; p < 3u; p++) {
+        u[p] = u[3u + p];                       /* c = b in the first column */
+        u[3u * (w + 1u) + p] = u[3u * w + p];   /* d = b in the last */
+        c[p] = u[3u + p];                       /* a = b in the first */
+    }
+    tl_himg_act_row(u, m->upact, 3u * w);
+    *cur = c;
+    *up = u;
 }
 
 int tl_image_encode_huff(const tl_image_t *img, tl_codec_buf_t *out)
@@ -149,21 +143,21 @@ int tl_image_encode_huff(const tl_image_t *img, tl_codec_buf_t *out)
     /* Pass 1: every sample's table and residual, and the tables' counts. */
     for (y = 0; y < h; y++) {
         const uint8_t *row = img->data + (size_t)y * img->stride;
-        int16_t *cur[3];
-        const int16_t *up[3];
-        const uint16_t *act[3];
-        tl_himg_row_begin(m, y, cur, up, act);
+        int16_t *cur;
+        const int16_t *up;
+        tl_himg_row_begin(m, y, &cur, &up);
         for (x = 0; x < w; x++) {
             const uint8_t *px = row + (size_t)x * 3u;
             const int32_t v[3] = {px[1], (px[0] - px[1] + 128) & 255, (px[2] - px[1] + 128) & 255};
             uint32_t p;
             for (p = 0; p < 3u; p++) {
-                const int32_t pred = tl_himg_predict(m, cur, up, act, p, x, &t);
+                const size_t k = 3u * (size_t)x + p;
+                const int32_t pred = tl_img_med(cur[k], up[k + 3u], up[k]);
                 const uint32_t e = (uint32_t)(v[p] - pred) & 255u;
-                t /= TL_HIMG_LOOKUP;
+                t = m->cls[p][m->upact[k]] / TL_HIMG_LOOKUP;
                 m->hist[t][e]++;
                 sym[i++] = (uint16_t)(t << 8 | e);
-                cur[p][x + 1u] = (int16_t)v[p];
+                cur[k + 3u] = (int16_t)v[p];
             }
         }
     }
@@ -200,18 +194,6 @@ int tl_image_encode_huff(const tl_image_t *img, tl_codec_buf_t *out)
     return rc;
 }
 
-/* A decoded row (from index 1 of the planes' rows) as RGB. */
-static void tl_himg_rgb_row(int16_t *const cur[3], size_t w, uint8_t *restrict row)
-{
-    const int16_t *restrict g = cur[0] + 1, *restrict rg = cur[1] + 1, *restrict bg = cur[2] + 1;
-    size_t x;
-    for (x = 0; x < w; x++) {
-        row[3u * x] = (uint8_t)(rg[x] + g[x] - 128);
-        row[3u * x + 1u] = (uint8_t)g[x];
-        row[3u * x + 2u] = (uint8_t)(bg[x] + g[x] - 128);
-    }
-}
-
 /* The code tables from the stream; TL_OK or TL_ERR_CORRUPT. */
 static int tl_himg_get_tables(tl_himg_t *m, tl_br_t *r, uint16_t *lookup)
 {
@@ -232,16 +214,15 @@ static int tl_himg_get_tables(tl_himg_t *m, tl_br_t *r, uint16_t *lookup)
     return TL_OK;
 }
 
-/* One sample from its neighbours and its plane's row-above activity q:
- * the value; *bad collects invalid codes. Everything in registers (the
- * caller's reader is a local): this is the decoder's whole per-sample
- * work, a lookup and a count. */
+/* One sample from its neighbours and its row-above activity q, with its
+ * plane's class table cls: the value; *bad collects invalid codes.
+ * Everything in registers (the caller's reader is a local): this is the
+ * decoder's whole per-sample work, a lookup and a count. */
 static inline int32_t tl_himg_sample(tl_br_t *r, const uint16_t *restrict lookup,
                                      const uint16_t *restrict cls, uint32_t *restrict hist,
-                                     uint32_t plane_off, int32_t a, int32_t b, int32_t c,
-                                     uint32_t q, uint32_t *bad)
+                                     int32_t a, int32_t b, int32_t c, uint32_t q, uint32_t *bad)
 {
-    const uint32_t t = cls[q + (uint32_t)(c < a ? a - c : c - a)] + plane_off;
+    const uint32_t t = cls[q];
     const uint32_t e = lookup[t + (uint32_t)(r->acc >> (64u - TL_HUFF_MAX_LEN))];
     const uint32_t len = e & 15u, res = e >> 8;
     r->acc <<= len;
@@ -256,34 +237,42 @@ static inline int32_t tl_himg_sample(tl_br_t *r, const uint16_t *restrict lookup
 
 /* One row of pixels into cur; the codes' TL_HUFF_INVALID bit if any. */
 static uint32_t tl_himg_decode_row(tl_himg_t *m, tl_br_t *rd, const uint16_t *restrict lookup,
-                                   int16_t *const cur[3], const int16_t *const up[3],
-                                   const uint16_t *const act[3])
+                                   int16_t *restrict cur, const int16_t *restrict up)
 {
-    int16_t *restrict g = cur[0], *restrict rg = cur[1], *restrict bg = cur[2];
-    const int16_t *restrict ug = up[0], *restrict urg = up[1], *restrict ubg = up[2];
-    const uint16_t *restrict qg = act[0], *restrict qrg = act[1], *restrict qbg = act[2];
-    const uint16_t *restrict cls = m->cls;
+    const uint16_t *restrict q = m->upact, *restrict cls = &m->cls[0][0];
     uint32_t *restrict hist = &m->hist[0][0];
-    const size_t w = m->width;
-    const uint32_t off = TL_HIMG_CLASSES * TL_HIMG_LOOKUP;
-    int32_t a0 = g[0], a1 = rg[0], a2 = bg[0];
+    const size_t n = 3u * (size_t)m->width;
+    int32_t a0 = cur[0], a1 = cur[1], a2 = cur[2];
     uint32_t bad = 0;
-    size_t x;
+    size_t k;
     tl_br_t r = *rd;
-    for (x = 0; x < w; x++) {
+    for (k = 0; k < n; k += 3u) {
         if (r.n < TL_HIMG_PIXEL_BITS) {
             tl_br_refill(&r);
         }
-        a0 = tl_himg_sample(&r, lookup, cls, hist, 0u, a0, ug[x + 1u], ug[x], qg[x], &bad);
-        a1 = tl_himg_sample(&r, lookup, cls, hist, off, a1, urg[x + 1u], urg[x], qrg[x], &bad);
-        a2 = tl_himg_sample(&r, lookup, cls, hist, 2u * off, a2, ubg[x + 1u], ubg[x], qbg[x],
-                            &bad);
-        g[x + 1u] = (int16_t)a0;
-        rg[x + 1u] = (int16_t)a1;
-        bg[x + 1u] = (int16_t)a2;
+        a0 = tl_himg_sample(&r, lookup, cls, hist, a0, up[k + 3u], up[k], q[k], &bad);
+        a1 = tl_himg_sample(&r, lookup, cls + TL_HIMG_ACT_MAX, hist, a1, up[k + 4u], up[k + 1u],
+                            q[k + 1u], &bad);
+        a2 = tl_himg_sample(&r, lookup, cls + 2u * TL_HIMG_ACT_MAX, hist, a2, up[k + 5u],
+                            up[k + 2u], q[k + 2u], &bad);
+        cur[k + 3u] = (int16_t)a0;
+        cur[k + 4u] = (int16_t)a1;
+        cur[k + 5u] = (int16_t)a2;
     }
     *rd = r;
     return bad;
+}
+
+/* A decoded row (pixels 0..w - 1 of the interleaved row) as RGB. */
+static void tl_himg_rgb_row(const int16_t *restrict cur, size_t w, uint8_t *restrict row)
+{
+    size_t x;
+    for (x = 0; x < w; x++) {
+        const int16_t *restrict s = cur + 3u * (x + 1u);
+        row[3u * x] = (uint8_t)(s[1] + s[0] - 128);
+        row[3u * x + 1u] = (uint8_t)s[0];
+        row[3u * x + 2u] = (uint8_t)(s[2] + s[0] - 128);
+    }
 }
 
 int tl_image_decode_huff(const uint8_t *data, size_t len, uint32_t width, uint32_t height,
@@ -309,11 +298,10 @@ int tl_image_decode_huff(const uint8_t *data, size_t len, uint32_t width, uint32
     } else {
         for (y = 0; y < height && !(bad & TL_HUFF_INVALID); y++) {
             uint8_t *restrict row = rgb + (size_t)y * width * 3u;
-            int16_t *cur[3];
-            const int16_t *up[3];
-            const uint16_t *act[3];
-            tl_himg_row_begin(m, y, cur, up, act);
-            bad |= tl_himg_decode_row(m, &r, lookup, cur, up, act);
+            int16_t *cur;
+            const int16_t *up;
+            tl_himg_row_begin(m, y, &cur, &up);
+            bad |= tl_himg_decode_row(m, &r, lookup, cur, up);
             if (!(bad & TL_HUFF_INVALID)) {
                 tl_himg_rgb_row(cur, width, row);
             }

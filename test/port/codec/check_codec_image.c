@@ -182,7 +182,7 @@ START_TEST(test_golden_bytes)
     ck_assert_msg(b.len == 1377u && fnv(b.data, b.len) == 0xeed39dfa2b95596aull, "%zu bytes, hash %016llx", b.len,
                   (unsigned long long)fnv(b.data, b.len));
     ck_assert_int_eq(tl_image_encode(&v, &b), TL_OK);
-    ck_assert_msg(b.len == 1517u && fnv(b.data, b.len) == 0xed5f5cd709938966ull, "%zu bytes, hash %016llx", b.len,
+    ck_assert_msg(b.len == 1524u && fnv(b.data, b.len) == 0xaaac6bc1d9d27b63ull, "%zu bytes, hash %016llx", b.len,
                   (unsigned long long)fnv(b.data, b.len));
     tl_codec_buf_free(&b);
     free(img);
