@@ -46,8 +46,8 @@ extern "C" {
 #endif
 
 /* 4: the image in FrameInput is coded with image stream format 2 (static
- * Huffman tables: a table lookup a sample to decode, several times faster
- * to read than format 3's JPEG-LS, about as small); the rest as in 3.
+ * Huffman tables: a table lookup a sample, 2.7 times fewer instructions
+ * to read than format 3's JPEG-LS, 2 to 10% larger); the rest as in 3.
  * 3: FrameInput holds the image and the points each with a codec (raw, or
  * the lossless codecs of port/codec: about a third of the raw size), and
  * the standard copies of image and points are optional (off by default).

@@ -1,5 +1,5 @@
 /*
- * What a frame costs in a log (format 3), printed per case:
+ * What a frame costs in a log (the current format, TL_LOG_FORMAT_VERSION), printed per case:
  *
  *   bench_log_size [--devdata DIR] [--quick]
  *
