@@ -59,8 +59,9 @@ static void tl_huff_sort(uint64_t *k, uint64_t *tmp, uint32_t n)
  * internal nodes as they are made; a leaf wins a tie). The deepest. */
 static uint32_t tl_huff_depths(const uint64_t *w, uint32_t n, uint8_t *depth)
 {
-    uint64_t node[2u * TL_HUFF_SYMBOLS];
-    uint16_t parent[2u * TL_HUFF_SYMBOLS];
+    /* zeroed for the analyzers: every entry read was written before */
+    uint64_t node[2u * TL_HUFF_SYMBOLS] = {0};
+    uint16_t parent[2u * TL_HUFF_SYMBOLS] = {0};
     uint8_t d[2u * TL_HUFF_SYMBOLS];
     uint32_t leaf = 0, in = n, made = n, i, max = 0;
     for (; made < 2u * n - 1u; made++) {
