@@ -96,7 +96,7 @@ async function checkInput(dir, expect) {
     const md = meta[0].metadata;
     check(md.get("config.image_width") === String(frames[0].width), "metadata config.image_width");
     check(md.get("TL_MAP_SIZE") === String(expect.map_size), "metadata TL_MAP_SIZE");
-    check(md.get("log_format_version") === "3", "metadata log_format_version");
+    check(md.get("log_format_version") === "4", "metadata log_format_version");
   }
   for (const topic of ["/travlearn/frame_input", "/camera/image", "/stereo/points", "/vehicle/pose"])
     check((byTopic[topic] || []).length === frames.length, `${topic}: ${(byTopic[topic] || []).length} messages`);
@@ -391,7 +391,7 @@ function checkLayout(byTopic, decoders) {
 async function checkCoded(dir, expect) {
   const { byTopic, meta } = await openIndexed(path.join(dir, "coded.mcap"));
   const frames = expect.frames;
-  check(meta.length === 1 && meta[0].metadata.get("log_format_version") === "3", "coded: metadata");
+  check(meta.length === 1 && meta[0].metadata.get("log_format_version") === "4", "coded: metadata");
   check(!byTopic["/camera/image"] && !byTopic["/stereo/points"], "coded: no standard copies by default");
   check((byTopic["/vehicle/pose"] || []).length === frames.length, "coded: /vehicle/pose");
   frames.forEach((f, k) => {
