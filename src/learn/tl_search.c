@@ -40,17 +40,19 @@ void tl_search_put(tl_state_t *st, uint16_t id)
 /* The sum of squared differences of n elements (n a constant at every
  * call). Elements are at most 1024, so differences fit int16 and a pair of
  * squares fits int32: compilers turn the loop into multiply-adds of eight
- * elements (pmaddwd, smlal). gcc unrolls a short constant loop into scalar
- * code before it would vectorise it; TL_VECTORISE_LOOP (tl_internal.h)
- * asks it not to (clang vectorises it unasked, and unrolls it better
- * without the hint). */
+ * elements (pmaddwd, smlal). b - a, not a - b: b is the model's row, loaded
+ * anyway, so the difference needs no copy of the query's register (with
+ * SSE2, 18 instructions a colour sum instead of 20). gcc unrolls a short
+ * constant loop into scalar code before it would vectorise it;
+ * TL_VECTORISE_LOOP (tl_internal.h) asks it not to (clang vectorises it
+ * unasked, and unrolls it better without the hint). */
 static uint32_t tl_ssd(const uint16_t *a, const uint16_t *b, uint32_t n)
 {
     int32_t s = 0;
     uint32_t i;
     TL_VECTORISE_LOOP
     for (i = 0; i < n; i++) {
-        int16_t d = (int16_t)(a[i] - b[i]);
+        int16_t d = (int16_t)(b[i] - a[i]);
         s += d * d;
     }
     return (uint32_t)s;

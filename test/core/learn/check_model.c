@@ -161,8 +161,13 @@ START_TEST(test_search_equals_scan)
             for (i = 0; i < n_models[t] && i < TL_MAX_MODELS; i++) {
                 int ev;
                 uint16_t id = tl_model_alloc(st, &ev);
-                /* few levels: many equal vectors, so ties are tested */
-                tm_random_vec(&seed, st->models[id].vec, i % 3u == 0u ? 2u : 40u);
+                /* few levels, and copies of earlier models: equal
+                 * vectors, so ties are tested */
+                if (i % 4u == 3u) {
+                    memcpy(st->models[id].vec, st->models[i / 2u].vec, sizeof(st->models[id].vec));
+                } else {
+                    tm_random_vec(&seed, st->models[id].vec, i % 3u == 0u ? 2u : 40u);
+                }
                 tl_search_put(st, id);
             }
             for (k = 0; k < 300u; k++) {
