@@ -41,9 +41,11 @@ static uint32_t tl_min_u32(uint32_t a, uint32_t b)
 
 /* Add the features of interior pixel rgb (not on the image border) to cell
  * c: tl_pixel_features, written out for the loop below so that nothing
- * goes through memory but the image and the cell. */
-static void tl_learn_interior(const tl_state_t *st, tl_cell_acc_t *c, const uint8_t *rgb,
-                              size_t stride)
+ * goes through memory but the image and the cell. Inline, with
+ * tl_learn_pixel: a call per point was a fifth of the per-point loop's
+ * instructions outside the features. */
+static inline void tl_learn_interior(const tl_state_t *st, tl_cell_acc_t *c, const uint8_t *rgb,
+                                     size_t stride)
 {
     const uint8_t *up = rgb - stride, *down = rgb + stride;
     const uint32_t n0 = tl_luma_rgb(up - 3), n1 = tl_luma_rgb(up), n2 = tl_luma_rgb(up + 3);
@@ -64,22 +66,39 @@ static void tl_learn_interior(const tl_state_t *st, tl_cell_acc_t *c, const uint
     c->contrast_sum += hi - lo;
 }
 
-/* One pixel's features into cell c: the unrolled interior path, or
- * tl_pixel_features on the image border (which repeats the edge). */
-static void tl_learn_pixel(const tl_state_t *st, const tl_image_t *img, tl_cell_acc_t *c,
-                           uint32_t u, uint32_t v)
+/* A pixel on the image border into cell c: tl_pixel_features repeats the
+ * edge. Not inline: few points are on the border. */
+static void tl_learn_border(const tl_state_t *st, const tl_image_t *img, tl_cell_acc_t *c,
+                            uint32_t u, uint32_t v)
 {
-    if (u - 1u < (uint32_t)img->width - 2u && v - 1u < (uint32_t)img->height - 2u) {
-        tl_learn_interior(st, c, img->data + (size_t)v * img->stride + (size_t)u * 3u,
-                          img->stride);
+    tl_pixel_features_t pf;
+    tl_pixel_features(st, img, u, v, &pf);
+    c->hist[TL_HIST_RG][pf.bin[TL_HIST_RG]]++;
+    c->hist[TL_HIST_GB][pf.bin[TL_HIST_GB]]++;
+    c->hist[TL_HIST_INT][pf.bin[TL_HIST_INT]]++;
+    c->hist[TL_HIST_LBP][pf.bin[TL_HIST_LBP]]++;
+    c->contrast_sum += pf.contrast;
+}
+
+/* The frame's image as the per-point loop reads it: its fields in a
+ * struct of their own, since the cells' uint16 counters could alias the
+ * image's and would make every pixel reload them. */
+typedef struct {
+    const tl_image_t *img;
+    const uint8_t *data;
+    size_t stride;
+    uint32_t width, height;
+} tl_learn_image_t;
+
+/* One pixel's features into cell c: the unrolled interior path, or
+ * tl_learn_border on the image border. */
+static inline void tl_learn_pixel(const tl_state_t *st, const tl_learn_image_t *im,
+                                  tl_cell_acc_t *c, uint32_t u, uint32_t v)
+{
+    if (u - 1u < im->width - 2u && v - 1u < im->height - 2u) {
+        tl_learn_interior(st, c, im->data + (size_t)v * im->stride + (size_t)u * 3u, im->stride);
     } else {
-        tl_pixel_features_t pf;
-        tl_pixel_features(st, img, u, v, &pf);
-        c->hist[TL_HIST_RG][pf.bin[TL_HIST_RG]]++;
-        c->hist[TL_HIST_GB][pf.bin[TL_HIST_GB]]++;
-        c->hist[TL_HIST_INT][pf.bin[TL_HIST_INT]]++;
-        c->hist[TL_HIST_LBP][pf.bin[TL_HIST_LBP]]++;
-        c->contrast_sum += pf.contrast;
+        tl_learn_border(st, im->img, c, u, v);
     }
 }
 
@@ -98,8 +117,8 @@ static void tl_learn_room(tl_cell_acc_t *c, uint32_t samples)
  * of an n x n split of the patch, those off the image skipped. Returns the
  * samples taken (at least the point's own pixel's row of them: u, v is in
  * the image, so the middle sample always is). */
-static uint32_t tl_learn_patch(const tl_state_t *st, const tl_image_t *img, tl_cell_acc_t *c,
-                               uint32_t u, uint32_t v, uint32_t k)
+static uint32_t tl_learn_patch(const tl_state_t *st, const tl_learn_image_t *im,
+                               tl_cell_acc_t *c, uint32_t u, uint32_t v, uint32_t k)
 {
     const uint32_t kk = k < st->win_edge ? k : st->win_edge;
     const uint32_t n = kk < TL_PATCH_SAMPLES ? kk : TL_PATCH_SAMPLES;
@@ -108,15 +127,15 @@ static uint32_t tl_learn_patch(const tl_state_t *st, const tl_image_t *img, tl_c
     tl_learn_room(c, n * n);
     for (j = 0; j < n; j++) {
         const int32_t y = (int32_t)v - half + (int32_t)((2u * j + 1u) * kk / (2u * n));
-        if (y < 0 || y >= (int32_t)img->height) {
+        if (y < 0 || y >= (int32_t)im->height) {
             continue;
         }
         for (i = 0; i < n; i++) {
             const int32_t x = (int32_t)u - half + (int32_t)((2u * i + 1u) * kk / (2u * n));
-            if (x < 0 || x >= (int32_t)img->width) {
+            if (x < 0 || x >= (int32_t)im->width) {
                 continue;
             }
-            tl_learn_pixel(st, img, c, (uint32_t)x, (uint32_t)y);
+            tl_learn_pixel(st, im, c, (uint32_t)x, (uint32_t)y);
             taken++;
         }
     }
@@ -132,13 +151,20 @@ void tl_learn_points(tl_state_t *st, const tl_frame_t *f, tl_output_t *out)
 {
     const tl_image_t *img = &f->image;
     const uint32_t stamp = st->frame + 1u, width = img->width, height = img->height;
+    const uint32_t n_points = f->n_points; /* a local for the reason of tl_learn_image_t */
     const tl_point_t *pts = f->points;
     tl_cell_acc_t *cells = st->cell_acc;
     tl_cell_index_t *touched = st->touched_list;
     tl_map_locator_t loc;
+    tl_learn_image_t im;
     uint32_t i, n_touched = 0, used = 0, unlabelled = 0, off_image = 0, off_map = 0;
+    im.img = img;
+    im.data = img->data;
+    im.stride = img->stride;
+    im.width = width;
+    im.height = height;
     tl_map_locator(st, &loc);
-    for (i = 0; i < f->n_points; i++) {
+    for (i = 0; i < n_points; i++) {
         const tl_point_t *p = &pts[i];
         const uint32_t u = p->u, v = p->v;
         tl_cell_acc_t *c;
@@ -164,10 +190,10 @@ void tl_learn_points(tl_state_t *st, const tl_frame_t *f, tl_output_t *out)
         }
         if (p->patch <= 1u) {
             tl_learn_room(c, 1u);
-            tl_learn_pixel(st, img, c, u, v);
+            tl_learn_pixel(st, &im, c, u, v);
             samples = 1u;
         } else {
-            samples = tl_learn_patch(st, img, c, u, v, p->patch);
+            samples = tl_learn_patch(st, &im, c, u, v, p->patch);
         }
         if (p->label == TL_LABEL_GROUND) {
             c->n_ground = (uint16_t)(c->n_ground + samples);

@@ -129,19 +129,26 @@ void tl_model_add(tl_state_t *st, uint16_t id, const uint32_t hist[4][8], uint32
 
 uint16_t tl_model_alloc(tl_state_t *st, int *evicted)
 {
-    uint32_t i, oldest = 0;
+    uint32_t i = TL_MAX_MODELS;
     uint16_t gen;
     *evicted = 0;
-    for (i = 0; i < TL_MAX_MODELS; i++) {
-        if (!st->models[i].used) {
-            break;
-        }
-        if (st->models[i].last_used < st->models[oldest].last_used) {
-            oldest = i;
+    if (st->n_models < TL_MAX_MODELS) {
+        /* the first free slot (n_models itself: used slots are a prefix) */
+        for (i = 0; i < TL_MAX_MODELS && st->models[i].used; i++) {
         }
     }
     if (i == TL_MAX_MODELS) {
-        i = oldest;
+        /* every slot is used (n_models counts them; tl_models_load checks
+         * the count): the least recently used, found without testing
+         * `used` (the scan runs for every new model of a full table) */
+        uint32_t oldest = st->models[0].last_used, j;
+        i = 0;
+        for (j = 1; j < TL_MAX_MODELS; j++) {
+            if (st->models[j].last_used < oldest) {
+                oldest = st->models[j].last_used;
+                i = j;
+            }
+        }
         *evicted = 1;
         st->n_models--;
     }
