@@ -313,6 +313,8 @@ void tl_cell_refresh(tl_state_t *st, uint32_t idx);
 uint32_t tl_cell_fused_ratio(const tl_cell_map_t *c);
 /* The cell's confidence, 0..100 (core.h, tl_output_t.confidence). */
 uint8_t tl_cell_confidence(const tl_cell_map_t *c);
+/* The same for a cell whose fused ratio f (tl_cell_fused_ratio) is known. */
+uint8_t tl_cell_confidence_of(const tl_cell_map_t *c, uint32_t f);
 /* Frame `stamp` classifies the cell with ratio (its worst window so far in
  * that frame wins): the first time in a frame, the frames before are fused
  * into the evidence. */

@@ -20,18 +20,28 @@ uint8_t tl_nav2_cost(const tl_config_t *cfg, uint32_t ratio_q16)
     return (uint8_t)(v > TL_COST_MAX_NONLETHAL ? TL_COST_MAX_NONLETHAL : v);
 }
 
-uint8_t tl_cell_cost(const tl_config_t *cfg, const tl_cell_map_t *c)
+/* The cost of cell c whose fused ratio is f. */
+static uint8_t tl_cell_cost_of(const tl_config_t *cfg, const tl_cell_map_t *c, uint32_t f)
 {
     if (c->flags & TL_CELL_BUMPED) {
         return TL_COST_LETHAL;
     }
-    return c->seen != 0u ? tl_nav2_cost(cfg, tl_cell_fused_ratio(c)) : (uint8_t)TL_COST_UNKNOWN;
+    return c->seen != 0u ? tl_nav2_cost(cfg, f) : (uint8_t)TL_COST_UNKNOWN;
 }
 
+uint8_t tl_cell_cost(const tl_config_t *cfg, const tl_cell_map_t *c)
+{
+    return tl_cell_cost_of(cfg, c, tl_cell_fused_ratio(c));
+}
+
+/* The fused ratio once for both layers: the projection refreshes a cell
+ * at every window that raises its ratio. */
 void tl_cell_refresh(tl_state_t *st, uint32_t idx)
 {
-    st->cell_cost[idx] = tl_cell_cost(&st->cfg, &st->cell_map[idx]);
-    st->cell_conf[idx] = tl_cell_confidence(&st->cell_map[idx]);
+    const tl_cell_map_t *c = &st->cell_map[idx];
+    const uint32_t f = tl_cell_fused_ratio(c);
+    st->cell_cost[idx] = tl_cell_cost_of(&st->cfg, c, f);
+    st->cell_conf[idx] = tl_cell_confidence_of(c, f);
 }
 
 /* The costs are kept per physical cell (st->cell_cost), so the output is

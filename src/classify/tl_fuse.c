@@ -46,14 +46,18 @@ uint32_t tl_cell_fused_ratio(const tl_cell_map_t *c)
 
 uint8_t tl_cell_confidence(const tl_cell_map_t *c)
 {
-    uint32_t f, agree, frames;
+    return tl_cell_confidence_of(c, tl_cell_fused_ratio(c));
+}
+
+uint8_t tl_cell_confidence_of(const tl_cell_map_t *c, uint32_t f)
+{
+    uint32_t agree, frames;
     if (c->flags & TL_CELL_BUMPED) {
         return 100u;
     }
     if (c->seen == 0u) {
         return 0u;
     }
-    f = tl_cell_fused_ratio(c);
     agree = f * 2u >= TL_Q16_ONE ? f * 2u - TL_Q16_ONE : TL_Q16_ONE - f * 2u;
     frames = tl_cell_frames(c) + 1u;
     frames = frames < TL_FUSE_FRAMES ? frames : TL_FUSE_FRAMES;
