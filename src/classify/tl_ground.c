@@ -181,19 +181,24 @@ typedef struct {
     tl_map_locator_t loc;
     uint32_t stamp;
     int64_t range_cm2;          /* samples this far (squared, cm) were clipped to the range */
+    int32_t last;               /* the cell the current window wrote last, or -1 */
 } tl_proj_t;
 
 /* Write window win into the cell under world point (x, y) mm: the cell
  * fuses it with its earlier frames (tl_fuse.c); a cell classified more than
- * once in a frame takes the worst (highest) ratio of the frame. */
+ * once in a frame takes the worst (highest) ratio of the frame. A point in
+ * the cell the same window wrote last (p->last; the fills step at half a
+ * cell, so about every other point is one) is skipped: the window's ratio
+ * is already in the cell, so writing it again would change nothing. */
 static void tl_proj_point(tl_proj_t *p, tl_window_t *win, int32_t x, int32_t y)
 {
     tl_state_t *st = p->st;
     const int32_t idx = tl_map_locate(&p->loc, x, y);
     tl_cell_map_t *c;
-    if (idx < 0) {
+    if (idx < 0 || idx == p->last) {
         return;
     }
+    p->last = idx;
     win->flags |= TL_WIN_PROJECTED;
     c = &st->cell_map[idx];
     if (c->seen != p->stamp || win->obstacle_ratio > (c->flags & TL_CELL_RATIO_MASK)) {
@@ -348,6 +353,7 @@ void tl_ground_project(tl_state_t *st, const tl_pose_t *pose, tl_output_t *out)
         for (c = 0; c < cols; c++) {
             const uint32_t i = r * cols + c;
             tl_window_t *win = &out->windows[i];
+            p.last = -1;
             if (win->cls != TL_CLASS_OBSTACLE) {
                 base[c] = UINT16_MAX;
                 if (win->cls != TL_CLASS_UNKNOWN) {
