@@ -183,40 +183,59 @@ static xcb_window_t find_window(xcb_connection_t *c, xcb_window_t w, const char 
     return found;
 }
 
-/* 0 once our window is known to be gone */
-static int x_window_alive(const char *title)
+/* 1 when the watch has a connection to ask (connecting on first use) */
+static int x_watch_connected(void)
 {
-    xcb_generic_error_t *err = NULL;
-    xcb_get_window_attributes_reply_t *a;
-    int gone;
     if (!watch.tried) {
         const char *disp = getenv("DISPLAY");
         const char *qpa = getenv("QT_QPA_PLATFORM");
         watch.tried = 1;
         if (disp == NULL || disp[0] == '\0' ||
             (qpa != NULL && strcmp(qpa, "xcb") != 0 && qpa[0] != '\0')) {
-            return 1;
+            return 0;
         }
         watch.conn = xcb_connect(NULL, NULL);
         if (xcb_connection_has_error(watch.conn)) {
             xcb_disconnect(watch.conn);
             watch.conn = NULL;
-            return 1;
+            return 0;
         }
         watch.pid_atom = intern(watch.conn, "_NET_WM_PID");
         watch.utf8_atom = intern(watch.conn, "UTF8_STRING");
     }
-    if (watch.conn == NULL || xcb_connection_has_error(watch.conn)) {
+    return watch.conn != NULL && !xcb_connection_has_error(watch.conn);
+}
+
+static void x_watch_find(const char *title)
+{
+    xcb_screen_iterator_t it = xcb_setup_roots_iterator(xcb_get_setup(watch.conn));
+    for (; it.rem > 0 && watch.win == 0; xcb_screen_next(&it)) {
+        watch.win = find_window(watch.conn, it.data->root, title, 4);
+    }
+}
+
+/* After a frame is shown, the window exists on the server: find it now.
+ * Waiting for the first key wait to look would miss a window destroyed
+ * before then, and a window never found is never noticed gone. */
+static void x_watch_shown(const char *title)
+{
+    if (watch.win == 0 && x_watch_connected()) {
+        x_watch_find(title);
+    }
+}
+
+/* 0 once our window is known to be gone */
+static int x_window_alive(const char *title)
+{
+    xcb_generic_error_t *err = NULL;
+    xcb_get_window_attributes_reply_t *a;
+    int gone;
+    if (!x_watch_connected()) {
         return 1; /* cannot tell: highgui's word stands */
     }
     if (watch.win == 0) {
-        xcb_screen_iterator_t it;
-        if (watch.calls++ % 5u != 0) {
-            return 1; /* look for it every fifth call, until found */
-        }
-        it = xcb_setup_roots_iterator(xcb_get_setup(watch.conn));
-        for (; it.rem > 0 && watch.win == 0; xcb_screen_next(&it)) {
-            watch.win = find_window(watch.conn, it.data->root, title, 4);
+        if (watch.calls++ % 5u == 0) {
+            x_watch_find(title); /* every fifth call, until found */
         }
         return 1;
     }
@@ -236,6 +255,10 @@ static void x_watch_reset(void)
     memset(&watch, 0, sizeof watch);
 }
 #else
+static void x_watch_shown(const char *title)
+{
+    (void)title;
+}
 static int x_window_alive(const char *title)
 {
     (void)title;
@@ -273,6 +296,9 @@ int tl_gui_show(const char *title, const tl_img_t *rgb, const tl_gui_view_t *vie
     }
     rc = tl_cv_window_show(title, &m);
     tl_img_free(&m);
+    if (rc == TL_OK) {
+        x_watch_shown(title);
+    }
     return rc;
 }
 
