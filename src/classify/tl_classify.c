@@ -6,7 +6,10 @@
  * neighbours where the image is not a whole number of windows). Each window's feature vector
  * is matched to the nearest model; within match_distance it takes the
  * model's obstacle ratio and is OBSTACLE when that ratio is at least
- * obstacle_ratio_q16, else GROUND. Farther than that it stays UNKNOWN.
+ * obstacle_ratio_q16, else GROUND, except wholly above the horizon, where
+ * the flat-ground model the projection rests on has no ground: there a
+ * ground match is OBSTACLE (TL_WIN_ABOVE_HORIZON). Farther than
+ * match_distance it stays UNKNOWN.
  *
  * The image is streamed once, window row by window row: the rows' pixels
  * go into the window histograms (tl_window_rows.c, stage FEATURES), then
@@ -130,6 +133,11 @@ static void tl_classify_row(tl_state_t *st, uint32_t r, const tl_recip_t *n, tl_
             win->obstacle_ratio = m->obstacle_ratio;
             win->cls = m->obstacle_ratio >= st->cfg.obstacle_ratio_q16 ? TL_CLASS_OBSTACLE
                                                                         : TL_CLASS_GROUND;
+            if (win->cls == TL_CLASS_GROUND && r < st->win_above[c]) {
+                /* no ground above the horizon (TL_WIN_ABOVE_HORIZON) */
+                win->cls = TL_CLASS_OBSTACLE;
+                win->flags = TL_WIN_ABOVE_HORIZON;
+            }
         } else {
             win->obstacle_ratio = 0;
             win->cls = TL_CLASS_UNKNOWN;

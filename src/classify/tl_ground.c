@@ -166,6 +166,21 @@ void tl_ground_init(tl_state_t *st)
     st->win_top = (uint16_t)(rows == 0u ? cfg->image_height
                              : ((uint32_t)top < cfg->image_height - w ? (uint32_t)top
                                                                        : cfg->image_height - w));
+    /* A window is above the horizon when neither end of its bottom edge
+     * points down: the horizon is a straight line in the image, so then no
+     * ray of the window meets the ground, nor of any window above it. */
+    for (i = 0; i < st->win_cols; i++) {
+        uint32_t r = 0, x0, y0;
+        while (r < st->win_rows) {
+            tl_grid_origin(st, r * st->win_cols + i, &x0, &y0);
+            if (tl_points_down(cfg, (int64_t)x0 * 1000, (int64_t)(y0 + w) * 1000) ||
+                tl_points_down(cfg, (int64_t)(x0 + w) * 1000, (int64_t)(y0 + w) * 1000)) {
+                break;
+            }
+            r++;
+        }
+        st->win_above[i] = (uint16_t)r;
+    }
     n = (uint32_t)st->win_rows * st->win_cols;
     st->ground_cached = (uint16_t)(n < TL_GROUND_CACHE_WINDOWS ? n : TL_GROUND_CACHE_WINDOWS);
     for (i = 0; i < st->ground_cached; i++) {

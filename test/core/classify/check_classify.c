@@ -172,5 +172,59 @@ START_TEST(test_window_vector_equals_division)
 }
 END_TEST
 
-TL_SUITE("classify", test_learned_appearances_classify, test_no_models_all_unknown,
+/* Wholly above the horizon the flat-ground model has no ground: a window
+ * there that matches a ground model is OBSTACLE, flagged; one whose bottom
+ * edge lies below the horizon keeps GROUND. The scenario's camera is pitched
+ * 10 degrees down: the horizon is at row cy - fy tan(pitch), about 45.9, so
+ * the top three of the eight window rows (bottom edges at rows 16, the
+ * overlapping top row, 24 and 40) lie above it. */
+START_TEST(test_no_ground_above_horizon)
+{
+    tl_state_t *st;
+    tl_config_t cfg;
+    tl_frame_t f;
+    uint32_t k, i, above = 0, flagged = 0, below_ground = 0;
+    double horizon;
+    tl_scn_config(&cfg);
+    cfg.remove_singletons = 0;
+    st = tl_check_state(&cfg);
+    for (k = 0; k < 8u; k++) {
+        tl_scn_frame(k, &buf, &f);
+        f.n_bumps = 0;
+        ck_assert_int_eq(tl_step(st, &f, &out), TL_OK);
+    }
+    /* grass everywhere: every matched window's model is a ground one */
+    tl_scn_paint(buf.rgb, TL_SCN_W, TL_SCN_H, 0, 0, TL_SCN_W, TL_SCN_H, TL_SCN_GRASS, 99);
+    f.n_points = 0;
+    f.n_bumps = 0;
+    ck_assert_int_eq(tl_step(st, &f, &out), TL_OK);
+    horizon = (double)cfg.cy_milli / 1000.0 - (double)cfg.fy_milli / 1000.0 *
+                                                   (double)tl_sin_q16(cfg.cam_pitch) /
+                                                   (double)tl_cos_q16(cfg.cam_pitch);
+    ck_assert(horizon > 40.0 && horizon < 50.0);
+    for (i = 0; i < (uint32_t)out.win_cols * out.win_rows; i++) {
+        const tl_window_t *w = &out.windows[i];
+        uint32_t x0, y0;
+        tl_window_origin(&out, i, &x0, &y0);
+        ck_assert_uint_ne(w->cls, TL_CLASS_UNKNOWN);
+        ck_assert_uint_lt(w->obstacle_ratio, cfg.obstacle_ratio_q16);
+        if ((double)(y0 + out.window) < horizon) {
+            above++;
+            ck_assert_uint_eq(w->cls, TL_CLASS_OBSTACLE);
+            ck_assert_uint_eq(w->flags & TL_WIN_ABOVE_HORIZON, TL_WIN_ABOVE_HORIZON);
+            flagged++;
+        } else {
+            ck_assert_uint_eq(w->cls, TL_CLASS_GROUND);
+            ck_assert_uint_eq(w->flags & TL_WIN_ABOVE_HORIZON, 0);
+            below_ground++;
+        }
+    }
+    ck_assert_uint_eq(above, 3u * out.win_cols);
+    ck_assert_uint_eq(flagged, above);
+    ck_assert_uint_eq(below_ground, 5u * out.win_cols);
+    free(st);
+}
+END_TEST
+
+TL_SUITE("classify", test_learned_appearances_classify, test_no_ground_above_horizon, test_no_models_all_unknown,
          test_feature_switches_change_distance, test_window_vector_equals_division)
