@@ -233,7 +233,8 @@ static void put_frame(FILE *fp, const tl_eval_run_t *run, const tl_eval_snapshot
                  * column and the top row only beyond their neighbours */
                 uint32_t x1 = end < s->win_cols ? end * s->window : s->width;
                 uint32_t y1 = s->height - (s->win_rows - 1u - r) * s->window;
-                uint32_t y0 = y1 - s->window > s->win_top ? y1 - s->window : s->win_top;
+                /* (the top row's y1 can be less than a window below 0) */
+                uint32_t y0 = y1 > s->win_top + s->window ? y1 - s->window : s->win_top;
                 fprintf(fp, "<rect x=\"%u\" y=\"%u\" width=\"%u\" height=\"%u\" ",
                         c * s->window, y0, x1 - c * s->window, y1 - y0);
             }
