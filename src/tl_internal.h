@@ -241,8 +241,11 @@ uint32_t tl_ratio_q16(uint32_t n_ground, uint32_t n_obstacle);
 /* Copy model id's vector into its search row (after every change of it). */
 void tl_search_put(tl_state_t *st, uint16_t id);
 /* Nearest used model to vec; returns its id or TL_NO_MODEL, *dist gets
- * the distance (0xFFFFFFFF when there is none). Ties go to the lower id. */
-uint16_t tl_model_nearest(const tl_state_t *st, const uint16_t vec[TL_VEC_LEN], uint32_t *dist);
+ * the distance (0xFFFFFFFF when there is none). Ties go to the lower id.
+ * hint, any id or TL_NO_MODEL, is a model likely to be near (a neighbour's,
+ * the cell's last): it only makes the search faster, never changes it. */
+uint16_t tl_model_nearest(const tl_state_t *st, const uint16_t vec[TL_VEC_LEN], uint16_t hint,
+                          uint32_t *dist);
 
 /* ---- learning (tl_learn.c) ---- */
 void tl_learn_points(tl_state_t *st, const tl_frame_t *f, tl_output_t *out);

@@ -123,7 +123,8 @@ static void tl_classify_row(tl_state_t *st, uint32_t r, const tl_recip_t *n, tl_
         uint32_t dist;
         uint16_t vec[TL_VEC_LEN], id;
         tl_vec_from_window(st->win_hist[c], st->win_contrast[c], n, vec);
-        id = tl_model_nearest(st, vec, &dist);
+        /* the left neighbour's model as the hint: neighbours often share one */
+        id = tl_model_nearest(st, vec, c > 0u ? win[-1].model : TL_NO_MODEL, &dist);
         win->flags = 0;
         win->model = id;
         win->distance = dist;

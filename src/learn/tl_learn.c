@@ -242,7 +242,7 @@ void tl_learn_models(tl_state_t *st, tl_output_t *out)
         }
         tl_cell_counts(c, hist);
         tl_vec_from_counts((const uint32_t(*)[8])hist, c->contrast_sum, vec);
-        id = tl_model_nearest(st, vec, &dist);
+        id = tl_model_nearest(st, vec, c->model, &dist);
         if (id != TL_NO_MODEL && dist <= st->cfg.merge_distance) {
             out->models_merged++;
         } else {
@@ -282,7 +282,7 @@ uint16_t tl_cell_model(const tl_state_t *st, uint32_t idx)
         uint16_t vec[TL_VEC_LEN], id;
         tl_cell_counts(c, hist);
         tl_vec_from_counts((const uint32_t(*)[8])hist, c->contrast_sum, vec);
-        id = tl_model_nearest(st, vec, &dist);
+        id = tl_model_nearest(st, vec, c->model, &dist);
         if (id != TL_NO_MODEL && dist <= st->cfg.match_distance) {
             return id;
         }

@@ -14,8 +14,13 @@
  *  - The distance is summed group by group, and a model is given up as soon
  *    as the partial sum exceeds the best distance so far. Partial sums only
  *    grow, so a model given up could never have been nearer, nor tied: the
- *    result is the one a full scan gives. Colour alone rules out about 95%
- *    of the models of a full table (bench frames).
+ *    result is the one a full scan gives. Colour alone rules out 85% of the
+ *    window-model pairs of `travlearn bench` and 84% of a simulator log's
+ *    (fences, 320 x 240), 92% and 95% once the best is known.
+ *  - The caller's hint (the left neighbour's model, the cell's last) is
+ *    measured first, so the bound is tight from the first model on: the
+ *    later groups run for fewer models (11% fewer search instructions on
+ *    the simulator log, none on the bench's random blocks).
  *  - Sums of squared differences of 8 elements per instruction (tl_ssd).
  */
 #include "tl_internal.h"
@@ -58,7 +63,8 @@ static uint32_t tl_ssd(const uint16_t *a, const uint16_t *b, uint32_t n)
     return (uint32_t)s;
 }
 
-uint16_t tl_model_nearest(const tl_state_t *st, const uint16_t vec[TL_VEC_LEN], uint32_t *dist)
+uint16_t tl_model_nearest(const tl_state_t *st, const uint16_t vec[TL_VEC_LEN], uint16_t hint,
+                          uint32_t *dist)
 {
     const uint64_t wc = st->cfg.w_color, wt = st->cfg.w_texture, wi = st->cfg.w_intensity;
     const uint64_t wk = st->cfg.w_contrast;
@@ -73,6 +79,24 @@ uint16_t tl_model_nearest(const tl_state_t *st, const uint16_t vec[TL_VEC_LEN], 
     memcpy(q + TL_S_TEXTURE, vec + 24, 8u * sizeof(uint16_t));
     memcpy(q + TL_S_INTENSITY, vec + 16, 8u * sizeof(uint16_t));
     q[TL_S_CONTRAST] = vec[TL_VEC_CONTRAST];
+    /* The hint's whole distance first, as the bound the scan starts from:
+     * a near hint lets the colour sums rule out more models early. The scan
+     * still visits every model, the hint again too (a tie, so kept), and
+     * keeps the lowest id of the smallest distance, so the result is the
+     * one without a hint. */
+    if (hint < st->n_models) {
+        const uint16_t *m = st->search_vec[hint];
+        int32_t dc = (int32_t)q[TL_S_CONTRAST] - (int32_t)m[TL_S_CONTRAST];
+        uint64_t acc = wc * tl_ssd(q + TL_S_COLOR, m + TL_S_COLOR, 16) +
+                       wt * tl_ssd(q + TL_S_TEXTURE, m + TL_S_TEXTURE, 8) +
+                       wi * tl_ssd(q + TL_S_INTENSITY, m + TL_S_INTENSITY, 8) + wk * (uint32_t)(dc * dc);
+        if (acc <= lim) {
+            best = hint;
+            best_d = (uint32_t)(acc >> 8);
+            lim = (uint64_t)best_d << 8 | 0xFFu;
+            lim_c = wc != 0u ? lim / wc : 0xFFFFFFFFFFull;
+        }
+    }
     for (; row < end; row++) {
         const uint16_t *m = *row;
         uint64_t acc, col;
@@ -87,8 +111,9 @@ uint16_t tl_model_nearest(const tl_state_t *st, const uint16_t vec[TL_VEC_LEN], 
         }
         dc = (int32_t)q[TL_S_CONTRAST] - (int32_t)m[TL_S_CONTRAST];
         acc += wi * tl_ssd(q + TL_S_INTENSITY, m + TL_S_INTENSITY, 8) + wk * (uint32_t)(dc * dc);
-        /* strictly nearer only: ties keep the lower id */
-        if (acc > lim || (best != TL_NO_MODEL && (uint32_t)(acc >> 8) == best_d)) {
+        /* nearer, or as near with a lower id (the hint may be any id;
+         * without one, best is TL_NO_MODEL, above every id) */
+        if (acc > lim || ((uint32_t)(acc >> 8) == best_d && (uint32_t)(row - st->search_vec) >= best)) {
             continue;
         }
         best = (uint32_t)(row - st->search_vec);

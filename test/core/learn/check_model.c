@@ -65,11 +65,15 @@ START_TEST(test_nearest_ties_lowest_id)
     int ev;
     uint16_t a = tl_model_alloc(st, &ev), b = tl_model_alloc(st, &ev);
     memset(v, 0, sizeof(v));
-    ck_assert_uint_eq(tl_model_nearest(st, v, &d), a);
+    ck_assert_uint_eq(tl_model_nearest(st, v, TL_NO_MODEL, &d), a);
+    ck_assert_uint_eq(d, 0);
+    /* a hint on the higher id of a tie does not win it */
+    ck_assert_uint_eq(tl_model_nearest(st, v, b, &d), a);
     ck_assert_uint_eq(d, 0);
     st->models[a].vec[0] = 100;
     tl_search_put(st, a);
-    ck_assert_uint_eq(tl_model_nearest(st, v, &d), b);
+    ck_assert_uint_eq(tl_model_nearest(st, v, TL_NO_MODEL, &d), b);
+    ck_assert_uint_eq(tl_model_nearest(st, v, a, &d), b);
     free(st);
 }
 END_TEST
@@ -185,9 +189,19 @@ START_TEST(test_search_equals_scan)
                         want_d = di;
                     }
                 }
-                got = tl_model_nearest(st, q, &d);
-                ck_assert_uint_eq(got, want);
-                ck_assert_uint_eq(d, want_d);
+                {
+                    /* any hint (none, the answer, others, one past the
+                     * used models, one out of range) gives the same */
+                    const uint16_t hints[7] = {TL_NO_MODEL, want, 0, (uint16_t)(st->n_models - 1u),
+                                               (uint16_t)(k % st->n_models), (uint16_t)st->n_models,
+                                               (uint16_t)TL_MAX_MODELS};
+                    uint32_t h;
+                    for (h = 0; h < 7u; h++) {
+                        got = tl_model_nearest(st, q, hints[h], &d);
+                        ck_assert_uint_eq(got, want);
+                        ck_assert_uint_eq(d, want_d);
+                    }
+                }
             }
             free(st);
         }
