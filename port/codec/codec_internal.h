@@ -163,13 +163,24 @@ static inline void tl_golomb_init(tl_golomb_t *g, uint32_t a0)
     g->n = 1;
 }
 
+/* The smallest k <= 24 with n << k >= a, from the leading zeros instead of
+ * a loop over k (depths and runs have k of 10 and more, so the loop was
+ * most of a point's decoding). With d = clz(n) - clz(a), n << d has a's
+ * top bit: every k < d is too small, d is enough when n << d >= a, else
+ * d + 1 is. n is 1..TL_GOLOMB_RESET, so n << 24 does not overflow;
+ * check_codec_points compares this with the loop. */
 static inline uint32_t tl_golomb_k(const tl_golomb_t *g)
 {
-    uint32_t k = 0;
-    while ((g->n << k) < g->a && k < 24u) {
-        k++;
+    uint32_t k;
+    if (g->a <= g->n) {
+        return 0;
     }
-    return k;
+    if (g->n == 0u) {
+        return 24; /* not reached: n starts at 1 and never falls below it */
+    }
+    k = tl_clz64(g->n) - tl_clz64(g->a);
+    k += (g->n << k) < g->a;
+    return k < 24u ? k : 24u;
 }
 
 static inline void tl_golomb_update(tl_golomb_t *g, uint32_t m)

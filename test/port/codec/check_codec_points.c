@@ -83,6 +83,42 @@ static size_t round_trip(const tl_point_t *pts, uint32_t n, const int32_t *origi
     return len;
 }
 
+/* tl_golomb_k is the loop it replaced, for every count n a context can
+ * hold and sums a around every power of two. */
+static uint32_t tk_k_loop(uint32_t a, uint32_t n)
+{
+    uint32_t k = 0;
+    while ((n << k) < a && k < 24u) {
+        k++;
+    }
+    return k;
+}
+
+START_TEST(test_golomb_k)
+{
+    uint32_t n, b;
+    int32_t o;
+    for (n = 1; n <= (uint32_t)TL_GOLOMB_RESET; n++) {
+        for (b = 0; b < 32u; b++) {
+            for (o = -3; o <= 3; o++) {
+                tl_golomb_t g;
+                g.n = n;
+                g.a = (1u << b) + (uint32_t)o;
+                ck_assert_uint_eq(tl_golomb_k(&g), tk_k_loop(g.a, n));
+                g.a = n * (1u << (b % 25u)) + (uint32_t)o;
+                ck_assert_uint_eq(tl_golomb_k(&g), tk_k_loop(g.a, n));
+            }
+        }
+        {
+            tl_golomb_t g;
+            g.n = n;
+            g.a = 0xFFFFFFFFu;
+            ck_assert_uint_eq(tl_golomb_k(&g), tk_k_loop(g.a, n));
+        }
+    }
+}
+END_TEST
+
 START_TEST(test_round_trips)
 {
     static const int32_t origins[][3] = {{0, 0, 1500}, {INT32_MAX, INT32_MIN, 0},
@@ -190,5 +226,5 @@ START_TEST(test_golden_bytes)
 }
 END_TEST
 
-TL_SUITE("codec_points", test_round_trips, test_sizes, test_damage, test_arbitrary_bytes,
+TL_SUITE("codec_points", test_golomb_k, test_round_trips, test_sizes, test_damage, test_arbitrary_bytes,
          test_golden_bytes)
