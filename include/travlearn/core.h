@@ -295,7 +295,7 @@ typedef struct {
     /* Geometric labeller (tl_label_points). Heights are above the local
      * ground: see the labeller's section at the end of this header. */
     int32_t label_obstacle_height_mm;   /* above the local ground: obstacle */
-    int32_t label_min_height_mm;        /* above this and in a tall cell: obstacle */
+    int32_t label_min_height_mm;        /* above this in a tall cell: obstacle; below: no label */
     int32_t label_cell_spread_mm;       /* a cell this tall (max z - min z) is an obstacle cell */
     int32_t label_ground_radius_mm;     /* ground cells this near carry a cell that is not one (0: off) */
     int32_t label_ground_slope_permille; /* the steepest ground, mm of rise per m */
@@ -668,7 +668,15 @@ uint32_t tl_models_fingerprint(const tl_state_t *st);
  * A point is OBSTACLE when it is more than label_obstacle_height_mm above
  * its cell's ground, or more than label_min_height_mm above it in a tall
  * cell (crowns and overhangs above ground points are obstacles, the ground
- * points below them stay GROUND); every other point is GROUND. A point
+ * points below them stay GROUND). In a tall cell that is mostly obstacle
+ * (more of its points above label_min_height_mm than not) and whose lowest
+ * point above label_min_height_mm is at most label_obstacle_height_mm above
+ * the ground (an obstacle standing there, not one overhanging), the points
+ * no higher than label_min_height_mm are NONE (no label): the obstacle's
+ * foot and the ground beside it share the cell and the height, and a GROUND
+ * label there kept the cells of an upright obstacle short of
+ * purity_permille, so they never became models. Every other point is
+ * GROUND. A point
  * outside the grid is labelled by its height above the wheel plane alone.
  * Integer only, deterministic; the per-cell scratch is the caller-owned
  * tl_labeler_t (tl_labeler_init once). */
@@ -676,6 +684,9 @@ typedef struct {
     int16_t zmin_cm[TL_MAP_CELLS];
     int16_t zmax_cm[TL_MAP_CELLS];
     int16_t ground_cm[TL_MAP_CELLS];    /* local ground, once per cell and call */
+    int16_t body_cm[TL_MAP_CELLS];      /* lowest point above label_min_height_mm over it */
+    uint16_t n_body[TL_MAP_CELLS];      /* points above label_min_height_mm (saturating) */
+    uint16_t n_low[TL_MAP_CELLS];       /* points not above it (saturating) */
     uint32_t stamp[TL_MAP_CELLS];       /* == calls: the cell has points this call */
     uint32_t astamp[TL_MAP_CELLS];      /* == calls: a ground cell this call */
     uint32_t gstamp[TL_MAP_CELLS];      /* == calls: ground_cm is this call's */

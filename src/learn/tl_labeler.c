@@ -21,7 +21,15 @@
  *     is hidden. Where there is none, its ground is the wheel plane;
  *  4. each point is labelled by its height above its cell's ground and its
  *     cell's spread. Like a real detector it errs near obstacles: low points
- *     in a tall cell count as obstacle once above label_min_height_mm.
+ *     in a tall cell count as obstacle once above label_min_height_mm. The
+ *     points no higher than that of a tall cell that is mostly obstacle
+ *     and whose obstacle comes down to within label_obstacle_height_mm of
+ *     the ground (a face, a trunk, a bush: not a crown over ground) are
+ *     left unlabelled (NONE): the obstacle's foot and the ground beside it
+ *     share the cell and the height, so neither label is known, and GROUND
+ *     would mix the cell's labels (an obstacle's cell would never be pure
+ *     enough to learn). Where most of a tall cell is low, its low points
+ *     are ground with a few returns above it, and stay GROUND.
  *
  * label_ground_radius_mm = 0 turns steps 2 and 3 off: the ground is the
  * wheel plane everywhere (the labeller before they existed).
@@ -182,22 +190,58 @@ int tl_label_points(tl_labeler_t *lab, const tl_config_t *cfg, const tl_pose_t *
         }
         tl_lab_grow(lab, cfg);
     }
-    /* 3 and 4: each point by its height above its cell's ground */
+    /* 3: each cell's ground, the lowest of its points more than
+     * label_min_height_mm above it (what stands there) and how many points
+     * are above that height and how many not */
+    for (i = 0; i < n_points; i++) {
+        int32_t idx = tl_lab_index(pose, &points[i]);
+        int32_t h_cm;
+        if (idx < 0) {
+            continue;
+        }
+        if (lab->gstamp[idx] != lab->calls) {
+            lab->gstamp[idx] = lab->calls;
+            lab->ground_cm[idx] = tl_lab_ground_near(lab, cfg, (uint32_t)idx);
+            lab->body_cm[idx] = INT16_MAX;
+            lab->n_body[idx] = 0;
+            lab->n_low[idx] = 0;
+        }
+        h_cm = tl_height_cm(pose, &points[i]) - lab->ground_cm[idx];
+        if (h_cm * 10 > cfg->label_min_height_mm) {
+            if (h_cm < lab->body_cm[idx]) {
+                lab->body_cm[idx] = (int16_t)h_cm;
+            }
+            if (lab->n_body[idx] < UINT16_MAX) {
+                lab->n_body[idx]++;
+            }
+        } else {
+            if (lab->n_low[idx] < UINT16_MAX) {
+                lab->n_low[idx]++;
+            }
+        }
+    }
+    /* 4: each point by its height above its cell's ground */
     for (i = 0; i < n_points; i++) {
         tl_point_t *p = &points[i];
         int32_t idx = tl_lab_index(pose, p);
         int64_t h = (int64_t)p->z_mm - pose->z_mm; /* outside the grid: the wheel plane */
-        int tall = 0;
+        int tall = 0, foot = 0;
         if (idx >= 0) {
-            if (lab->gstamp[idx] != lab->calls) {
-                lab->gstamp[idx] = lab->calls;
-                lab->ground_cm[idx] = tl_lab_ground_near(lab, cfg, (uint32_t)idx);
-            }
             h -= (int64_t)lab->ground_cm[idx] * 10;
             tall = tl_lab_tall(lab, cfg, (uint32_t)idx);
+            foot = (int32_t)lab->body_cm[idx] * 10 <= cfg->label_obstacle_height_mm &&
+                   lab->n_body[idx] > lab->n_low[idx];
         }
         if (h > cfg->label_obstacle_height_mm || (tall && h > cfg->label_min_height_mm)) {
             p->label = TL_LABEL_OBSTACLE;
+        } else if (tall && foot) {
+            /* The foot of what stands in the cell or the ground beside it:
+             * one cell holds both at the same height. Labelled GROUND, they
+             * kept an upright obstacle's cells short of purity_permille (a
+             * 1 m barrier's held 85% obstacle samples: its foot and the
+             * ground strip before it were the rest), so they never became
+             * models at any resolution. */
+            p->label = TL_LABEL_NONE;
         } else {
             p->label = TL_LABEL_GROUND;
         }

@@ -54,12 +54,37 @@ static void add_column(scene_t *s, int32_t x, int32_t y, int32_t z0, int32_t z1)
     }
 }
 
+/* The cell (TL_CELL_MM, the pose at the origin) a point falls in. */
+static int32_t floor_cell(int32_t mm)
+{
+    return mm >= 0 ? mm / TL_CELL_MM : -((-mm + TL_CELL_MM - 1) / TL_CELL_MM);
+}
+static int64_t cell_of(const tl_point_t *p)
+{
+    return (int64_t)floor_cell(p->x_mm) * 100000 + floor_cell(p->y_mm);
+}
+
 /* Label the scene (the pose at the origin, wheel plane z = 0) and count
- * the points whose label is not the one wanted. */
+ * the points whose label is not the one wanted. Ground wanted in a cell
+ * that also holds a wanted obstacle coming down to within
+ * label_obstacle_height_mm of it (a trunk's foot; not a crown over the
+ * ground) is wanted unlabelled: the labeller cannot tell the obstacle's
+ * foot from the ground beside it (the scenes' trunks outnumber the ground
+ * points in their cells: mostly obstacle). */
 static uint32_t label_scene(scene_t *s, const tl_config_t *cfg)
 {
     tl_pose_t pose;
-    uint32_t i, wrong = 0;
+    uint32_t i, j, wrong = 0;
+    for (i = 0; i < s->n; i++) {
+        if (s->want[i] != TL_LABEL_GROUND)
+            continue;
+        for (j = 0; j < s->n; j++)
+            if (s->want[j] == TL_LABEL_OBSTACLE && cell_of(&s->p[j]) == cell_of(&s->p[i]) &&
+                s->p[j].z_mm - s->p[i].z_mm <= cfg->label_obstacle_height_mm) {
+                s->want[i] = TL_LABEL_NONE;
+                break;
+            }
+    }
     memset(&pose, 0, sizeof(pose));
     ck_assert_int_eq(tl_label_points(&lab, cfg, &pose, s->p, s->n), TL_OK);
     for (i = 0; i < s->n; i++)
@@ -103,11 +128,19 @@ START_TEST(test_heights_and_spread)
     p[1] = tl_pt(2000, 400, 1400);     /* 400 mm up: obstacle */
     p[2] = tl_pt(3000, 0, 1150);       /* 150 mm up in a cell that also has... */
     p[3] = tl_pt(3050, 50, 1700);      /* ...a 700 mm point: a tall cell */
-    p[4] = tl_pt(3100, 100, 1050);     /* 50 mm up in the tall cell: ground */
+    p[4] = tl_pt(3100, 100, 1050);     /* 50 mm up in the tall cell: its foot or the ground beside it */
     p[5] = tl_pt(5000, 0, 1200);       /* 200 mm up, alone: ground */
     ck_assert_int_eq(tl_label_points(&lab, &cfg, &pose, p, 6), TL_OK);
     ck_assert_uint_eq(p[0].label, TL_LABEL_GROUND);
     ck_assert_uint_eq(p[1].label, TL_LABEL_OBSTACLE);
+    ck_assert_uint_eq(p[2].label, TL_LABEL_OBSTACLE);
+    ck_assert_uint_eq(p[3].label, TL_LABEL_OBSTACLE);
+    ck_assert_uint_eq(p[4].label, TL_LABEL_NONE);
+    ck_assert_uint_eq(p[5].label, TL_LABEL_GROUND);
+    /* a tall cell that is not mostly obstacle (here half its points are
+     * low) is ground with returns above it: its low points stay GROUND */
+    p[5] = tl_pt(3120, 120, 1020);
+    ck_assert_int_eq(tl_label_points(&lab, &cfg, &pose, p, 6), TL_OK);
     ck_assert_uint_eq(p[2].label, TL_LABEL_OBSTACLE);
     ck_assert_uint_eq(p[3].label, TL_LABEL_OBSTACLE);
     ck_assert_uint_eq(p[4].label, TL_LABEL_GROUND);
@@ -148,7 +181,7 @@ START_TEST(test_trunk_on_a_slope)
     /* Trunks standing on the ramps, 1 m above and 1 m below the wheel
      * plane, one with its base hidden (points from 400 mm up only): every
      * trunk point above the ground is an obstacle, the ground beside them
-     * is ground. */
+     * is ground (in the cells of a trunk standing there: unlabelled). */
     tl_config_t cfg;
     tl_config_default(&cfg);
     tl_labeler_init(&lab);

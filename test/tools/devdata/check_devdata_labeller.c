@@ -24,7 +24,7 @@ static char devdata_dir[1024];
 
 typedef struct {
     unsigned n, lab_agree, plane_agree;
-    unsigned lab_m[3][3], plane_m[3][3]; /* [person][said]: 1 G, 2 O */
+    unsigned lab_m[3][3], plane_m[3][3]; /* [person][said]: 1 G, 2 O (said 0: unlabelled) */
 } score_t;
 
 static unsigned cls(char c)
@@ -197,8 +197,11 @@ START_TEST(test_labeller_against_person)
     ck_assert_uint_eq(total.n, n);
     ck_assert_uint_eq(total.lab_agree, total.lab_m[1][1] + total.lab_m[2][2]);
     ck_assert_uint_eq(total.plane_agree, total.plane_m[1][1] + total.plane_m[2][2]);
-    ck_assert_uint_eq(total.lab_m[1][1] + total.lab_m[1][2] + total.lab_m[2][1] +
-                          total.lab_m[2][2], n);
+    /* an unlabelled point (the foot of an obstacle, tl_label_points) counts
+     * as a disagreement */
+    ck_assert_uint_eq(total.lab_m[1][0] + total.lab_m[1][1] + total.lab_m[1][2] +
+                          total.lab_m[2][0] + total.lab_m[2][1] + total.lab_m[2][2], n);
+    printf("labeller: %u of %u points unlabelled\n", total.lab_m[1][0] + total.lab_m[2][0], total.n);
     /* The labeller is at least as good as the plane fit on the same
      * points (issue 9), and keeps the 90% it reached (93.4%, 141 of 151,
      * when heights became heights above the local ground; 141 before too:

@@ -75,7 +75,9 @@ START_TEST(test_camera_matches_core_projection)
 END_TEST
 
 /* The core's labeller on the simulated stereo points agrees with what the
- * points really hit: ground points are GROUND, obstacle points mostly
+ * points really hit: ground points are GROUND (or, a few in the cell of an
+ * obstacle standing there, unlabelled: its foot and the ground beside it
+ * are one cell and one height), never OBSTACLE; obstacle points mostly
  * OBSTACLE (range noise and pose error make a detector err a little, as a
  * real one does). An obstacle point measured at most label_min_height_mm
  * above the wheel plane is GROUND by the labeller's definition (an
@@ -90,7 +92,7 @@ START_TEST(test_labels_agree_with_geometry)
         const int32_t floor_mm = tl_sim_world_config(w)->label_min_height_mm;
         tl_sim_frame_t f;
         uint32_t n = tl_sim_world_route_frames(w), k;
-        uint64_t gg = 0, g = 0, oo = 0, o = 0, foot = 0;
+        uint64_t gg = 0, g = 0, oo = 0, o = 0, foot = 0, gnone = 0;
         make_frame(w, &f);
         for (k = 0; k < n; k += n / 12u) {
             uint32_t i;
@@ -100,6 +102,7 @@ START_TEST(test_labels_agree_with_geometry)
                 if (f.point_source[i] == TL_SIM_CLASS_GROUND) {
                     g++;
                     gg += f.points[i].label == TL_LABEL_GROUND;
+                    gnone += f.points[i].label == TL_LABEL_NONE;
                 } else if (f.points[i].z_mm - f.pose.z_mm <= floor_mm) {
                     foot++;
                 } else {
@@ -108,8 +111,10 @@ START_TEST(test_labels_agree_with_geometry)
                 }
             }
         }
-        ck_assert_msg(gg * 1000u >= g * 990u, "%s: %llu of %llu ground points GROUND", scenarios[s],
-                      (unsigned long long)gg, (unsigned long long)g);
+        ck_assert_msg((gg + gnone) * 1000u >= g * 990u, "%s: %llu of %llu ground points GROUND",
+                      scenarios[s], (unsigned long long)(gg + gnone), (unsigned long long)g);
+        ck_assert_msg(gnone * 20u <= g, "%s: %llu of %llu ground points unlabelled", scenarios[s],
+                      (unsigned long long)gnone, (unsigned long long)g);
         if (o >= 200u) {
             ck_assert_msg(oo * 100u >= o * 85u, "%s: %llu of %llu obstacle points OBSTACLE",
                           scenarios[s], (unsigned long long)oo, (unsigned long long)o);
@@ -118,7 +123,7 @@ START_TEST(test_labels_agree_with_geometry)
         }
         printf("%s: %llu of %llu obstacle points OBSTACLE, %llu at the foot\n", scenarios[s],
                (unsigned long long)oo, (unsigned long long)o, (unsigned long long)foot);
-        tot_gg += gg;
+        tot_gg += gg + gnone;
         tot_g += g;
         tot_oo += oo;
         tot_o += o;
@@ -128,7 +133,7 @@ START_TEST(test_labels_agree_with_geometry)
     }
     ck_assert_msg(tot_oo * 100u >= tot_o * 90u, "%llu of %llu obstacle points OBSTACLE",
                   (unsigned long long)tot_oo, (unsigned long long)tot_o);
-    ck_assert_msg(tot_gg * 1000u >= tot_g * 995u, "%llu of %llu ground points GROUND",
+    ck_assert_msg(tot_gg * 1000u >= tot_g * 995u, "%llu of %llu ground points not OBSTACLE",
                   (unsigned long long)tot_gg, (unsigned long long)tot_g);
     ck_assert_msg(tot_foot * 10u <= tot_o + tot_foot, "%llu of %llu obstacle points at the foot",
                   (unsigned long long)tot_foot, (unsigned long long)(tot_o + tot_foot));

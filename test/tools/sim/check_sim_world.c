@@ -123,7 +123,8 @@ START_TEST(test_every_scenario_renders)
                 ck_assert_uint_lt(p->u, 320u);
                 ck_assert_uint_lt(p->v, 240u);
                 ck_assert_uint_eq(p->u % tl_sim_world_point_step(w), tl_sim_world_point_step(w) / 2u);
-                ck_assert(p->label == TL_LABEL_GROUND || p->label == TL_LABEL_OBSTACLE);
+                ck_assert(p->label == TL_LABEL_GROUND || p->label == TL_LABEL_OBSTACLE ||
+                          p->label == TL_LABEL_NONE); /* NONE: an obstacle's foot */
                 ck_assert(f.scene[(size_t)p->v * 320u + p->u] != TL_SIM_CLASS_SKY ||
                           f.point_source[i] != TL_SIM_CLASS_SKY);
                 /* within the stereo range (plus the camera's own offset) */
