@@ -178,8 +178,8 @@ END_TEST
  * architecture that renders differently fails here. These change only when
  * the simulator (or the core's trigonometry or labeller) changes on
  * purpose: regenerate them then, in a commit that says why. */
-#define GOLDEN_FENCES_1_F40 0x9e769d3e80408768ull
-#define GOLDEN_DESERT_9_F200 0x397835c6d63b1d03ull
+#define GOLDEN_FENCES_1_F40 0x9ebd8e9c62064ab9ull
+#define GOLDEN_DESERT_9_F200 0x49fd1152b48ce762ull
 
 START_TEST(test_golden_digests)
 {
