@@ -92,7 +92,9 @@ const tl_config_field_t tl_config_fields[] = {
       "Geometric labeller: a point this high above the local ground is an obstacle (a step "
       "the wheels cannot climb)."),
     F(label_min_height_mm, TL_CFG_I32, "label_min_height", TL_UNIT_LENGTH_MM,
-      "Geometric labeller: a point above this height in a tall cell is an obstacle."),
+      "Geometric labeller: a point above this height in a tall cell is an obstacle; in a tall "
+      "cell that is mostly obstacle standing there, one at most this high is unlabelled (its "
+      "foot or the ground beside it)."),
     F(label_cell_spread_mm, TL_CFG_I32, "label_cell_spread", TL_UNIT_LENGTH_MM,
       "Geometric labeller: a cell whose points span this much height is a tall cell."),
     F(label_ground_radius_mm, TL_CFG_I32, "label_ground_radius", TL_UNIT_LENGTH_MM,
