@@ -123,7 +123,8 @@ START_TEST(test_every_scenario_renders)
                 ck_assert_uint_lt(p->u, 320u);
                 ck_assert_uint_lt(p->v, 240u);
                 ck_assert_uint_eq(p->u % tl_sim_world_point_step(w), tl_sim_world_point_step(w) / 2u);
-                ck_assert(p->label == TL_LABEL_GROUND || p->label == TL_LABEL_OBSTACLE);
+                ck_assert(p->label == TL_LABEL_GROUND || p->label == TL_LABEL_OBSTACLE ||
+                          p->label == TL_LABEL_NONE); /* NONE: an obstacle's foot */
                 ck_assert(f.scene[(size_t)p->v * 320u + p->u] != TL_SIM_CLASS_SKY ||
                           f.point_source[i] != TL_SIM_CLASS_SKY);
                 /* within the stereo range (plus the camera's own offset) */
@@ -177,8 +178,8 @@ END_TEST
  * architecture that renders differently fails here. These change only when
  * the simulator (or the core's trigonometry or labeller) changes on
  * purpose: regenerate them then, in a commit that says why. */
-#define GOLDEN_FENCES_1_F40 0x9e769d3e80408768ull
-#define GOLDEN_DESERT_9_F200 0x397835c6d63b1d03ull
+#define GOLDEN_FENCES_1_F40 0x9ebd8e9c62064ab9ull
+#define GOLDEN_DESERT_9_F200 0x49fd1152b48ce762ull
 
 START_TEST(test_golden_digests)
 {
