@@ -327,10 +327,11 @@ typedef enum {
 #define TL_NO_MODEL 0xFFFFu
 #define TL_WIN_SMOOTHED 0x01u   /* class changed by singleton removal */
 #define TL_WIN_PROJECTED 0x02u  /* the window reached the map through the ground plane */
-/* The window lies wholly above the horizon (no ray of it meets the ground
- * plane) and matched a ground model: it is OBSTACLE, since under the
- * flat-ground model what is seen there stands higher than the camera (or
- * is sky); obstacle_ratio stays the model's. */
+/* At least half of the window lies above the horizon (no ray of its upper
+ * half meets the ground plane) and it matched a ground model: it is
+ * OBSTACLE, since under the flat-ground model most of what is seen there
+ * stands higher than the camera (or is sky), and a window's class is that
+ * of most of its pixels; obstacle_ratio stays the model's. */
 #define TL_WIN_ABOVE_HORIZON 0x04u
 
 typedef struct {
@@ -512,9 +513,9 @@ typedef struct {
      * (tl_config_window) and the window grid. */
     uint16_t win_edge;
     uint16_t win_cols, win_rows, win_top;
-    /* Per window column, how many window rows from the top lie wholly
-     * above the horizon (tl_ground_init): none of their rays meets the
-     * ground plane. */
+    /* Per window column, how many window rows from the top lie at least
+     * half above the horizon (tl_ground_init): no ray of their upper half
+     * meets the ground plane. */
     uint16_t win_above[TL_MAX_WIN_COLS];
     uint8_t chroma_bin[256 * 256];  /* a | b << 8 -> bin of a/b */
     uint8_t lbp_bin[256];

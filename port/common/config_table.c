@@ -56,8 +56,8 @@ const tl_config_field_t tl_config_fields[] = {
     F(horizon_margin_px, TL_CFG_I16, "horizon_margin", TL_UNIT_PX,
       "Image rows classified above the horizon (trees, fences); negative: fewer below it. The "
       "default, 720 (at least the image height), classifies the whole image at every "
-      "resolution. A window wholly above the horizon is never ground: a ground match there is "
-      "obstacle (TL_WIN_ABOVE_HORIZON)."),
+      "resolution. A window at least half above the horizon is never ground: a ground match "
+      "there is obstacle (TL_WIN_ABOVE_HORIZON)."),
     F(remove_singletons, TL_CFG_U8, "remove_singletons", TL_UNIT_FLAG,
       "1: a classified window whose every neighbour (at least 3, none unknown) has the other "
       "class takes their class and mean obstacle ratio (TL_WIN_SMOOTHED)."),

@@ -6,9 +6,10 @@
  * neighbours where the image is not a whole number of windows). Each window's feature vector
  * is matched to the nearest model; within match_distance it takes the
  * model's obstacle ratio and is OBSTACLE when that ratio is at least
- * obstacle_ratio_q16, else GROUND, except wholly above the horizon, where
- * the flat-ground model the projection rests on has no ground: there a
- * ground match is OBSTACLE (TL_WIN_ABOVE_HORIZON). Farther than
+ * obstacle_ratio_q16, else GROUND, except at least half above the horizon,
+ * where the flat-ground model the projection rests on has no ground in
+ * most of the window: there a ground match is OBSTACLE
+ * (TL_WIN_ABOVE_HORIZON). Farther than
  * match_distance it stays UNKNOWN.
  *
  * The image is streamed once, window row by window row: the rows' pixels

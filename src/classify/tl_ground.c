@@ -166,15 +166,16 @@ void tl_ground_init(tl_state_t *st)
     st->win_top = (uint16_t)(rows == 0u ? cfg->image_height
                              : ((uint32_t)top < cfg->image_height - w ? (uint32_t)top
                                                                        : cfg->image_height - w));
-    /* A window is above the horizon when neither end of its bottom edge
+    /* A window is above the horizon when neither end of its middle row
      * points down: the horizon is a straight line in the image, so then no
-     * ray of the window meets the ground, nor of any window above it. */
+     * ray of its upper half meets the ground (the ground is at most the
+     * smaller part of it), nor of any window above it. */
     for (i = 0; i < st->win_cols; i++) {
         uint32_t r = 0, x0, y0;
         while (r < st->win_rows) {
             tl_grid_origin(st, r * st->win_cols + i, &x0, &y0);
-            if (tl_points_down(cfg, (int64_t)x0 * 1000, (int64_t)(y0 + w) * 1000) ||
-                tl_points_down(cfg, (int64_t)(x0 + w) * 1000, (int64_t)(y0 + w) * 1000)) {
+            if (tl_points_down(cfg, (int64_t)x0 * 1000, (int64_t)y0 * 1000 + (int64_t)w * 500) ||
+                tl_points_down(cfg, (int64_t)(x0 + w) * 1000, (int64_t)y0 * 1000 + (int64_t)w * 500)) {
                 break;
             }
             r++;

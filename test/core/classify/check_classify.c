@@ -172,21 +172,21 @@ START_TEST(test_window_vector_equals_division)
 }
 END_TEST
 
-/* Wholly above the horizon the flat-ground model has no ground: a window
- * there that matches a ground model is OBSTACLE, flagged; one whose bottom
- * edge lies below the horizon keeps GROUND. The scenario's camera is pitched
- * 10 degrees down: the horizon is at row cy - fy tan(pitch), about 45.9, so
- * the top three of the eight window rows (bottom edges at rows 16, the
- * overlapping top row, 24 and 40) lie above it. */
+/* A window at least half above the horizon matched to a ground model is
+ * OBSTACLE (TL_WIN_ABOVE_HORIZON): the ground can be at most the smaller
+ * part of it. The camera is pitched 6 degrees so that the horizon (row
+ * 51.6) crosses the window row at 40..55 below its middle: that row is
+ * flagged, though its bottom rows see the ground, and the row below is not. */
 START_TEST(test_no_ground_above_horizon)
 {
     tl_state_t *st;
     tl_config_t cfg;
     tl_frame_t f;
-    uint32_t k, i, above = 0, flagged = 0, below_ground = 0;
+    uint32_t k, i, above = 0, crossed = 0, below_ground = 0;
     double horizon;
     tl_scn_config(&cfg);
     cfg.remove_singletons = 0;
+    cfg.cam_pitch = TL_DEG(6);
     st = tl_check_state(&cfg);
     for (k = 0; k < 8u; k++) {
         tl_scn_frame(k, &buf, &f);
@@ -201,27 +201,27 @@ START_TEST(test_no_ground_above_horizon)
     horizon = (double)cfg.cy_milli / 1000.0 - (double)cfg.fy_milli / 1000.0 *
                                                    (double)tl_sin_q16(cfg.cam_pitch) /
                                                    (double)tl_cos_q16(cfg.cam_pitch);
-    ck_assert(horizon > 40.0 && horizon < 50.0);
+    ck_assert(horizon > 50.0 && horizon < 54.0);
     for (i = 0; i < (uint32_t)out.win_cols * out.win_rows; i++) {
         const tl_window_t *w = &out.windows[i];
         uint32_t x0, y0;
         tl_window_origin(&out, i, &x0, &y0);
         ck_assert_uint_ne(w->cls, TL_CLASS_UNKNOWN);
         ck_assert_uint_lt(w->obstacle_ratio, cfg.obstacle_ratio_q16);
-        if ((double)(y0 + out.window) < horizon) {
+        if ((double)y0 + out.window / 2.0 < horizon) {
             above++;
+            crossed += (double)(y0 + out.window) > horizon;
             ck_assert_uint_eq(w->cls, TL_CLASS_OBSTACLE);
             ck_assert_uint_eq(w->flags & TL_WIN_ABOVE_HORIZON, TL_WIN_ABOVE_HORIZON);
-            flagged++;
         } else {
             ck_assert_uint_eq(w->cls, TL_CLASS_GROUND);
             ck_assert_uint_eq(w->flags & TL_WIN_ABOVE_HORIZON, 0);
             below_ground++;
         }
     }
-    ck_assert_uint_eq(above, 3u * out.win_cols);
-    ck_assert_uint_eq(flagged, above);
-    ck_assert_uint_eq(below_ground, 5u * out.win_cols);
+    ck_assert_uint_eq(above, 4u * out.win_cols);
+    ck_assert_uint_eq(crossed, out.win_cols);
+    ck_assert_uint_eq(below_ground, 4u * out.win_cols);
     free(st);
 }
 END_TEST
