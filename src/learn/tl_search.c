@@ -63,64 +63,71 @@ static uint32_t tl_ssd(const uint16_t *a, const uint16_t *b, uint32_t n)
     return (uint32_t)s;
 }
 
+/* One search's query, weights, best so far and bounds. The bound: a model
+ * is given up when its weighted partial sum passes lim = (best distance <<
+ * 8) | 0xFF; for the colour sum alone that is when the unweighted sum
+ * passes lim / wc, which saves a multiply. */
+typedef struct {
+    uint16_t q[TL_SEARCH_LEN];
+    uint64_t wc, wt, wi, wk, lim, lim_c;
+    uint32_t best, best_d;
+} tl_search_t;
+
+/* Model id (row m) against the best so far: its distance group by group,
+ * given up once past the bound; taken when nearer, or as near with a lower
+ * id (the hint may be any id; without one, best is TL_NO_MODEL, above every
+ * id). */
+static inline void tl_search_try(tl_search_t *s, const uint16_t *m, uint32_t id)
+{
+    uint64_t acc, col;
+    int32_t dc;
+    col = tl_ssd(s->q + TL_S_COLOR, m + TL_S_COLOR, 16);
+    if (col > s->lim_c) {
+        return;
+    }
+    acc = s->wc * col + s->wt * tl_ssd(s->q + TL_S_TEXTURE, m + TL_S_TEXTURE, 8);
+    if (acc > s->lim) {
+        return;
+    }
+    dc = (int32_t)s->q[TL_S_CONTRAST] - (int32_t)m[TL_S_CONTRAST];
+    acc += s->wi * tl_ssd(s->q + TL_S_INTENSITY, m + TL_S_INTENSITY, 8) + s->wk * (uint32_t)(dc * dc);
+    if (acc > s->lim || ((uint32_t)(acc >> 8) == s->best_d && id >= s->best)) {
+        return;
+    }
+    s->best = id;
+    s->best_d = (uint32_t)(acc >> 8);
+    s->lim = (uint64_t)s->best_d << 8 | 0xFFu;
+    s->lim_c = s->wc != 0u ? s->lim / s->wc : 0xFFFFFFFFFFull;
+}
+
 uint16_t tl_model_nearest(const tl_state_t *st, const uint16_t vec[TL_VEC_LEN], uint16_t hint,
                           uint32_t *dist)
 {
-    const uint64_t wc = st->cfg.w_color, wt = st->cfg.w_texture, wi = st->cfg.w_intensity;
-    const uint64_t wk = st->cfg.w_contrast;
     const uint16_t (*row)[TL_SEARCH_LEN] = st->search_vec, (*const end)[TL_SEARCH_LEN] = row + st->n_models;
-    uint16_t q[TL_SEARCH_LEN];
-    /* The bound: a model is given up when its weighted partial sum passes
-     * lim = (best distance << 8) | 0xFF; for the colour sum alone that is
-     * when the unweighted sum passes lim / wc, which saves a multiply. */
-    uint64_t lim = 0xFFFFFFFFull << 8 | 0xFFu, lim_c = wc != 0u ? lim / wc : 0xFFFFFFFFFFull;
-    uint32_t best = TL_NO_MODEL, best_d = 0xFFFFFFFFu;
-    memcpy(q + TL_S_COLOR, vec, 16u * sizeof(uint16_t));
-    memcpy(q + TL_S_TEXTURE, vec + 24, 8u * sizeof(uint16_t));
-    memcpy(q + TL_S_INTENSITY, vec + 16, 8u * sizeof(uint16_t));
-    q[TL_S_CONTRAST] = vec[TL_VEC_CONTRAST];
-    /* The hint's whole distance first, as the bound the scan starts from:
-     * a near hint lets the colour sums rule out more models early. The scan
-     * still visits every model, the hint again too (a tie, so kept), and
-     * keeps the lowest id of the smallest distance, so the result is the
-     * one without a hint. */
+    tl_search_t s;
+    s.wc = st->cfg.w_color;
+    s.wt = st->cfg.w_texture;
+    s.wi = st->cfg.w_intensity;
+    s.wk = st->cfg.w_contrast;
+    s.lim = 0xFFFFFFFFull << 8 | 0xFFu;
+    s.lim_c = s.wc != 0u ? s.lim / s.wc : 0xFFFFFFFFFFull;
+    s.best = TL_NO_MODEL;
+    s.best_d = 0xFFFFFFFFu;
+    memcpy(s.q + TL_S_COLOR, vec, 16u * sizeof(uint16_t));
+    memcpy(s.q + TL_S_TEXTURE, vec + 24, 8u * sizeof(uint16_t));
+    memcpy(s.q + TL_S_INTENSITY, vec + 16, 8u * sizeof(uint16_t));
+    s.q[TL_S_CONTRAST] = vec[TL_VEC_CONTRAST];
+    /* The hint first, as the bound the scan starts from: a near hint lets
+     * the colour sums rule out more models early. The scan still visits
+     * every model, the hint again too (a tie, so kept), and keeps the
+     * lowest id of the smallest distance, so the result is the one without
+     * a hint. */
     if (hint < st->n_models) {
-        const uint16_t *m = st->search_vec[hint];
-        int32_t dc = (int32_t)q[TL_S_CONTRAST] - (int32_t)m[TL_S_CONTRAST];
-        uint64_t acc = wc * tl_ssd(q + TL_S_COLOR, m + TL_S_COLOR, 16) +
-                       wt * tl_ssd(q + TL_S_TEXTURE, m + TL_S_TEXTURE, 8) +
-                       wi * tl_ssd(q + TL_S_INTENSITY, m + TL_S_INTENSITY, 8) + wk * (uint32_t)(dc * dc);
-        if (acc <= lim) {
-            best = hint;
-            best_d = (uint32_t)(acc >> 8);
-            lim = (uint64_t)best_d << 8 | 0xFFu;
-            lim_c = wc != 0u ? lim / wc : 0xFFFFFFFFFFull;
-        }
+        tl_search_try(&s, st->search_vec[hint], hint);
     }
     for (; row < end; row++) {
-        const uint16_t *m = *row;
-        uint64_t acc, col;
-        int32_t dc;
-        col = tl_ssd(q + TL_S_COLOR, m + TL_S_COLOR, 16);
-        if (col > lim_c) {
-            continue;
-        }
-        acc = wc * col + wt * tl_ssd(q + TL_S_TEXTURE, m + TL_S_TEXTURE, 8);
-        if (acc > lim) {
-            continue;
-        }
-        dc = (int32_t)q[TL_S_CONTRAST] - (int32_t)m[TL_S_CONTRAST];
-        acc += wi * tl_ssd(q + TL_S_INTENSITY, m + TL_S_INTENSITY, 8) + wk * (uint32_t)(dc * dc);
-        /* nearer, or as near with a lower id (the hint may be any id;
-         * without one, best is TL_NO_MODEL, above every id) */
-        if (acc > lim || ((uint32_t)(acc >> 8) == best_d && (uint32_t)(row - st->search_vec) >= best)) {
-            continue;
-        }
-        best = (uint32_t)(row - st->search_vec);
-        best_d = (uint32_t)(acc >> 8);
-        lim = (uint64_t)best_d << 8 | 0xFFu;
-        lim_c = wc != 0u ? lim / wc : 0xFFFFFFFFFFull;
+        tl_search_try(&s, *row, (uint32_t)(row - st->search_vec));
     }
-    *dist = best_d;
-    return (uint16_t)best;
+    *dist = s.best_d;
+    return (uint16_t)s.best;
 }
