@@ -156,7 +156,7 @@ void tl_huff_codes(const uint8_t *len, uint16_t *code)
     }
 }
 
-int tl_huff_table(const uint8_t *len, uint16_t *table)
+int tl_huff_table(const uint8_t *len, uint16_t base, uint16_t invalid, uint16_t *table)
 {
     uint16_t code[TL_HUFF_SYMBOLS];
     uint32_t i, kraft = 0, used = tl_huff_used(len);
@@ -165,7 +165,7 @@ int tl_huff_table(const uint8_t *len, uint16_t *table)
         for (i = 0; len[i] == 0u; i++) {
         }
         for (kraft = 0; kraft < size; kraft++) {
-            table[kraft] = (uint16_t)(i << 8); /* no bits */
+            table[kraft] = (uint16_t)(base + (i << 4)); /* no bits */
         }
         return TL_OK;
     }
@@ -177,13 +177,13 @@ int tl_huff_table(const uint8_t *len, uint16_t *table)
     }
     tl_huff_codes(len, code);
     for (i = kraft; i < size; i++) {
-        table[i] = TL_HUFF_INVALID; /* canonical codes fill the space from 0 */
+        table[i] = invalid; /* canonical codes fill the space from 0 */
     }
     for (i = 0; i < TL_HUFF_SYMBOLS; i++) {
         if (len[i]) {
             uint32_t shift = TL_HUFF_MAX_LEN - len[i], j = (uint32_t)code[i] << shift;
             uint32_t end = j + (1u << shift);
-            const uint16_t e = (uint16_t)(i << 8 | len[i]);
+            const uint16_t e = (uint16_t)(base + (i << 4 | len[i]));
             for (; j < end; j++) {
                 table[j] = e;
             }

@@ -9,8 +9,9 @@
  * the sample's own plane; the row above the first row is all 0, left of
  * the first column is the sample above (a = c = b), d right of the last
  * column is b. Each sample's residual e = (x - MED(a, b, c)) mod 256 is
- * coded with one of eight static Huffman tables of its plane, chosen by
- * the activity of the row above, |d - b| + |b - c|:
+ * coded with one of eight static Huffman tables of its plane (B - G
+ * with G's: see tl_himg_t's cls), chosen by the activity of the row
+ * above, |d - b| + |b - c|:
  *     0, 1, 2-3, 4-6, 7-10, 11-17, 18-32, 33 and more
  * (busy areas have wide residuals, smooth ones narrow: the tables follow
  * the image instead of adapting sample by sample; leaving the left
@@ -37,6 +38,12 @@
 #define TL_HIMG_TABLES (3u * TL_HIMG_CLASSES)
 #define TL_HIMG_ACT_MAX 511u /* 2 x 255 + 1 */
 #define TL_HIMG_LOOKUP (1u << TL_HUFF_MAX_LEN)
+/* The decoder's first lookup: codes of up to 9 bits (most of them), in
+ * 24 x 1 kB that stay in the L1 cache beside the counts, where the full
+ * 2^12-entry tables (192 kB) do not: each lookup is on the decoder's
+ * serial path, so its latency is the decoder's speed. */
+#define TL_HIMG_FAST_BITS 9u
+#define TL_HIMG_FAST (1u << TL_HIMG_FAST_BITS)
 
 /* What both directions keep: two rows of the three planes, interleaved
  * (sample p of pixel x at 3 (x + 1) + p; pixel -1 and pixel w are the
@@ -47,13 +54,28 @@ typedef struct {
     int16_t *rows;              /* 2 rows x (width + 2) x 3 */
     uint16_t *upact;            /* width x 3: |d - b| + |b - c| */
     uint32_t width;
-    /* plane p's activity at [p][...] -> its table: plane * 8 + class,
-     * times the lookup size (the decoder's table offset; the encoder
-     * shifts it back) */
+    /* plane p's activity at [p][...] -> its table t = plane * 8 + class
+     * as its offset t x TL_HIMG_FAST in the decoder's first lookup.
+     * Format 2 as written took t x 2^12 in 16 bits, where B - G's
+     * (16 + class) x 2^12 wraps to G's: so B - G is coded with G's tables
+     * (and its counts are G's), tables 16..23 are always unused, and t
+     * here is (plane * 8 + class) mod 16 */
     uint16_t cls[3][TL_HIMG_ACT_MAX];
-    uint32_t hist[TL_HIMG_TABLES][TL_HUFF_SYMBOLS];
+    /* the residuals' counts, a row per table of the plane and one more
+     * where the decoder counts codes that do not exist */
+    uint32_t hist[3][(TL_HIMG_CLASSES + 1u) * TL_HUFF_SYMBOLS];
     uint8_t len[TL_HIMG_TABLES][TL_HUFF_SYMBOLS];
+    /* the decoder's first lookup of each table: the full table's entry
+     * of the code the first TL_HIMG_FAST_BITS bits start, or
+     * TL_HIMG_LONG where the code is longer */
+    uint16_t fast[TL_HIMG_TABLES * TL_HIMG_FAST];
 } tl_himg_t;
+
+/* Table t's counts. */
+static uint32_t *tl_himg_hist(tl_himg_t *m, uint32_t t)
+{
+    return m->hist[t / TL_HIMG_CLASSES] + (t % TL_HIMG_CLASSES) * TL_HUFF_SYMBOLS;
+}
 
 static tl_himg_t *tl_himg_new(uint32_t width)
 {
@@ -77,7 +99,7 @@ static tl_himg_t *tl_himg_new(uint32_t width)
             c++;
         }
         for (p = 0; p < 3u; p++) {
-            m->cls[p][i] = (uint16_t)((p * TL_HIMG_CLASSES + c) * TL_HIMG_LOOKUP);
+            m->cls[p][i] = (uint16_t)((p * TL_HIMG_CLASSES + c) % 16u * TL_HIMG_FAST);
         }
     }
     return m;
@@ -154,8 +176,8 @@ int tl_image_encode_huff(const tl_image_t *img, tl_codec_buf_t *out)
                 const size_t k = 3u * (size_t)x + p;
                 const int32_t pred = tl_img_med(cur[k], up[k + 3u], up[k]);
                 const uint32_t e = (uint32_t)(v[p] - pred) & 255u;
-                t = m->cls[p][m->upact[k]] / TL_HIMG_LOOKUP;
-                m->hist[t][e]++;
+                t = m->cls[p][m->upact[k]] / TL_HIMG_FAST;
+                tl_himg_hist(m, t)[e]++;
                 sym[i++] = (uint16_t)(t << 8 | e);
                 cur[k + 3u] = (int16_t)v[p];
             }
@@ -163,12 +185,12 @@ int tl_image_encode_huff(const tl_image_t *img, tl_codec_buf_t *out)
     }
     for (t = 0; t < TL_HIMG_TABLES; t++) {
         uint32_t s, one;
-        tl_huff_lengths(m->hist[t], m->len[t]);
+        tl_huff_lengths(tl_himg_hist(m, t), m->len[t]);
         tl_huff_codes(m->len[t], code[t]);
         one = tl_huff_used(m->len[t]) == 1u;
         for (s = 0; s < TL_HUFF_SYMBOLS; s++) {
             bits[t][s] = one ? 0u : m->len[t][s];
-            total += (size_t)m->hist[t][s] * bits[t][s];
+            total += (size_t)tl_himg_hist(m, t)[s] * bits[t][s];
         }
     }
     tl_bw_init(&bw, out, 0);
@@ -194,6 +216,31 @@ int tl_image_encode_huff(const tl_image_t *img, tl_codec_buf_t *out)
     return rc;
 }
 
+/* The decoder's lookup entry: (class << 8 | residual) << 4 | code length,
+ * so that its upper bits are the index in the plane's counts (and, mod
+ * 256, the residual); where no code starts, the plane's extra count row,
+ * in no bits. */
+#define TL_HIMG_ENTRY_BASE(cls) ((uint16_t)((cls) << 12))
+#define TL_HIMG_NO_CODE TL_HIMG_ENTRY_BASE(TL_HIMG_CLASSES)
+/* A first-lookup entry of a longer code (no entry is all ones: classes
+ * 0..8 and lengths 0..12). */
+#define TL_HIMG_LONG 0xFFFFu
+
+/* Table t's first lookup from its full table: a code of at most
+ * TL_HIMG_FAST_BITS bits covers 2^(12 - length) >= 8 aligned entries of
+ * the full table, so entry i << 3 tells the whole range; where no code
+ * starts, no code starts in the whole range (canonical codes fill the
+ * space from 0). */
+static void tl_himg_fast(tl_himg_t *m, uint32_t t, const uint16_t *tab)
+{
+    const uint32_t shift = TL_HUFF_MAX_LEN - TL_HIMG_FAST_BITS;
+    uint32_t i;
+    for (i = 0; i < TL_HIMG_FAST; i++) {
+        const uint16_t e = tab[i << shift];
+        m->fast[t * TL_HIMG_FAST + i] = (e & 15u) <= TL_HIMG_FAST_BITS ? e : (uint16_t)TL_HIMG_LONG;
+    }
+}
+
 /* The code tables from the stream; TL_OK or TL_ERR_CORRUPT. */
 static int tl_himg_get_tables(tl_himg_t *m, tl_br_t *r, uint16_t *lookup)
 {
@@ -202,77 +249,102 @@ static int tl_himg_get_tables(tl_himg_t *m, tl_br_t *r, uint16_t *lookup)
         uint16_t *tab = lookup + (size_t)t * TL_HIMG_LOOKUP;
         if (!tl_br_get(r, 1u)) {
             for (i = 0; i < TL_HIMG_LOOKUP; i++) {
-                tab[i] = TL_HUFF_INVALID; /* a sample here is damage */
+                tab[i] = TL_HIMG_NO_CODE; /* a sample here is damage */
             }
+            tl_himg_fast(m, t, tab);
             continue;
         }
         if (tl_huff_get_lengths(r, m->len[t]) != TL_OK || tl_huff_used(m->len[t]) == 0u ||
-            tl_huff_table(m->len[t], tab) != TL_OK) {
+            tl_huff_table(m->len[t], TL_HIMG_ENTRY_BASE(t % TL_HIMG_CLASSES), TL_HIMG_NO_CODE,
+                          tab) != TL_OK) {
             return TL_ERR_CORRUPT;
         }
+        tl_himg_fast(m, t, tab);
     }
     return TL_OK;
 }
 
-/* One sample from its neighbours and its row-above activity q, with its
- * plane's class table cls: the value; *bad collects invalid codes.
- * Everything in registers (the caller's reader is a local): this is the
- * decoder's whole per-sample work, a lookup and a count. */
-static inline int32_t tl_himg_sample(tl_br_t *r, const uint16_t *restrict lookup,
-                                     const uint16_t *restrict cls, uint32_t *restrict hist,
-                                     int32_t a, int32_t b, int32_t c, uint32_t q, uint32_t *bad)
+/* One sample of plane p from its neighbours and its row-above activity q,
+ * counted in the counts of plane hp (its tables' plane): the value. The
+ * reader's state is the caller's locals, and the tables and counts are
+ * addressed from m alone, so that the loop keeps all in registers: this
+ * is the decoder's whole per-sample work, a lookup (two for a long code)
+ * and a count. */
+static inline int32_t tl_himg_sample(uint64_t *acc, uint32_t *n, tl_himg_t *restrict m,
+                                     const uint16_t *restrict lookup, uint32_t p, uint32_t hp,
+                                     uint32_t q, int32_t a, int32_t b, int32_t c)
 {
-    const uint32_t t = cls[q];
-    const uint32_t e = lookup[t + (uint32_t)(r->acc >> (64u - TL_HUFF_MAX_LEN))];
-    const uint32_t len = e & 15u, res = e >> 8;
-    r->acc <<= len;
-    r->n -= len;
-    *bad |= e;
-    hist[(t >> (TL_HUFF_MAX_LEN - 8u)) + res]++;
-    return (tl_img_med(a, b, c) + (int32_t)res) & 255;
+    const uint32_t t = m->cls[p][q];
+    uint32_t e = m->fast[t + (uint32_t)(*acc >> (64u - TL_HIMG_FAST_BITS))];
+    uint32_t len, s;
+    if (e == TL_HIMG_LONG) {
+        e = lookup[t * (TL_HIMG_LOOKUP / TL_HIMG_FAST) +
+                   (uint32_t)(*acc >> (64u - TL_HUFF_MAX_LEN))];
+    }
+    len = e & 15u;
+    s = e >> 4;
+    *acc <<= len;
+    *n -= len;
+    m->hist[hp][s]++;
+    return (tl_img_med(a, b, c) + (int32_t)s) & 255; /* s mod 256 is the residual */
 }
 
 /* Bits in the reader before a pixel: three codes of at most 12 bits. */
 #define TL_HIMG_PIXEL_BITS (3u * TL_HUFF_MAX_LEN)
 
-/* One row of pixels into cur; the codes' TL_HUFF_INVALID bit if any. */
-static uint32_t tl_himg_decode_row(tl_himg_t *m, tl_br_t *rd, const uint16_t *restrict lookup,
-                                   int16_t *restrict cur, const int16_t *restrict up)
+/* One row of pixels into cur and, as RGB, into rgb. far: the reader is
+ * far enough from the end for every refill of the row to load 8 bytes
+ * (tl_himg_far), so its state stays in registers. Each plane's counts are
+ * those of its tables' plane: B - G's are G's (tl_himg_t's cls;
+ * check_codec_image's golden streams hold it). */
+static inline void tl_himg_decode_row(tl_himg_t *restrict m, tl_br_t *rd,
+                                      const uint16_t *restrict lookup, int16_t *restrict cur,
+                                      const int16_t *restrict up, uint8_t *restrict rgb, int far)
 {
-    const uint16_t *restrict q = m->upact, *restrict cls = &m->cls[0][0];
-    uint32_t *restrict hist = &m->hist[0][0];
+    const uint16_t *restrict q = m->upact;
     const size_t n = 3u * (size_t)m->width;
     int32_t a0 = cur[0], a1 = cur[1], a2 = cur[2];
-    uint32_t bad = 0;
+    uint64_t acc = rd->acc;
+    uint32_t bits = rd->n;
+    const uint8_t *p = rd->p;
     size_t k;
-    tl_br_t r = *rd;
     for (k = 0; k < n; k += 3u) {
-        if (r.n < TL_HIMG_PIXEL_BITS) {
-            tl_br_refill(&r);
+        if (bits < TL_HIMG_PIXEL_BITS) {
+            if (far) {
+                tl_br_refill_far(&p, &acc, &bits);
+            } else {
+                rd->acc = acc;
+                rd->n = bits;
+                rd->p = p;
+                tl_br_refill(rd);
+                acc = rd->acc;
+                bits = rd->n;
+                p = rd->p;
+            }
         }
-        a0 = tl_himg_sample(&r, lookup, cls, hist, a0, up[k + 3u], up[k], q[k], &bad);
-        a1 = tl_himg_sample(&r, lookup, cls + TL_HIMG_ACT_MAX, hist, a1, up[k + 4u], up[k + 1u],
-                            q[k + 1u], &bad);
-        a2 = tl_himg_sample(&r, lookup, cls + 2u * TL_HIMG_ACT_MAX, hist, a2, up[k + 5u],
-                            up[k + 2u], q[k + 2u], &bad);
+        a0 = tl_himg_sample(&acc, &bits, m, lookup, 0u, 0u, q[k], a0, up[k + 3u], up[k]);
+        a1 = tl_himg_sample(&acc, &bits, m, lookup, 1u, 1u, q[k + 1u], a1, up[k + 4u],
+                            up[k + 1u]);
+        a2 = tl_himg_sample(&acc, &bits, m, lookup, 2u, 0u, q[k + 2u], a2, up[k + 5u],
+                            up[k + 2u]);
         cur[k + 3u] = (int16_t)a0;
         cur[k + 4u] = (int16_t)a1;
         cur[k + 5u] = (int16_t)a2;
+        rgb[k] = (uint8_t)(a1 + a0 - 128);
+        rgb[k + 1u] = (uint8_t)a0;
+        rgb[k + 2u] = (uint8_t)(a2 + a0 - 128);
     }
-    *rd = r;
-    return bad;
+    rd->acc = acc;
+    rd->n = bits;
+    rd->p = p;
 }
 
-/* A decoded row (pixels 0..w - 1 of the interleaved row) as RGB. */
-static void tl_himg_rgb_row(const int16_t *restrict cur, size_t w, uint8_t *restrict row)
+/* Whether a row of width w can be read with 8-byte refills only: a row
+ * takes at most 36 w bits, and the reader holds at most 64 more, so its
+ * position moves by at most 4.5 w + 8 bytes before its last load of 8. */
+static int tl_himg_far(const tl_br_t *r, uint32_t w)
 {
-    size_t x;
-    for (x = 0; x < w; x++) {
-        const int16_t *restrict s = cur + 3u * (x + 1u);
-        row[3u * x] = (uint8_t)(s[1] + s[0] - 128);
-        row[3u * x + 1u] = (uint8_t)s[0];
-        row[3u * x + 2u] = (uint8_t)(s[2] + s[0] - 128);
-    }
+    return r->end - r->p >= 0 && (size_t)(r->end - r->p) >= (size_t)w * 9u / 2u + 17u;
 }
 
 int tl_image_decode_huff(const uint8_t *data, size_t len, uint32_t width, uint32_t height,
@@ -296,27 +368,30 @@ int tl_image_decode_huff(const uint8_t *data, size_t len, uint32_t width, uint32
         why = "its code tables are damaged";
         y = 0;
     } else {
-        for (y = 0; y < height && !(bad & TL_HUFF_INVALID); y++) {
+        for (y = 0; y < height && bad == 0u; y++) {
             uint8_t *restrict row = rgb + (size_t)y * width * 3u;
             int16_t *cur;
             const int16_t *up;
             tl_himg_row_begin(m, y, &cur, &up);
-            bad |= tl_himg_decode_row(m, &r, lookup, cur, up);
-            if (!(bad & TL_HUFF_INVALID)) {
-                tl_himg_rgb_row(cur, width, row);
+            if (tl_himg_far(&r, width)) {
+                tl_himg_decode_row(m, &r, lookup, cur, up, row, 1);
+            } else {
+                tl_himg_decode_row(m, &r, lookup, cur, up, row, 0);
             }
+            bad = m->hist[0][TL_HIMG_CLASSES * TL_HUFF_SYMBOLS] |
+                  m->hist[1][TL_HIMG_CLASSES * TL_HUFF_SYMBOLS];
             if (r.overrun > 8u) {
                 break; /* far past the end: stop early */
             }
         }
-        if ((bad & TL_HUFF_INVALID) || r.overrun > 8u || tl_br_finish(&r) != TL_OK) {
+        if (bad != 0u || r.overrun > 8u || tl_br_finish(&r) != TL_OK) {
             why = "the coded data is damaged";
         }
     }
     /* The tables must be the ones the decoded residuals give. */
     for (t = 0; t < TL_HIMG_TABLES && why == NULL; t++) {
         uint8_t derived[TL_HUFF_SYMBOLS];
-        tl_huff_lengths(m->hist[t], derived);
+        tl_huff_lengths(tl_himg_hist(m, t), derived);
         if (memcmp(derived, m->len[t], sizeof derived) != 0) {
             why = "its code tables do not match its pixels (damaged)";
         }

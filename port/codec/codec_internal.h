@@ -75,19 +75,26 @@ int tl_br_finish(const tl_br_t *r);
 /* Fill acc to 57..64 valid bits (called with n <= 56). Away from the end
  * the next 8 bytes are loaded at once and the whole bytes that fit are
  * taken; the bits of the next byte that land below n are that byte's own
- * bits, so OR-ing it in again later changes nothing. Near the end, a byte
- * at a time, counting the bytes past the end (read as zero). */
+ * bits, so OR-ing it in again later changes nothing (tl_br_refill_far, for
+ * callers that keep the reader's state in locals and know they are at
+ * least 8 bytes from the end). Near the end, a byte at a time, counting
+ * the bytes past the end (read as zero). */
+static inline void tl_br_refill_far(const uint8_t **pp, uint64_t *acc, uint32_t *n)
+{
+    const uint8_t *p = *pp;
+    uint64_t w = (uint64_t)p[0] << 56 | (uint64_t)p[1] << 48 | (uint64_t)p[2] << 40 |
+                 (uint64_t)p[3] << 32 | (uint64_t)p[4] << 24 | (uint64_t)p[5] << 16 |
+                 (uint64_t)p[6] << 8 | (uint64_t)p[7];
+    uint32_t bytes = (64u - *n) >> 3;
+    *acc |= w >> *n;
+    *pp = p + bytes;
+    *n += bytes * 8u;
+}
+
 static inline void tl_br_refill(tl_br_t *r)
 {
     if (r->end - r->p >= 8) {
-        const uint8_t *p = r->p;
-        uint64_t w = (uint64_t)p[0] << 56 | (uint64_t)p[1] << 48 | (uint64_t)p[2] << 40 |
-                     (uint64_t)p[3] << 32 | (uint64_t)p[4] << 24 | (uint64_t)p[5] << 16 |
-                     (uint64_t)p[6] << 8 | (uint64_t)p[7];
-        uint32_t bytes = (64u - r->n) >> 3;
-        r->acc |= w >> r->n;
-        r->p += bytes;
-        r->n += bytes * 8u;
+        tl_br_refill_far(&r->p, &r->acc, &r->n);
         return;
     }
     while (r->n <= 56u) {
@@ -259,9 +266,9 @@ static inline uint32_t tl_golomb_get_signed(tl_br_t *r, tl_golomb_t *g, int *bad
 #define TL_HUFF_SYMBOLS 256u
 /* The longest code: a decoder looks a code up in 2^12 entries. */
 #define TL_HUFF_MAX_LEN 12u
-/* A lookup entry: symbol << 8 | code length (0 for a table of one symbol,
- * which codes it in no bits); TL_HUFF_INVALID where no code starts. */
-#define TL_HUFF_INVALID 0x0010u
+/* A lookup entry: the caller's base + (symbol << 4 | code length) (length
+ * 0 for a table of one symbol, which codes it in no bits); the caller's
+ * `invalid` where no code starts. */
 
 /* The code lengths (0: absent) of symbols with these counts: Huffman's,
  * flattened until none is longer than TL_HUFF_MAX_LEN; one symbol alone
@@ -272,9 +279,10 @@ void tl_huff_lengths(const uint32_t *count, uint8_t *len);
 uint32_t tl_huff_used(const uint8_t *len);
 /* Canonical codes (by length, then by symbol) of valid lengths. */
 void tl_huff_codes(const uint8_t *len, uint16_t *code);
-/* The 2^TL_HUFF_MAX_LEN-entry lookup of lengths with at least one code;
- * TL_ERR_CORRUPT when they over-fill the code space. */
-int tl_huff_table(const uint8_t *len, uint16_t *table);
+/* The 2^TL_HUFF_MAX_LEN-entry lookup of lengths with at least one code
+ * (base + (symbol << 4 | length) must fit in 16 bits); TL_ERR_CORRUPT when
+ * they over-fill the code space. */
+int tl_huff_table(const uint8_t *len, uint16_t base, uint16_t invalid, uint16_t *table);
 /* The 256 lengths in the stream (codec_huff.c says how), at most 8 + 6 x
  * 256 bits; the inverse gives TL_ERR_CORRUPT for bits the encoder never
  * writes. */
