@@ -120,9 +120,11 @@ static void tl_himg_act_row(const int16_t *restrict u, uint16_t *restrict q, siz
 {
     size_t i; /* not uint32_t: its wrap-around keeps gcc from vectorising */
     for (i = 0; i < n; i++) {
-        /* in 16 bits (samples are 0..255), so that it vectorises as such */
-        const int16_t db = (int16_t)(u[i + 6u] - u[i + 3u]), bc = (int16_t)(u[i + 3u] - u[i]);
-        const int16_t adb = (int16_t)(db < 0 ? -db : db), abc = (int16_t)(bc < 0 ? -bc : bc);
+        /* in 16 bits (samples are 0..255), so that it vectorises as such;
+         * |x - y| as max - min, which SSE2 has (it has no absolute value) */
+        const int16_t c = u[i], b = u[i + 3u], d = u[i + 6u];
+        const int16_t adb = (int16_t)((d > b ? d : b) - (d < b ? d : b));
+        const int16_t abc = (int16_t)((b > c ? b : c) - (b < c ? b : c));
         q[i] = (uint16_t)(adb + abc);
     }
 }
