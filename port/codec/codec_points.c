@@ -58,6 +58,7 @@
 #define TL_PTS_FORMAT 1u
 #define TL_PTS_KINDS 5u
 #define TL_PTS_MAG 6u
+#define TL_PTS_UP_MIN 1024u
 
 enum { K_PLANAR = 0, K_LINEAR = 1, K_LEFT = 2, K_UP = 3, K_NONE = 4 };
 
@@ -68,6 +69,7 @@ typedef struct {
     int have_origin;
     int64_t origin[3];
     uint32_t *up;               /* u -> 1 + index of the previous row's point there, or 0 */
+    uint32_t up_n;              /* entries of up (u >= up_n: 0); grown as u needs */
     uint32_t *err;              /* per point: summed |error| (capped), for the next one's context */
     uint8_t *better;            /* per point: 1 if planar predicted it better than linear, 2 if linear */
 } tl_pts_model_t;
@@ -98,7 +100,10 @@ static int tl_pts_model_init(tl_pts_model_t *m, uint32_t n)
         }
     }
     m->have_origin = 0;
-    m->up = (uint32_t *)calloc(65536u, sizeof(uint32_t));
+    /* a row's u are the image's columns: up grows to the widest (zeroing
+     * all 65,536 u a frame was a tenth of the decoder's work) */
+    m->up_n = TL_PTS_UP_MIN;
+    m->up = (uint32_t *)calloc(m->up_n, sizeof(uint32_t));
     m->err = (uint32_t *)malloc((size_t)(n ? n : 1u) * sizeof(uint32_t));
     m->better = (uint8_t *)malloc(n ? n : 1u);
     if (m->up == NULL || m->err == NULL || m->better == NULL) {
@@ -140,16 +145,35 @@ typedef struct {
     int have_prev;
 } tl_pts_rows_t;
 
-/* Move the "previous row" to the row that just ended (its points are
- * pts[r->row0 .. row0 + n - 1]). */
-static void tl_pts_next_row(tl_pts_model_t *m, tl_pts_rows_t *r, const tl_point_t *pts,
-                            uint32_t n)
+/* The previous row's point at u: 1 + its index, or 0. */
+static uint32_t tl_pts_up(const tl_pts_model_t *m, uint32_t u)
 {
-    uint32_t i;
+    return u < m->up_n ? m->up[u] : 0u;
+}
+
+/* Move the "previous row" to the row that just ended (its points are
+ * pts[r->row0 .. row0 + n - 1]). TL_OK or TL_ERR_NOMEM. */
+static int tl_pts_next_row(tl_pts_model_t *m, tl_pts_rows_t *r, const tl_point_t *pts,
+                           uint32_t n)
+{
+    uint32_t i, need = 0;
     if (r->have_prev) {
         for (i = 0; i < r->prev_n; i++) {
             m->up[pts[r->prev0 + i].u] = 0;
         }
+    }
+    for (i = 0; i < n; i++) {
+        need = pts[r->row0 + i].u >= need ? pts[r->row0 + i].u + 1u : need;
+    }
+    if (need > m->up_n) {
+        uint32_t grown = m->up_n * 2u > need ? m->up_n * 2u : need;
+        uint32_t *up = (uint32_t *)realloc(m->up, (size_t)grown * sizeof(uint32_t));
+        if (up == NULL) {
+            return TL_ERR_NOMEM;
+        }
+        memset(up + m->up_n, 0, (size_t)(grown - m->up_n) * sizeof(uint32_t));
+        m->up = up;
+        m->up_n = grown;
     }
     for (i = 0; i < n; i++) {
         m->up[pts[r->row0 + i].u] = r->row0 + i + 1u;
@@ -158,6 +182,7 @@ static void tl_pts_next_row(tl_pts_model_t *m, tl_pts_rows_t *r, const tl_point_
     r->prev_n = n;
     r->have_prev = 1;
     r->row0 += n;
+    return TL_OK;
 }
 
 /* Floor of a / b for b > 0 (C99 division truncates toward zero). */
@@ -175,7 +200,7 @@ static uint32_t tl_pts_predict(const tl_pts_model_t *m, const tl_point_t *pts, u
 {
     const tl_point_t *L = j >= 1u ? &pts[i - 1u] : NULL;
     const tl_point_t *LL = j >= 2u ? &pts[i - 2u] : NULL;
-    uint32_t ui = m->up[pts[i].u], uli = L != NULL ? m->up[L->u] : 0u, c, kind;
+    uint32_t ui = tl_pts_up(m, pts[i].u), uli = L != NULL ? tl_pts_up(m, L->u) : 0u, c, kind;
     const tl_point_t *U = ui ? &pts[ui - 1u] : NULL, *UL = uli ? &pts[uli - 1u] : NULL;
     int planar = L != NULL && U != NULL && UL != NULL, linear = LL != NULL;
     *both = planar && linear;
@@ -442,7 +467,7 @@ int tl_points_encode(const tl_point_t *pts, uint32_t n, const int32_t *origin,
             }
             tl_pts_record(&m, pts, i + j, pred, cand, both);
         }
-        tl_pts_next_row(&m, &rows, pts, rn);
+        rc = tl_pts_next_row(&m, &rows, pts, rn);
         i += rn;
     }
     if (rc == TL_OK) {
@@ -571,8 +596,10 @@ int tl_points_decode(const uint8_t *data, size_t len, uint32_t n, tl_point_t *pt
         if (r.overrun > 8u) {
             bad = 1;
         }
-        if (!bad) {
-            tl_pts_next_row(&m, &rows, pts, rn);
+        if (!bad && tl_pts_next_row(&m, &rows, pts, rn) != TL_OK) {
+            tl_pts_model_free(&m);
+            tl_msgf(msg, msg_len, "points: out of memory");
+            return TL_ERR_NOMEM;
         }
         i += rn;
     }
