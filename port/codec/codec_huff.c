@@ -24,25 +24,34 @@
 #include "codec_internal.h"
 
 /* Ascending by weight, then by symbol: a total order, so the tree (and
- * every length) depends on the counts only. Bottom-up merge sort of
- * weight << 8 | symbol keys. */
+ * every length) depends on the counts only. The keys are weight << 8 |
+ * symbol, all different, and come in symbol order, so a stable sort by
+ * weight alone gives that order: least significant digit radix, 8 bits of
+ * the weight a pass, over the bytes the largest weight has (a pass whose
+ * digit is the same in every key is skipped). A decoder sorts every
+ * table's counts again for its check, 24 a frame. */
 static void tl_huff_sort(uint64_t *k, uint64_t *tmp, uint32_t n)
 {
-    uint32_t width, i;
-    uint64_t *src = k, *dst = tmp;
-    for (width = 1; width < n; width *= 2u) {
-        for (i = 0; i < n; i += 2u * width) {
-            uint32_t lo = i, mid = i + width < n ? i + width : n;
-            uint32_t hi = i + 2u * width < n ? i + 2u * width : n, a = lo, b = mid, o = lo;
-            while (a < mid && b < hi) {
-                dst[o++] = src[a] <= src[b] ? src[a++] : src[b++];
-            }
-            while (a < mid) {
-                dst[o++] = src[a++];
-            }
-            while (b < hi) {
-                dst[o++] = src[b++];
-            }
+    uint64_t *src = k, *dst = tmp, max = 0;
+    uint32_t shift, i;
+    for (i = 0; i < n; i++) {
+        max |= k[i];
+    }
+    for (shift = 8; shift < 64u && (max >> shift) != 0u; shift += 8u) {
+        uint32_t at[256] = {0}, sum = 0, d;
+        for (i = 0; i < n; i++) {
+            at[(src[i] >> shift) & 255u]++;
+        }
+        if (at[(src[0] >> shift) & 255u] == n) {
+            continue; /* one digit: already in order */
+        }
+        for (d = 0; d < 256u; d++) {
+            const uint32_t c = at[d];
+            at[d] = sum;
+            sum += c;
+        }
+        for (i = 0; i < n; i++) {
+            dst[at[(src[i] >> shift) & 255u]++] = src[i];
         }
         {
             uint64_t *t = src;
