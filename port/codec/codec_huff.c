@@ -165,16 +165,18 @@ void tl_huff_codes(const uint8_t *len, uint16_t *code)
     }
 }
 
-int tl_huff_table(const uint8_t *len, uint16_t base, uint16_t invalid, uint16_t *table)
+int tl_huff_table(const uint8_t *len, uint16_t base, uint16_t invalid, uint32_t first_bits,
+                  uint16_t longer, uint16_t *first, uint16_t *full)
 {
     uint16_t code[TL_HUFF_SYMBOLS];
     uint32_t i, kraft = 0, used = tl_huff_used(len);
-    const uint32_t size = 1u << TL_HUFF_MAX_LEN;
+    const uint32_t size = 1u << TL_HUFF_MAX_LEN, nfirst = 1u << first_bits;
+    const uint32_t drop = TL_HUFF_MAX_LEN - first_bits; /* full entries per first entry: 2^drop */
     if (used == 1u) {
         for (i = 0; len[i] == 0u; i++) {
         }
-        for (kraft = 0; kraft < size; kraft++) {
-            table[kraft] = (uint16_t)(base + (i << 4)); /* no bits */
+        for (kraft = 0; kraft < nfirst; kraft++) {
+            first[kraft] = (uint16_t)(base + (i << 4)); /* no bits */
         }
         return TL_OK;
     }
@@ -185,16 +187,33 @@ int tl_huff_table(const uint8_t *len, uint16_t base, uint16_t invalid, uint16_t 
         return TL_ERR_CORRUPT; /* more codes than fit */
     }
     tl_huff_codes(len, code);
-    for (i = kraft; i < size; i++) {
-        table[i] = invalid; /* canonical codes fill the space from 0 */
+    /* Canonical codes fill the space from 0, the longest last: from kraft
+     * on no code starts. A first entry that kraft cuts holds the end of
+     * the longest codes (a code of at most first_bits covers whole first
+     * entries), so it says longer and the full lookup has the rest. */
+    for (i = (kraft + (1u << drop) - 1u) >> drop; i < nfirst; i++) {
+        first[i] = invalid;
+    }
+    for (i = kraft; i < size && (i & ((1u << drop) - 1u)) != 0u; i++) {
+        full[i] = invalid;
     }
     for (i = 0; i < TL_HUFF_SYMBOLS; i++) {
         if (len[i]) {
-            uint32_t shift = TL_HUFF_MAX_LEN - len[i], j = (uint32_t)code[i] << shift;
-            uint32_t end = j + (1u << shift);
             const uint16_t e = (uint16_t)(base + (i << 4 | len[i]));
-            for (; j < end; j++) {
-                table[j] = e;
+            uint32_t shift, j, end;
+            if (len[i] <= first_bits) {
+                shift = first_bits - len[i];
+                j = (uint32_t)code[i] << shift;
+                for (end = j + (1u << shift); j < end; j++) {
+                    first[j] = e;
+                }
+            } else {
+                shift = TL_HUFF_MAX_LEN - len[i];
+                j = (uint32_t)code[i] << shift;
+                first[j >> drop] = longer;
+                for (end = j + (1u << shift); j < end; j++) {
+                    full[j] = e;
+                }
             }
         }
     }

@@ -65,9 +65,9 @@ typedef struct {
      * where the decoder counts codes that do not exist */
     uint32_t hist[3][(TL_HIMG_CLASSES + 1u) * TL_HUFF_SYMBOLS];
     uint8_t len[TL_HIMG_TABLES][TL_HUFF_SYMBOLS];
-    /* the decoder's first lookup of each table: the full table's entry
-     * of the code the first TL_HIMG_FAST_BITS bits start, or
-     * TL_HIMG_LONG where the code is longer */
+    /* the decoder's first lookup of each table (tl_huff_table): the
+     * entry of the code the next TL_HIMG_FAST_BITS bits start, or
+     * TL_HIMG_LONG where the code is longer (then the full lookup) */
     uint16_t fast[TL_HIMG_TABLES * TL_HIMG_FAST];
 } tl_himg_t;
 
@@ -228,40 +228,24 @@ int tl_image_encode_huff(const tl_image_t *img, tl_codec_buf_t *out)
  * 0..8 and lengths 0..12). */
 #define TL_HIMG_LONG 0xFFFFu
 
-/* Table t's first lookup from its full table: a code of at most
- * TL_HIMG_FAST_BITS bits covers 2^(12 - length) >= 8 aligned entries of
- * the full table, so entry i << 3 tells the whole range; where no code
- * starts, no code starts in the whole range (canonical codes fill the
- * space from 0). */
-static void tl_himg_fast(tl_himg_t *m, uint32_t t, const uint16_t *tab)
-{
-    const uint32_t shift = TL_HUFF_MAX_LEN - TL_HIMG_FAST_BITS;
-    uint32_t i;
-    for (i = 0; i < TL_HIMG_FAST; i++) {
-        const uint16_t e = tab[i << shift];
-        m->fast[t * TL_HIMG_FAST + i] = (e & 15u) <= TL_HIMG_FAST_BITS ? e : (uint16_t)TL_HIMG_LONG;
-    }
-}
-
 /* The code tables from the stream; TL_OK or TL_ERR_CORRUPT. */
 static int tl_himg_get_tables(tl_himg_t *m, tl_br_t *r, uint16_t *lookup)
 {
     uint32_t t, i;
     for (t = 0; t < TL_HIMG_TABLES; t++) {
-        uint16_t *tab = lookup + (size_t)t * TL_HIMG_LOOKUP;
+        uint16_t *fast = m->fast + (size_t)t * TL_HIMG_FAST;
         if (!tl_br_get(r, 1u)) {
-            for (i = 0; i < TL_HIMG_LOOKUP; i++) {
-                tab[i] = TL_HIMG_NO_CODE; /* a sample here is damage */
+            for (i = 0; i < TL_HIMG_FAST; i++) {
+                fast[i] = TL_HIMG_NO_CODE; /* a sample here is damage */
             }
-            tl_himg_fast(m, t, tab);
             continue;
         }
         if (tl_huff_get_lengths(r, m->len[t]) != TL_OK || tl_huff_used(m->len[t]) == 0u ||
             tl_huff_table(m->len[t], TL_HIMG_ENTRY_BASE(t % TL_HIMG_CLASSES), TL_HIMG_NO_CODE,
-                          tab) != TL_OK) {
+                          TL_HIMG_FAST_BITS, TL_HIMG_LONG, fast,
+                          lookup + (size_t)t * TL_HIMG_LOOKUP) != TL_OK) {
             return TL_ERR_CORRUPT;
         }
-        tl_himg_fast(m, t, tab);
     }
     return TL_OK;
 }

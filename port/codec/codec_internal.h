@@ -279,10 +279,16 @@ void tl_huff_lengths(const uint32_t *count, uint8_t *len);
 uint32_t tl_huff_used(const uint8_t *len);
 /* Canonical codes (by length, then by symbol) of valid lengths. */
 void tl_huff_codes(const uint8_t *len, uint16_t *code);
-/* The 2^TL_HUFF_MAX_LEN-entry lookup of lengths with at least one code
- * (base + (symbol << 4 | length) must fit in 16 bits); TL_ERR_CORRUPT when
- * they over-fill the code space. */
-int tl_huff_table(const uint8_t *len, uint16_t base, uint16_t invalid, uint16_t *table);
+/* The lookups of lengths with at least one code (base + (symbol << 4 |
+ * length) must fit in 16 bits): `first`, 2^first_bits entries (first_bits
+ * <= TL_HUFF_MAX_LEN) indexed by the next first_bits bits, small enough
+ * to stay in the L1 cache, and `full`, 2^TL_HUFF_MAX_LEN entries indexed
+ * by the next TL_HUFF_MAX_LEN bits, for codes longer than first_bits,
+ * where `first` has `longer` (a value no entry has). Only those entries of
+ * `full` are written: a decoder reads `full` only where `first` says
+ * longer. TL_ERR_CORRUPT when the lengths over-fill the code space. */
+int tl_huff_table(const uint8_t *len, uint16_t base, uint16_t invalid, uint32_t first_bits,
+                  uint16_t longer, uint16_t *first, uint16_t *full);
 /* The 256 lengths in the stream (codec_huff.c says how), at most 8 + 6 x
  * 256 bits; the inverse gives TL_ERR_CORRUPT for bits the encoder never
  * writes. */
