@@ -24,25 +24,34 @@
 #include "codec_internal.h"
 
 /* Ascending by weight, then by symbol: a total order, so the tree (and
- * every length) depends on the counts only. Bottom-up merge sort of
- * weight << 8 | symbol keys. */
+ * every length) depends on the counts only. The keys are weight << 8 |
+ * symbol, all different, and come in symbol order, so a stable sort by
+ * weight alone gives that order: least significant digit radix, 8 bits of
+ * the weight a pass, over the bytes the largest weight has (a pass whose
+ * digit is the same in every key is skipped). A decoder sorts every
+ * table's counts again for its check, 24 a frame. */
 static void tl_huff_sort(uint64_t *k, uint64_t *tmp, uint32_t n)
 {
-    uint32_t width, i;
-    uint64_t *src = k, *dst = tmp;
-    for (width = 1; width < n; width *= 2u) {
-        for (i = 0; i < n; i += 2u * width) {
-            uint32_t lo = i, mid = i + width < n ? i + width : n;
-            uint32_t hi = i + 2u * width < n ? i + 2u * width : n, a = lo, b = mid, o = lo;
-            while (a < mid && b < hi) {
-                dst[o++] = src[a] <= src[b] ? src[a++] : src[b++];
-            }
-            while (a < mid) {
-                dst[o++] = src[a++];
-            }
-            while (b < hi) {
-                dst[o++] = src[b++];
-            }
+    uint64_t *src = k, *dst = tmp, max = 0;
+    uint32_t shift, i;
+    for (i = 0; i < n; i++) {
+        max |= k[i];
+    }
+    for (shift = 8; shift < 64u && (max >> shift) != 0u; shift += 8u) {
+        uint32_t at[256] = {0}, sum = 0, d;
+        for (i = 0; i < n; i++) {
+            at[(src[i] >> shift) & 255u]++;
+        }
+        if (at[(src[0] >> shift) & 255u] == n) {
+            continue; /* one digit: already in order */
+        }
+        for (d = 0; d < 256u; d++) {
+            const uint32_t c = at[d];
+            at[d] = sum;
+            sum += c;
+        }
+        for (i = 0; i < n; i++) {
+            dst[at[(src[i] >> shift) & 255u]++] = src[i];
         }
         {
             uint64_t *t = src;
@@ -156,16 +165,18 @@ void tl_huff_codes(const uint8_t *len, uint16_t *code)
     }
 }
 
-int tl_huff_table(const uint8_t *len, uint16_t *table)
+int tl_huff_table(const uint8_t *len, uint16_t base, uint16_t invalid, uint32_t first_bits,
+                  uint16_t longer, uint16_t *first, uint16_t *full)
 {
     uint16_t code[TL_HUFF_SYMBOLS];
     uint32_t i, kraft = 0, used = tl_huff_used(len);
-    const uint32_t size = 1u << TL_HUFF_MAX_LEN;
+    const uint32_t size = 1u << TL_HUFF_MAX_LEN, nfirst = 1u << first_bits;
+    const uint32_t drop = TL_HUFF_MAX_LEN - first_bits; /* full entries per first entry: 2^drop */
     if (used == 1u) {
         for (i = 0; len[i] == 0u; i++) {
         }
-        for (kraft = 0; kraft < size; kraft++) {
-            table[kraft] = (uint16_t)(i << 8); /* no bits */
+        for (kraft = 0; kraft < nfirst; kraft++) {
+            first[kraft] = (uint16_t)(base + (i << 4)); /* no bits */
         }
         return TL_OK;
     }
@@ -176,16 +187,33 @@ int tl_huff_table(const uint8_t *len, uint16_t *table)
         return TL_ERR_CORRUPT; /* more codes than fit */
     }
     tl_huff_codes(len, code);
-    for (i = kraft; i < size; i++) {
-        table[i] = TL_HUFF_INVALID; /* canonical codes fill the space from 0 */
+    /* Canonical codes fill the space from 0, the longest last: from kraft
+     * on no code starts. A first entry that kraft cuts holds the end of
+     * the longest codes (a code of at most first_bits covers whole first
+     * entries), so it says longer and the full lookup has the rest. */
+    for (i = (kraft + (1u << drop) - 1u) >> drop; i < nfirst; i++) {
+        first[i] = invalid;
+    }
+    for (i = kraft; i < size && (i & ((1u << drop) - 1u)) != 0u; i++) {
+        full[i] = invalid;
     }
     for (i = 0; i < TL_HUFF_SYMBOLS; i++) {
         if (len[i]) {
-            uint32_t shift = TL_HUFF_MAX_LEN - len[i], j = (uint32_t)code[i] << shift;
-            uint32_t end = j + (1u << shift);
-            const uint16_t e = (uint16_t)(i << 8 | len[i]);
-            for (; j < end; j++) {
-                table[j] = e;
+            const uint16_t e = (uint16_t)(base + (i << 4 | len[i]));
+            uint32_t shift, j, end;
+            if (len[i] <= first_bits) {
+                shift = first_bits - len[i];
+                j = (uint32_t)code[i] << shift;
+                for (end = j + (1u << shift); j < end; j++) {
+                    first[j] = e;
+                }
+            } else {
+                shift = TL_HUFF_MAX_LEN - len[i];
+                j = (uint32_t)code[i] << shift;
+                first[j >> drop] = longer;
+                for (end = j + (1u << shift); j < end; j++) {
+                    full[j] = e;
+                }
             }
         }
     }
