@@ -21,6 +21,13 @@
 #define TL_UNROLL2
 #define TL_UNROLL4
 #endif
+/* A function kept out of its callers: a rare path inlined into a hot loop
+ * costs that loop registers. */
+#if defined(__GNUC__)
+#define TL_NOINLINE __attribute__((noinline))
+#else
+#define TL_NOINLINE
+#endif
 
 /* Compile-time checks (nanopb style: a negative array size on failure). */
 #define TL_STATIC_ASSERT(cond, name) typedef char tl_static_assert_##name[(cond) ? 1 : -1]

@@ -112,26 +112,105 @@ static void tl_learn_room(tl_cell_acc_t *c, uint32_t samples)
     }
 }
 
+/* The widest block of intensities tl_learn_block computes: its samples'
+ * 3 x 3 neighbourhoods overlap up to patches of 8 pixels (offsets -3, 0,
+ * 2: columns -4 to 3); from 9 on they are disjoint, and a block would
+ * compute as many intensities as the samples one by one. */
+#define TL_BLOCK_MAX 8u
+
+/* The n x n samples at offsets o[] (increasing) from (u, v), all interior
+ * pixels, into cell c: the intensities of the s x s pixels their
+ * neighbourhoods cover (s = o[n - 1] - o[0] + 3 <= TL_BLOCK_MAX) computed
+ * once instead of nine times a sample, and each sample row's column
+ * maxima and minima once for the samples beside each other in it. The
+ * same bins and contrast as tl_learn_interior sample by sample. Inline,
+ * called with n and s constants. */
+static inline void tl_learn_block(const tl_state_t *st, const tl_learn_image_t *im,
+                                  tl_cell_acc_t *c, uint32_t u, uint32_t v, const int32_t *o,
+                                  uint32_t n, uint32_t s)
+{
+    uint8_t lum[TL_BLOCK_MAX][TL_BLOCK_MAX], vmax[TL_BLOCK_MAX], vmin[TL_BLOCK_MAX];
+    const uint32_t x0 = (uint32_t)((int32_t)u + o[0]) - 1u, y0 = (uint32_t)((int32_t)v + o[0]) - 1u;
+    const uint8_t *row0 = im->data + (size_t)y0 * im->stride + (size_t)x0 * 3u;
+    uint32_t contrast = 0, i, j, x, y;
+    for (y = 0; y < s; y++) {
+        const uint8_t *p = row0 + (size_t)y * im->stride;
+        for (x = 0; x < s; x++) {
+            lum[y][x] = (uint8_t)tl_luma_rgb(p + 3u * x);
+        }
+    }
+    for (j = 0; j < n; j++) {
+        const uint32_t b = (uint32_t)(o[j] - o[0]) + 1u; /* the sample row in the block */
+        const uint8_t *a = lum[b - 1u], *m = lum[b], *d = lum[b + 1u];
+        const uint8_t *rgb = row0 + (size_t)b * im->stride;
+        for (x = 0; x < s; x++) {
+            vmax[x] = (uint8_t)tl_max_u32(tl_max_u32(a[x], m[x]), d[x]);
+            vmin[x] = (uint8_t)tl_min_u32(tl_min_u32(a[x], m[x]), d[x]);
+        }
+        for (i = 0; i < n; i++) {
+            const uint32_t k = (uint32_t)(o[i] - o[0]) + 1u; /* the sample column */
+            const uint32_t mc = m[k];
+            const uint32_t code = (uint32_t)(a[k - 1u] >= mc) | (uint32_t)(a[k] >= mc) << 1 |
+                                  (uint32_t)(a[k + 1u] >= mc) << 2 | (uint32_t)(m[k + 1u] >= mc) << 3 |
+                                  (uint32_t)(d[k + 1u] >= mc) << 4 | (uint32_t)(d[k] >= mc) << 5 |
+                                  (uint32_t)(d[k - 1u] >= mc) << 6 | (uint32_t)(m[k - 1u] >= mc) << 7;
+            const uint8_t *px = rgb + 3u * k;
+            c->hist[TL_HIST_RG][tl_chroma_lookup(st, px[0], px[1])]++;
+            c->hist[TL_HIST_GB][tl_chroma_lookup(st, px[1], px[2])]++;
+            c->hist[TL_HIST_INT][mc >> 5]++;
+            c->hist[TL_HIST_LBP][st->lbp_bin[code]]++;
+            contrast += tl_max_u32(tl_max_u32(vmax[k - 1u], vmax[k]), vmax[k + 1u]) -
+                        tl_min_u32(tl_min_u32(vmin[k - 1u], vmin[k]), vmin[k + 1u]);
+        }
+    }
+    c->contrast_sum += contrast;
+}
+
 /* A point's patch of k x k pixels centred on (u, v), k clipped to the
  * window edge: n x n samples (n = min(k, TL_PATCH_SAMPLES)) at the centres
  * of an n x n split of the patch, those off the image skipped. Returns the
  * samples taken (at least the point's own pixel's row of them: u, v is in
- * the image, so the middle sample always is). */
-static uint32_t tl_learn_patch(const tl_state_t *st, const tl_learn_image_t *im,
+ * the image, so the middle sample always is). A patch whose samples are
+ * all interior pixels and close enough to share neighbours goes through
+ * tl_learn_block. */
+TL_NOINLINE static uint32_t tl_learn_patch(const tl_state_t *st, const tl_learn_image_t *im,
                                tl_cell_acc_t *c, uint32_t u, uint32_t v, uint32_t k)
 {
     const uint32_t kk = k < st->win_edge ? k : st->win_edge;
     const uint32_t n = kk < TL_PATCH_SAMPLES ? kk : TL_PATCH_SAMPLES;
     const int32_t half = (int32_t)(kk / 2u);
-    uint32_t i, j, taken = 0;
+    int32_t o[TL_PATCH_SAMPLES] = {0, 0, 0};
+    uint32_t i, j, s, taken = 0;
+    if (n == 0u) {
+        return 0; /* a window edge of 0: no samples */
+    }
     tl_learn_room(c, n * n);
+    for (i = 0; i < n; i++) {
+        o[i] = (int32_t)((2u * i + 1u) * kk / (2u * n)) - half;
+    }
+    s = (uint32_t)(o[n - 1u] - o[0]) + 3u;
+    if (s <= TL_BLOCK_MAX && (int32_t)u + o[0] >= 1 && (int32_t)v + o[0] >= 1 &&
+        (int32_t)u + o[n - 1u] + 1 < (int32_t)im->width &&
+        (int32_t)v + o[n - 1u] + 1 < (int32_t)im->height) {
+        /* s and n as constants, each size's loops unrolled: n = 3 from
+         * s = 5 on (three increasing offsets span at least 2), n = 2 at 4 */
+        switch (s) {
+        case 4u: tl_learn_block(st, im, c, u, v, o, 2u, 4u); break;
+        case 5u: tl_learn_block(st, im, c, u, v, o, 3u, 5u); break;
+        case 6u: tl_learn_block(st, im, c, u, v, o, 3u, 6u); break;
+        case 7u: tl_learn_block(st, im, c, u, v, o, 3u, 7u); break;
+        case 8u: tl_learn_block(st, im, c, u, v, o, 3u, 8u); break;
+        default: tl_learn_block(st, im, c, u, v, o, n, s); break;
+        }
+        return n * n;
+    }
     for (j = 0; j < n; j++) {
-        const int32_t y = (int32_t)v - half + (int32_t)((2u * j + 1u) * kk / (2u * n));
+        const int32_t y = (int32_t)v + o[j];
         if (y < 0 || y >= (int32_t)im->height) {
             continue;
         }
         for (i = 0; i < n; i++) {
-            const int32_t x = (int32_t)u - half + (int32_t)((2u * i + 1u) * kk / (2u * n));
+            const int32_t x = (int32_t)u + o[i];
             if (x < 0 || x >= (int32_t)im->width) {
                 continue;
             }

@@ -35,6 +35,25 @@ static inline int tl_check_main(Suite *s)
         return tl_check_main(s);                                     \
     }
 
+/* A w x h image of random bytes over buf (stride bytes a row, buf holding
+ * h rows), each byte one of `levels` levels from 0 to 255: few levels give
+ * many equal neighbours (LBP ties, flat areas). */
+static inline tl_image_t tl_check_random_image(uint8_t *buf, uint32_t w, uint32_t h,
+                                               uint32_t stride, uint32_t seed, uint32_t levels)
+{
+    tl_image_t img;
+    uint32_t i;
+    for (i = 0; i < stride * h; i++) {
+        seed = seed * 1103515245u + 12345u;
+        buf[i] = (uint8_t)(((seed >> 16) % levels) * (255u / (levels - 1u)));
+    }
+    img.width = (uint16_t)w;
+    img.height = (uint16_t)h;
+    img.stride = stride;
+    img.data = buf;
+    return img;
+}
+
 /* A state on the heap, initialised from cfg (the default config if NULL). */
 static inline tl_state_t *tl_check_state(const tl_config_t *cfg)
 {

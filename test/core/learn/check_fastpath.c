@@ -13,18 +13,7 @@ static uint8_t fp_buf[FP_STRIDE * FP_H];
 
 static tl_image_t fp_random_image(uint32_t seed, uint32_t levels)
 {
-    tl_image_t img;
-    uint32_t i;
-    for (i = 0; i < sizeof(fp_buf); i++) {
-        seed = seed * 1103515245u + 12345u;
-        /* few levels give many equal neighbours (LBP ties, flat areas) */
-        fp_buf[i] = (uint8_t)(((seed >> 16) % levels) * (255u / (levels - 1u)));
-    }
-    img.width = FP_W;
-    img.height = FP_H;
-    img.stride = FP_STRIDE;
-    img.data = fp_buf;
-    return img;
+    return tl_check_random_image(fp_buf, FP_W, FP_H, FP_STRIDE, seed, levels);
 }
 
 /* The learner's per-pixel features agree with the window reference: a
