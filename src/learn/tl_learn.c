@@ -102,12 +102,16 @@ static inline void tl_learn_pixel(const tl_state_t *st, const tl_learn_image_t *
     }
 }
 
-/* Room in cell c for `samples` more pixels: counts stay within 16 bits and
- * the contrast sum (at most 255 a pixel) within 32. */
+/* Room in cell c for `samples` more pixels: counts stay within 16 bits.
+ * The contrast sum then stays within 32 bits by itself: each pixel adds at
+ * most 255 to it and one to the counts, and halving keeps it at most
+ * 255 (n + 2) for n = n_ground + n_obstacle (n' + 2 >= (n + 2) / 2), so it
+ * never exceeds 255 * 65,537. */
+TL_STATIC_ASSERT(255u * (0xFFFFu + 2u) <= 0xFFFFFFFFu - 255u * TL_PATCH_SAMPLES * TL_PATCH_SAMPLES,
+                 cell_contrast_fits_uint32);
 static void tl_learn_room(tl_cell_acc_t *c, uint32_t samples)
 {
-    if ((uint32_t)c->n_ground + c->n_obstacle + samples > 0xFFFFu ||
-        c->contrast_sum > 0xFFFFFFFFu - 256u * samples) {
+    if ((uint32_t)c->n_ground + c->n_obstacle + samples > 0xFFFFu) {
         tl_cell_make_room(c);
     }
 }
