@@ -195,8 +195,8 @@ void tl_vec_from_window(const uint16_t h[32], uint32_t contrast_sum, const tl_re
 void tl_luma_row(const tl_image_t *img, uint32_t y, uint8_t *buf);
 /* Zero the counts once (tl_init); every window row leaves them zero. */
 void tl_window_rows_init(tl_state_t *st);
-/* LBP codes of the first width pixels of a row (st->row_lbp, st->row_key)
- * from its padded intensity rows, and their contrast added to the column
+/* The keys of the first width pixels of a row (st->row_key: LBP code and
+ * intensity bin, two bytes a pixel) from its padded intensity rows, and their contrast added to the column
  * sums (st->col_contrast). width is that of the window grid (cols * w): the
  * columns right of the last window are not needed. */
 void tl_row_texture(tl_state_t *st, const uint8_t *up, const uint8_t *mid, const uint8_t *down,

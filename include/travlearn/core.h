@@ -529,14 +529,11 @@ typedef struct {
 
     /* Per-frame scratch of the classifier (not digested): the intensity of
      * three image rows (padded: each end repeats the edge pixel), one row of
-     * LBP codes, the column maxima and minima of the 3 x 3 contrast, the
-     * contrast of each column summed over the window row, and the
+     * keys (each pixel's LBP code and intensity bin), the 3 x 3 contrast of
+     * each column summed over the window row, and the
      * histograms of the window row being filled. */
     uint8_t luma_ring[3][TL_MAX_IMAGE_W + 2];
-    uint8_t row_lbp[TL_MAX_IMAGE_W];    /* LBP codes */
-    uint16_t row_key[TL_MAX_IMAGE_W];   /* (intensity >> 5) << 8 | LBP code */
-    uint8_t row_vmax[TL_MAX_IMAGE_W + 2];
-    uint8_t row_vmin[TL_MAX_IMAGE_W + 2];
+    uint8_t row_key[2 * TL_MAX_IMAGE_W]; /* per pixel: LBP code, intensity >> 5 */
     uint16_t col_contrast[TL_MAX_IMAGE_W];
     /* Counts of the window row being filled, two copies (even and odd
      * columns): R/G and G/B bins, then 64 joint (intensity, LBP) bins. */

@@ -8,8 +8,8 @@
  *  - tl_luma_row: the intensity of one row (scalar: SSE2 has no interleaved
  *    loads to vectorise its stride-3 reads);
  *  - tl_row_texture: the LBP code of every pixel and the contrast of its
- *    3 x 3 neighbourhood, branch-free over padded rows, and each column's
- *    contrast added up over the window row (so a window's contrast is a sum
+ *    3 x 3 neighbourhood, branch-free over padded rows in one pass, and
+ *    each column's contrast added up over the window row (so a window's contrast is a sum
  *    of w column sums, not of w * w pixels);
  *  - tl_row_accumulate: the table lookups and increments, the only scalar
  *    part: three per pixel, since intensity and LBP are counted as one
@@ -39,44 +39,44 @@ void tl_luma_row(const tl_image_t *img, uint32_t y, uint8_t *buf)
     buf[width + 1u] = buf[width];
 }
 
-static uint8_t tl_max3(uint8_t a, uint8_t b, uint8_t c)
+static uint8_t tl_max(uint8_t a, uint8_t b)
 {
-    uint8_t m = a > b ? a : b;
-    return m > c ? m : c;
+    return a > b ? a : b;
 }
 
-static uint8_t tl_min3(uint8_t a, uint8_t b, uint8_t c)
+static uint8_t tl_min(uint8_t a, uint8_t b)
 {
-    uint8_t m = a < b ? a : b;
-    return m < c ? m : c;
+    return a < b ? a : b;
 }
 
-/* Contrast is separable: the column maxima and minima first, then across
- * three columns. The LBP code goes out with the pixel's intensity bin as
- * one 11-bit key, (intensity >> 5) << 8 | code, which indexes the table of
- * joint (intensity, LBP) bins the scalar pass counts. */
+/* One pass over the row, every value loaded once for the LBP code and the
+ * contrast of its 3 x 3 neighbourhood (the maximum and minimum of the nine
+ * values). The key goes out as two bytes, the LBP code and the intensity
+ * bin: the little-endian 11-bit word (intensity >> 5) << 8 | code, which
+ * indexes the table of joint (intensity, LBP) bins the scalar pass counts;
+ * bytes, so the whole loop stays in 16-lane byte vectors on x86 (the key's
+ * two bytes are one interleave, the column sums one widening add). */
 void tl_row_texture(tl_state_t *st, const uint8_t *up, const uint8_t *mid, const uint8_t *down,
                     uint32_t width)
 {
-    uint8_t *vmax = st->row_vmax, *vmin = st->row_vmin, *lbp = st->row_lbp;
-    uint16_t *key = st->row_key, *colsum = st->col_contrast;
+    uint8_t *key = st->row_key;
+    uint16_t *colsum = st->col_contrast;
     const size_t n = width;
     size_t x;
-    for (x = 0; x < n + 2u; x++) {
-        vmax[x] = tl_max3(up[x], mid[x], down[x]);
-        vmin[x] = tl_min3(up[x], mid[x], down[x]);
-    }
-    /* In bytes throughout, so each comparison covers 16 pixels on x86. */
     for (x = 0; x < n; x++) {
         const uint8_t c = mid[x + 1u];
-        lbp[x] = (uint8_t)((up[x] >= c) | (up[x + 1u] >= c) << 1 | (up[x + 2u] >= c) << 2 |
-                           (mid[x + 2u] >= c) << 3 | (down[x + 2u] >= c) << 4 |
-                           (down[x + 1u] >= c) << 5 | (down[x] >= c) << 6 | (mid[x] >= c) << 7);
-        colsum[x] = (uint16_t)(colsum[x] + (uint8_t)(tl_max3(vmax[x], vmax[x + 1u], vmax[x + 2u]) -
-                                                     tl_min3(vmin[x], vmin[x + 1u], vmin[x + 2u])));
-    }
-    for (x = 0; x < n; x++) {
-        key[x] = (uint16_t)(lbp[x] | (mid[x + 1u] & 0xE0u) << 3);
+        const uint8_t u0 = up[x], u1 = up[x + 1u], u2 = up[x + 2u];
+        const uint8_t m0 = mid[x], m2 = mid[x + 2u];
+        const uint8_t d0 = down[x], d1 = down[x + 1u], d2 = down[x + 2u];
+        const uint8_t hi = tl_max(tl_max(tl_max(u0, u1), tl_max(u2, m0)),
+                                  tl_max(tl_max(m2, d0), tl_max(d1, tl_max(d2, c))));
+        const uint8_t lo = tl_min(tl_min(tl_min(u0, u1), tl_min(u2, m0)),
+                                  tl_min(tl_min(m2, d0), tl_min(d1, tl_min(d2, c))));
+        key[2u * x] = (uint8_t)((u0 >= c) | (u1 >= c) << 1 | (u2 >= c) << 2 | (m2 >= c) << 3 |
+                                (d2 >= c) << 4 | (d1 >= c) << 5 | (d0 >= c) << 6 |
+                                (m0 >= c) << 7);
+        key[2u * x + 1u] = (uint8_t)(c >> 5);
+        colsum[x] = (uint16_t)(colsum[x] + (uint8_t)(hi - lo));
     }
 }
 
@@ -91,7 +91,7 @@ void tl_row_accumulate(tl_state_t *st, const tl_image_t *img, uint32_t y, uint32
 {
     const uint8_t *rgb = img->data + (size_t)y * img->stride;
     const uint8_t *chroma = st->chroma_bin, *joint = st->int_lbp_bin;
-    const uint16_t *key = st->row_key;
+    const uint8_t *key = st->row_key;
     uint32_t c;
     for (c = 0; c < cols; c++) {
         uint16_t *h0 = st->win_acc[0][c], *h1 = st->win_acc[1][c];
@@ -107,14 +107,14 @@ void tl_row_accumulate(tl_state_t *st, const tl_image_t *img, uint32_t y, uint32
             h1[chroma[(uint32_t)p[3] | (uint32_t)p[4] << 8]]++;
             h0[8u + chroma[(uint32_t)p[1] | (uint32_t)p[2] << 8]]++;
             h1[8u + chroma[(uint32_t)p[4] | (uint32_t)p[5] << 8]]++;
-            j0[joint[key[x]]]++;
-            j1[joint[key[x + 1u]]]++;
+            j0[joint[tl_get_le16(key + 2u * x)]]++;
+            j1[joint[tl_get_le16(key + 2u * x + 2u)]]++;
         }
         if (x < x1) {
             const uint8_t *p = rgb + 3u * x;
             h0[chroma[(uint32_t)p[0] | (uint32_t)p[1] << 8]]++;
             h0[8u + chroma[(uint32_t)p[1] | (uint32_t)p[2] << 8]]++;
-            j0[joint[key[x]]]++;
+            j0[joint[tl_get_le16(key + 2u * x)]]++;
         }
     }
 }
