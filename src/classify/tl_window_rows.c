@@ -80,41 +80,47 @@ void tl_row_texture(tl_state_t *st, const uint8_t *up, const uint8_t *mid, const
     }
 }
 
-/* Per pixel: the two colour-ratio bins (the table is indexed by the 16-bit
- * words R | G << 8 and G | B << 8, read straight from the image) and the
- * joint (intensity, LBP) bin. Two pixels per step, into two copies of the
- * counts (even and odd columns, summed when the window row ends):
- * neighbouring pixels usually fall in the same bins, and with one copy
- * every increment would wait for the previous one to be stored. */
+/* One pixel's three counts: the two colour-ratio bins (the table is
+ * indexed by the 16-bit words R | G << 8 and G | B << 8, read straight from
+ * the image) and the joint (intensity, LBP) bin of its key. */
+static inline void tl_acc_pixel(uint16_t *h, const uint8_t *chroma, const uint8_t *joint,
+                                const uint8_t *p, const uint8_t *key)
+{
+    h[chroma[tl_get_le16(p)]]++;
+    h[8u + chroma[tl_get_le16(p + 1)]]++;
+    h[TL_ACC_JOINT + joint[tl_get_le16(key)]]++;
+}
+
+/* Eight pixels per step, alternately into two copies of the counts (even
+ * and odd columns, summed when the window row ends): neighbouring pixels
+ * usually fall in the same bins, and with one copy every increment would
+ * wait for the previous one to be stored. The step is written out, not
+ * left to the compiler's unrolling, whose remainder handling cost more
+ * than a tenth of the loop. */
 void tl_row_accumulate(tl_state_t *st, const tl_image_t *img, uint32_t y, uint32_t cols,
                        uint32_t w)
 {
     const uint8_t *rgb = img->data + (size_t)y * img->stride;
     const uint8_t *chroma = st->chroma_bin, *joint = st->int_lbp_bin;
-    const uint8_t *key = st->row_key;
     uint32_t c;
     for (c = 0; c < cols; c++) {
         uint16_t *h0 = st->win_acc[0][c], *h1 = st->win_acc[1][c];
-        uint16_t *j0 = h0 + TL_ACC_JOINT, *j1 = h1 + TL_ACC_JOINT;
         /* the last column ends at the image's right edge (tl_grid_origin) */
         const size_t x0 = (size_t)c * w + w <= img->width ? (size_t)c * w : (size_t)img->width - w;
-        const size_t x1 = x0 + w;
-        size_t x;
-        TL_UNROLL2
-        for (x = x0; x + 2u <= x1; x += 2u) {
-            const uint8_t *p = rgb + 3u * x;
-            h0[chroma[(uint32_t)p[0] | (uint32_t)p[1] << 8]]++;
-            h1[chroma[(uint32_t)p[3] | (uint32_t)p[4] << 8]]++;
-            h0[8u + chroma[(uint32_t)p[1] | (uint32_t)p[2] << 8]]++;
-            h1[8u + chroma[(uint32_t)p[4] | (uint32_t)p[5] << 8]]++;
-            j0[joint[tl_get_le16(key + 2u * x)]]++;
-            j1[joint[tl_get_le16(key + 2u * x + 2u)]]++;
+        const uint8_t *p = rgb + 3u * x0, *key = st->row_key + 2u * x0;
+        uint32_t n;
+        for (n = w; n >= 8u; n -= 8u, p += 24, key += 16) {
+            tl_acc_pixel(h0, chroma, joint, p, key);
+            tl_acc_pixel(h1, chroma, joint, p + 3, key + 2);
+            tl_acc_pixel(h0, chroma, joint, p + 6, key + 4);
+            tl_acc_pixel(h1, chroma, joint, p + 9, key + 6);
+            tl_acc_pixel(h0, chroma, joint, p + 12, key + 8);
+            tl_acc_pixel(h1, chroma, joint, p + 15, key + 10);
+            tl_acc_pixel(h0, chroma, joint, p + 18, key + 12);
+            tl_acc_pixel(h1, chroma, joint, p + 21, key + 14);
         }
-        if (x < x1) {
-            const uint8_t *p = rgb + 3u * x;
-            h0[chroma[(uint32_t)p[0] | (uint32_t)p[1] << 8]]++;
-            h0[8u + chroma[(uint32_t)p[1] | (uint32_t)p[2] << 8]]++;
-            j0[joint[tl_get_le16(key + 2u * x)]]++;
+        for (; n > 0u; n--, p += 3, key += 2) {
+            tl_acc_pixel(h0, chroma, joint, p, key);
         }
     }
 }

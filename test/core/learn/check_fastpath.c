@@ -55,7 +55,7 @@ END_TEST
 /* Stream the window row whose top image row is y0 as the classifier does
  * (a ring of three intensity rows, edges repeated). */
 static void fp_stream_window_row(tl_state_t *st, const tl_image_t *img, uint32_t y0, uint32_t w,
-                                 uint32_t cols)
+                                 uint32_t cols, uint32_t width)
 {
     static uint8_t luma[3][FP_W + 2];
     uint32_t y;
@@ -63,30 +63,39 @@ static void fp_stream_window_row(tl_state_t *st, const tl_image_t *img, uint32_t
         tl_luma_row(img, y > 0u ? y - 1u : 0u, luma[0]);
         tl_luma_row(img, y, luma[1]);
         tl_luma_row(img, y + 1u < img->height ? y + 1u : y, luma[2]);
-        tl_row_texture(st, luma[0], luma[1], luma[2], cols * w);
+        tl_row_texture(st, luma[0], luma[1], luma[2], width);
         tl_row_accumulate(st, img, y, cols, w);
     }
-    tl_window_row_end(st, cols, w, cols * w);
+    tl_window_row_end(st, cols, w, width);
 }
 
 START_TEST(test_row_streaming_equals_reference)
 {
     tl_state_t *st = tl_check_state(NULL);
-    uint32_t ws[3] = {4, 8, 11}, t, c, f, b, hist[4][8], csum, y0;
-    for (t = 0; t < 3u; t++) {
+    /* edges below, at and between the accumulation's 8-pixel steps */
+    uint32_t ws[5] = {4, 8, 11, 16, 19}, t, c, f, b, hist[4][8], csum, y0, edge;
+    for (t = 0; t < 5u; t++) {
         tl_image_t img = fp_random_image(5u + t, t == 0u ? 3u : 256u);
-        const uint32_t w = ws[t], cols = FP_W / w;
-        /* the top row, an inner row and the bottom row of the image */
-        for (y0 = 0; y0 + w <= FP_H; y0 += (FP_H - w) / 2u) {
-            fp_stream_window_row(st, &img, y0, w, cols);
-            for (c = 0; c < cols; c++) {
-                tl_window_features(st, &img, c * w, y0, w, w, hist, &csum);
-                for (f = 0; f < 4u; f++) {
-                    for (b = 0; b < 8u; b++) {
-                        ck_assert_uint_eq(st->win_hist[c][f * 8u + b], hist[f][b]);
+        const uint32_t w = ws[t];
+        /* windows tiling part of the width, then the classifier's grid:
+         * the last column ending at the image's right edge, overlapping
+         * the one before */
+        for (edge = 0; edge < 2u; edge++) {
+            const uint32_t cols = edge ? (FP_W + w - 1u) / w : FP_W / w;
+            const uint32_t width = edge ? FP_W : cols * w;
+            /* the top row, an inner row and the bottom row of the image */
+            for (y0 = 0; y0 + w <= FP_H; y0 += (FP_H - w) / 2u) {
+                fp_stream_window_row(st, &img, y0, w, cols, width);
+                for (c = 0; c < cols; c++) {
+                    const uint32_t x0 = c * w + w <= FP_W ? c * w : FP_W - w;
+                    tl_window_features(st, &img, x0, y0, w, w, hist, &csum);
+                    for (f = 0; f < 4u; f++) {
+                        for (b = 0; b < 8u; b++) {
+                            ck_assert_uint_eq(st->win_hist[c][f * 8u + b], hist[f][b]);
+                        }
                     }
+                    ck_assert_uint_eq(st->win_contrast[c], csum);
                 }
-                ck_assert_uint_eq(st->win_contrast[c], csum);
             }
         }
     }
