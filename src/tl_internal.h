@@ -14,12 +14,10 @@
  * other compilers do without. C99 _Pragma, so they are plain C. */
 #if defined(__GNUC__) && !defined(__clang__)
 #define TL_VECTORISE_LOOP _Pragma("GCC unroll 1")
-#define TL_UNROLL2 _Pragma("GCC unroll 2")
-#define TL_UNROLL4 _Pragma("GCC unroll 4")
+#define TL_UNROLL8 _Pragma("GCC unroll 8")
 #else
 #define TL_VECTORISE_LOOP
-#define TL_UNROLL2
-#define TL_UNROLL4
+#define TL_UNROLL8
 #endif
 
 /* Compile-time checks (nanopb style: a negative array size on failure). */

@@ -23,15 +23,17 @@ TL_STATIC_ASSERT(TL_MAX_WINDOW * TL_MAX_WINDOW <= 65535, window_counts_fit_uint1
 TL_STATIC_ASSERT(TL_MAX_WINDOW * 255 <= 65535, column_contrast_fits_uint16);
 
 /* One loop for every target: aarch64 vectorises it (ld3 reads the
- * interleaved channels), x86's SSE2 cannot, and there gcc unrolling it
- * four times saves a third of its instructions. */
+ * interleaved channels), x86's SSE2 cannot (it has no interleaved loads,
+ * and gcc 12 finds no cheaper shuffle), and there gcc unrolling it eight
+ * times leaves nine instructions a pixel and a twelfth of one for the
+ * loop (four times: a quarter). */
 void tl_luma_row(const tl_image_t *img, uint32_t y, uint8_t *buf)
 {
     const uint8_t *p = img->data + (size_t)y * img->stride;
     const size_t width = img->width;
     uint8_t *out = buf + 1;
     size_t x;
-    TL_UNROLL4
+    TL_UNROLL8
     for (x = 0; x < width; x++) {
         out[x] = (uint8_t)tl_luma_rgb(p + 3u * x);
     }

@@ -160,5 +160,38 @@ START_TEST(test_cost_layer_matches_cells)
 }
 END_TEST
 
+/* The row pass's intensity is the definition, (77 R + 150 G + 29 B) >> 8,
+ * for every one of the 2^24 colours: per B, two rows of 32768 pixels
+ * holding every (R, G); the edges repeated. */
+START_TEST(test_luma_row_every_colour)
+{
+    static uint8_t row[32768u * 3u], luma[32768u + 2u];
+    tl_image_t img;
+    uint32_t b, half, x, wrong = 0;
+    img.width = 32768;
+    img.height = 1;
+    img.stride = sizeof(row);
+    img.data = row;
+    for (b = 0; b < 256u; b++) {
+        for (half = 0; half < 2u; half++) {
+            for (x = 0; x < 32768u; x++) {
+                row[3u * x] = (uint8_t)(x & 0xFFu);
+                row[3u * x + 1u] = (uint8_t)(x >> 8 | half << 7);
+                row[3u * x + 2u] = (uint8_t)b;
+            }
+            tl_luma_row(&img, 0, luma);
+            for (x = 0; x < 32768u; x++) {
+                const uint32_t r = row[3u * x], g = row[3u * x + 1u];
+                wrong += luma[x + 1u] != (77u * r + 150u * g + 29u * b) >> 8;
+            }
+            wrong += luma[0] != luma[1];
+            wrong += luma[32769] != luma[32768];
+        }
+    }
+    ck_assert_uint_eq(wrong, 0);
+}
+END_TEST
+
 TL_SUITE("fastpath", test_pixel_features_equal_one_pixel_windows,
-         test_row_streaming_equals_reference, test_cost_layer_matches_cells)
+         test_row_streaming_equals_reference, test_cost_layer_matches_cells,
+         test_luma_row_every_colour)
