@@ -39,9 +39,9 @@
  * most 9 per point, so a sparse point costs a few dense ones. Fixed: the
  * learning result depends on it. */
 #define TL_PATCH_SAMPLES 3u
-/* The classifier's per-window counts: 16 colour bins, then the 64 joint
- * (intensity, LBP) bins from TL_ACC_JOINT. */
-#define TL_ACC_JOINT 16
+/* The classifier's per-window counts: the 64 joint colour bins (R/G bin *
+ * 8 + G/B bin), then the 64 joint (intensity, LBP) bins from TL_ACC_JOINT. */
+#define TL_ACC_JOINT 64
 
 /* ---- integer maths (tl_trig.c) ---- */
 /* The integer square root (floor) of v >= 0. */

@@ -536,8 +536,8 @@ typedef struct {
     uint8_t row_key[2 * TL_MAX_IMAGE_W]; /* per pixel: LBP code, intensity >> 5 */
     uint16_t col_contrast[TL_MAX_IMAGE_W];
     /* Counts of the window row being filled, two copies (even and odd
-     * columns): R/G and G/B bins, then 64 joint (intensity, LBP) bins. */
-    uint16_t win_acc[2][TL_MAX_WIN_COLS][80];
+     * columns): 64 joint (R/G, G/B) bins, then 64 joint (intensity, LBP). */
+    uint16_t win_acc[2][TL_MAX_WIN_COLS][128];
     uint16_t win_hist[TL_MAX_WIN_COLS][32];
     uint32_t win_contrast[TL_MAX_WIN_COLS];
     /* Planner cost of each physical cell, kept up to date wherever a cell's

@@ -9,11 +9,12 @@
  *    loads to vectorise its stride-3 reads);
  *  - tl_row_texture: the LBP code of every pixel and the contrast of its
  *    3 x 3 neighbourhood, branch-free over padded rows in one pass, and
- *    each column's contrast added up over the window row (so a window's contrast is a sum
- *    of w column sums, not of w * w pixels);
+ *    each column's contrast added up over the window row (so a window's
+ *    contrast is a sum of w column sums, not of w * w pixels);
  *  - tl_row_accumulate: the table lookups and increments, the only scalar
- *    part: three per pixel, since intensity and LBP are counted as one
- *    joint bin of 64 and split into their two histograms once per window.
+ *    part: two increments per pixel, since the two colour ratios are
+ *    counted as one joint bin of 64, and intensity and LBP as another, each
+ *    split into its two histograms once per window.
  * The results equal tl_window_features pixel for pixel (test/core/learn/
  * check_fastpath.c).
  */
@@ -82,15 +83,15 @@ void tl_row_texture(tl_state_t *st, const uint8_t *up, const uint8_t *mid, const
     }
 }
 
-/* One pixel's three counts: the two colour-ratio bins (the table is
- * indexed by the 16-bit words R | G << 8 and G | B << 8, read straight from
- * the image) and the joint (intensity, LBP) bin of its key. */
-static inline void tl_acc_pixel(uint16_t *h, const uint8_t *chroma, const uint8_t *joint,
-                                const uint8_t *p, const uint8_t *key)
+/* One pixel's two counts: its joint colour bin, R/G bin * 8 + G/B bin (the
+ * table is indexed by the 16-bit words R | G << 8 and G | B << 8, read
+ * straight from the image), and the joint (intensity, LBP) bin of its key;
+ * tl_window_row_end splits each into its two histograms. */
+static inline void tl_acc_pixel(uint16_t *colour, uint16_t *texture, const uint8_t *chroma,
+                                const uint8_t *joint, const uint8_t *p, const uint8_t *key)
 {
-    h[chroma[tl_get_le16(p)]]++;
-    h[8u + chroma[tl_get_le16(p + 1)]]++;
-    h[TL_ACC_JOINT + joint[tl_get_le16(key)]]++;
+    colour[chroma[tl_get_le16(p)] * 8u + chroma[tl_get_le16(p + 1)]]++;
+    texture[joint[tl_get_le16(key)]]++;
 }
 
 /* Eight pixels per step, alternately into two copies of the counts (even
@@ -107,22 +108,23 @@ void tl_row_accumulate(tl_state_t *st, const tl_image_t *img, uint32_t y, uint32
     uint32_t c;
     for (c = 0; c < cols; c++) {
         uint16_t *h0 = st->win_acc[0][c], *h1 = st->win_acc[1][c];
+        uint16_t *j0 = h0 + TL_ACC_JOINT, *j1 = h1 + TL_ACC_JOINT;
         /* the last column ends at the image's right edge (tl_grid_origin) */
         const size_t x0 = (size_t)c * w + w <= img->width ? (size_t)c * w : (size_t)img->width - w;
         const uint8_t *p = rgb + 3u * x0, *key = st->row_key + 2u * x0;
         uint32_t n;
         for (n = w; n >= 8u; n -= 8u, p += 24, key += 16) {
-            tl_acc_pixel(h0, chroma, joint, p, key);
-            tl_acc_pixel(h1, chroma, joint, p + 3, key + 2);
-            tl_acc_pixel(h0, chroma, joint, p + 6, key + 4);
-            tl_acc_pixel(h1, chroma, joint, p + 9, key + 6);
-            tl_acc_pixel(h0, chroma, joint, p + 12, key + 8);
-            tl_acc_pixel(h1, chroma, joint, p + 15, key + 10);
-            tl_acc_pixel(h0, chroma, joint, p + 18, key + 12);
-            tl_acc_pixel(h1, chroma, joint, p + 21, key + 14);
+            tl_acc_pixel(h0, j0, chroma, joint, p, key);
+            tl_acc_pixel(h1, j1, chroma, joint, p + 3, key + 2);
+            tl_acc_pixel(h0, j0, chroma, joint, p + 6, key + 4);
+            tl_acc_pixel(h1, j1, chroma, joint, p + 9, key + 6);
+            tl_acc_pixel(h0, j0, chroma, joint, p + 12, key + 8);
+            tl_acc_pixel(h1, j1, chroma, joint, p + 15, key + 10);
+            tl_acc_pixel(h0, j0, chroma, joint, p + 18, key + 12);
+            tl_acc_pixel(h1, j1, chroma, joint, p + 21, key + 14);
         }
         for (; n > 0u; n--, p += 3, key += 2) {
-            tl_acc_pixel(h0, chroma, joint, p, key);
+            tl_acc_pixel(h0, j0, chroma, joint, p, key);
         }
     }
 }
@@ -136,41 +138,51 @@ void tl_window_rows_init(tl_state_t *st)
     memset(st->col_contrast, 0, sizeof(st->col_contrast));
 }
 
-/* The two copies summed, the joint bins split into the intensity histogram
- * (sums over LBP) and the LBP histogram (sums over intensity), and each
- * window's contrast from its columns; the counts are cleared for the next
- * window row. */
+/* The 64 counts of a joint bin i * 8 + l (the sums of the two copies a and
+ * b) as the histograms of i (sums over l) and of l (sums over i): loops
+ * gcc vectorises (across l), but for the eight sums of eight. */
+static void tl_split_joint(const uint16_t *a, const uint16_t *b, uint16_t *hist_i,
+                           uint16_t *hist_l)
+{
+    uint16_t n[64];
+    uint32_t i, l;
+    for (i = 0; i < 64u; i++) {
+        n[i] = (uint16_t)(a[i] + b[i]);
+    }
+    for (l = 0; l < 8u; l++) {
+        hist_l[l] = n[l];
+    }
+    for (i = 1; i < 8u; i++) {
+        for (l = 0; l < 8u; l++) {
+            hist_l[l] = (uint16_t)(hist_l[l] + n[i * 8u + l]);
+        }
+    }
+    for (i = 0; i < 8u; i++) {
+        uint32_t row = 0;
+        for (l = 0; l < 8u; l++) {
+            row += n[i * 8u + l];
+        }
+        hist_i[i] = (uint16_t)row;
+    }
+}
+
+/* The two copies summed, the joint colour bins split into the R/G and G/B
+ * histograms and the joint texture bins into the intensity and LBP ones,
+ * and each window's contrast from its columns; the counts are cleared for
+ * the next window row. */
 void tl_window_row_end(tl_state_t *st, uint32_t cols, uint32_t w, uint32_t width)
 {
     uint16_t *colsum = st->col_contrast;
-    uint32_t c, x, k, i, l;
+    uint32_t c, x, k;
     for (c = 0; c < cols; c++) {
         uint16_t *a = st->win_acc[0][c], *b = st->win_acc[1][c];
         uint16_t *h = st->win_hist[c];
-        uint16_t joint[64], lbp[8];
         uint32_t s = 0;
-        for (k = 0; k < 16u; k++) {
-            h[k] = (uint16_t)(a[k] + b[k]);
-        }
-        for (k = 0; k < 64u; k++) {
-            joint[k] = (uint16_t)(a[TL_ACC_JOINT + k] + b[TL_ACC_JOINT + k]);
-        }
+        tl_split_joint(a, b, h + 8u * TL_HIST_RG, h + 8u * TL_HIST_GB);
+        tl_split_joint(a + TL_ACC_JOINT, b + TL_ACC_JOINT, h + 8u * TL_HIST_INT,
+                       h + 8u * TL_HIST_LBP);
         memset(a, 0, sizeof(st->win_acc[0][0]));
         memset(b, 0, sizeof(st->win_acc[1][0]));
-        for (l = 0; l < 8u; l++) {
-            lbp[l] = 0;
-        }
-        for (i = 0; i < 8u; i++) {
-            uint32_t row = 0;
-            for (l = 0; l < 8u; l++) {
-                row += joint[i * 8u + l];
-                lbp[l] = (uint16_t)(lbp[l] + joint[i * 8u + l]);
-            }
-            h[16u + i] = (uint16_t)row;
-        }
-        for (l = 0; l < 8u; l++) {
-            h[24u + l] = lbp[l];
-        }
         /* the last column may overlap the one before: cleared below */
         x = c * w + w <= width ? c * w : width - w;
         for (k = x + w; x < k; x++) {
