@@ -14,12 +14,10 @@
  * other compilers do without. C99 _Pragma, so they are plain C. */
 #if defined(__GNUC__) && !defined(__clang__)
 #define TL_VECTORISE_LOOP _Pragma("GCC unroll 1")
-#define TL_UNROLL2 _Pragma("GCC unroll 2")
-#define TL_UNROLL4 _Pragma("GCC unroll 4")
+#define TL_UNROLL8 _Pragma("GCC unroll 8")
 #else
 #define TL_VECTORISE_LOOP
-#define TL_UNROLL2
-#define TL_UNROLL4
+#define TL_UNROLL8
 #endif
 /* A function kept out of its callers: a rare path inlined into a hot loop
  * costs that loop registers. */
@@ -48,9 +46,9 @@
  * most 9 per point, so a sparse point costs a few dense ones. Fixed: the
  * learning result depends on it. */
 #define TL_PATCH_SAMPLES 3u
-/* The classifier's per-window counts: 16 colour bins, then the 64 joint
- * (intensity, LBP) bins from TL_ACC_JOINT. */
-#define TL_ACC_JOINT 16
+/* The classifier's per-window counts: the 64 joint colour bins (R/G bin *
+ * 8 + G/B bin), then the 64 joint (intensity, LBP) bins from TL_ACC_JOINT. */
+#define TL_ACC_JOINT 64
 
 /* ---- integer maths (tl_trig.c) ---- */
 /* The integer square root (floor) of v >= 0. */
@@ -202,8 +200,8 @@ void tl_vec_from_window(const uint16_t h[32], uint32_t contrast_sum, const tl_re
 void tl_luma_row(const tl_image_t *img, uint32_t y, uint8_t *buf);
 /* Zero the counts once (tl_init); every window row leaves them zero. */
 void tl_window_rows_init(tl_state_t *st);
-/* LBP codes of the first width pixels of a row (st->row_lbp, st->row_key)
- * from its padded intensity rows, and their contrast added to the column
+/* The keys of the first width pixels of a row (st->row_key: LBP code and
+ * intensity bin, two bytes a pixel) from its padded intensity rows, and their contrast added to the column
  * sums (st->col_contrast). width is that of the window grid (cols * w): the
  * columns right of the last window are not needed. */
 void tl_row_texture(tl_state_t *st, const uint8_t *up, const uint8_t *mid, const uint8_t *down,
