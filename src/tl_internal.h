@@ -309,27 +309,39 @@ void tl_ground_samples(const tl_state_t *st, uint32_t i,
 void tl_ground_project(tl_state_t *st, const tl_pose_t *pose, tl_output_t *out);
 
 /* ---- planner output (tl_costmap.c) ---- */
-uint8_t tl_nav2_cost(const tl_config_t *cfg, uint32_t ratio_q16);
+/* A Q16 obstacle ratio in nav2 costmap values: 0 free .. 252 below
+ * cfg->lethal_ratio_q16 (ratio * 253 / 65536), 254 lethal at or above it.
+ * Inline: the projection's per-cell update uses it (tl_fuse.c). */
+static inline uint8_t tl_nav2_cost(const tl_config_t *cfg, uint32_t ratio_q16)
+{
+    uint32_t v;
+    if (ratio_q16 >= cfg->lethal_ratio_q16) {
+        return TL_COST_LETHAL;
+    }
+    v = (uint32_t)(((uint64_t)ratio_q16 * 253u) >> 16);
+    return (uint8_t)(v > TL_COST_MAX_NONLETHAL ? TL_COST_MAX_NONLETHAL : v);
+}
+void tl_costmap_write(const tl_state_t *st, tl_output_t *out);
+
+/* ---- evidence over frames, and the kept layers (tl_fuse.c) ---- */
+/* The cell's obstacle ratio fused over the frames that classified it (Q16):
+ * the ratio of the frames before `seen` and that of frame `seen`. */
+uint32_t tl_cell_fused_ratio(const tl_cell_map_t *c);
+/* The cell's confidence, 0..100 (core.h, tl_output_t.confidence). */
+uint8_t tl_cell_confidence(const tl_cell_map_t *c);
 /* The planner cost of one cell; st->cell_cost holds it for every cell and
  * must be updated wherever bumped, seen or seen_ratio change. */
 uint8_t tl_cell_cost(const tl_config_t *cfg, const tl_cell_map_t *c);
 /* Both kept layers of cell idx, st->cell_cost and st->cell_conf, from its
  * fields (after any change of them). */
 void tl_cell_refresh(tl_state_t *st, uint32_t idx);
-
-/* ---- evidence over frames (tl_fuse.c) ---- */
-/* The cell's obstacle ratio fused over the frames that classified it (Q16):
- * the ratio of the frames before `seen` and that of frame `seen`. */
-uint32_t tl_cell_fused_ratio(const tl_cell_map_t *c);
-/* The cell's confidence, 0..100 (core.h, tl_output_t.confidence). */
-uint8_t tl_cell_confidence(const tl_cell_map_t *c);
-/* The same for a cell whose fused ratio f (tl_cell_fused_ratio) is known. */
-uint8_t tl_cell_confidence_of(const tl_cell_map_t *c, uint32_t f);
 /* Frame `stamp` classifies the cell with ratio (its worst window so far in
  * that frame wins): the first time in a frame, the frames before are fused
  * into the evidence. */
 void tl_cell_observe(tl_cell_map_t *c, uint32_t stamp, uint32_t ratio);
-void tl_costmap_write(const tl_state_t *st, tl_output_t *out);
+/* tl_cell_observe of cell idx, then tl_cell_refresh: the projection's one
+ * call for a cell a window raises. */
+void tl_cell_classify(tl_state_t *st, uint32_t idx, uint32_t stamp, uint32_t ratio);
 
 /* ---- digests (tl_digest.c) ---- */
 /* Streaming XXH64 (seed 0) over whole 32-byte stripes: the state digest's

@@ -24,62 +24,120 @@
  * rounded down: 0 for a cell nothing classified or one whose frames
  * disagree evenly, 25 for one frame of a pure model, 100 for four or more
  * frames that agree; a bumped cell (lethal by experience) is 100.
+ *
+ * The map keeps both layers per cell (st->cell_cost, st->cell_conf), so
+ * they are computed here from the fused ratio, once for both, whenever a
+ * cell's fields change: the projection classifies and refreshes a cell in
+ * one call (tl_cell_classify), the fused ratio computed once, at every
+ * window that raises the cell's ratio.
  */
 #include "tl_internal.h"
 
 TL_STATIC_ASSERT(TL_FUSE_FRAMES >= 1u && TL_FUSE_FRAMES - 1u <= TL_CELL_FRAMES_MAX,
                  fuse_frames_fit_the_count);
 
-static uint32_t tl_cell_frames(const tl_cell_map_t *c)
+static uint32_t tl_frames_of(uint32_t flags)
 {
-    return (c->flags & TL_CELL_FRAMES_MASK) >> TL_CELL_FRAMES_SHIFT;
+    return (flags & TL_CELL_FRAMES_MASK) >> TL_CELL_FRAMES_SHIFT;
 }
 
-uint32_t tl_cell_fused_ratio(const tl_cell_map_t *c)
+/* The helpers below take a cell's fields as values (its flags word and
+ * `seen`), so one update computes from registers: the kept layers are
+ * bytes, whose stores would otherwise make the compiler read the cell
+ * again. */
+
+/* The fused ratio of a cell whose flags word is flags. */
+static uint32_t tl_fused_of(uint32_t flags)
 {
-    const uint32_t n = tl_cell_frames(c), r = c->flags & TL_CELL_RATIO_MASK;
-    const uint32_t e8 = (c->flags & TL_CELL_EVIDENCE_MASK) >> TL_CELL_EVIDENCE_SHIFT;
+    const uint32_t n = tl_frames_of(flags), r = flags & TL_CELL_RATIO_MASK;
+    const uint32_t e8 = (flags & TL_CELL_EVIDENCE_MASK) >> TL_CELL_EVIDENCE_SHIFT;
     const uint32_t e = (e8 * TL_Q16_ONE + 127u) / 255u;
     const uint32_t w = n < TL_FUSE_FRAMES - 1u ? n : TL_FUSE_FRAMES - 1u;
     return (e * w + r) / (w + 1u);
 }
 
-uint8_t tl_cell_confidence(const tl_cell_map_t *c)
-{
-    return tl_cell_confidence_of(c, tl_cell_fused_ratio(c));
-}
-
-uint8_t tl_cell_confidence_of(const tl_cell_map_t *c, uint32_t f)
+/* The confidence of a cell whose fused ratio is f. */
+static uint8_t tl_confidence_of(uint32_t flags, uint32_t seen, uint32_t f)
 {
     uint32_t agree, frames;
-    if (c->flags & TL_CELL_BUMPED) {
+    if (flags & TL_CELL_BUMPED) {
         return 100u;
     }
-    if (c->seen == 0u) {
+    if (seen == 0u) {
         return 0u;
     }
     agree = f * 2u >= TL_Q16_ONE ? f * 2u - TL_Q16_ONE : TL_Q16_ONE - f * 2u;
-    frames = tl_cell_frames(c) + 1u;
+    frames = tl_frames_of(flags) + 1u;
     frames = frames < TL_FUSE_FRAMES ? frames : TL_FUSE_FRAMES;
     return (uint8_t)((agree * frames * 100u) / (TL_Q16_ONE * TL_FUSE_FRAMES));
 }
 
+/* The planner cost of a cell whose fused ratio is f. */
+static uint8_t tl_cost_of(const tl_config_t *cfg, uint32_t flags, uint32_t seen, uint32_t f)
+{
+    if (flags & TL_CELL_BUMPED) {
+        return TL_COST_LETHAL;
+    }
+    return seen != 0u ? tl_nav2_cost(cfg, f) : (uint8_t)TL_COST_UNKNOWN;
+}
+
+/* The flags word after frame `stamp` classifies a cell with ratio. */
+static uint32_t tl_observed(uint32_t flags, uint32_t seen, uint32_t stamp, uint32_t ratio)
+{
+    if (seen == stamp) {
+        return ratio > (flags & TL_CELL_RATIO_MASK) ? (flags & ~TL_CELL_RATIO_MASK) | ratio : flags;
+    }
+    if (seen != 0u) {
+        /* a new frame: the frames so far become the evidence */
+        const uint32_t e8 = (tl_fused_of(flags) * 255u + TL_Q16_ONE / 2u) / TL_Q16_ONE;
+        uint32_t n = tl_frames_of(flags);
+        n = n < TL_CELL_FRAMES_MAX ? n + 1u : n;
+        flags = (flags & ~(TL_CELL_EVIDENCE_MASK | TL_CELL_FRAMES_MASK)) |
+                e8 << TL_CELL_EVIDENCE_SHIFT | n << TL_CELL_FRAMES_SHIFT;
+    }
+    return (flags & ~TL_CELL_RATIO_MASK) | ratio;
+}
+
+uint32_t tl_cell_fused_ratio(const tl_cell_map_t *c)
+{
+    return tl_fused_of(c->flags);
+}
+
+uint8_t tl_cell_confidence(const tl_cell_map_t *c)
+{
+    return tl_confidence_of(c->flags, c->seen, tl_fused_of(c->flags));
+}
+
+uint8_t tl_cell_cost(const tl_config_t *cfg, const tl_cell_map_t *c)
+{
+    return tl_cost_of(cfg, c->flags, c->seen, tl_fused_of(c->flags));
+}
+
+/* Both kept layers of cell idx, whose fields are flags and seen. */
+static void tl_refresh(tl_state_t *st, uint32_t idx, uint32_t flags, uint32_t seen)
+{
+    const uint32_t f = tl_fused_of(flags);
+    st->cell_cost[idx] = tl_cost_of(&st->cfg, flags, seen, f);
+    st->cell_conf[idx] = tl_confidence_of(flags, seen, f);
+}
+
+void tl_cell_refresh(tl_state_t *st, uint32_t idx)
+{
+    const tl_cell_map_t *c = &st->cell_map[idx];
+    tl_refresh(st, idx, c->flags, c->seen);
+}
+
 void tl_cell_observe(tl_cell_map_t *c, uint32_t stamp, uint32_t ratio)
 {
-    if (c->seen == stamp) {
-        if (ratio > (c->flags & TL_CELL_RATIO_MASK)) {
-            c->flags = (c->flags & ~TL_CELL_RATIO_MASK) | ratio;
-        }
-        return;
-    }
-    if (c->seen != 0u) {
-        /* a new frame: the frames so far become the evidence */
-        const uint32_t e8 = (tl_cell_fused_ratio(c) * 255u + TL_Q16_ONE / 2u) / TL_Q16_ONE;
-        uint32_t n = tl_cell_frames(c);
-        n = n < TL_CELL_FRAMES_MAX ? n + 1u : n;
-        c->flags = (c->flags & ~(TL_CELL_EVIDENCE_MASK | TL_CELL_FRAMES_MASK)) |
-                   e8 << TL_CELL_EVIDENCE_SHIFT | n << TL_CELL_FRAMES_SHIFT;
-    }
+    c->flags = tl_observed(c->flags, c->seen, stamp, ratio);
     c->seen = stamp;
-    c->flags = (c->flags & ~TL_CELL_RATIO_MASK) | ratio;
+}
+
+void tl_cell_classify(tl_state_t *st, uint32_t idx, uint32_t stamp, uint32_t ratio)
+{
+    tl_cell_map_t *c = &st->cell_map[idx];
+    const uint32_t flags = tl_observed(c->flags, c->seen, stamp, ratio);
+    c->flags = flags;
+    c->seen = stamp;
+    tl_refresh(st, idx, flags, stamp);
 }

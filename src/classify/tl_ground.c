@@ -218,10 +218,9 @@ static void tl_proj_point(tl_proj_t *p, tl_window_t *win, int32_t x, int32_t y)
     win->flags |= TL_WIN_PROJECTED;
     c = &st->cell_map[idx];
     if (c->seen != p->stamp || win->obstacle_ratio > (c->flags & TL_CELL_RATIO_MASK)) {
-        tl_cell_observe(c, p->stamp, win->obstacle_ratio);
         c->seen_model = win->model;
         c->seen_gen = win->model < TL_MAX_MODELS ? st->models[win->model].gen : 0;
-        tl_cell_refresh(st, (uint32_t)idx);
+        tl_cell_classify(st, (uint32_t)idx, p->stamp, win->obstacle_ratio);
     }
 }
 
