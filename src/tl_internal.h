@@ -102,18 +102,23 @@ typedef struct {
     uint32_t valid;
 } tl_map_locator_t;
 void tl_map_locator(const tl_state_t *st, tl_map_locator_t *loc);
+/* The physical index of the cell cx columns east and cy rows north of the
+ * corner cell (both below TL_MAP_SIZE). */
+static inline uint32_t tl_map_locate_cell(const tl_map_locator_t *loc, uint32_t cx, uint32_t cy)
+{
+    uint32_t px = cx + loc->px0, py = cy + loc->py0;
+    px = px >= (uint32_t)TL_MAP_SIZE ? px - (uint32_t)TL_MAP_SIZE : px;
+    py = py >= (uint32_t)TL_MAP_SIZE ? py - (uint32_t)TL_MAP_SIZE : py;
+    return py * (uint32_t)TL_MAP_SIZE + px;
+}
 static inline int32_t tl_map_locate(const tl_map_locator_t *loc, int32_t x_mm, int32_t y_mm)
 {
     const uint32_t extent = (uint32_t)TL_MAP_SIZE * (uint32_t)TL_CELL_MM;
-    uint32_t dx = (uint32_t)x_mm - loc->x0_mm, dy = (uint32_t)y_mm - loc->y0_mm, px, py;
+    uint32_t dx = (uint32_t)x_mm - loc->x0_mm, dy = (uint32_t)y_mm - loc->y0_mm;
     if (dx >= extent || dy >= extent || !loc->valid) {
         return -1;
     }
-    px = dx / (uint32_t)TL_CELL_MM + loc->px0;
-    py = dy / (uint32_t)TL_CELL_MM + loc->py0;
-    px = px >= (uint32_t)TL_MAP_SIZE ? px - (uint32_t)TL_MAP_SIZE : px;
-    py = py >= (uint32_t)TL_MAP_SIZE ? py - (uint32_t)TL_MAP_SIZE : py;
-    return (int32_t)(py * (uint32_t)TL_MAP_SIZE + px);
+    return (int32_t)tl_map_locate_cell(loc, dx / (uint32_t)TL_CELL_MM, dy / (uint32_t)TL_CELL_MM);
 }
 
 /* A pixel's intensity from its RGB: (77 R + 150 G + 29 B) >> 8 (BT.601

@@ -189,39 +189,69 @@ void tl_ground_init(tl_state_t *st)
     }
 }
 
-/* What one frame's projection needs at every point it writes. */
+/* What one frame's projection needs at every point it writes. Points are
+ * filled in map-local mm, east and north of the map's south-west corner
+ * (the world point minus the corner, exactly: the fills interpolate
+ * differences, which the corner does not change), so a point's cell is
+ * its local mm over the cell size, and a point west or south of the map
+ * lies beyond its extent as uint32 (tl_map_locator_t). */
 typedef struct {
     tl_state_t *st;
     const tl_pose_t *pose;
     int64_t cos_h, sin_h;
     tl_map_locator_t loc;
+    int32_t x0_mm, y0_mm;       /* the map's south-west corner, world mm */
     uint32_t stamp;
     int64_t range_cm2;          /* samples this far (squared, cm) were clipped to the range */
-    int32_t last;               /* the cell the current window wrote last, or -1 */
+    uint32_t bx, by;            /* local mm corner of the cell the current window wrote last */
 } tl_proj_t;
 
-/* Write window win into the cell under world point (x, y) mm: the cell
- * fuses it with its earlier frames (tl_fuse.c); a cell classified more than
- * once in a frame takes the worst (highest) ratio of the frame. A point in
- * the cell the same window wrote last (p->last; the fills step at half a
- * cell, so about every other point is one) is skipped: the window's ratio
- * is already in the cell, so writing it again would change nothing. */
-static void tl_proj_point(tl_proj_t *p, tl_window_t *win, int32_t x, int32_t y)
+#define TL_PROJ_EXTENT ((uint32_t)TL_MAP_SIZE * (uint32_t)TL_CELL_MM)
+
+/* No cell written yet by the current window: a corner no point inside the
+ * map is within a cell of (points beyond the extent are outside anyway). */
+static void tl_proj_begin(tl_proj_t *p)
+{
+    p->bx = TL_PROJ_EXTENT;
+    p->by = TL_PROJ_EXTENT;
+}
+
+/* Write window win into the cell under local point (x, y) mm, a point not
+ * in the cell the window wrote last: the cell fuses it with its earlier
+ * frames (tl_fuse.c); a cell classified more than once in a frame takes
+ * the worst (highest) ratio of the frame. */
+static void tl_proj_cell(tl_proj_t *p, tl_window_t *win, uint32_t x, uint32_t y)
 {
     tl_state_t *st = p->st;
-    const int32_t idx = tl_map_locate(&p->loc, x, y);
+    uint32_t cx, cy, idx;
     tl_cell_map_t *c;
-    if (idx < 0 || idx == p->last) {
+    if (x >= TL_PROJ_EXTENT || y >= TL_PROJ_EXTENT) {
         return;
     }
-    p->last = idx;
+    cx = x / (uint32_t)TL_CELL_MM;
+    cy = y / (uint32_t)TL_CELL_MM;
+    p->bx = cx * (uint32_t)TL_CELL_MM;
+    p->by = cy * (uint32_t)TL_CELL_MM;
+    idx = tl_map_locate_cell(&p->loc, cx, cy);
     win->flags |= TL_WIN_PROJECTED;
     c = &st->cell_map[idx];
     if (c->seen != p->stamp || win->obstacle_ratio > (c->flags & TL_CELL_RATIO_MASK)) {
         c->seen_model = win->model;
         c->seen_gen = win->model < TL_MAX_MODELS ? st->models[win->model].gen : 0;
-        tl_cell_classify(st, (uint32_t)idx, p->stamp, win->obstacle_ratio);
+        tl_cell_classify(st, idx, p->stamp, win->obstacle_ratio);
     }
+}
+
+/* A point in the cell the same window wrote last (the fills step at half a
+ * cell, so about every other point is one) is skipped by its corner alone:
+ * the window's ratio is already in the cell, so writing it again would
+ * change nothing. */
+static void tl_proj_point(tl_proj_t *p, tl_window_t *win, uint32_t x, uint32_t y)
+{
+    if (x - p->bx < (uint32_t)TL_CELL_MM && y - p->by < (uint32_t)TL_CELL_MM) {
+        return;
+    }
+    tl_proj_cell(p, win, x, y);
 }
 
 static int32_t tl_abs32(int32_t v)
@@ -255,21 +285,23 @@ static void tl_proj_quad(tl_proj_t *p, tl_window_t *win, const int32_t q[4][2])
         const int32_t ny = q[0][1] + (q[1][1] - q[0][1]) * a / ns;
         const int32_t fx = q[2][0] + (q[3][0] - q[2][0]) * a / ns;
         const int32_t fy = q[2][1] + (q[3][1] - q[2][1]) * a / ns;
+        const int32_t ex = fx - nx, ey = fy - ny;
         for (b = 0; b <= nt; b++) {
-            tl_proj_point(p, win, nx + (fx - nx) * b / nt, ny + (fy - ny) * b / nt);
+            tl_proj_point(p, win, (uint32_t)(nx + ex * b / nt), (uint32_t)(ny + ey * b / nt));
         }
     }
 }
 
-/* The ground samples of window i in the world (mm), first..last (row-major
- * sample indices); ok[k] 0 for a sample without ground, 2 for one clipped
- * to the range. */
+/* The ground samples of window i in map-local mm (tl_proj_t), first..last
+ * (row-major sample indices); ok[k] 0 for a sample without ground, 2 for
+ * one clipped to the range. */
 static void tl_window_world(tl_proj_t *p, uint32_t i, uint32_t first, uint32_t last,
                             int32_t xy[TL_PROJ_N2][2], uint8_t ok[TL_PROJ_N2])
 {
     const tl_state_t *st = p->st;
     int16_t fb[TL_PROJ_N2], lb[TL_PROJ_N2];
     const int16_t *fwd = fb, *left = lb;
+    int32_t x, y;
     uint32_t k;
     if (i < st->ground_cached) {
         fwd = st->ground_fwd_cm[i];
@@ -284,8 +316,9 @@ static void tl_window_world(tl_proj_t *p, uint32_t i, uint32_t first, uint32_t l
             continue;
         }
         ok[k] = (int64_t)f * f + (int64_t)l * l >= p->range_cm2 ? 2u : 1u;
-        tl_vehicle_to_world_cs(p->pose, p->cos_h, p->sin_h, f * 10, l * 10, &xy[k][0],
-                               &xy[k][1]);
+        tl_vehicle_to_world_cs(p->pose, p->cos_h, p->sin_h, f * 10, l * 10, &x, &y);
+        xy[k][0] = x - p->x0_mm;
+        xy[k][1] = y - p->y0_mm;
     }
 }
 
@@ -336,8 +369,8 @@ static void tl_proj_upright(tl_proj_t *p, tl_window_t *win, uint32_t base)
         }
         ns = tl_proj_steps(xy[si], xy[si + 1u]);
         for (s = 0; s <= ns; s++) {
-            tl_proj_point(p, win, xy[si][0] + (xy[si + 1u][0] - xy[si][0]) * s / ns,
-                          xy[si][1] + (xy[si + 1u][1] - xy[si][1]) * s / ns);
+            tl_proj_point(p, win, (uint32_t)(xy[si][0] + (xy[si + 1u][0] - xy[si][0]) * s / ns),
+                          (uint32_t)(xy[si][1] + (xy[si + 1u][1] - xy[si][1]) * s / ns));
         }
     }
 }
@@ -360,6 +393,11 @@ void tl_ground_project(tl_state_t *st, const tl_pose_t *pose, tl_output_t *out)
         p.range_cm2 = rc * rc;
     }
     tl_map_locator(st, &p.loc);
+    p.x0_mm = (st->vcell_x - (int32_t)(TL_MAP_SIZE / 2)) * TL_CELL_MM;
+    p.y0_mm = (st->vcell_y - (int32_t)(TL_MAP_SIZE / 2)) * TL_CELL_MM;
+    if (!p.loc.valid) {
+        return; /* no cell to write (a map is laid out before every projection) */
+    }
     for (c = 0; c < cols; c++) {
         base[c] = UINT16_MAX;
     }
@@ -368,7 +406,7 @@ void tl_ground_project(tl_state_t *st, const tl_pose_t *pose, tl_output_t *out)
         for (c = 0; c < cols; c++) {
             const uint32_t i = r * cols + c;
             tl_window_t *win = &out->windows[i];
-            p.last = -1;
+            tl_proj_begin(&p);
             if (win->cls != TL_CLASS_OBSTACLE) {
                 base[c] = UINT16_MAX;
                 if (win->cls != TL_CLASS_UNKNOWN) {
