@@ -271,22 +271,21 @@ static int32_t tl_proj_steps(const int32_t a[2], const int32_t b[2])
 }
 
 /* The world quadrilateral q[0] q[1] (near edge), q[2] q[3] (far edge),
- * bilinear, filled at half-cell steps. */
-static void tl_proj_quad(tl_proj_t *p, tl_window_t *win, const int32_t q[4][2])
+ * bilinear, filled at half-cell steps: ns along the edges, nt across.
+ * Its columns a = a0..ns and, in each, the points b = 0..bmax: a0 = 1 or
+ * bmax = nt - 1 leaves out the first column or the far edge when another
+ * quad of the window wrote the same points (tl_proj_flat). */
+static void tl_proj_quad(tl_proj_t *p, tl_window_t *win, const int32_t q[4][2], int32_t ns,
+                         int32_t nt, int32_t a0, int32_t bmax)
 {
-    int32_t ns = tl_proj_steps(q[0], q[1]), nt = tl_proj_steps(q[0], q[2]);
-    int32_t a, b, t;
-    t = tl_proj_steps(q[2], q[3]);
-    ns = t > ns ? t : ns;
-    t = tl_proj_steps(q[1], q[3]);
-    nt = t > nt ? t : nt;
-    for (a = 0; a <= ns; a++) {
+    int32_t a, b;
+    for (a = a0; a <= ns; a++) {
         const int32_t nx = q[0][0] + (q[1][0] - q[0][0]) * a / ns;
         const int32_t ny = q[0][1] + (q[1][1] - q[0][1]) * a / ns;
         const int32_t fx = q[2][0] + (q[3][0] - q[2][0]) * a / ns;
         const int32_t fy = q[2][1] + (q[3][1] - q[2][1]) * a / ns;
         const int32_t ex = fx - nx, ey = fy - ny;
-        for (b = 0; b <= nt; b++) {
+        for (b = 0; b <= bmax; b++) {
             tl_proj_point(p, win, (uint32_t)(nx + ex * b / nt), (uint32_t)(ny + ey * b / nt));
         }
     }
@@ -324,20 +323,36 @@ static void tl_window_world(tl_proj_t *p, uint32_t i, uint32_t first, uint32_t l
 
 /* A flat window: each quadrilateral of four neighbouring samples that all
  * meet the ground (unless all four were clipped to the range: a sliver of
- * its arc, nothing to write). */
+ * its arc, nothing to write). Neighbouring quads share an edge, and a
+ * shared edge filled with the same steps by both is the same points (its
+ * ends are samples, and a / ns = 1 at the far end exactly): the quad right
+ * of a filled one with the same nt leaves out its first column (the left
+ * one's last), the quad below a filled one with the same ns its far edge
+ * (the upper one's near edge). Every point left out was written by an
+ * earlier quad of the window (a quad always writes its last column's near
+ * end), so its cell already holds this window's ratio: leaving it out
+ * changes nothing. */
 static void tl_proj_flat(tl_proj_t *p, tl_window_t *win, uint32_t i)
 {
     const uint32_t n = TL_PROJ_SAMPLES;
     int32_t xy[TL_PROJ_N2][2];
     uint8_t ok[TL_PROJ_N2];
+    /* per quad column, ns of the filled quad above (0: none); nt of the
+     * filled quad to the left (0: none); steps are at least 1 */
+    int32_t above_ns[TL_PROJ_SAMPLES - 1u];
     uint32_t si, sj;
     tl_window_world(p, i, 0, TL_PROJ_N2 - 1u, xy, ok);
+    for (si = 0; si + 1u < n; si++) {
+        above_ns[si] = 0;
+    }
     for (sj = 0; sj + 1u < n; sj++) {
+        int32_t left_nt = 0;
         for (si = 0; si + 1u < n; si++) {
             /* near edge (the lower sample row) first */
             const uint32_t k[4] = {(sj + 1u) * n + si, (sj + 1u) * n + si + 1u, sj * n + si,
                                    sj * n + si + 1u};
             int32_t q[4][2];
+            int32_t ns, nt, t;
             uint32_t c, clipped = 0;
             for (c = 0; c < 4u; c++) {
                 if (ok[k[c]] == 0u) {
@@ -347,9 +362,21 @@ static void tl_proj_flat(tl_proj_t *p, tl_window_t *win, uint32_t i)
                 q[c][0] = xy[k[c]][0];
                 q[c][1] = xy[k[c]][1];
             }
-            if (c == 4u && clipped < 4u) {
-                tl_proj_quad(p, win, (const int32_t(*)[2])q);
+            if (c < 4u || clipped == 4u) {
+                above_ns[si] = 0;
+                left_nt = 0;
+                continue;
             }
+            ns = tl_proj_steps(q[0], q[1]);
+            nt = tl_proj_steps(q[0], q[2]);
+            t = tl_proj_steps(q[2], q[3]);
+            ns = t > ns ? t : ns;
+            t = tl_proj_steps(q[1], q[3]);
+            nt = t > nt ? t : nt;
+            tl_proj_quad(p, win, (const int32_t(*)[2])q, ns, nt, left_nt == nt ? 1 : 0,
+                         above_ns[si] == ns ? nt - 1 : nt);
+            above_ns[si] = ns;
+            left_nt = nt;
         }
     }
 }
