@@ -100,18 +100,23 @@ typedef struct {
     uint32_t valid;
 } tl_map_locator_t;
 void tl_map_locator(const tl_state_t *st, tl_map_locator_t *loc);
+/* The physical index of the cell cx columns east and cy rows north of the
+ * corner cell (both below TL_MAP_SIZE). */
+static inline uint32_t tl_map_locate_cell(const tl_map_locator_t *loc, uint32_t cx, uint32_t cy)
+{
+    uint32_t px = cx + loc->px0, py = cy + loc->py0;
+    px = px >= (uint32_t)TL_MAP_SIZE ? px - (uint32_t)TL_MAP_SIZE : px;
+    py = py >= (uint32_t)TL_MAP_SIZE ? py - (uint32_t)TL_MAP_SIZE : py;
+    return py * (uint32_t)TL_MAP_SIZE + px;
+}
 static inline int32_t tl_map_locate(const tl_map_locator_t *loc, int32_t x_mm, int32_t y_mm)
 {
     const uint32_t extent = (uint32_t)TL_MAP_SIZE * (uint32_t)TL_CELL_MM;
-    uint32_t dx = (uint32_t)x_mm - loc->x0_mm, dy = (uint32_t)y_mm - loc->y0_mm, px, py;
+    uint32_t dx = (uint32_t)x_mm - loc->x0_mm, dy = (uint32_t)y_mm - loc->y0_mm;
     if (dx >= extent || dy >= extent || !loc->valid) {
         return -1;
     }
-    px = dx / (uint32_t)TL_CELL_MM + loc->px0;
-    py = dy / (uint32_t)TL_CELL_MM + loc->py0;
-    px = px >= (uint32_t)TL_MAP_SIZE ? px - (uint32_t)TL_MAP_SIZE : px;
-    py = py >= (uint32_t)TL_MAP_SIZE ? py - (uint32_t)TL_MAP_SIZE : py;
-    return (int32_t)(py * (uint32_t)TL_MAP_SIZE + px);
+    return (int32_t)tl_map_locate_cell(loc, dx / (uint32_t)TL_CELL_MM, dy / (uint32_t)TL_CELL_MM);
 }
 
 /* A pixel's intensity from its RGB: (77 R + 150 G + 29 B) >> 8 (BT.601
@@ -307,27 +312,39 @@ void tl_ground_samples(const tl_state_t *st, uint32_t i,
 void tl_ground_project(tl_state_t *st, const tl_pose_t *pose, tl_output_t *out);
 
 /* ---- planner output (tl_costmap.c) ---- */
-uint8_t tl_nav2_cost(const tl_config_t *cfg, uint32_t ratio_q16);
+/* A Q16 obstacle ratio in nav2 costmap values: 0 free .. 252 below
+ * cfg->lethal_ratio_q16 (ratio * 253 / 65536), 254 lethal at or above it.
+ * Inline: the projection's per-cell update uses it (tl_fuse.c). */
+static inline uint8_t tl_nav2_cost(const tl_config_t *cfg, uint32_t ratio_q16)
+{
+    uint32_t v;
+    if (ratio_q16 >= cfg->lethal_ratio_q16) {
+        return TL_COST_LETHAL;
+    }
+    v = (uint32_t)(((uint64_t)ratio_q16 * 253u) >> 16);
+    return (uint8_t)(v > TL_COST_MAX_NONLETHAL ? TL_COST_MAX_NONLETHAL : v);
+}
+void tl_costmap_write(const tl_state_t *st, tl_output_t *out);
+
+/* ---- evidence over frames, and the kept layers (tl_fuse.c) ---- */
+/* The cell's obstacle ratio fused over the frames that classified it (Q16):
+ * the ratio of the frames before `seen` and that of frame `seen`. */
+uint32_t tl_cell_fused_ratio(const tl_cell_map_t *c);
+/* The cell's confidence, 0..100 (core.h, tl_output_t.confidence). */
+uint8_t tl_cell_confidence(const tl_cell_map_t *c);
 /* The planner cost of one cell; st->cell_cost holds it for every cell and
  * must be updated wherever bumped, seen or seen_ratio change. */
 uint8_t tl_cell_cost(const tl_config_t *cfg, const tl_cell_map_t *c);
 /* Both kept layers of cell idx, st->cell_cost and st->cell_conf, from its
  * fields (after any change of them). */
 void tl_cell_refresh(tl_state_t *st, uint32_t idx);
-
-/* ---- evidence over frames (tl_fuse.c) ---- */
-/* The cell's obstacle ratio fused over the frames that classified it (Q16):
- * the ratio of the frames before `seen` and that of frame `seen`. */
-uint32_t tl_cell_fused_ratio(const tl_cell_map_t *c);
-/* The cell's confidence, 0..100 (core.h, tl_output_t.confidence). */
-uint8_t tl_cell_confidence(const tl_cell_map_t *c);
-/* The same for a cell whose fused ratio f (tl_cell_fused_ratio) is known. */
-uint8_t tl_cell_confidence_of(const tl_cell_map_t *c, uint32_t f);
 /* Frame `stamp` classifies the cell with ratio (its worst window so far in
  * that frame wins): the first time in a frame, the frames before are fused
  * into the evidence. */
 void tl_cell_observe(tl_cell_map_t *c, uint32_t stamp, uint32_t ratio);
-void tl_costmap_write(const tl_state_t *st, tl_output_t *out);
+/* tl_cell_observe of cell idx, then tl_cell_refresh: the projection's one
+ * call for a cell a window raises. */
+void tl_cell_classify(tl_state_t *st, uint32_t idx, uint32_t stamp, uint32_t ratio);
 
 /* ---- digests (tl_digest.c) ---- */
 /* Streaming XXH64 (seed 0) over whole 32-byte stripes: the state digest's

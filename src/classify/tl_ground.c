@@ -189,40 +189,69 @@ void tl_ground_init(tl_state_t *st)
     }
 }
 
-/* What one frame's projection needs at every point it writes. */
+/* What one frame's projection needs at every point it writes. Points are
+ * filled in map-local mm, east and north of the map's south-west corner
+ * (the world point minus the corner, exactly: the fills interpolate
+ * differences, which the corner does not change), so a point's cell is
+ * its local mm over the cell size, and a point west or south of the map
+ * lies beyond its extent as uint32 (tl_map_locator_t). */
 typedef struct {
     tl_state_t *st;
     const tl_pose_t *pose;
     int64_t cos_h, sin_h;
     tl_map_locator_t loc;
+    int32_t x0_mm, y0_mm;       /* the map's south-west corner, world mm */
     uint32_t stamp;
     int64_t range_cm2;          /* samples this far (squared, cm) were clipped to the range */
-    int32_t last;               /* the cell the current window wrote last, or -1 */
+    uint32_t bx, by;            /* local mm corner of the cell the current window wrote last */
 } tl_proj_t;
 
-/* Write window win into the cell under world point (x, y) mm: the cell
- * fuses it with its earlier frames (tl_fuse.c); a cell classified more than
- * once in a frame takes the worst (highest) ratio of the frame. A point in
- * the cell the same window wrote last (p->last; the fills step at half a
- * cell, so about every other point is one) is skipped: the window's ratio
- * is already in the cell, so writing it again would change nothing. */
-static void tl_proj_point(tl_proj_t *p, tl_window_t *win, int32_t x, int32_t y)
+#define TL_PROJ_EXTENT ((uint32_t)TL_MAP_SIZE * (uint32_t)TL_CELL_MM)
+
+/* No cell written yet by the current window: a corner no point inside the
+ * map is within a cell of (points beyond the extent are outside anyway). */
+static void tl_proj_begin(tl_proj_t *p)
+{
+    p->bx = TL_PROJ_EXTENT;
+    p->by = TL_PROJ_EXTENT;
+}
+
+/* Write window win into the cell under local point (x, y) mm, a point not
+ * in the cell the window wrote last: the cell fuses it with its earlier
+ * frames (tl_fuse.c); a cell classified more than once in a frame takes
+ * the worst (highest) ratio of the frame. */
+static void tl_proj_cell(tl_proj_t *p, tl_window_t *win, uint32_t x, uint32_t y)
 {
     tl_state_t *st = p->st;
-    const int32_t idx = tl_map_locate(&p->loc, x, y);
+    uint32_t cx, cy, idx;
     tl_cell_map_t *c;
-    if (idx < 0 || idx == p->last) {
+    if (x >= TL_PROJ_EXTENT || y >= TL_PROJ_EXTENT) {
         return;
     }
-    p->last = idx;
+    cx = x / (uint32_t)TL_CELL_MM;
+    cy = y / (uint32_t)TL_CELL_MM;
+    p->bx = cx * (uint32_t)TL_CELL_MM;
+    p->by = cy * (uint32_t)TL_CELL_MM;
+    idx = tl_map_locate_cell(&p->loc, cx, cy);
     win->flags |= TL_WIN_PROJECTED;
     c = &st->cell_map[idx];
     if (c->seen != p->stamp || win->obstacle_ratio > (c->flags & TL_CELL_RATIO_MASK)) {
-        tl_cell_observe(c, p->stamp, win->obstacle_ratio);
         c->seen_model = win->model;
         c->seen_gen = win->model < TL_MAX_MODELS ? st->models[win->model].gen : 0;
-        tl_cell_refresh(st, (uint32_t)idx);
+        tl_cell_classify(st, idx, p->stamp, win->obstacle_ratio);
     }
+}
+
+/* A point in the cell the same window wrote last (the fills step at half a
+ * cell, so about every other point is one) is skipped by its corner alone:
+ * the window's ratio is already in the cell, so writing it again would
+ * change nothing. */
+static void tl_proj_point(tl_proj_t *p, tl_window_t *win, uint32_t x, uint32_t y)
+{
+    if (x - p->bx < (uint32_t)TL_CELL_MM && y - p->by < (uint32_t)TL_CELL_MM) {
+        return;
+    }
+    tl_proj_cell(p, win, x, y);
 }
 
 static int32_t tl_abs32(int32_t v)
@@ -242,35 +271,36 @@ static int32_t tl_proj_steps(const int32_t a[2], const int32_t b[2])
 }
 
 /* The world quadrilateral q[0] q[1] (near edge), q[2] q[3] (far edge),
- * bilinear, filled at half-cell steps. */
-static void tl_proj_quad(tl_proj_t *p, tl_window_t *win, const int32_t q[4][2])
+ * bilinear, filled at half-cell steps: ns along the edges, nt across.
+ * Its columns a = a0..ns and, in each, the points b = 0..bmax: a0 = 1 or
+ * bmax = nt - 1 leaves out the first column or the far edge when another
+ * quad of the window wrote the same points (tl_proj_flat). */
+static void tl_proj_quad(tl_proj_t *p, tl_window_t *win, const int32_t q[4][2], int32_t ns,
+                         int32_t nt, int32_t a0, int32_t bmax)
 {
-    int32_t ns = tl_proj_steps(q[0], q[1]), nt = tl_proj_steps(q[0], q[2]);
-    int32_t a, b, t;
-    t = tl_proj_steps(q[2], q[3]);
-    ns = t > ns ? t : ns;
-    t = tl_proj_steps(q[1], q[3]);
-    nt = t > nt ? t : nt;
-    for (a = 0; a <= ns; a++) {
+    int32_t a, b;
+    for (a = a0; a <= ns; a++) {
         const int32_t nx = q[0][0] + (q[1][0] - q[0][0]) * a / ns;
         const int32_t ny = q[0][1] + (q[1][1] - q[0][1]) * a / ns;
         const int32_t fx = q[2][0] + (q[3][0] - q[2][0]) * a / ns;
         const int32_t fy = q[2][1] + (q[3][1] - q[2][1]) * a / ns;
-        for (b = 0; b <= nt; b++) {
-            tl_proj_point(p, win, nx + (fx - nx) * b / nt, ny + (fy - ny) * b / nt);
+        const int32_t ex = fx - nx, ey = fy - ny;
+        for (b = 0; b <= bmax; b++) {
+            tl_proj_point(p, win, (uint32_t)(nx + ex * b / nt), (uint32_t)(ny + ey * b / nt));
         }
     }
 }
 
-/* The ground samples of window i in the world (mm), first..last (row-major
- * sample indices); ok[k] 0 for a sample without ground, 2 for one clipped
- * to the range. */
+/* The ground samples of window i in map-local mm (tl_proj_t), first..last
+ * (row-major sample indices); ok[k] 0 for a sample without ground, 2 for
+ * one clipped to the range. */
 static void tl_window_world(tl_proj_t *p, uint32_t i, uint32_t first, uint32_t last,
                             int32_t xy[TL_PROJ_N2][2], uint8_t ok[TL_PROJ_N2])
 {
     const tl_state_t *st = p->st;
     int16_t fb[TL_PROJ_N2], lb[TL_PROJ_N2];
     const int16_t *fwd = fb, *left = lb;
+    int32_t x, y;
     uint32_t k;
     if (i < st->ground_cached) {
         fwd = st->ground_fwd_cm[i];
@@ -285,27 +315,44 @@ static void tl_window_world(tl_proj_t *p, uint32_t i, uint32_t first, uint32_t l
             continue;
         }
         ok[k] = (int64_t)f * f + (int64_t)l * l >= p->range_cm2 ? 2u : 1u;
-        tl_vehicle_to_world_cs(p->pose, p->cos_h, p->sin_h, f * 10, l * 10, &xy[k][0],
-                               &xy[k][1]);
+        tl_vehicle_to_world_cs(p->pose, p->cos_h, p->sin_h, f * 10, l * 10, &x, &y);
+        xy[k][0] = x - p->x0_mm;
+        xy[k][1] = y - p->y0_mm;
     }
 }
 
 /* A flat window: each quadrilateral of four neighbouring samples that all
  * meet the ground (unless all four were clipped to the range: a sliver of
- * its arc, nothing to write). */
+ * its arc, nothing to write). Neighbouring quads share an edge, and a
+ * shared edge filled with the same steps by both is the same points (its
+ * ends are samples, and a / ns = 1 at the far end exactly): the quad right
+ * of a filled one with the same nt leaves out its first column (the left
+ * one's last), the quad below a filled one with the same ns its far edge
+ * (the upper one's near edge). Every point left out was written by an
+ * earlier quad of the window (a quad always writes its last column's near
+ * end), so its cell already holds this window's ratio: leaving it out
+ * changes nothing. */
 static void tl_proj_flat(tl_proj_t *p, tl_window_t *win, uint32_t i)
 {
     const uint32_t n = TL_PROJ_SAMPLES;
     int32_t xy[TL_PROJ_N2][2];
     uint8_t ok[TL_PROJ_N2];
+    /* per quad column, ns of the filled quad above (0: none); nt of the
+     * filled quad to the left (0: none); steps are at least 1 */
+    int32_t above_ns[TL_PROJ_SAMPLES - 1u];
     uint32_t si, sj;
     tl_window_world(p, i, 0, TL_PROJ_N2 - 1u, xy, ok);
+    for (si = 0; si + 1u < n; si++) {
+        above_ns[si] = 0;
+    }
     for (sj = 0; sj + 1u < n; sj++) {
+        int32_t left_nt = 0;
         for (si = 0; si + 1u < n; si++) {
             /* near edge (the lower sample row) first */
             const uint32_t k[4] = {(sj + 1u) * n + si, (sj + 1u) * n + si + 1u, sj * n + si,
                                    sj * n + si + 1u};
             int32_t q[4][2];
+            int32_t ns, nt, t;
             uint32_t c, clipped = 0;
             for (c = 0; c < 4u; c++) {
                 if (ok[k[c]] == 0u) {
@@ -315,9 +362,21 @@ static void tl_proj_flat(tl_proj_t *p, tl_window_t *win, uint32_t i)
                 q[c][0] = xy[k[c]][0];
                 q[c][1] = xy[k[c]][1];
             }
-            if (c == 4u && clipped < 4u) {
-                tl_proj_quad(p, win, (const int32_t(*)[2])q);
+            if (c < 4u || clipped == 4u) {
+                above_ns[si] = 0;
+                left_nt = 0;
+                continue;
             }
+            ns = tl_proj_steps(q[0], q[1]);
+            nt = tl_proj_steps(q[0], q[2]);
+            t = tl_proj_steps(q[2], q[3]);
+            ns = t > ns ? t : ns;
+            t = tl_proj_steps(q[1], q[3]);
+            nt = t > nt ? t : nt;
+            tl_proj_quad(p, win, (const int32_t(*)[2])q, ns, nt, left_nt == nt ? 1 : 0,
+                         above_ns[si] == ns ? nt - 1 : nt);
+            above_ns[si] = ns;
+            left_nt = nt;
         }
     }
 }
@@ -337,8 +396,8 @@ static void tl_proj_upright(tl_proj_t *p, tl_window_t *win, uint32_t base)
         }
         ns = tl_proj_steps(xy[si], xy[si + 1u]);
         for (s = 0; s <= ns; s++) {
-            tl_proj_point(p, win, xy[si][0] + (xy[si + 1u][0] - xy[si][0]) * s / ns,
-                          xy[si][1] + (xy[si + 1u][1] - xy[si][1]) * s / ns);
+            tl_proj_point(p, win, (uint32_t)(xy[si][0] + (xy[si + 1u][0] - xy[si][0]) * s / ns),
+                          (uint32_t)(xy[si][1] + (xy[si + 1u][1] - xy[si][1]) * s / ns));
         }
     }
 }
@@ -361,6 +420,11 @@ void tl_ground_project(tl_state_t *st, const tl_pose_t *pose, tl_output_t *out)
         p.range_cm2 = rc * rc;
     }
     tl_map_locator(st, &p.loc);
+    p.x0_mm = (st->vcell_x - (int32_t)(TL_MAP_SIZE / 2)) * TL_CELL_MM;
+    p.y0_mm = (st->vcell_y - (int32_t)(TL_MAP_SIZE / 2)) * TL_CELL_MM;
+    if (!p.loc.valid) {
+        return; /* no cell to write (a map is laid out before every projection) */
+    }
     for (c = 0; c < cols; c++) {
         base[c] = UINT16_MAX;
     }
@@ -369,7 +433,7 @@ void tl_ground_project(tl_state_t *st, const tl_pose_t *pose, tl_output_t *out)
         for (c = 0; c < cols; c++) {
             const uint32_t i = r * cols + c;
             tl_window_t *win = &out->windows[i];
-            p.last = -1;
+            tl_proj_begin(&p);
             if (win->cls != TL_CLASS_OBSTACLE) {
                 base[c] = UINT16_MAX;
                 if (win->cls != TL_CLASS_UNKNOWN) {
