@@ -289,6 +289,31 @@ START_TEST(test_no_unknown_bands)
 }
 END_TEST
 
+/* The longest range the config allows (300 m): a window under the horizon
+ * spans up to the range between its samples, and the fill's int32
+ * interpolation (a difference times a step count, at most about 1.8e9
+ * there) must not overflow; the UBSan build traps on a signed overflow, so
+ * raising the range limit without widening it fails here. */
+START_TEST(test_longest_range_projects)
+{
+    static uint8_t rgb[320 * 240 * 3];
+    tl_output_t *out = malloc(sizeof(*out));
+    tl_config_t cfg;
+    tl_state_t *st;
+    ck_assert_ptr_nonnull(out);
+    tl_config_default(&cfg);
+    cfg.max_range_mm = 300000;
+    cfg.cam_pitch = 0; /* level: the rows under the horizon reach out to the range */
+    ck_assert_int_eq(tl_config_check(&cfg, NULL), TL_OK);
+    st = tg_one_model_frame(&cfg, rgb, 0, out);
+    /* near ground is reached, and so is the map's far edge ahead */
+    ck_assert_int_ge(tg_seen_ratio(st, 5000, 0), 0);
+    ck_assert_int_ge(tg_seen_ratio(st, 19000, 0), 0);
+    free(st);
+    free(out);
+}
+END_TEST
+
 /* Obstacle windows stand upright at their base: a block of obstacle windows
  * lands on the line under its lowest row, not on the ground the block's
  * upper windows would cover if they lay flat; ground windows lie flat. With
@@ -360,4 +385,4 @@ END_TEST
 
 TL_SUITE("ground", test_window_grid_from_horizon, test_ground_distances, test_far_rays_not_projected,
          test_roll_tilts_the_ground, test_cache_equals_computed, test_uncached_windows_project_alike,
-         test_no_unknown_bands, test_upright_obstacles)
+         test_no_unknown_bands, test_longest_range_projects, test_upright_obstacles)
