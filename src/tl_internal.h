@@ -161,10 +161,25 @@ static inline void tl_put_le32(uint8_t *p, uint32_t v)
 void tl_features_init(tl_state_t *st);
 /* The exact colour-ratio bin of (a, b) (the definition; tables hold it). */
 uint8_t tl_chroma_bin_ref(uint32_t a, uint32_t b);
-/* The same from st's table. */
-static inline uint8_t tl_chroma_lookup(const tl_state_t *st, uint32_t a, uint32_t b)
+/* Twice the same from st's table: the byte offset of the bin's uint16_t
+ * count (tl_count_at). */
+static inline uint32_t tl_chroma_offset(const tl_state_t *st, uint32_t a, uint32_t b)
 {
     return st->chroma_bin[b << 8 | a];
+}
+/* The bin itself. */
+static inline uint8_t tl_chroma_lookup(const tl_state_t *st, uint32_t a, uint32_t b)
+{
+    return (uint8_t)(tl_chroma_offset(st, a, b) >> 1);
+}
+/* One more in the count off bytes into counts (off even, 2 * the bin).
+ * Tables that hold byte offsets spare aarch64 a shift an increment: given
+ * the bin, gcc 12 shifts it once for the ldrh and strh to share rather
+ * than folding the scale into both; x86 scales for free either way. */
+static inline void tl_count_at(uint16_t *counts, uint32_t off)
+{
+    uint16_t *n = (uint16_t *)(void *)((unsigned char *)counts + off);
+    (*n)++;
 }
 /* Per-pixel features at (u, v): four bins and the 3x3 contrast (0..255),
  * straight from the RGB image (for range points). */

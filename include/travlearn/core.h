@@ -517,9 +517,11 @@ typedef struct {
      * half above the horizon (tl_ground_init): no ray of their upper half
      * meets the ground plane. */
     uint16_t win_above[TL_MAX_WIN_COLS];
-    uint8_t chroma_bin[256 * 256];  /* a | b << 8 -> bin of a/b */
+    /* Bins doubled in chroma_bin and int_lbp_bin: byte offsets of uint16_t
+     * counts (tl_count_at in src/tl_internal.h). */
+    uint8_t chroma_bin[256 * 256];  /* a | b << 8 -> 2 * bin of a/b */
     uint8_t lbp_bin[256];
-    uint8_t int_lbp_bin[8 * 256];   /* ibin << 8 | code -> ibin * 8 + lbp_bin[code] */
+    uint8_t int_lbp_bin[8 * 256];   /* ibin << 8 | code -> 2 * (ibin * 8 + lbp_bin[code]) */
     /* Where the samples of each window meet the ground (src/classify/
      * tl_ground.c), for the first ground_cached windows; any others are
      * computed per frame. */

@@ -86,12 +86,13 @@ void tl_row_texture(tl_state_t *st, const uint8_t *up, const uint8_t *mid, const
 /* One pixel's two counts: its joint colour bin, R/G bin * 8 + G/B bin (the
  * table is indexed by the 16-bit words R | G << 8 and G | B << 8, read
  * straight from the image), and the joint (intensity, LBP) bin of its key;
- * tl_window_row_end splits each into its two histograms. */
+ * tl_window_row_end splits each into its two histograms. Both tables hold
+ * doubled bins, so the sums are byte offsets (tl_count_at). */
 static inline void tl_acc_pixel(uint16_t *colour, uint16_t *texture, const uint8_t *chroma,
                                 const uint8_t *joint, const uint8_t *p, const uint8_t *key)
 {
-    colour[chroma[tl_get_le16(p)] * 8u + chroma[tl_get_le16(p + 1)]]++;
-    texture[joint[tl_get_le16(key)]]++;
+    tl_count_at(colour, chroma[tl_get_le16(p)] * 8u + chroma[tl_get_le16(p + 1)]);
+    tl_count_at(texture, joint[tl_get_le16(key)]);
 }
 
 /* Eight pixels per step, alternately into two copies of the counts (even

@@ -66,7 +66,7 @@ void tl_features_init(tl_state_t *st)
      * that is the 16-bit little-endian word at R or at G. */
     for (b = 0; b < 256u; b++) {
         for (a = 0; a < 256u; a++) {
-            st->chroma_bin[b << 8 | a] = tl_chroma_bin_ref(a, b);
+            st->chroma_bin[b << 8 | a] = (uint8_t)(2u * tl_chroma_bin_ref(a, b));
         }
     }
     for (a = 0; a < 256u; a++) {
@@ -74,7 +74,7 @@ void tl_features_init(tl_state_t *st)
     }
     for (b = 0; b < 8u; b++) {
         for (a = 0; a < 256u; a++) {
-            st->int_lbp_bin[b << 8 | a] = (uint8_t)(b * 8u + st->lbp_bin[a]);
+            st->int_lbp_bin[b << 8 | a] = (uint8_t)(2u * (b * 8u + st->lbp_bin[a]));
         }
     }
 }

@@ -59,8 +59,8 @@ static inline void tl_learn_interior(const tl_state_t *st, tl_cell_acc_t *c, con
                                    tl_max_u32(tl_max_u32(n4, n5), tl_max_u32(tl_max_u32(n6, n7), m)));
     const uint32_t lo = tl_min_u32(tl_min_u32(tl_min_u32(n0, n1), tl_min_u32(n2, n3)),
                                    tl_min_u32(tl_min_u32(n4, n5), tl_min_u32(tl_min_u32(n6, n7), m)));
-    c->hist[TL_HIST_RG][tl_chroma_lookup(st, rgb[0], rgb[1])]++;
-    c->hist[TL_HIST_GB][tl_chroma_lookup(st, rgb[1], rgb[2])]++;
+    tl_count_at(c->hist[TL_HIST_RG], tl_chroma_offset(st, rgb[0], rgb[1]));
+    tl_count_at(c->hist[TL_HIST_GB], tl_chroma_offset(st, rgb[1], rgb[2]));
     c->hist[TL_HIST_INT][m >> 5]++;
     c->hist[TL_HIST_LBP][st->lbp_bin[code]]++;
     c->contrast_sum += hi - lo;
@@ -159,8 +159,8 @@ static inline void tl_learn_block(const tl_state_t *st, const tl_learn_image_t *
                                   (uint32_t)(d[k + 1u] >= mc) << 4 | (uint32_t)(d[k] >= mc) << 5 |
                                   (uint32_t)(d[k - 1u] >= mc) << 6 | (uint32_t)(m[k - 1u] >= mc) << 7;
             const uint8_t *px = rgb + 3u * k;
-            c->hist[TL_HIST_RG][tl_chroma_lookup(st, px[0], px[1])]++;
-            c->hist[TL_HIST_GB][tl_chroma_lookup(st, px[1], px[2])]++;
+            tl_count_at(c->hist[TL_HIST_RG], tl_chroma_offset(st, px[0], px[1]));
+            tl_count_at(c->hist[TL_HIST_GB], tl_chroma_offset(st, px[1], px[2]));
             c->hist[TL_HIST_INT][mc >> 5]++;
             c->hist[TL_HIST_LBP][st->lbp_bin[code]]++;
             contrast += tl_max_u32(tl_max_u32(vmax[k - 1u], vmax[k]), vmax[k + 1u]) -
