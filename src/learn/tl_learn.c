@@ -39,6 +39,27 @@ static uint32_t tl_min_u32(uint32_t a, uint32_t b)
     return a < b ? a : b;
 }
 
+/* The LBP code of a pixel of intensity m whose neighbours, clockwise from
+ * the top-left, are n0..n7 (tl_features.c). */
+static inline uint32_t tl_lbp_code(uint32_t m, uint32_t n0, uint32_t n1, uint32_t n2, uint32_t n3,
+                                   uint32_t n4, uint32_t n5, uint32_t n6, uint32_t n7)
+{
+    return (uint32_t)(n0 >= m) | (uint32_t)(n1 >= m) << 1 | (uint32_t)(n2 >= m) << 2 |
+           (uint32_t)(n3 >= m) << 3 | (uint32_t)(n4 >= m) << 4 | (uint32_t)(n5 >= m) << 5 |
+           (uint32_t)(n6 >= m) << 6 | (uint32_t)(n7 >= m) << 7;
+}
+
+/* The four bins of pixel rgb, of intensity m and LBP code `code`, into
+ * cell c. */
+static inline void tl_learn_bins(const tl_state_t *st, tl_cell_acc_t *c, const uint8_t *rgb,
+                                 uint32_t m, uint32_t code)
+{
+    tl_count_at(c->hist[TL_HIST_RG], tl_chroma_offset(st, rgb[0], rgb[1]));
+    tl_count_at(c->hist[TL_HIST_GB], tl_chroma_offset(st, rgb[1], rgb[2]));
+    c->hist[TL_HIST_INT][m >> 5]++;
+    c->hist[TL_HIST_LBP][st->lbp_bin[code]]++;
+}
+
 /* Add the features of interior pixel rgb (not on the image border) to cell
  * c: tl_pixel_features, written out for the loop below so that nothing
  * goes through memory but the image and the cell. Inline, with
@@ -51,18 +72,12 @@ static inline void tl_learn_interior(const tl_state_t *st, tl_cell_acc_t *c, con
     const uint32_t n0 = tl_luma_rgb(up - 3), n1 = tl_luma_rgb(up), n2 = tl_luma_rgb(up + 3);
     const uint32_t n7 = tl_luma_rgb(rgb - 3), m = tl_luma_rgb(rgb), n3 = tl_luma_rgb(rgb + 3);
     const uint32_t n6 = tl_luma_rgb(down - 3), n5 = tl_luma_rgb(down), n4 = tl_luma_rgb(down + 3);
-    const uint32_t code = (uint32_t)(n0 >= m) | (uint32_t)(n1 >= m) << 1 |
-                          (uint32_t)(n2 >= m) << 2 | (uint32_t)(n3 >= m) << 3 |
-                          (uint32_t)(n4 >= m) << 4 | (uint32_t)(n5 >= m) << 5 |
-                          (uint32_t)(n6 >= m) << 6 | (uint32_t)(n7 >= m) << 7;
+    const uint32_t code = tl_lbp_code(m, n0, n1, n2, n3, n4, n5, n6, n7);
     const uint32_t hi = tl_max_u32(tl_max_u32(tl_max_u32(n0, n1), tl_max_u32(n2, n3)),
                                    tl_max_u32(tl_max_u32(n4, n5), tl_max_u32(tl_max_u32(n6, n7), m)));
     const uint32_t lo = tl_min_u32(tl_min_u32(tl_min_u32(n0, n1), tl_min_u32(n2, n3)),
                                    tl_min_u32(tl_min_u32(n4, n5), tl_min_u32(tl_min_u32(n6, n7), m)));
-    tl_count_at(c->hist[TL_HIST_RG], tl_chroma_offset(st, rgb[0], rgb[1]));
-    tl_count_at(c->hist[TL_HIST_GB], tl_chroma_offset(st, rgb[1], rgb[2]));
-    c->hist[TL_HIST_INT][m >> 5]++;
-    c->hist[TL_HIST_LBP][st->lbp_bin[code]]++;
+    tl_learn_bins(st, c, rgb, m, code);
     c->contrast_sum += hi - lo;
 }
 
@@ -154,15 +169,9 @@ static inline void tl_learn_block(const tl_state_t *st, const tl_learn_image_t *
         for (i = 0; i < n; i++) {
             const uint32_t k = (uint32_t)(o[i] - o[0]) + 1u; /* the sample column */
             const uint32_t mc = m[k];
-            const uint32_t code = (uint32_t)(a[k - 1u] >= mc) | (uint32_t)(a[k] >= mc) << 1 |
-                                  (uint32_t)(a[k + 1u] >= mc) << 2 | (uint32_t)(m[k + 1u] >= mc) << 3 |
-                                  (uint32_t)(d[k + 1u] >= mc) << 4 | (uint32_t)(d[k] >= mc) << 5 |
-                                  (uint32_t)(d[k - 1u] >= mc) << 6 | (uint32_t)(m[k - 1u] >= mc) << 7;
-            const uint8_t *px = rgb + 3u * k;
-            tl_count_at(c->hist[TL_HIST_RG], tl_chroma_offset(st, px[0], px[1]));
-            tl_count_at(c->hist[TL_HIST_GB], tl_chroma_offset(st, px[1], px[2]));
-            c->hist[TL_HIST_INT][mc >> 5]++;
-            c->hist[TL_HIST_LBP][st->lbp_bin[code]]++;
+            const uint32_t code = tl_lbp_code(mc, a[k - 1u], a[k], a[k + 1u], m[k + 1u], d[k + 1u],
+                                              d[k], d[k - 1u], m[k - 1u]);
+            tl_learn_bins(st, c, rgb + 3u * k, mc, code);
             contrast += tl_max_u32(tl_max_u32(vmax[k - 1u], vmax[k]), vmax[k + 1u]) -
                         tl_min_u32(tl_min_u32(vmin[k - 1u], vmin[k]), vmin[k + 1u]);
         }
